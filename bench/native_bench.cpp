@@ -3,6 +3,8 @@
 //   chairfit_native chair <file> [--json]        analyse and print the report
 //   chairfit_native bench-chair <file> <runs>    JSON line: median ms of load + segment + measure
 //   chairfit_native body <pack> <female|male> <stature_m> <mass_kg>   build, pose seated, measure
+//   chairfit_native fit <chair> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [posed.glb] [runs]
+//                                                fit a calibrated body on the chair; print the fit JSON
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,7 +17,11 @@
 
 #include "chairfit/anthropometry.h"
 #include "chairfit/body_model.h"
+#include "chairfit/body_calibration.h"
 #include "chairfit/chair_analysis.h"
+#include "chairfit/fit_report.h"
+#include "chairfit/glb_writer.h"
+#include "chairfit/sitting_pose.h"
 
 using namespace chairfit;
 
@@ -65,7 +71,67 @@ static int bodyCommand(const std::string& packPath, const std::string& sex, floa
   return 0;
 }
 
+static int fitCommand(int argc, char** argv) {
+  std::vector<uint8_t> chairBytes, packBytes, calBytes;
+  if (!readFile(argv[2], &chairBytes) || !readFile(argv[3], &packBytes) || !readFile(argv[4], &calBytes)) {
+    std::fprintf(stderr, "fit: cannot read an input file\n");
+    return 2;
+  }
+  ChairAnalysis chair;
+  Status s = analyseChair(chairBytes.data(), chairBytes.size(), externalsFor(argv[2], chairBytes), ChairAnalysisOptions{}, &chair);
+  if (!s.ok()) { std::fprintf(stderr, "%s: %s\n", argv[2], s.message.c_str()); return 2; }
+  BodyPack pack;
+  BodyCalibration cal;
+  s = parseBodyPack(packBytes.data(), packBytes.size(), &pack);
+  if (s.ok()) s = parseBodyCalibration(nlohmann::json::parse(calBytes.begin(), calBytes.end(), nullptr, false), &cal);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
+  BodyParams params;
+  params.sex = std::string(argv[5]) == "male" ? Sex::Male : Sex::Female;
+  params.stature_m = float(std::atof(argv[6]));
+  params.mass_kg = float(std::atof(argv[7]));
+  Avatar avatar;
+  s = buildCalibratedBody(pack, cal, params, &avatar);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
+  Skinner skinner;
+  skinner.build(avatar.mesh, avatar.joints, avatar.skin);
+  FitOptions options;
+  if (const char* seat = std::getenv("CF_SEAT")) options.seatIndex = size_t(std::atoi(seat));
+  const int runs = argc > 9 ? std::max(1, std::atoi(argv[9])) : 1;
+  FitResult fit;
+  std::vector<double> ms;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    s = fitSittingPose(chair, avatar, &skinner, options, &fit);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (!s.ok()) { std::fprintf(stderr, "fit: %s\n", s.message.c_str()); return 2; }
+  }
+  std::sort(ms.begin(), ms.end());
+  if (runs > 1) {
+    std::printf("{\"name\":\"fit\",\"runtime\":\"native\",\"vertices\":%zu,\"triangles\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n",
+                avatar.mesh.vertexCount(), chair.scene.mesh.triangleCount(), ms[ms.size() / 2], runs);
+    return 0;
+  }
+  if (argc > 8 && std::string(argv[8]) != "-") {
+    std::vector<uint8_t> glb;
+    writeAvatarGlb(avatar, &fit.pose.local, fit.pose.rootTranslation, &glb);
+    std::ofstream(argv[8], std::ios::binary).write(reinterpret_cast<const char*>(glb.data()), std::streamsize(glb.size()));
+  }
+  if (const char* scenePath = std::getenv("CF_SCENE")) {  // chair + posed body, one static mesh, for pictures
+    TriangleMesh both = chair.scene.mesh;
+    both.append(fit.posedMesh);
+    std::vector<uint8_t> glb;
+    writeMeshGlb(both, "scene", "scene", GlbWriteOptions{}, &glb);
+    std::ofstream(scenePath, std::ios::binary).write(reinterpret_cast<const char*>(glb.data()), std::streamsize(glb.size()));
+  }
+  nlohmann::json j = fitReportJson(chair, argv[2], avatar, fit, options);
+  j.erase("avatar");
+  j["chair"] = j["chair"]["seats"];
+  std::cout << j.dump(1) << "\n";
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 8 && std::string(argv[1]) == "fit") return fitCommand(argc, argv);
   if (argc < 3) {
     std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs>\n");
     return 2;

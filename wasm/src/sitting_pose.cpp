@@ -1,0 +1,801 @@
+// Constraint-based sitting pose generation (Mao et al. 2021, Sec 5.2): see sitting_pose.h.
+#include "chairfit/sitting_pose.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <tuple>
+
+#include <glm/gtc/quaternion.hpp>
+
+namespace chairfit {
+namespace {
+
+constexpr float kPi = 3.14159265358979f;
+constexpr float kDeg = kPi / 180.0f;
+double nowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Degrees of freedom of the fit. The pose is built from them (buildPose) so that each step moves only
+// what the paper's step moves: the thighs and upper arms are aimed in the seat frame, so turning the
+// trunk (step 3) leaves the legs and arms where step 1 put them.
+enum Dof {
+  Tx, Ty, Tz,                  // root translation, metres
+  PelvisPitch, ChestPitch,     // trunk pieces pelvis->chest and chest->neck, degrees, + reclined
+  LThighElev, RThighElev,      // thigh above the horizontal, degrees
+  LSpread, RSpread,            // thigh away from the sagittal plane, degrees (30 between the thighs = 15 each)
+  LKnee, RKnee,                // knee flexion, degrees (0 straight)
+  LShFlex, RShFlex,            // upper arm forward from hanging, degrees
+  LShAbd, RShAbd,              // upper arm out from hanging, degrees
+  LElbow, RElbow,              // elbow flexion, degrees
+  kDofCount
+};
+using Params = std::array<float, kDofCount>;
+
+int sideDof(Dof left, int side) { return int(left) + side; }  // side 0 = left, 1 = right
+
+// Body sample points: the avatar's vertices thinned to one per 1.5 cm cell and body part, with their
+// skin weights and optimised centre of rotation, posed exactly as the final mesh is (skinning.h): linear
+// blending would collapse the flexed hip's buttock crease by ~2 cm and hide its penetration of the seat.
+struct Sample {
+  glm::vec3 rest;
+  glm::vec3 cor;
+  bool hasCor = false;
+  std::array<uint8_t, 4> joint;
+  std::array<float, 4> weight;
+  BodyPart part;
+  int side;  // 0 left (+X), 1 right
+};
+
+constexpr float kSampleCell_m = 0.015f;
+
+std::vector<Sample> sampleBody(const Avatar& avatar, const Skinner& skinner) {
+  std::map<std::tuple<int, int, int, int>, size_t> cells;
+  std::vector<Sample> out;
+  const auto& P = avatar.mesh.positions;
+  for (size_t i = 0; i < P.size(); ++i) {
+    if (!std::isfinite(P[i].x) || !std::isfinite(P[i].y) || !std::isfinite(P[i].z)) continue;
+    const auto key = std::make_tuple(int(std::floor(P[i].x / kSampleCell_m)), int(std::floor(P[i].y / kSampleCell_m)),
+                                     int(std::floor(P[i].z / kSampleCell_m)), int(avatar.vertexParts[i]));
+    if (!cells.emplace(key, i).second) continue;
+    Sample s;
+    s.rest = P[i];
+    s.joint = avatar.skin.joints[i];
+    s.weight = avatar.skin.weights[i];
+    s.part = avatar.vertexParts[i];
+    s.side = P[i].x >= 0 ? 0 : 1;
+    s.hasCor = skinner.centerOfRotation(i, &s.cor);
+    float sum = 0;
+    for (float w : s.weight) sum += w;
+    if (sum > 0)
+      for (float& w : s.weight) w /= sum;
+    out.push_back(s);
+  }
+  return out;
+}
+
+bool isOneOf(BodyPart p, std::initializer_list<BodyPart> set) {
+  for (BodyPart q : set)
+    if (p == q) return true;
+  return false;
+}
+
+float pointSegmentDistance(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
+  const glm::vec3 ab = b - a;
+  const float l2 = glm::dot(ab, ab);
+  const float t = l2 > 0 ? glm::clamp(glm::dot(p - a, ab) / l2, 0.0f, 1.0f) : 0.0f;
+  return glm::length(p - (a + t * ab));
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Energy weights. Contact is metres squared per candidate (eq. 3); a collision counts far more than a contact of
+// the same depth (100x), so the hill climber trades any contact for clearing a penetration (the paper re-solves
+// an iteration rather than accept one); joint excess is radians squared (eq. 5) at 10x, so 10 degrees
+// over a limit weighs like ~10 points 2 cm inside the chair.
+constexpr double kWContact = 1.0, kWCollision = 100.0, kWJoint = 10.0;
+// The paper's 10 mm receptor distance (Sec 5.3), for contact areas.
+constexpr float kContactArea_m = 0.010f;
+
+class SittingFit {
+ public:
+  SittingFit(const FitScene& scene, const Avatar& avatar, const Skinner& skinner, const FitOptions& options)
+      : scene_(scene), avatar_(avatar), options_(options), rest_(avatar.joints) {
+    samples_ = sampleBody(avatar, skinner);
+    posed_.resize(samples_.size());
+    // Limb radii for self-collision and armrest contact: mean distance of a segment's samples to its bone.
+    auto meanRadius = [&](BodyPart part, Joint a, Joint b) {
+      double s = 0;
+      int n = 0;
+      for (const auto& smp : samples_) {
+        if (smp.part != part) continue;
+        const Joint ja = jointAt(int(a) + (smp.side == 1 ? sideOffset(a) : 0));
+        const Joint jb = jointAt(int(b) + (smp.side == 1 ? sideOffset(b) : 0));
+        s += pointSegmentDistance(smp.rest, rest_[jointIndex(ja)], rest_[jointIndex(jb)]);
+        ++n;
+      }
+      return n ? float(s / n) : 0.05f;
+    };
+    thighRadius_ = 0.9f * meanRadius(BodyPart::Thighs, Joint::LHip, Joint::LKnee);
+    forearmRadius_ = meanRadius(BodyPart::Forearms, Joint::LElbow, Joint::LWrist);
+    lower_.fill(-1e30f);
+    upper_.fill(1e30f);
+  }
+
+  Status run(FitResult* out);
+
+ private:
+  static int sideOffset(Joint left) {
+    switch (left) {
+      case Joint::LShoulder: case Joint::LElbow: case Joint::LWrist: return 3;
+      case Joint::LHip: case Joint::LKnee: case Joint::LAnkle: case Joint::LToe: return 4;
+      default: return 0;
+    }
+  }
+  static Joint sided(Joint left, int side) { return side == 0 ? left : jointAt(int(left) + sideOffset(left)); }
+
+  Pose buildPose(const Params& x) const;
+  Pose poseSamples(const Params& x);
+  FitEnergyTerms evaluate(const Params& x);
+  int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report);
+
+  // Step 1 helpers.
+  void placeOnSeat(Params* x);
+  float lowestFootY();
+  float kneeWidth();
+
+  // Contact queries in the seat frame.
+  float groundAt(const glm::vec3& p) const;
+  float chairPenetration(const glm::vec3& p, bool withOther) const;
+  float otherPenetration(const glm::vec3& p) const;
+
+  const FitScene& scene_;
+  const Avatar& avatar_;
+  const FitOptions& options_;
+  const JointPositions& rest_;
+  std::vector<Sample> samples_;
+  std::vector<glm::vec3> posed_;
+  JointPositions joints_{};
+  JointRotations global_{};
+  float thighRadius_ = 0.07f, forearmRadius_ = 0.035f;
+
+  // The active step's terms.
+  std::vector<uint32_t> active_;          // samples posed and checked for collision
+  std::vector<uint32_t> seatCandidates_, backCandidates_, footCandidates_, rearButtocks_;
+  bool sitBack_ = false;
+  float sitBackTargetZ_ = 0;
+  std::array<bool, 2> armContact_{false, false}, handsOnThighs_{false, false};
+  bool checkOther_ = false, selfCollision_ = false;
+  int evaluations_ = 0;
+  std::array<float, kDofCount> lower_, upper_;  // bounds of each degree of freedom
+};
+
+// ------------------------------------------------------------------------------------------------
+Pose SittingFit::buildPose(const Params& x) const {
+  Pose pose = restPose();
+  pose.rootTranslation = glm::vec3(x[Tx], x[Ty], x[Tz]);
+  const glm::vec3 X(1, 0, 0), Y(0, 1, 0);
+  // Recline turns the trunk backwards: about +X a positive angle tilts +Y towards +Z (forwards).
+  pose.local[jointIndex(Joint::Pelvis)] = glm::angleAxis(-x[PelvisPitch] * kDeg, X);
+  pose.local[jointIndex(Joint::Chest)] = glm::angleAxis(-x[ChestPitch] * kDeg, X);
+  JointRotations global;
+  forwardKinematics(rest_, pose, nullptr, &global);
+  // The head keeps half of the trunk's recline (eyes towards the horizon); ours, the paper is silent.
+  pose.local[jointIndex(Joint::Neck)] =
+      glm::inverse(global[jointIndex(Joint::Chest)]) * glm::angleAxis(-0.5f * (x[PelvisPitch] + x[ChestPitch]) * kDeg, X);
+  for (int side = 0; side < 2; ++side) {
+    const float out = side == 0 ? 1.0f : -1.0f;
+    const float e = x[sideDof(LThighElev, side)] * kDeg, s = x[sideDof(LSpread, side)] * kDeg;
+    const glm::vec3 thigh(out * std::cos(e) * std::sin(s), std::sin(e), std::cos(e) * std::cos(s));
+    pose.local[jointIndex(sided(Joint::LHip, side))] = aimLocalRotation(rest_, global, sided(Joint::LHip, side), thigh);
+    const float f = x[sideDof(LShFlex, side)] * kDeg, a = x[sideDof(LShAbd, side)] * kDeg;
+    const glm::vec3 arm(out * std::sin(a), -std::cos(f) * std::cos(a), std::sin(f) * std::cos(a));
+    pose.local[jointIndex(sided(Joint::LShoulder, side))] =
+        aimLocalRotation(rest_, global, sided(Joint::LShoulder, side), arm);
+    pose.local[jointIndex(sided(Joint::LKnee, side))] = hingeLocalRotation(rest_, sided(Joint::LKnee, side), x[sideDof(LKnee, side)]);
+    pose.local[jointIndex(sided(Joint::LElbow, side))] =
+        hingeLocalRotation(rest_, sided(Joint::LElbow, side), x[sideDof(LElbow, side)]);
+  }
+  forwardKinematics(rest_, pose, nullptr, &global);
+  // Feet flat as at rest, toes turned out with the thigh.
+  for (int side = 0; side < 2; ++side) {
+    const float out = side == 0 ? 1.0f : -1.0f;
+    const glm::quat foot = glm::angleAxis(out * x[sideDof(LSpread, side)] * kDeg, Y);
+    const Joint ankle = sided(Joint::LAnkle, side), knee = sided(Joint::LKnee, side);
+    pose.local[jointIndex(ankle)] = glm::inverse(global[jointIndex(knee)]) * foot;
+  }
+  return pose;
+}
+
+Pose SittingFit::poseSamples(const Params& x) {
+  const Pose pose = buildPose(x);
+  forwardKinematics(rest_, pose, &joints_, &global_);
+  for (uint32_t i : active_) {
+    const Sample& s = samples_[i];
+    if (!s.hasCor) {
+      glm::vec3 p(0);
+      for (int k = 0; k < 4; ++k) {
+        if (s.weight[k] == 0) continue;
+        const int j = s.joint[k];
+        p += s.weight[k] * (global_[j] * (s.rest - rest_[j]) + joints_[j]);
+      }
+      posed_[i] = p;
+      continue;
+    }
+    // q_i (v - c_i) + LBS(c_i), q_i the blend of the influences' rotations in the dominant one's
+    // hemisphere (Le & Hodgins 2016; skinning.h).
+    int dominant = 0;
+    for (int k = 1; k < 4; ++k)
+      if (s.weight[k] > s.weight[dominant]) dominant = k;
+    const glm::quat& q0 = global_[s.joint[dominant]];
+    glm::quat qb(0, 0, 0, 0);
+    glm::vec3 c(0);
+    for (int k = 0; k < 4; ++k) {
+      if (s.weight[k] == 0) continue;
+      const int j = s.joint[k];
+      const glm::quat& q = global_[j];
+      const float w = glm::dot(q, q0) < 0 ? -s.weight[k] : s.weight[k];
+      qb.w += w * q.w; qb.x += w * q.x; qb.y += w * q.y; qb.z += w * q.z;
+      c += s.weight[k] * (q * (s.cor - rest_[j]) + joints_[j]);
+    }
+    posed_[i] = glm::normalize(qb) * (s.rest - s.cor) + c;
+  }
+  return pose;
+}
+
+float SittingFit::groundAt(const glm::vec3& p) const {
+  float g = 0;  // the floor
+  const auto& fr = scene_.parts[int(Compartment::Footrest)].map;
+  if (!fr.empty()) {
+    float d;
+    if (fr.frontDistance(p, &d) && d > -0.05f) g = std::max(g, p.y - d);
+  }
+  return g;
+}
+
+float SittingFit::otherPenetration(const glm::vec3& p) const {
+  const auto& part = scene_.parts[int(Compartment::Other)];
+  if (part.bvh.empty()) return 0;
+  const ClosestPointHit hit = part.bvh.closestPoint(p, 0.04f);
+  if (!hit.found) return 0;
+  return glm::dot(p - hit.point, hit.faceNormal) < 0 ? hit.distance : 0.0f;
+}
+
+float SittingFit::chairPenetration(const glm::vec3& p, bool withOther) const {
+  float d = std::max(0.0f, -p.y);  // under the floor
+  for (Compartment c : {Compartment::Seat, Compartment::Back, Compartment::Arm, Compartment::Footrest}) {
+    const auto& m = scene_.parts[int(c)].map;
+    if (!m.empty()) d = std::max(d, m.penetration(p));
+  }
+  if (withOther) d = std::max(d, otherPenetration(p));
+  return d;
+}
+
+FitEnergyTerms SittingFit::evaluate(const Params& x) {
+  ++evaluations_;
+  const Pose pose = poseSamples(x);
+  FitEnergyTerms e;
+  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
+  const auto& backMap = scene_.parts[int(Compartment::Back)].map;
+  const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
+  double contact = 0;
+  for (uint32_t i : seatCandidates_) {
+    float d;
+    if (seatMap.frontDistance(posed_[i], &d)) contact += double(d) * d;
+  }
+  for (uint32_t i : backCandidates_) {
+    float d;
+    if (backMap.frontDistance(posed_[i], &d)) contact += double(d) * d;
+  }
+  for (uint32_t i : footCandidates_) {
+    const float d = posed_[i].y - groundAt(posed_[i]);
+    contact += double(d) * d;
+  }
+  if (sitBack_ && !rearButtocks_.empty()) {
+    // Sitting back: the rearmost buttock points to the backrest's face at their height, or where the
+    // backrest does not reach down that far (or there is none), to the seat's rear edge (z = 0).
+    double z = 0, target = 0;
+    for (uint32_t i : rearButtocks_) {
+      z += posed_[i].z;
+      const SurfaceSample b = backMap.empty() ? SurfaceSample() : backMap.at(posed_[i].x, posed_[i].y);
+      target += b.valid ? std::max(b.front, sitBackTargetZ_) : sitBackTargetZ_;
+    }
+    const double d = (z - target) / rearButtocks_.size();
+    contact += d * d * rearButtocks_.size();
+  }
+  for (int side = 0; side < 2; ++side) {
+    const glm::vec3 elbow = joints_[jointIndex(sided(Joint::LElbow, side))];
+    const glm::vec3 wrist = joints_[jointIndex(sided(Joint::LWrist, side))];
+    if (armContact_[side]) {
+      const std::optional<float>& ax = side == 0 ? scene_.leftArmX_m : scene_.rightArmX_m;
+      // The forearm bone resting on the armrest's top line (eq. 3 with the bone's own points).
+      for (float t : {0.15f, 0.5f, 0.85f}) {
+        const glm::vec3 p = glm::mix(elbow, wrist, t);
+        float top = scene_.armTop_m.value_or(p.y);
+        const SurfaceSample s = armMap.at(*ax, p.z);
+        if (s.valid) top = s.front;
+        const double dy = p.y - (top + forearmRadius_), dx = p.x - *ax;
+        contact += 3.0 * (dx * dx + dy * dy);
+      }
+    } else if (handsOnThighs_[side]) {
+      // The hand on the top of the thigh, two thirds of the way to the knee.
+      const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
+      const glm::vec3 target = glm::mix(hip, knee, 0.65f) + glm::vec3(0, thighRadius_ / 0.9f + 0.02f, 0);
+      const glm::vec3 hand = wrist + 0.5f * (wrist - elbow) * 0.35f;
+      const glm::vec3 d = hand - target;
+      contact += 3.0 * glm::dot(d, d);
+    }
+  }
+  e.contact = kWContact * contact;
+
+  double collision = 0;
+  for (uint32_t i : active_) {
+    const Sample& s = samples_[i];
+    const bool limbEnd = isOneOf(s.part, {BodyPart::Legs, BodyPart::Feet, BodyPart::Hands, BodyPart::Forearms});
+    float d = chairPenetration(posed_[i], checkOther_ && limbEnd);
+    if (selfCollision_ && isOneOf(s.part, {BodyPart::Hands, BodyPart::Forearms})) {
+      for (int side = 0; side < 2; ++side) {
+        const float dist = pointSegmentDistance(posed_[i], joints_[jointIndex(sided(Joint::LHip, side))],
+                                                joints_[jointIndex(sided(Joint::LKnee, side))]);
+        d = std::max(d, thighRadius_ - dist);
+      }
+    }
+    collision += double(d) * d;
+  }
+  e.collision = kWCollision * collision;
+
+  double joint = 0;
+  const auto v = jointLimitViolationsDeg(rest_, pose);
+  for (float a : v) joint += double(a * kDeg) * (a * kDeg);
+  e.joint = kWJoint * joint;
+  return e;
+}
+
+// Coordinate hill climbing (the paper's solver [49]): try +-step on each degree of freedom in turn, keep
+// a move that lowers E; when a sweep keeps nothing, halve the steps; stop when every step is below its
+// resolution. A move that lowers E_contact but raises the collision or joint term is an iteration the
+// paper re-solves with the whole energy: counted in resolvedIterations.
+int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report) {
+  const double t0 = nowMs();
+  std::vector<float> step(dofs.size()), minStep(dofs.size());
+  for (size_t k = 0; k < dofs.size(); ++k) {
+    const bool linear = dofs[k] <= Tz;
+    step[k] = linear ? 0.02f : 4.0f;
+    minStep[k] = linear ? 0.00025f : 0.05f;
+  }
+  FitEnergyTerms cur = evaluate(*x);
+  int it = 0;
+  bool converged = false;
+  for (; it < options_.maxIterationsPerStep; ++it) {
+    bool moved = false;
+    for (size_t k = 0; k < dofs.size(); ++k) {
+      if (step[k] < minStep[k]) continue;
+      for (float dir : {1.0f, -1.0f}) {
+        Params trial = *x;
+        trial[dofs[k]] = glm::clamp(trial[dofs[k]] + dir * step[k], lower_[dofs[k]], upper_[dofs[k]]);
+        if (trial[dofs[k]] == (*x)[dofs[k]]) continue;
+        const FitEnergyTerms e = evaluate(trial);
+        if (e.contact < cur.contact && e.collision + e.joint > cur.collision + cur.joint + 1e-12) ++report->resolvedIterations;
+        if (e.total() < cur.total() - 1e-12) {
+          *x = trial;
+          cur = e;
+          moved = true;
+          break;
+        }
+      }
+    }
+    if (!moved) {
+      bool any = false;
+      for (size_t k = 0; k < dofs.size(); ++k) {
+        step[k] *= 0.5f;
+        any |= step[k] >= minStep[k];
+      }
+      if (!any) {
+        converged = true;
+        ++it;
+        break;
+      }
+    }
+  }
+  report->iterations += it;
+  report->converged = report->converged && converged;
+  report->ms += nowMs() - t0;
+  return it;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Step 1 helpers.
+void SittingFit::placeOnSeat(Params* x) {
+  // Buttocks down onto the seat pan at its rear (the SRP) and, with a backrest, against it.
+  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
+  for (int round = 0; round < 3; ++round) {
+    poseSamples(*x);
+    float lift = -1e30f, rear = 1e30f;
+    for (uint32_t i : active_) {
+      const Sample& s = samples_[i];
+      if (!isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs})) continue;
+      float d;
+      if (seatMap.frontDistance(posed_[i], &d)) lift = std::max(lift, -d);
+      if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
+    }
+    if (lift > -1e29f) (*x)[Ty] += lift;
+    if (rear < 1e29f) (*x)[Tz] += sitBackTargetZ_ - rear;
+  }
+}
+
+float SittingFit::lowestFootY() {
+  float y = 1e30f;
+  for (uint32_t i : active_)
+    if (samples_[i].part == BodyPart::Feet) y = std::min(y, posed_[i].y - groundAt(posed_[i]));
+  return y;
+}
+
+float SittingFit::kneeWidth() {
+  // Outer surfaces of the knees: samples of the thighs and shanks within 6 cm of a knee joint.
+  float lo = 1e30f, hi = -1e30f;
+  for (uint32_t i : active_) {
+    const Sample& s = samples_[i];
+    if (!isOneOf(s.part, {BodyPart::Thighs, BodyPart::Legs})) continue;
+    const glm::vec3 knee = joints_[jointIndex(sided(Joint::LKnee, s.side))];
+    if (glm::length(posed_[i] - knee) > 0.06f + thighRadius_) continue;
+    lo = std::min(lo, posed_[i].x);
+    hi = std::max(hi, posed_[i].x);
+  }
+  return hi > lo ? hi - lo : 0.0f;
+}
+
+Status SittingFit::run(FitResult* out) {
+  const double tStart = nowMs();
+  const DesignParameters& dp = scene_.parameters;
+  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
+  const auto& backMap = scene_.parts[int(Compartment::Back)].map;
+  std::vector<uint32_t> all(samples_.size());
+  for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  auto select = [&](std::initializer_list<BodyPart> parts) {
+    std::vector<uint32_t> v;
+    for (uint32_t i = 0; i < samples_.size(); ++i)
+      if (isOneOf(samples_[i].part, parts)) v.push_back(i);
+    return v;
+  };
+  const std::vector<uint32_t> noArms = select({BodyPart::Head, BodyPart::Neck, BodyPart::Chest, BodyPart::Back, BodyPart::Waist,
+                                               BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Legs, BodyPart::Feet});
+  const std::vector<uint32_t> legs = select({BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Legs, BodyPart::Feet});
+  const std::vector<uint32_t> arms = select({BodyPart::UpperArms, BodyPart::Forearms, BodyPart::Hands});
+
+  // ---- Step 1: pose initialisation (coarse level) -----------------------------------------------
+  FitStepReport init{"initialisation"};
+  const double t1 = nowMs();
+  Params x{};
+  x[LKnee] = x[RKnee] = 90;
+  x[LElbow] = x[RElbow] = 90;
+  // Thighs parallel to the seat pan (theta_s: + front higher).
+  x[LThighElev] = x[RThighElev] = dp.seatAngle_deg;
+  x[LKnee] = x[RKnee] = 90 + dp.seatAngle_deg;  // shanks hanging vertically
+  x[LSpread] = x[RSpread] = 15;                 // theta_thigh = 30 degrees between the thighs
+  // Sitting back (step 2's target for the rearmost buttocks): the backrest's face at its lowest point
+  // above the seat when it is behind the seat's rear edge (a gap between pan and back, as on most
+  // office chairs: the buttocks' soft tissue overhangs the pan's rear edge into it; at most 12 cm,
+  // about the buttocks' depth behind the ischial tuberosities), else the SRP.
+  sitBackTargetZ_ = 0;
+  if (scene_.hasBack()) {
+    for (float y = scene_.srpHeight_m; y < scene_.srpHeight_m + 0.4f; y += 0.01f) {
+      const SurfaceSample b = backMap.at(0.0f, y);
+      if (!b.valid) continue;
+      sitBackTargetZ_ = glm::clamp(b.front, -0.12f, 0.0f);
+      break;
+    }
+  }
+  active_ = all;
+  placeOnSeat(&x);
+  // Knees above the seat (h_knee > h_s): raise the thighs about the hips by the height the feet are
+  // below the floor (the paper's |h_knee - h_s| lift of p_knee - J_hip), shanks still vertical.
+  for (int round = 0; round < 3; ++round) {
+    poseSamples(x);
+    const float below = -lowestFootY();
+    if (below <= 0.002f) break;
+    const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+    const float s0 = std::sin(x[LThighElev] * kDeg);
+    const float e = std::asin(std::min(0.85f, s0 + below / std::max(0.2f, thigh))) / kDeg;
+    x[LThighElev] = x[RThighElev] = e;
+    x[LKnee] = x[RKnee] = 90 + e;
+    placeOnSeat(&x);
+  }
+  // Thigh spread: reduced until the knees fit on the seat pan / between the armrests.
+  for (float s = 15; s >= 0; s -= 1) {
+    x[LSpread] = x[RSpread] = s;
+    poseSamples(x);
+    if (kneeWidth() <= 2 * scene_.seatHalfWidth_m) break;
+  }
+  placeOnSeat(&x);
+  init.ms = nowMs() - t1;
+  out->steps.push_back(init);
+
+  // ---- Steps 2-3: body translation and torso, repeated (the trunk's turn moves the buttocks) -----
+  FitStepReport translation{"translation"}, torso{"torso"};
+  bool backContact = false;
+  for (int round = 0; round < std::max(1, options_.translationTorsoRounds); ++round) {
+    // Step 2: buttocks (and the thighs' rear) onto the pan, back towards the seat's rear.
+    active_ = noArms;
+    poseSamples(x);
+    seatCandidates_.clear();
+    rearButtocks_.clear();
+    float rear = 1e30f;
+    for (uint32_t i : active_) {
+      const Sample& s = samples_[i];
+      if (!isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs})) continue;
+      float d;
+      if (seatMap.frontDistance(posed_[i], &d) && d < options_.contactThreshold_m) seatCandidates_.push_back(i);
+      if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
+    }
+    for (uint32_t i : active_)
+      if (samples_[i].part == BodyPart::Buttocks && posed_[i].z < rear + 0.01f) rearButtocks_.push_back(i);
+    sitBack_ = true;
+    backCandidates_.clear();
+    footCandidates_.clear();
+    checkOther_ = true;
+    selfCollision_ = false;
+    armContact_ = {false, false};
+    handsOnThighs_ = {false, false};
+    // The shanks may swing up to 20 degrees forward as the body slides back, so the calves clear the
+    // seat's front edge (ours: the paper's step 2 moves the body only, which leaves anyone whose calves
+    // reach the front edge short of the backrest).
+    const float kneeStart = 90 + dp.seatAngle_deg;
+    for (Dof k : {LKnee, RKnee}) {
+      lower_[k] = std::min(x[k], kneeStart - 20);
+      upper_[k] = std::max(x[k], kneeStart);
+    }
+    hillClimb(&x, {Ty, Tz, LKnee, RKnee}, &translation);
+    for (Dof k : {LKnee, RKnee}) {
+      lower_[k] = -1e30f;
+      upper_[k] = 1e30f;
+    }
+    sitBack_ = false;
+    if (std::getenv("CF_DEBUG")) {
+      poseSamples(x);
+      double z = 0;
+      for (uint32_t i : rearButtocks_) z += posed_[i].z;
+      std::fprintf(stderr, "step2 t=(%.3f %.3f %.3f) rear=%.3f seatCand=%zu\n", x[Tx], x[Ty], x[Tz], z / std::max<size_t>(1, rearButtocks_.size()), seatCandidates_.size());
+      for (uint32_t i : active_) {
+        const glm::vec3 p = posed_[i];
+        float pen[5] = {std::max(0.0f, -p.y), 0, 0, 0, otherPenetration(p)};
+        for (int c = 0; c < 4; ++c) if (!scene_.parts[c].map.empty()) pen[c] = scene_.parts[c].map.penetration(p);
+        for (int c = 0; c < 5; ++c)
+          if (pen[c] > 0.002f) std::fprintf(stderr, "  part %s comp %d pen %.3f at %.3f %.3f %.3f\n", bodyPartName(samples_[i].part), c, pen[c], p.x, p.y, p.z);
+      }
+    }
+
+    // Step 3: the back within reach of the backrest leans onto it, each trunk piece on its own part.
+    // Reach is judged with the trunk turned to the backrest's own recline from the vertical
+    // (theta_b - 90 + theta_s, design_parameters.h), so a reclined backrest reclines the trunk.
+    if (!scene_.hasBack()) break;
+    const Params upright = x;
+    if (dp.seatToBackAngle_deg && round == 0)
+      x[PelvisPitch] = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
+    poseSamples(x);
+    float nearest = 1e30f;
+    std::vector<uint32_t> back;
+    for (uint32_t i : active_) {
+      if (samples_[i].part != BodyPart::Back) continue;
+      float d;
+      if (!backMap.frontDistance(posed_[i], &d)) continue;
+      nearest = std::min(nearest, d);
+      if (d < options_.backReach_m) back.push_back(i);
+    }
+    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "step3 nearest back %.3f over %zu samples\n", nearest, back.size());
+    if (!(nearest < options_.backReach_m)) {
+      x = upright;
+      break;
+    }
+    backContact = true;
+    backCandidates_ = back;
+    hillClimb(&x, {PelvisPitch, ChestPitch}, &torso);
+  }
+  out->steps.push_back(translation);
+  if (scene_.hasBack()) out->steps.push_back(torso);
+
+  // ---- Step 4: limbs --------------------------------------------------------------------------
+  FitStepReport limbs{"limbs"};
+  active_ = legs;
+  poseSamples(x);
+  seatCandidates_.clear();
+  backCandidates_.clear();
+  footCandidates_.clear();
+  for (uint32_t i : active_) {
+    const Sample& s = samples_[i];
+    float d;
+    if (isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs}) && seatMap.frontDistance(posed_[i], &d) &&
+        d < options_.contactThreshold_m)
+      seatCandidates_.push_back(i);
+    if (s.part == BodyPart::Feet && posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m) footCandidates_.push_back(i);
+  }
+  hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev}, &limbs);
+  // Arms: forearms onto the armrests within reach, otherwise the hands onto the thighs.
+  active_ = all;
+  poseSamples(x);
+  seatCandidates_.clear();
+  footCandidates_.clear();
+  backCandidates_.clear();
+  for (int side = 0; side < 2; ++side) {
+    const std::optional<float>& ax = side == 0 ? scene_.leftArmX_m : scene_.rightArmX_m;
+    armContact_[side] = false;
+    if (scene_.hasArms() && ax && scene_.armTop_m) {
+      const glm::vec3 elbow = joints_[jointIndex(sided(Joint::LElbow, side))];
+      const float dx = elbow.x - *ax, dy = (elbow.y - forearmRadius_) - *scene_.armTop_m;
+      armContact_[side] = std::sqrt(dx * dx + dy * dy) < options_.armReach_m;
+    }
+    handsOnThighs_[side] = !armContact_[side];
+  }
+  active_ = arms;
+  selfCollision_ = true;
+  hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
+  out->steps.push_back(limbs);
+
+  // ---- Result: skin the whole body, measure it -------------------------------------------------
+  active_ = all;
+  seatCandidates_.clear();
+  for (uint32_t i : legs) {
+    float d;
+    if (isOneOf(samples_[i].part, {BodyPart::Buttocks, BodyPart::Thighs}) && seatMap.frontDistance(posed_[i], &d) &&
+        d < options_.contactThreshold_m)
+      seatCandidates_.push_back(i);
+  }
+  out->energy = evaluate(x);
+  if (std::getenv("CF_DEBUG")) {
+    float worst = 0; uint32_t wi = 0;
+    for (uint32_t i : active_) { const float d = chairPenetration(posed_[i], true); if (d > worst) { worst = d; wi = i; } }
+    std::fprintf(stderr, "samples: worst pen %.3f %s at %.3f %.3f %.3f\n", worst, bodyPartName(samples_[wi].part), posed_[wi].x, posed_[wi].y, posed_[wi].z);
+  }
+  const Pose seatPose = buildPose(x);
+  out->seatFramePose = seatPose;
+  for (const auto& s : out->steps) {
+    out->iterations += s.iterations;
+    out->resolvedIterations += s.resolvedIterations;
+  }
+  out->converged = std::all_of(out->steps.begin(), out->steps.end(), [](const FitStepReport& s) { return s.converged; });
+  out->backOnBackrest = backContact;
+  out->forearmsOnArmrests = armContact_[0] || armContact_[1];
+  out->handsOnThighs = handsOnThighs_[0] && handsOnThighs_[1];
+
+  // Angles (pose.h definitions).
+  FitAngles& a = out->angles;
+  a.lKnee = jointAngleDeg(rest_, seatPose, JointAngle::LKneeFlexion);
+  a.rKnee = jointAngleDeg(rest_, seatPose, JointAngle::RKneeFlexion);
+  a.lHipFlexion = jointAngleDeg(rest_, seatPose, JointAngle::LHipFlexion);
+  a.rHipFlexion = jointAngleDeg(rest_, seatPose, JointAngle::RHipFlexion);
+  a.lElbow = jointAngleDeg(rest_, seatPose, JointAngle::LElbowFlexion);
+  a.rElbow = jointAngleDeg(rest_, seatPose, JointAngle::RElbowFlexion);
+  a.trunkRecline = jointAngleDeg(rest_, seatPose, JointAngle::TrunkRecline);
+  JointPositions seatJoints;
+  forwardKinematics(rest_, seatPose, &seatJoints, nullptr);
+  {
+    const glm::vec3 lt = seatJoints[jointIndex(Joint::LKnee)] - seatJoints[jointIndex(Joint::LHip)];
+    const glm::vec3 rt = seatJoints[jointIndex(Joint::RKnee)] - seatJoints[jointIndex(Joint::RHip)];
+    a.thighSpread = std::acos(glm::clamp(glm::dot(glm::normalize(lt), glm::normalize(rt)), -1.0f, 1.0f)) / kDeg;
+  }
+  out->totalMs = nowMs() - tStart;
+  return Status::success();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------------
+Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Skinner* prebuilt, const FitOptions& options,
+                      FitResult* out) {
+  *out = FitResult();
+  const double t0 = nowMs();
+  if (avatar.mesh.positions.empty() || avatar.skin.joints.size() != avatar.mesh.positions.size() ||
+      avatar.vertexParts.size() != avatar.mesh.positions.size())
+    return Status::error(StatusCode::InvalidInput, "the avatar has no skinned, labelled mesh to fit");
+  for (const auto& j : avatar.joints)
+    if (!std::isfinite(j.x) || !std::isfinite(j.y) || !std::isfinite(j.z))
+      return Status::error(StatusCode::InvalidInput, "the avatar's skeleton has non-finite joint positions");
+  FitScene scene;
+  Status st = buildFitScene(chair, options.seatIndex, FitSceneOptions{}, &scene);
+  if (!st.ok()) return st;
+  out->sceneMs = nowMs() - t0;
+
+  Skinner own;
+  const Skinner* skinner = prebuilt;
+  if (!skinner) {
+    st = own.build(avatar.mesh, avatar.joints, avatar.skin);
+    if (!st.ok()) return st;
+    skinner = &own;
+  }
+  SittingFit fit(scene, avatar, *skinner, options);
+  st = fit.run(out);
+  if (!st.ok()) return st;
+
+  // Skinning of the whole mesh (the paper's eq. 1 with optimised centres of rotation).
+  const double ts = nowMs();
+  JointPositions seatJoints;
+  JointRotations global;
+  forwardKinematics(avatar.joints, out->seatFramePose, &seatJoints, &global);
+  TriangleMesh posed;
+  posed.indices = avatar.mesh.indices;
+  skinner->deform(seatJoints, global, options.skinning, &posed.positions);
+  for (const auto& p : posed.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return Status::error(StatusCode::InvalidInput, "the fitted pose gave a non-finite body (check the avatar's skin weights)");
+  out->skinningMs = nowMs() - ts;
+
+  // Contacts and penetration on the skinned mesh, seat frame.
+  {
+    const auto& seatMap = scene.parts[int(Compartment::Seat)].map;
+    const auto& backMap = scene.parts[int(Compartment::Back)].map;
+    const auto& armMap = scene.parts[int(Compartment::Arm)].map;
+    const auto& footMap = scene.parts[int(Compartment::Footrest)].map;
+    const size_t n = posed.positions.size();
+    enum Touch : uint8_t { kSeat = 1, kBack = 2, kArm = 4, kFloor = 8 };
+    std::vector<uint8_t> touch(n, 0);
+    float maxPen = 0;
+    const auto& otherBvh = scene.parts[int(Compartment::Other)].bvh;
+    for (size_t i = 0; i < n; ++i) {
+      const glm::vec3& p = posed.positions[i];
+      float d;
+      if (seatMap.frontDistance(p, &d) && d < kContactArea_m && seatMap.penetration(p) >= 0 && d > -0.06f) touch[i] |= kSeat;
+      if (!backMap.empty() && backMap.frontDistance(p, &d) && d < kContactArea_m && d > -0.06f) touch[i] |= kBack;
+      if (!armMap.empty() && armMap.frontDistance(p, &d) && d < kContactArea_m && d > -0.06f) touch[i] |= kArm;
+      float ground = 0;
+      if (!footMap.empty() && footMap.frontDistance(p, &d) && d > -0.05f) ground = std::max(ground, p.y - d);
+      if (p.y - ground < kContactArea_m) touch[i] |= kFloor;
+      float pen = std::max(0.0f, -p.y);
+      for (const SurfaceMap* m : {&seatMap, &backMap, &armMap, &footMap})
+        if (!m->empty()) pen = std::max(pen, m->penetration(p));
+      if (!otherBvh.empty()) {
+        const ClosestPointHit hit = otherBvh.closestPoint(p, 0.04f);
+        if (hit.found && glm::dot(p - hit.point, hit.faceNormal) < 0) pen = std::max(pen, hit.distance);
+      }
+      if (pen > maxPen && std::getenv("CF_DEBUG"))
+        std::fprintf(stderr, "pen %.3f %s at %.3f %.3f %.3f seat %.3f back %.3f arm %.3f\n", pen, bodyPartName(avatar.vertexParts[i]), p.x, p.y,
+                     p.z, seatMap.penetration(p), backMap.empty() ? 0 : backMap.penetration(p), armMap.empty() ? 0 : armMap.penetration(p));
+      maxPen = std::max(maxPen, pen);
+    }
+    out->maxPenetration_m = maxPen;
+    FitContacts& c = out->contacts;
+    for (size_t t = 0; t < posed.triangleCount(); ++t) {
+      const uint32_t i0 = posed.indices[3 * t], i1 = posed.indices[3 * t + 1], i2 = posed.indices[3 * t + 2];
+      const uint8_t all = touch[i0] & touch[i1] & touch[i2];
+      if (!all) continue;
+      const BodyPart part = avatar.vertexParts[i0];
+      const float area = posed.triangleArea(t);
+      if (all & kSeat) {
+        if (part == BodyPart::Buttocks) c.buttocksSeat += area;
+        else if (part == BodyPart::Thighs) c.thighsSeat += area;
+      }
+      if ((all & kBack) && (part == BodyPart::Back || part == BodyPart::Waist)) c.backBackrest += area;
+      if ((all & kFloor) && part == BodyPart::Feet) c.feetFloor += area;
+      if ((all & kArm) && (part == BodyPart::Forearms || part == BodyPart::Hands)) c.forearmsArmrest += area;
+    }
+    out->feetOnFloor = c.feetFloor > 0;
+    out->feetOnFootrest = false;
+    if (!footMap.empty() && c.feetFloor > 0) {
+      for (size_t i = 0; i < n && !out->feetOnFootrest; ++i)
+        if (avatar.vertexParts[i] == BodyPart::Feet && (touch[i] & kFloor) && posed.positions[i].y > 0.02f) out->feetOnFootrest = true;
+    }
+  }
+
+  // Into chair world coordinates: the seat frame's yaw joins the root rotation (pose.h conventions).
+  const glm::quat R = scene.frame.rotationToWorld();
+  out->pose = out->seatFramePose;
+  const glm::vec3 restPelvis = avatar.joints[jointIndex(Joint::Pelvis)];
+  out->pose.local[jointIndex(Joint::Pelvis)] = R * out->seatFramePose.local[jointIndex(Joint::Pelvis)];
+  out->pose.rootTranslation = scene.frame.toWorld(restPelvis + out->seatFramePose.rootTranslation) - restPelvis;
+  for (int j = 0; j < kJointCount; ++j) out->joints[j] = scene.frame.toWorld(seatJoints[j]);
+  out->posedMesh.indices = posed.indices;
+  out->posedMesh.positions.resize(posed.positions.size());
+  for (size_t i = 0; i < posed.positions.size(); ++i) out->posedMesh.positions[i] = scene.frame.toWorld(posed.positions[i]);
+  out->totalMs = nowMs() - t0;
+  return Status::success();
+}
+
+float meanPerJointPositionError(const JointPositions& a, const JointPositions& b) {
+  double s = 0;
+  for (int j = 0; j < kJointCount; ++j) s += glm::length(a[j] - b[j]);
+  return float(s / kJointCount);
+}
+
+}  // namespace chairfit
