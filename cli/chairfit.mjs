@@ -6,6 +6,7 @@
 import { readFileSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, basename } from 'node:path';
 import { loadChairfitNode, loadChairfitWithBodies, ChairfitError } from '../wasm/js/node.js';
+import { needsDecompression, decompressGltf } from '../wasm/js/decompress.js';
 import { formatChairReport, formatAvatarReport } from './format.mjs';
 
 const USAGE = `usage:
@@ -56,10 +57,11 @@ function numberOption(args, name, { required = false, scale = 1 } = {}) {
 async function avatarCommand(args) {
   const file = args.positional[1];
   if (file) {
-    const bytes = readInput(file);
+    const raw = readInput(file);
     const core = await loadChairfitNode();
+    const { bytes, externals } = await forCore(core, file, raw, 'avatar');
     const stature = numberOption(args, 'stature-cm', { scale: 0.01 }) || 0;
-    const { report, glb } = core.importAvatar(bytes, basename(file), externalsFor(core, file, bytes), stature);
+    const { report, glb } = core.importAvatar(bytes, basename(file), externals, stature);
     report.file = file;
     if (args.values.has('o')) writeFileSync(args.values.get('o'), glb);
     if (args.flags.has('json')) process.stdout.write(JSON.stringify(report) + '\n');
@@ -113,12 +115,23 @@ function externalsFor(core, path, bytes) {
   return externals;
 }
 
+/**
+ * A model file and its external buffers, as the core takes them: Draco- or meshopt-compressed glTF is
+ * decompressed here first (the core refuses compressed geometry), into a GLB that needs no externals.
+ */
+async function forCore(core, path, bytes, component) {
+  const externals = externalsFor(core, path, bytes);
+  if (!needsDecompression(bytes)) return { bytes, externals };
+  return { bytes: await decompressGltf(bytes, externals, { fileName: basename(path), component }), externals: {} };
+}
+
 async function chairCommand(args) {
   const file = args.positional[1];
   if (!file) throw new InputError('chair: no file given\n' + USAGE);
-  const bytes = readInput(file);
+  const raw = readInput(file);
   const core = await loadChairfitNode();
-  const { report } = core.analyseChair(bytes, basename(file), externalsFor(core, file, bytes));
+  const { bytes, externals } = await forCore(core, file, raw, 'chair');
+  const { report } = core.analyseChair(bytes, basename(file), externals);
   report.file = file;
   if (args.flags.has('json')) process.stdout.write(JSON.stringify(report) + '\n');
   else process.stdout.write(formatChairReport(report));

@@ -4,7 +4,9 @@
 // E2E_URL), loads the page, and checks: the demo chair is analysed and drawn with its parts coloured, the
 // parameters are listed, a second catalogue chair replaces it, a malformed file shows a readable error
 // while the previous chair stays, a .gltf opens with its .bin (and says so when the .bin is missing),
-// the page fits 375 px, no console errors, no request outside the origin.
+// Draco- and meshopt-compressed chairs open (the decoders are fetched from the origin, only then) and a
+// corrupt Draco file gives a readable error, the page fits 375 px, no console errors, no request outside
+// the origin.
 // Screenshots go to tests/e2e/out/. Prints one line per check and "N passed, N failed"; exit 1 on failure.
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -82,6 +84,12 @@ function splitGlb(glb, binName) {
   json.buffers[0].uri = binName;
   return { gltf: Buffer.from(JSON.stringify(json)), bin };
 }
+/** Draco- and meshopt-compressed copies of a GLB, and a Draco copy with its compressed data scrambled. */
+async function compressedCopies(glb) {
+  const { compressGlb, corruptDraco } = await import('../unit/support/compress.js');
+  const draco = await compressGlb(glb, 'draco');
+  return { draco: Buffer.from(draco), meshopt: Buffer.from(await compressGlb(glb, 'meshopt')), corrupt: Buffer.from(corruptDraco(draco)) };
+}
 const pct = (x) => `${(x * 100).toFixed(1)}%`;
 const panelText = (page) => page.locator('[data-testid="parameters"]').innerText();
 const seatHeightText = (page) => page.locator('[data-param="seatHeight_m"] td[data-seat="0"]').innerText();
@@ -113,12 +121,14 @@ try {
   const consoleErrors = [];
   const foreign = [];
   const badResponses = [];
+  const requested = [];
   page.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(m.text()); });
   page.on('pageerror', (e) => consoleErrors.push(`page error: ${e.message}`));
   page.on('worker', (w) => w.on('console', (m) => { if (m.type() === 'error') consoleErrors.push(`worker: ${m.text()}`); }));
   context.on('request', (r) => {
     const u = r.url();
     if (u.startsWith('data:') || u.startsWith('blob:')) return;
+    requested.push(u);
     if (new URL(u).origin !== origin) foreign.push(u);
   });
   context.on('requestfailed', (r) => { if (!r.url().startsWith('data:')) badResponses.push(`${r.url()}: ${r.failure()?.errorText}`); });
@@ -207,6 +217,31 @@ try {
       `${g.chair}, ${g.seats} seat(s), ${secs(tGltf)} s${g.error ? `, error: ${g.error}` : ''}`);
   } else {
     check('a .gltf with its .bin is analysed', false, `${glbPath} missing`);
+  }
+
+  // --- 4b. Draco- and meshopt-compressed chairs, and a corrupt Draco file ----------------------------
+  if (existsSync(glbPath)) {
+    const decoderRequests = () => requested.filter((u) => /draco_decoder|meshopt_decoder|decompress_gltf/.test(u));
+    check('no decoder is fetched before a compressed file arrives', decoderRequests().length === 0, decoderRequests().join(' | '));
+    const plain = await page.evaluate(() => window.__app.report?.seats?.[0]?.designParameters?.seatHeight_m ?? null);
+    const { draco, meshopt, corrupt } = await compressedCopies(readFileSync(glbPath));
+    for (const [name, buffer] of [['stool-draco.glb', draco], ['stool-meshopt.glb', meshopt]]) {
+      const t = Date.now();
+      await page.setInputFiles('#chair-file', { name, mimeType: 'model/gltf-binary', buffer });
+      await page.waitForFunction((n) => (window.__app.chair === n && !window.__app.busy) || window.__app.error, name, { timeout: 30_000 }).catch(() => {});
+      const r = await page.evaluate(() => ({ chair: window.__app.chair, error: window.__app.error, h: window.__app.report?.seats?.[0]?.designParameters?.seatHeight_m ?? null }));
+      check(`a ${name.includes('draco') ? 'Draco' : 'meshopt'}-compressed chair is analysed like the plain one`,
+        r.chair === name && r.error === null && plain !== null && r.h !== null && Math.abs(r.h - plain) < 0.005,
+        `${r.chair}, seat height ${r.h} vs ${plain}, ${secs(t)} s${r.error ? `, error: ${r.error}` : ''}`);
+    }
+    const wasm = requested.filter((u) => /draco_decoder_gltf[\w-]*\.wasm(\?|$)/.test(u));
+    check('the Draco decoder wasm comes from the page origin', wasm.length >= 1 && wasm.every((u) => new URL(u).origin === origin), wasm.join(' | '));
+    await page.setInputFiles('#chair-file', { name: 'corrupt-draco.glb', mimeType: 'model/gltf-binary', buffer: corrupt });
+    await page.waitForFunction(() => document.querySelector('.error-box')?.textContent?.includes('corrupt-draco.glb'), null, { timeout: 15_000 }).catch(() => {});
+    const bad = await page.evaluate(() => ({ box: document.querySelector('.error-box')?.textContent ?? '', chair: window.__app.chair }));
+    check('a corrupt Draco file shows a readable error and keeps the chair',
+      bad.box.includes('corrupt-draco.glb') && /Draco.*corrupt/.test(bad.box) && bad.chair === 'stool-meshopt.glb', JSON.stringify(bad.box.replace(/\s+/g, ' ')));
+    await page.screenshot({ path: join(OUT, 'desktop-draco-error.png') });
   }
   // Back to the demo chair for the narrow-screen shots.
   if (nButtons >= 1) {

@@ -6,6 +6,7 @@ import { loadChairfitNode } from '../../wasm/js/node.js';
 import type { Chairfit } from '../../wasm/js/chairfit.js';
 import { handleAnalyseChair, handleRequest } from '../../web/src/workerHandlers';
 import type { AnalyseChairRequest, WorkerResponse } from '../../web/src/protocol';
+import { compressGlb, corruptDraco } from './support/compress.js';
 
 let core: Chairfit;
 let officeGlb: Uint8Array;
@@ -137,5 +138,36 @@ describe('handleRequest', () => {
     const { posted, post } = collect();
     await handleRequest(core, { type: 'nonsense', id: 4 }, post);
     expect(posted).toEqual([expect.objectContaining({ type: 'error', id: 4, code: 'invalid-request' })]);
+  });
+});
+
+describe('handleRequest with compressed chairs', () => {
+  const collect = () => {
+    const posted: WorkerResponse[] = [];
+    return { posted, post: (m: WorkerResponse) => { posted.push(m); } };
+  };
+
+  it('decompresses a Draco chair before the core and answers like for the plain one', async () => {
+    const plain = collect();
+    await handleRequest(core, request(20, officeGlb.slice(), 'office.glb'), plain.post);
+    const draco = new Uint8Array(await compressGlb(officeGlb, 'draco'));
+    const { posted, post } = collect();
+    await handleRequest(core, request(21, draco, 'office-draco.glb'), post);
+    expect(posted.map((m) => m.type === 'progress' ? m.stage : m.type)).toEqual(['decompressing', 'analysing', 'result']);
+    const a = plain.posted[plain.posted.length - 1];
+    const b = posted[posted.length - 1];
+    if (a.type !== 'result' || b.type !== 'result') throw new Error('expected two results');
+    expect(b.report.seatCount).toBe(a.report.seatCount);
+    expect(Math.abs(b.report.seats[0].designParameters.seatHeight_m - a.report.seats[0].designParameters.seatHeight_m)).toBeLessThan(0.005);
+    expect(b.mesh.indices.length).toBe(a.mesh.indices.length);
+  });
+
+  it('posts one error naming the file for corrupt Draco data', async () => {
+    const bad = corruptDraco(new Uint8Array(await compressGlb(officeGlb, 'draco')));
+    const { posted, post } = collect();
+    await handleRequest(core, request(22, bad, 'bad-draco.glb'), post);
+    expect(posted.filter((m) => m.type !== 'progress')).toEqual([
+      expect.objectContaining({ type: 'error', id: 22, code: 'invalid-input', message: expect.stringMatching(/^chairfit chair: bad-draco\.glb: .*Draco.*corrupt/) }),
+    ]);
   });
 });

@@ -17,11 +17,16 @@ const baseName = (uri: string): string => {
   return u.split(/[\\/]/).pop() ?? u;
 };
 
-/** Buffer URIs (not data:) named in a .gltf's JSON; [] if it does not parse (the core will say why). */
+/**
+ * Buffer URIs (not data:) named in a .gltf's JSON; [] if it does not parse (the core will say why). A
+ * meshopt fallback buffer is left out: it is never read, and exporters often do not write it.
+ */
 export function externalUrisOf(gltfBytes: Uint8Array): string[] {
   try {
-    const json = JSON.parse(new TextDecoder().decode(gltfBytes)) as { buffers?: { uri?: unknown }[] };
+    const json = JSON.parse(new TextDecoder().decode(gltfBytes)) as
+      { buffers?: { uri?: unknown; extensions?: { EXT_meshopt_compression?: { fallback?: unknown } } }[] };
     return (json.buffers ?? [])
+      .filter((b) => !b.extensions?.EXT_meshopt_compression?.fallback)
       .map((b) => b.uri)
       .filter((u): u is string => typeof u === 'string' && !u.startsWith('data:'));
   } catch {

@@ -3,6 +3,7 @@
 import wasmUrl from '../../wasm/dist/chairfit_core.wasm?url';
 import { loadChairfit } from '../../wasm/js/chairfit.js';
 import type { WorkerResponse } from './protocol';
+import { browserDecoders } from './decoders';
 import { errorResponse, handleRequest } from './workerHandlers';
 
 interface WorkerScope {
@@ -24,7 +25,7 @@ if (inWorker) {
   let queue: Promise<void> = Promise.resolve();
   scope.onmessage = (event) => {
     const data = event.data;
-    queue = queue.then(() => handleRequest(core, data, post)).catch((err: unknown) => {
+    queue = queue.then(() => handleRequest(core, data, post, browserDecoders)).catch((err: unknown) => {
       const id = typeof data === 'object' && data !== null && typeof (data as { id?: unknown }).id === 'number'
         ? (data as { id: number }).id : -1;
       post(errorResponse(id, err));

@@ -39,7 +39,7 @@ export interface ErrorResponse {
   message: string;
 }
 
-export type ProgressStage = 'loading-core' | 'analysing';
+export type ProgressStage = 'loading-core' | 'decompressing' | 'analysing';
 
 export interface ProgressResponse {
   type: 'progress';

@@ -1,6 +1,7 @@
 // The core worker's request handlers, as plain functions of a Chairfit instance: no `self`, no DOM, so
 // the unit tests call them in node with the real wasm (tests/unit/workerHandlers.test.ts).
 import type { Chairfit } from '../../wasm/js/chairfit.js';
+import { decompressGltf, needsDecompression, type DecompressOptions } from '../../wasm/js/decompress.js';
 import {
   isWorkerRequest,
   ownBuffer,
@@ -50,11 +51,26 @@ export function handleAnalyseChair(core: Chairfit, request: AnalyseChairRequest,
   }
 }
 
+/** How the worker loads the decoders for compressed glTF (the browser passes its bundled Draco wasm). */
+export type DecoderOptions = Pick<DecompressOptions, 'loadDracoDecoder' | 'loadMeshoptDecoder'>;
+
 /**
- * Handles one incoming message: validates it, waits for the core, posts progress and then exactly one
- * result or error. `core` may be a promise (the worker starts loading the wasm before the first request).
+ * A request whose file uses Draco or meshopt compression, made plain for the core (which refuses
+ * compressed geometry); other requests are returned as they are. Throws a ChairfitError naming the file.
  */
-export async function handleRequest(core: Chairfit | Promise<Chairfit>, data: unknown, post: PostResponse): Promise<void> {
+export async function decompressRequest(request: AnalyseChairRequest, decoders: DecoderOptions = {}): Promise<AnalyseChairRequest> {
+  if (!needsDecompression(request.bytes)) return request;
+  const bytes = await decompressGltf(request.bytes, request.externals, { ...decoders, fileName: request.fileName, component: 'chair' });
+  return { ...request, bytes, externals: {} };
+}
+
+/**
+ * Handles one incoming message: validates it, waits for the core, decompresses Draco/meshopt geometry,
+ * posts progress and then exactly one result or error. `core` may be a promise (the worker starts
+ * loading the wasm before the first request).
+ */
+export async function handleRequest(core: Chairfit | Promise<Chairfit>, data: unknown, post: PostResponse,
+  decoders: DecoderOptions = {}): Promise<void> {
   const startedAt = now();
   if (!isWorkerRequest(data)) {
     const id = typeof data === 'object' && data !== null && typeof (data as { id?: unknown }).id === 'number'
@@ -71,7 +87,17 @@ export async function handleRequest(core: Chairfit | Promise<Chairfit>, data: un
     post({ ...e, code: 'core-load-failed', message: `chairfit worker: could not load the core: ${e.message}` });
     return;
   }
+  let request = data;
+  if (needsDecompression(data.bytes)) {
+    post({ type: 'progress', id: data.id, stage: 'decompressing', message: `Decompressing ${data.fileName}…` });
+    try {
+      request = await decompressRequest(data, decoders);
+    } catch (err) {
+      post(errorResponse(data.id, err));
+      return;
+    }
+  }
   post({ type: 'progress', id: data.id, stage: 'analysing', message: `Analysing ${data.fileName}…` });
-  const reply = handleAnalyseChair(instance, data, startedAt);
+  const reply = handleAnalyseChair(instance, request, startedAt);
   post(reply.message, reply.transfer);
 }
