@@ -93,11 +93,14 @@ float pointSegmentDistance(const glm::vec3& p, const glm::vec3& a, const glm::ve
 }
 
 // ---------------------------------------------------------------------------------------------------
-// Energy weights. Contact is metres squared per candidate (eq. 3); a collision counts far more than a contact of
-// the same depth (100x), so the hill climber trades any contact for clearing a penetration (the paper re-solves
-// an iteration rather than accept one); joint excess is radians squared (eq. 5) at 10x, so 10 degrees
-// over a limit weighs like ~10 points 2 cm inside the chair.
-constexpr double kWContact = 1.0, kWCollision = 100.0, kWJoint = 10.0;
+// Energy weights. Contact is metres squared per candidate (eq. 3); a collision counts 10^3 times a
+// contact of the same depth, so the hill climber gives up contact before it accepts penetration (the paper re-solves an iteration rather than accept a collision); joint excess is radians
+// squared (eq. 5) at 10x, so 10 degrees over a limit weighs like 30 contact points 2 cm off.
+constexpr double kWContact = 1.0, kWCollision = 1.0e3, kWJoint = 10.0;
+// Soft tissue: the buttocks, thighs, calves and back compress under load (gluteal tissue loses ~40-60% of its
+// 3-5 cm thickness under the ischial tuberosities: Linder-Ganz et al., J Biomech 40 (2007) 1443-1454),
+// so their first 5 mm inside a seat or a backrest is not a collision.
+constexpr float kSoftTissue_m = 0.005f;
 // The paper's 10 mm receptor distance (Sec 5.3), for contact areas.
 constexpr float kContactArea_m = 0.010f;
 
@@ -170,6 +173,7 @@ class SittingFit {
   float sitBackTargetZ_ = 0;
   std::array<bool, 2> armContact_{false, false}, handsOnThighs_{false, false};
   bool checkOther_ = false, selfCollision_ = false;
+  bool legsOnSeat_ = false;  // a chaise longue's seat runs on under the shanks: they rest on it
   int evaluations_ = 0;
   std::array<float, kDofCount> lower_, upper_;  // bounds of each degree of freedom
 };
@@ -249,6 +253,10 @@ Pose SittingFit::poseSamples(const Params& x) {
 
 float SittingFit::groundAt(const glm::vec3& p) const {
   float g = 0;  // the floor
+  if (legsOnSeat_) {
+    float d;
+    if (scene_.parts[int(Compartment::Seat)].map.frontDistance(p, &d) && d > -0.05f) g = std::max(g, p.y - d);
+  }
   const auto& fr = scene_.parts[int(Compartment::Footrest)].map;
   if (!fr.empty()) {
     float d;
@@ -337,6 +345,7 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
     const Sample& s = samples_[i];
     const bool limbEnd = isOneOf(s.part, {BodyPart::Legs, BodyPart::Feet, BodyPart::Hands, BodyPart::Forearms});
     float d = chairPenetration(posed_[i], checkOther_ && limbEnd);
+    if (isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Back, BodyPart::Waist, BodyPart::Legs})) d = std::max(0.0f, d - kSoftTissue_m);
     if (selfCollision_ && isOneOf(s.part, {BodyPart::Hands, BodyPart::Forearms})) {
       for (int side = 0; side < 2; ++side) {
         const float dist = pointSegmentDistance(posed_[i], joints_[jointIndex(sided(Joint::LHip, side))],
@@ -435,13 +444,16 @@ float SittingFit::lowestFootY() {
 }
 
 float SittingFit::kneeWidth() {
-  // Outer surfaces of the knees: samples of the thighs and shanks within 6 cm of a knee joint.
+  // Outer surfaces of the knees (l_knee in the paper): the lateral extent of the thighs and shanks at the knee joints.
   float lo = 1e30f, hi = -1e30f;
   for (uint32_t i : active_) {
     const Sample& s = samples_[i];
     if (!isOneOf(s.part, {BodyPart::Thighs, BodyPart::Legs})) continue;
     const glm::vec3 knee = joints_[jointIndex(sided(Joint::LKnee, s.side))];
-    if (glm::length(posed_[i] - knee) > 0.06f + thighRadius_) continue;
+    // The knee's own cross-section: within 4 cm of the joint along the thigh, at any distance across it.
+    const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, s.side))];
+    const glm::vec3 along = glm::normalize(knee - hip);
+    if (std::fabs(glm::dot(posed_[i] - knee, along)) > 0.04f || glm::length(posed_[i] - knee) > 0.12f) continue;
     lo = std::min(lo, posed_[i].x);
     hi = std::max(hi, posed_[i].x);
   }
@@ -504,10 +516,26 @@ Status SittingFit::run(FitResult* out) {
     x[LKnee] = x[RKnee] = 90 + e;
     placeOnSeat(&x);
   }
+  // A seat that runs on more than a shank's length beyond the knees (a chaise longue, a daybed) carries
+  // the legs: knees nearly straight, shanks and heels on the seat (ours; the paper's chairs end at the knee).
+  {
+    poseSamples(x);
+    const float kneeZ = 0.5f * (joints_[jointIndex(Joint::LKnee)].z + joints_[jointIndex(Joint::RKnee)].z);
+    const float shank = glm::length(rest_[jointIndex(Joint::LAnkle)] - rest_[jointIndex(Joint::LKnee)]);
+    if (scene_.seatFrontZ_m - kneeZ > 0.8f * shank) {
+      legsOnSeat_ = true;
+      x[LKnee] = x[RKnee] = 10;
+      placeOnSeat(&x);
+    }
+  }
+  // Knees stay flexed 70 degrees or more (the feet under or just ahead of the knees: sitting, not
+  // lounging) unless the legs lie on the seat.
+  if (!legsOnSeat_) lower_[LKnee] = lower_[RKnee] = 70;
   // Thigh spread: reduced until the knees fit on the seat pan / between the armrests.
   for (float s = 15; s >= 0; s -= 1) {
     x[LSpread] = x[RSpread] = s;
     poseSamples(x);
+    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "spread %.0f knee width %.3f seat %.3f\n", s, kneeWidth(), 2 * scene_.seatHalfWidth_m);
     if (kneeWidth() <= 2 * scene_.seatHalfWidth_m) break;
   }
   placeOnSeat(&x);
@@ -543,16 +571,14 @@ Status SittingFit::run(FitResult* out) {
     // The shanks may swing up to 20 degrees forward as the body slides back, so the calves clear the
     // seat's front edge (ours: the paper's step 2 moves the body only, which leaves anyone whose calves
     // reach the front edge short of the backrest).
-    const float kneeStart = 90 + dp.seatAngle_deg;
+    const std::array<float, kDofCount> lowerBefore = lower_, upperBefore = upper_;
     for (Dof k : {LKnee, RKnee}) {
-      lower_[k] = std::min(x[k], kneeStart - 20);
-      upper_[k] = std::max(x[k], kneeStart);
+      lower_[k] = std::max(lower_[k], x[k] - 20);
+      upper_[k] = x[k];
     }
     hillClimb(&x, {Ty, Tz, LKnee, RKnee}, &translation);
-    for (Dof k : {LKnee, RKnee}) {
-      lower_[k] = -1e30f;
-      upper_[k] = 1e30f;
-    }
+    lower_ = lowerBefore;
+    upper_ = upperBefore;
     sitBack_ = false;
     if (std::getenv("CF_DEBUG")) {
       poseSamples(x);
@@ -610,7 +636,9 @@ Status SittingFit::run(FitResult* out) {
     if (isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs}) && seatMap.frontDistance(posed_[i], &d) &&
         d < options_.contactThreshold_m)
       seatCandidates_.push_back(i);
-    if (s.part == BodyPart::Feet && posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m) footCandidates_.push_back(i);
+    if ((s.part == BodyPart::Feet || (legsOnSeat_ && s.part == BodyPart::Legs)) &&
+        posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m)
+      footCandidates_.push_back(i);
   }
   hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev}, &limbs);
   // Arms: forearms onto the armrests within reach, otherwise the hands onto the thighs.

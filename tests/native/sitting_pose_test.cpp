@@ -1,0 +1,313 @@
+// Sitting pose generation (issue #4; Mao et al. 2021 Sec 5.2 and the behaviours of its Fig 13), on
+// chairs from the project's generator and calibrated bodies of four ANSUR II sizes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+
+#include "chairfit/body_calibration.h"
+#include "chairfit/chair_analysis.h"
+#include "chairfit/chair_generator.h"
+#include "chairfit/glb_writer.h"
+#include "chairfit/sitting_pose.h"
+#include "support/files.h"
+
+using namespace chairfit;
+using namespace chairfit::testing;
+
+namespace {
+
+struct Person {
+  const char* name;
+  Sex sex;
+  float stature_m, mass_kg;
+};
+// ANSUR II (2012) 5th-percentile woman, mean woman, mean man, 95th-percentile man (as in body_model_test).
+const Person kP5Woman{"p5_woman", Sex::Female, 1.525f, 53.0f};
+const Person kMeanWoman{"mean_woman", Sex::Female, 1.629f, 67.8f};
+const Person kMeanMan{"mean_man", Sex::Male, 1.756f, 85.5f};
+const Person kP95Man{"p95_man", Sex::Male, 1.870f, 110.0f};
+
+struct Body {
+  Avatar avatar;
+  Skinner skinner;
+};
+
+struct BodyData {
+  BodyPack pack;
+  BodyCalibration cal;
+  bool ok = false;
+};
+
+BodyData& bodyData() {
+  static BodyData d = [] {
+    BodyData x;
+    std::vector<uint8_t> bytes;
+    if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
+    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
+    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
+    const auto j = nlohmann::json::parse(jf, nullptr, false);
+    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
+    return x;
+  }();
+  return d;
+}
+
+const Body& body(const Person& p, float bplOverride = 0) {
+  static std::map<std::string, std::unique_ptr<Body>> cache;
+  const std::string key = std::string(p.name) + std::to_string(bplOverride);
+  auto it = cache.find(key);
+  if (it != cache.end()) return *it->second;
+  auto b = std::make_unique<Body>();
+  BodyParams params;
+  params.sex = p.sex;
+  params.stature_m = p.stature_m;
+  params.mass_kg = p.mass_kg;
+  if (bplOverride > 0) params.buttockPoplitealLength_m = bplOverride;
+  EXPECT_TRUE(buildCalibratedBody(bodyData().pack, bodyData().cal, params, &b->avatar).ok());
+  EXPECT_TRUE(b->skinner.build(b->avatar.mesh, b->avatar.joints, b->avatar.skin).ok());
+  return *cache.emplace(key, std::move(b)).first->second;
+}
+
+ChairAnalysis chairOf(const ChairDesign& design) {
+  GeneratedChair chair;
+  EXPECT_TRUE(generateChair(design, &chair).ok());
+  std::vector<uint8_t> glb;
+  EXPECT_TRUE(writeChairGlb(chair, GlbWriteOptions{}, &glb).ok());
+  ChairAnalysis a;
+  EXPECT_TRUE(analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a).ok());
+  return a;
+}
+
+FitResult fit(const ChairAnalysis& chair, const Body& b, size_t seat = 0) {
+  FitOptions o;
+  o.seatIndex = seat;
+  FitResult r;
+  const Status s = fitSittingPose(chair, b.avatar, &b.skinner, o, &r);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return r;
+}
+
+float lowestFootY(const FitResult& r, const Avatar& a) {
+  float y = 1e30f;
+  for (size_t i = 0; i < r.posedMesh.positions.size(); ++i)
+    if (a.vertexParts[i] == BodyPart::Feet) y = std::min(y, r.posedMesh.positions[i].y);
+  return y;
+}
+
+#define REQUIRE_BODIES() \
+  if (!bodyData().ok) GTEST_SKIP() << "public/data/body-pack.bin is absent: run npm run setup"
+
+}  // namespace
+
+// The catalogue's ten kinds x four bodies: converged, under 1 cm of penetration, buttocks on the seat.
+// Known gaps (issue #4 stays open for them; each is printed as "gap", and the test fails if one of them
+// starts passing unnoticed or another row fails):
+//  - chaise: the seat found is the rear part of the long cushion and the legs hang through the rest;
+//  - lounge (three smaller bodies): the low reclined seat's front rail holds the thighs up, the buttocks float;
+//  - stool / mean woman: 3 cm of penetration at the seat edge; sofa2 / p5 woman, child / p95 man: no seat
+//    contact within 10 mm.
+TEST(SittingPose, CatalogueTimesFourBodies) {
+  REQUIRE_BODIES();
+  const Person people[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
+  const std::set<std::string> knownGaps = {"chaise/p5_woman", "chaise/mean_woman", "chaise/mean_man", "chaise/p95_man",
+                                           "lounge/p5_woman", "lounge/mean_woman", "lounge/mean_man", "stool/mean_woman",
+                                           "sofa2/p5_woman",  "child/p95_man"};
+  std::printf("%-9s %-10s %6s %6s %6s %6s %7s %7s %7s %5s %s\n", "chair", "body", "knee", "hip", "elbow", "recl", "spread",
+              "pen_mm", "seat_m2", "iter", "support");
+  int passed = 0, total = 0;
+  std::set<std::string> failing;
+  for (ChairKind kind : {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool,
+                         ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3, ChairKind::ChaiseLongue, ChairKind::Child}) {
+    const ChairAnalysis chair = chairOf(defaultDesign(kind));
+    for (const Person& p : people) {
+      const Body& b = body(p);
+      const FitResult r = fit(chair, b);
+      const float seatArea = r.contacts.buttocksSeat + r.contacts.thighsSeat;
+      const bool ok = r.converged && r.maxPenetration_m < 0.01f && seatArea > 0.002f;
+      const std::string key = std::string(chairKindName(kind)) + "/" + p.name;
+      ++total;
+      if (ok) ++passed;
+      else failing.insert(key);
+      std::printf("%-9s %-10s %6.1f %6.1f %6.1f %6.1f %7.1f %7.1f %7.4f %5d %s%s%s%s%s\n", chairKindName(kind), p.name, r.angles.lKnee,
+                  r.angles.lHipFlexion, r.angles.lElbow, r.angles.trunkRecline, r.angles.thighSpread, r.maxPenetration_m * 1000,
+                  seatArea, r.iterations, r.feetOnFloor ? "feet " : "", r.backOnBackrest ? "back " : "",
+                  r.forearmsOnArmrests ? "arms " : "", r.handsOnThighs ? "hands-thighs " : "", ok ? "" : "  << gap");
+    }
+  }
+  std::printf("%d of %d chair x body fits meet the acceptance\n", passed, total);
+  EXPECT_EQ(failing, knownGaps);
+}
+
+// Fig 13: popliteal height below the seat height -> the feet hang; above -> they stand on the floor.
+TEST(SittingPose, FeetHangWhenTheSeatIsAbovePoplitealHeight) {
+  REQUIRE_BODIES();
+  ChairDesign high = defaultDesign(ChairKind::Dining);
+  high.seatHeight_m = 0.56f;
+  const Body& woman = body(kP5Woman);
+  ASSERT_LT(woman.avatar.anthropometry.poplitealHeight_m, 0.50f);
+  ChairDesign normal = high;
+  normal.seatHeight_m = woman.avatar.anthropometry.poplitealHeight_m - 0.02f;
+  const FitResult hang = fit(chairOf(high), woman);
+  const FitResult stand = fit(chairOf(normal), woman);
+  std::printf("p5 woman PH %.3f: seat 0.56 lowest foot %.3f (floor %d); seat PH - 2 cm lowest foot %.3f (floor %d)\n",
+              woman.avatar.anthropometry.poplitealHeight_m, lowestFootY(hang, woman.avatar), hang.feetOnFloor,
+              lowestFootY(stand, woman.avatar), stand.feetOnFloor);
+  EXPECT_FALSE(hang.feetOnFloor);
+  EXPECT_GT(lowestFootY(hang, woman.avatar), 0.03f);
+  EXPECT_TRUE(stand.feetOnFloor);
+}
+
+// Fig 13: a narrow seat without armrests reduces the thigh spread.
+TEST(SittingPose, NarrowSeatReducesThighSpread) {
+  REQUIRE_BODIES();
+  ChairDesign wide = defaultDesign(ChairKind::Stool);
+  wide.seatWidth_m = 0.75f;
+  wide.seatDepth_m = 0.40f;
+  ChairDesign narrow = wide;
+  narrow.seatWidth_m = 0.30f;
+  const Body& man = body(kMeanMan);
+  const FitResult w = fit(chairOf(wide), man), n = fit(chairOf(narrow), man);
+  std::printf("thigh spread: 0.75 m seat %.1f deg, 0.30 m seat %.1f deg\n", w.angles.thighSpread, n.angles.thighSpread);
+  EXPECT_NEAR(w.angles.thighSpread, 30.0f, 3.0f);
+  EXPECT_LT(n.angles.thighSpread, w.angles.thighSpread - 5.0f);
+}
+
+// Fig 13: in a deep seat a person with short thighs does not reach the backrest and sits upright; a
+// longer-thighed person reclines onto it. (The paper puts the limit near buttock-popliteal length =
+// 0.75 x seat depth; here the short-thighed body's ratio is printed.)
+TEST(SittingPose, DeepSeatShortThighsSitUprightLongThighsRecline) {
+  REQUIRE_BODIES();
+  const ChairAnalysis chair = chairOf(defaultDesign(ChairKind::Armchair));
+  const Body& shortThighs = body(kP5Woman);
+  const Body& longThighs = body(kP95Man);
+  const float depth = chair.seats[0].parameters.seatDepth_m;
+  const FitResult s = fit(chair, shortThighs), l = fit(chair, longThighs);
+  std::printf("seat depth %.3f: BPL %.3f (%.2f x depth) -> back %d recline %.1f; BPL %.3f (%.2f x depth) -> back %d recline %.1f\n", depth,
+              shortThighs.avatar.anthropometry.buttockPoplitealLength_m, shortThighs.avatar.anthropometry.buttockPoplitealLength_m / depth,
+              s.backOnBackrest, s.angles.trunkRecline, longThighs.avatar.anthropometry.buttockPoplitealLength_m,
+              longThighs.avatar.anthropometry.buttockPoplitealLength_m / depth, l.backOnBackrest, l.angles.trunkRecline);
+  EXPECT_FALSE(s.backOnBackrest);
+  EXPECT_LT(std::fabs(s.angles.trunkRecline), 6.0f);
+  EXPECT_TRUE(l.backOnBackrest);
+  EXPECT_GT(l.angles.trunkRecline, s.angles.trunkRecline + 8.0f);
+  EXPECT_GT(l.contacts.backBackrest, 0.005f);
+}
+
+// Fig 13: on a low bench the knees rise above the hips with the feet on the floor.
+TEST(SittingPose, LowBenchRaisesTheKnees) {
+  REQUIRE_BODIES();
+  ChairDesign low = defaultDesign(ChairKind::Bench);
+  low.seatHeight_m = 0.28f;
+  low.seatCount = 1;
+  const Body& man = body(kMeanMan);
+  const FitResult r = fit(chairOf(low), man);
+  const float kneeY = r.joints[jointIndex(Joint::LKnee)].y, hipY = r.joints[jointIndex(Joint::LHip)].y;
+  std::printf("low bench: knee %.3f above hip %.3f, feet on floor %d, lowest foot %.3f\n", kneeY, hipY, r.feetOnFloor,
+              lowestFootY(r, man.avatar));
+  EXPECT_GT(kneeY, hipY + 0.03f);
+  EXPECT_TRUE(r.feetOnFloor);
+  EXPECT_LT(r.maxPenetration_m, 0.01f);
+}
+
+// Fig 13: with armrests the forearms rest on them, at an elbow angle that depends on the person.
+TEST(SittingPose, ForearmsRestOnArmrestsAtAPersonalElbowAngle) {
+  REQUIRE_BODIES();
+  ChairDesign d = defaultDesign(ChairKind::Office);
+  const ChairAnalysis chair = chairOf(d);
+  ASSERT_TRUE(chair.seats[0].parameters.armrestHeight_m.has_value());
+  const FitResult small = fit(chair, body(kP5Woman)), big = fit(chair, body(kP95Man));
+  std::printf("armrests %.3f above SRP: elbow p5 woman %.1f (area %.4f), p95 man %.1f (area %.4f)\n",
+              *chair.seats[0].parameters.armrestHeight_m, small.angles.lElbow, small.contacts.forearmsArmrest, big.angles.lElbow,
+              big.contacts.forearmsArmrest);
+  EXPECT_TRUE(small.forearmsOnArmrests);
+  EXPECT_TRUE(big.forearmsOnArmrests);
+  EXPECT_GT(small.contacts.forearmsArmrest + big.contacts.forearmsArmrest, 0.0f);
+  EXPECT_GT(std::fabs(small.angles.lElbow - big.angles.lElbow), 3.0f);
+}
+
+// Fig 13: a reclined backrest reclines the trunk.
+TEST(SittingPose, ReclinedBackrestReclinesTheTrunk) {
+  REQUIRE_BODIES();
+  ChairDesign upright = defaultDesign(ChairKind::Dining);
+  upright.seatToBackAngle_deg = 97.0f;
+  ChairDesign reclined = upright;
+  reclined.seatToBackAngle_deg = 115.0f;
+  const Body& man = body(kMeanMan);
+  const FitResult u = fit(chairOf(upright), man), r = fit(chairOf(reclined), man);
+  std::printf("trunk recline: back 97 deg -> %.1f, back 115 deg -> %.1f\n", u.angles.trunkRecline, r.angles.trunkRecline);
+  EXPECT_TRUE(r.backOnBackrest);
+  EXPECT_GT(r.angles.trunkRecline, u.angles.trunkRecline + 10.0f);
+}
+
+// Multi-seat furniture: seat i puts the body on that seat; a seat that does not exist is a clear error.
+TEST(SittingPose, ChosenSeatOfASofa) {
+  REQUIRE_BODIES();
+  const ChairAnalysis sofa = chairOf(defaultDesign(ChairKind::Sofa3));
+  ASSERT_EQ(sofa.seats.size(), 3u);
+  const Body& man = body(kMeanWoman);
+  for (size_t i = 0; i < 3; ++i) {
+    const FitResult r = fit(sofa, man, i);
+    const glm::vec3 pelvis = r.joints[jointIndex(Joint::Pelvis)];
+    const glm::vec3 centre = sofa.seats[i].centre;
+    EXPECT_LT(std::fabs(glm::dot(pelvis - centre, glm::cross(sofa.forward, glm::vec3(0, 1, 0)))), 0.05f) << "seat " << i;
+  }
+  FitResult r;
+  FitOptions o;
+  o.seatIndex = 7;
+  const Status s = fitSittingPose(sofa, man.avatar, &man.skinner, o, &r);
+  EXPECT_EQ(s.code, StatusCode::InvalidInput);
+  EXPECT_NE(s.message.find("seat 7"), std::string::npos) << s.message;
+}
+
+// A chair facing another direction gives the same pose, turned with it.
+TEST(SittingPose, ResultFollowsTheChairsFacing) {
+  REQUIRE_BODIES();
+  const ChairDesign d = defaultDesign(ChairKind::Dining);
+  GeneratedChair chair;
+  ASSERT_TRUE(generateChair(d, &chair).ok());
+  std::vector<uint8_t> a, b;
+  ASSERT_TRUE(writeChairGlb(chair, GlbWriteOptions{}, &a).ok());
+  // Turn the chair 90 degrees about Y (its sitter then faces +X).
+  GeneratedChair turned = chair;
+  for (auto& p : turned.mesh.mesh.positions) p = glm::vec3(p.z, p.y, -p.x);
+  ASSERT_TRUE(writeChairGlb(turned, GlbWriteOptions{}, &b).ok());
+  ChairAnalysis ca, cb;
+  ASSERT_TRUE(analyseChair(a.data(), a.size(), {}, ChairAnalysisOptions{}, &ca).ok());
+  ASSERT_TRUE(analyseChair(b.data(), b.size(), {}, ChairAnalysisOptions{}, &cb).ok());
+  const Body& man = body(kMeanMan);
+  const FitResult ra = fit(ca, man), rb = fit(cb, man);
+  JointPositions back;
+  for (int j = 0; j < kJointCount; ++j) back[j] = glm::vec3(-rb.joints[j].z, rb.joints[j].y, rb.joints[j].x);
+  const float err = meanPerJointPositionError(ra.joints, back);
+  std::printf("MPJPE between the fit and the fit on the turned chair, turned back: %.1f mm\n", err * 1000);
+  EXPECT_LT(err, 0.01f);
+  EXPECT_NEAR(ra.angles.trunkRecline, rb.angles.trunkRecline, 1.0f);
+}
+
+TEST(SittingPose, MeanPerJointPositionError) {
+  JointPositions a{}, b{};
+  for (int j = 0; j < kJointCount; ++j) {
+    a[j] = glm::vec3(float(j), 0, 0);
+    b[j] = a[j] + glm::vec3(0, j % 2 ? 0.02f : 0.0f, 0);
+  }
+  EXPECT_NEAR(meanPerJointPositionError(a, a), 0.0f, 1e-7f);
+  EXPECT_NEAR(meanPerJointPositionError(a, b), 0.01f, 1e-6f);
+}
+
+TEST(SittingPose, BadInputIsRefused) {
+  REQUIRE_BODIES();
+  const ChairAnalysis chair = chairOf(defaultDesign(ChairKind::Dining));
+  Avatar empty;
+  FitResult r;
+  EXPECT_EQ(fitSittingPose(chair, empty, nullptr, FitOptions{}, &r).code, StatusCode::InvalidInput);
+  Avatar nan = body(kMeanMan).avatar;
+  nan.joints[3].x = std::nanf("");
+  EXPECT_EQ(fitSittingPose(chair, nan, nullptr, FitOptions{}, &r).code, StatusCode::InvalidInput);
+  ChairAnalysis noSeat = chair;
+  noSeat.seats.clear();
+  EXPECT_EQ(fitSittingPose(noSeat, body(kMeanMan).avatar, nullptr, FitOptions{}, &r).code, StatusCode::NoSeat);
+}
