@@ -7,7 +7,7 @@ import { readFileSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, basename } from 'node:path';
 import { loadChairfitNode, loadChairfitWithBodies, ChairfitError } from '../wasm/js/node.js';
 import { needsDecompression, decompressGltf } from '../wasm/js/decompress.js';
-import { formatChairReport, formatAvatarReport } from './format.mjs';
+import { formatChairReport, formatAvatarReport, formatFitReport } from './format.mjs';
 
 const USAGE = `usage:
   chairfit chair <file.glb|file.gltf> [--json]   find seats, back, arms; measure the design parameters
@@ -15,11 +15,15 @@ const USAGE = `usage:
                   [--popliteal-cm N] [--buttock-popliteal-cm N] [--hip-breadth-cm N] [--elbow-rest-cm N]
                                                  a body from your numbers (and measurements, if you know them)
   chairfit avatar <file.glb|.gltf|.obj|.ply> [--stature-cm N] [-o body.glb] [--json]
-                                                 your own avatar: rigged glTF, or a scan rigged from its shape`;
+                                                 your own avatar: rigged glTF, or a scan rigged from its shape
+  chairfit fit --chair C.glb (--avatar A.glb | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]
+               [--posed out.glb] [--json]        sit the body on the chair (paper Sec 5.2)
+  chairfit mpjpe A.json B.json                   mean per-joint position error (paper eq. 8) between two
+                                                 poses: fit JSON files, or {joint: [x, y, z]} maps`;
 
 // Options that take a value.
 const VALUED = new Set(['sex', 'stature-cm', 'mass-kg', 'age', 'popliteal-cm', 'buttock-popliteal-cm', 'hip-breadth-cm',
-  'elbow-rest-cm', 'o', 'out']);
+  'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed']);
 
 const MAX_BYTES = 512 * 1024 * 1024;
 
@@ -137,6 +141,76 @@ async function chairCommand(args) {
   else process.stdout.write(formatChairReport(report));
 }
 
+function bodyParamsFrom(args, command) {
+  const sex = args.values.get('sex');
+  if (!sex) throw new InputError(`${command}: give --sex female or --sex male (or --avatar A.glb)`);
+  if (!['female', 'male'].includes(sex)) throw new InputError(`${command}: --sex must be female or male, not '${sex}'`);
+  return {
+    sex,
+    stature_m: numberOption(args, 'stature-cm', { required: true, scale: 0.01 }),
+    mass_kg: numberOption(args, 'mass-kg', { required: true }),
+    age_years: numberOption(args, 'age'),
+    poplitealHeight_m: numberOption(args, 'popliteal-cm', { scale: 0.01 }),
+    buttockPoplitealLength_m: numberOption(args, 'buttock-popliteal-cm', { scale: 0.01 }),
+    hipBreadthSitting_m: numberOption(args, 'hip-breadth-cm', { scale: 0.01 }),
+    elbowRestHeight_m: numberOption(args, 'elbow-rest-cm', { scale: 0.01 }),
+  };
+}
+
+async function fitCommand(args) {
+  const chairFile = args.values.get('chair');
+  if (!chairFile) throw new InputError('fit: give --chair C.glb (see chairfit --help)');
+  let seat;
+  if (args.values.has('seat')) {
+    const text = args.values.get('seat');
+    seat = Number(text);
+    if (!Number.isInteger(seat) || seat < 0) throw new InputError(`fit: --seat must be a seat number from 0, not '${text}'`);
+  }
+  const avatarFile = args.values.get('avatar');
+  const core = avatarFile ? await loadChairfitNode() : await loadChairfitWithBodies();
+  const chair = await forCore(core, chairFile, readInput(chairFile), 'chair');
+  let body;
+  if (avatarFile) {
+    const a = await forCore(core, avatarFile, readInput(avatarFile), 'avatar');
+    body = { bytes: a.bytes, fileName: basename(avatarFile), externals: a.externals, stature_m: numberOption(args, 'stature-cm', { scale: 0.01 }) || 0 };
+  } else {
+    body = { params: bodyParamsFrom(args, 'fit') };
+  }
+  const t0 = performance.now();
+  const { report, glb } = core.fitChair(chair.bytes, basename(chairFile), chair.externals, body, seat === undefined ? {} : { seat });
+  report.chair.file = chairFile;
+  if (avatarFile) report.avatar.file = avatarFile;
+  report.timings_ms.cli = Math.round((performance.now() - t0) * 100) / 100;
+  if (args.values.has('posed')) writeFileSync(args.values.get('posed'), glb);
+  if (args.flags.has('json')) process.stdout.write(JSON.stringify(report) + '\n');
+  else process.stdout.write(formatFitReport(report, args.values.get('posed')));
+}
+
+function jointsOf(path) {
+  let j;
+  try {
+    j = JSON.parse(readFileSync(path, 'utf8'));
+  } catch (e) {
+    throw new InputError(`mpjpe: ${path}: ${e.code === 'ENOENT' ? 'no such file' : 'not JSON'}`);
+  }
+  return j?.pose?.joints ?? j?.joints ?? j;
+}
+
+async function mpjpeCommand(args) {
+  const [a, b] = args.positional.slice(1);
+  if (!a || !b) throw new InputError('mpjpe: give two pose files\n' + USAGE);
+  const core = await loadChairfitNode();
+  let v;
+  try {
+    v = core.mpjpe(jointsOf(a), jointsOf(b));
+  } catch (e) {
+    if (e instanceof ChairfitError) throw new InputError(`mpjpe: ${a} / ${b}: each file needs the 18 joints as {name: [x, y, z]}`);
+    throw e;
+  }
+  if (args.flags.has('json')) process.stdout.write(JSON.stringify({ mpjpe_m: v }) + '\n');
+  else process.stdout.write(`MPJPE ${(v * 1000).toFixed(1)} mm\n`);
+}
+
 async function main() {
   let args;
   try {
@@ -155,6 +229,14 @@ async function main() {
   }
   if (command === 'avatar') {
     await avatarCommand(args);
+    return 0;
+  }
+  if (command === 'fit') {
+    await fitCommand(args);
+    return 0;
+  }
+  if (command === 'mpjpe') {
+    await mpjpeCommand(args);
     return 0;
   }
   throw new InputError(`unknown command '${command}'\n${USAGE}`);

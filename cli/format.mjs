@@ -44,3 +44,25 @@ export function formatAvatarReport(r, glbPath) {
   for (const w of r.warnings) lines.push(`  warning: ${w}`);
   return lines.join('\n') + '\n';
 }
+
+/** Text form of `chairfit fit`: where the body sits, its angles, contacts and the solver's figures. */
+export function formatFitReport(r, glbPath) {
+  const p = r.pose;
+  const a = p.angles_deg;
+  const c = p.contacts_m2;
+  const cm2 = (v) => `${(v * 1e4).toFixed(0)} cm2`;
+  const s = p.support;
+  const lines = [
+    `${r.chair.file}, seat ${p.seat}: ${r.avatar.source} body, stature ${(r.avatar.anthropometry.stature_m * 100).toFixed(1)} cm`,
+    `  knees ${a.l_knee.toFixed(0)} / ${a.r_knee.toFixed(0)} deg, hips ${a.l_hipFlexion.toFixed(0)} / ${a.r_hipFlexion.toFixed(0)} deg, ` +
+      `elbows ${a.l_elbow.toFixed(0)} / ${a.r_elbow.toFixed(0)} deg, trunk recline ${a.trunkRecline.toFixed(0)} deg, thigh spread ${a.thighSpread.toFixed(0)} deg`,
+    `  contact: buttocks-seat ${cm2(c['buttocks-seat'])}, thighs-seat ${cm2(c['thighs-seat'])}, back-backrest ${cm2(c['back-backrest'])}, ` +
+      `feet-floor ${cm2(c['feet-floor'])}, forearms-armrest ${cm2(c['forearms-armrest'])}`,
+    `  ${s.feetOnFloor ? (s.feetOnFootrest ? 'feet on the footrest' : 'feet on the floor') : 'feet do not reach the floor'}; ` +
+      `${s.backOnBackrest ? 'back on the backrest' : 'back free'}; ${s.forearmsOnArmrests ? 'forearms on the armrests' : s.handsOnThighs ? 'hands on the thighs' : 'arms free'}`,
+    `  deepest penetration ${(p.maxPenetration_m * 1000).toFixed(1)} mm; energy ${p.energy.total.toExponential(2)}; ` +
+      `${p.iterations} iterations, ${p.converged ? 'converged' : 'NOT converged'}; ${r.timings_ms.total.toFixed(0)} ms`,
+  ];
+  if (glbPath) lines.push(`  posed body written to ${glbPath}`);
+  return lines.join('\n') + '\n';
+}

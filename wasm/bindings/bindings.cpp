@@ -4,6 +4,7 @@
 #include <emscripten/bind.h>
 #include <emscripten/val.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <string>
@@ -14,7 +15,9 @@
 #include "chairfit/body_calibration.h"
 #include "chairfit/chair_analysis.h"
 #include "chairfit/chair_generator.h"
+#include "chairfit/fit_report.h"
 #include "chairfit/glb_writer.h"
+#include "chairfit/sitting_pose.h"
 
 using emscripten::val;
 using namespace chairfit;
@@ -216,6 +219,105 @@ double blendBodyOnlyJs(std::string paramsJson) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// fitChair(chairBytes, chairFile, chairExternals, body, optionsJson)
+//   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
+//   for the user's avatar file; options: {seat?}
+//   -> {ok, report: string(JSON: chair, avatar, pose, timings_ms), glb: Uint8Array (posed, skinned),
+//       positions/indices/parts of the chair} | {ok: false, code, error}
+val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val body, std::string optionsJson) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  if (oj.is_discarded() || !oj.is_object()) return errorResult(Status::error(StatusCode::InvalidInput, "fit options: bad JSON"));
+  FitOptions options;
+  if (oj.contains("seat")) {
+    if (!oj["seat"].is_number_integer() || oj["seat"].get<long long>() < 0)
+      return errorResult(Status::error(StatusCode::InvalidInput, "--seat must be a seat number from 0"));
+    options.seatIndex = size_t(oj["seat"].get<long long>());
+  }
+  const std::vector<uint8_t> data = bytesFrom(chairBytes);
+  ChairAnalysis chair;
+  Status s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), ChairAnalysisOptions{}, &chair);
+  if (!s.ok()) return errorResult(Status::error(s.code, chairFile + ": " + s.message));
+  Avatar avatar;
+  if (body["params"].isString()) {
+    BodyData& d = bodyData();
+    if (!d.loaded) return errorResult(Status::error(StatusCode::InvalidInput, "body: the body data is not loaded"));
+    BodyParams params;
+    s = bodyParamsFromJson(nlohmann::json::parse(body["params"].as<std::string>(), nullptr, false), &params);
+    if (s.ok()) s = buildCalibratedBody(d.pack, d.calibration, params, &avatar);
+    if (!s.ok()) return errorResult(s);
+  } else {
+    const std::vector<uint8_t> bytes = bytesFrom(body["bytes"]);
+    AvatarImportOptions ao;
+    ao.stature_m = body["stature_m"].isNumber() ? float(body["stature_m"].as<double>()) : 0.0f;
+    const std::string name = body["fileName"].isString() ? body["fileName"].as<std::string>() : "avatar";
+    s = importAvatar(bytes.data(), bytes.size(), externalsFrom(body["externals"]), ao, &avatar);
+    if (!s.ok()) return errorResult(Status::error(s.code, name + ": " + s.message));
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  FitResult fit;
+  s = fitSittingPose(chair, avatar, nullptr, options, &fit);
+  if (!s.ok()) return errorResult(s);
+  std::vector<uint8_t> glb;
+  s = writeAvatarGlb(avatar, &fit.pose.local, fit.pose.rootTranslation, &glb);
+  if (!s.ok()) return errorResult(s);
+  nlohmann::json report = fitReportJson(chair, chairFile, avatar, fit, options);
+  const auto ms = [](auto a, auto b) { return std::round(std::chrono::duration<double, std::milli>(b - a).count() * 100) / 100; };
+  report["timings_ms"]["chairAndBody"] = ms(t0, t1);
+  report["timings_ms"]["all"] = ms(t0, std::chrono::steady_clock::now());
+  val r = val::object();
+  r.set("ok", true);
+  r.set("report", report.dump());
+  r.set("glb", typedCopy("Uint8Array", glb.data(), glb.size()));
+  const auto& mesh = chair.scene.mesh;
+  r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(mesh.positions.data()), mesh.positions.size() * 3));
+  r.set("indices", typedCopy("Uint32Array", mesh.indices.data(), mesh.indices.size()));
+  r.set("parts", typedCopy("Uint8Array", reinterpret_cast<const uint8_t*>(chair.triangleParts.data()), chair.triangleParts.size()));
+  return r;
+}
+
+// fitTimed(chairBytes, paramsJson, runs) -> median milliseconds of fitSittingPose alone (chair analysed and
+// body built once), for `npm run bench`; -1 on failure.
+double fitTimedJs(val chairBytes, std::string paramsJson, int runs) {
+  const std::vector<uint8_t> data = bytesFrom(chairBytes);
+  ChairAnalysis chair;
+  BodyData& d = bodyData();
+  BodyParams params;
+  Avatar avatar;
+  if (!d.loaded || !analyseChair(data.data(), data.size(), {}, ChairAnalysisOptions{}, &chair).ok() ||
+      !bodyParamsFromJson(nlohmann::json::parse(paramsJson, nullptr, false), &params).ok() ||
+      !buildCalibratedBody(d.pack, d.calibration, params, &avatar).ok())
+    return -1;
+  Skinner skinner;
+  if (!skinner.build(avatar.mesh, avatar.joints, avatar.skin).ok()) return -1;
+  std::vector<double> ms;
+  for (int i = 0; i < std::max(1, runs) + 1; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    FitResult fit;
+    if (!fitSittingPose(chair, avatar, &skinner, FitOptions{}, &fit).ok()) return -1;
+    if (i > 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return ms[ms.size() / 2];
+}
+
+// mpjpe(jointsA, jointsB): JSON objects {joint: [x,y,z]} with the 18 joints -> metres, or -1 when a joint is missing.
+double mpjpeJs(std::string a, std::string b) {
+  const auto ja = nlohmann::json::parse(a, nullptr, false), jb = nlohmann::json::parse(b, nullptr, false);
+  JointPositions pa{}, pb{};
+  for (int j = 0; j < kJointCount; ++j) {
+    const char* n = jointName(jointAt(j));
+    for (auto [js, out] : {std::pair{&ja, &pa}, std::pair{&jb, &pb}}) {
+      if (!js->is_object() || !js->contains(n) || !(*js)[n].is_array() || (*js)[n].size() != 3) return -1;
+      for (int k = 0; k < 3; ++k) {
+        if (!(*js)[n][k].is_number()) return -1;
+        (*out)[j][k] = (*js)[n][k].get<float>();
+      }
+    }
+  }
+  return meanPerJointPositionError(pa, pb);
+}
+
 std::string versionJs() { return "chairfit-core 0.1.0"; }
 
 }  // namespace
@@ -229,5 +331,8 @@ EMSCRIPTEN_BINDINGS(chairfit) {
   emscripten::function("buildBody", &buildBodyJs);
   emscripten::function("blendBodyOnly", &blendBodyOnlyJs);
   emscripten::function("importAvatar", &importAvatarJs);
+  emscripten::function("fitChair", &fitChairJs);
+  emscripten::function("fitTimed", &fitTimedJs);
+  emscripten::function("mpjpe", &mpjpeJs);
   emscripten::function("version", &versionJs);
 }

@@ -92,7 +92,34 @@ export interface AvatarReport {
   timings_ms?: Record<string, number>;
 }
 
+/** The fitted pose (`chairfit fit --json` "pose"; names fixed by issue #4). Positions in chair world metres. */
+export interface PoseReport {
+  joints: Record<string, [number, number, number]>;
+  angles_deg: { l_knee: number; r_knee: number; l_hipFlexion: number; r_hipFlexion: number; l_elbow: number; r_elbow: number; trunkRecline: number; thighSpread: number };
+  contacts_m2: { 'buttocks-seat': number; 'thighs-seat': number; 'back-backrest': number; 'feet-floor': number; 'forearms-armrest': number };
+  maxPenetration_m: number;
+  energy: { contact: number; collision: number; joint: number; total: number };
+  iterations: number;
+  resolvedIterations: number;
+  converged: boolean;
+  seat: number;
+  optimizer: string;
+  support: { feetOnFloor: boolean; feetOnFootrest: boolean; backOnBackrest: boolean; forearmsOnArmrests: boolean; handsOnThighs: boolean };
+  steps: { name: string; iterations: number; resolvedIterations: number; converged: boolean; ms: number }[];
+}
+
+export interface FitReport {
+  chair: ChairReport;
+  avatar: AvatarReport;
+  pose: PoseReport;
+  timings_ms: Record<string, number>;
+}
+
+export type FitBody = { params: BodyParams } | { bytes: Uint8Array | ArrayBuffer; fileName: string; externals?: Record<string, Uint8Array>; stature_m?: number };
+
 export interface Chairfit {
+  fitChair(chairBytes: Uint8Array | ArrayBuffer, chairFile: string, chairExternals: Record<string, Uint8Array>, body: FitBody, options?: { seat?: number }): { report: FitReport; glb: Uint8Array; chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array } };
+  mpjpe(jointsA: Record<string, [number, number, number]>, jointsB: Record<string, [number, number, number]>): number;
   loadBodyData(packBytes: Uint8Array | ArrayBuffer, calibrationJson: string | object): void;
   buildBody(params: BodyParams): { report: AvatarReport; glb: Uint8Array };
   importAvatar(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, stature_m?: number): { report: AvatarReport; glb: Uint8Array };

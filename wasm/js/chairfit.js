@@ -101,3 +101,30 @@ Chairfit.prototype.importAvatar = function importAvatar(bytes, fileName = 'avata
 
 /** Part codes in `mesh.parts` (mirrors chairfit::Part in wasm/include/chairfit/mesh.h). */
 export const PART_NAMES = ['unknown', 'seat', 'back', 'arm', 'headrest', 'footrest', 'other'];
+
+/**
+ * Sits a body on a chair (paper Sec 5.2): {report: {chair, avatar, pose, timings_ms}, glb (posed body), chairMesh}.
+ * body: {params: {sex, stature_m, mass_kg, ...}} (needs loadBodyData) or {bytes, fileName, externals?, stature_m?}.
+ * options: {seat?: number}
+ */
+Chairfit.prototype.fitChair = function fitChair(chairBytes, chairFile = 'chair.glb', chairExternals = {}, body = {}, options = {}) {
+  const ext = {};
+  for (const [k, v] of Object.entries(chairExternals)) ext[k] = asBytes(v, `${chairFile}: buffer '${k}'`);
+  let b;
+  if (body && body.params) b = { params: JSON.stringify(body.params) };
+  else if (body && body.bytes) {
+    const be = {};
+    for (const [k, v] of Object.entries(body.externals || {})) be[k] = asBytes(v, `${body.fileName}: buffer '${k}'`);
+    b = { bytes: asBytes(body.bytes, body.fileName || 'avatar'), fileName: String(body.fileName || 'avatar'), externals: be, stature_m: Number(body.stature_m) || 0 };
+  } else throw new ChairfitError('invalid-input', 'chairfit fit: give a body ({params}) or an avatar file ({bytes, fileName})');
+  const r = this.core.fitChair(asBytes(chairBytes, chairFile), String(chairFile), ext, b, JSON.stringify(options));
+  if (!r.ok) throw new ChairfitError(r.code, `chairfit fit: ${r.error}`);
+  return { report: JSON.parse(r.report), glb: r.glb, chairMesh: { positions: r.positions, indices: r.indices, parts: r.parts } };
+};
+
+/** Mean per-joint position error (paper eq. 8) between two joint maps {name: [x,y,z]} of the 18 joints, metres. */
+Chairfit.prototype.mpjpe = function mpjpe(jointsA, jointsB) {
+  const v = this.core.mpjpe(JSON.stringify(jointsA), JSON.stringify(jointsB));
+  if (v < 0) throw new ChairfitError('invalid-input', 'chairfit mpjpe: each pose needs the 18 joints as {name: [x, y, z]}');
+  return v;
+};
