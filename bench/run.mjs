@@ -56,6 +56,32 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
 }
 
+// Sitting pose fit (issue #4): a 13k-vertex calibrated mean man (175.6 cm, 85.5 kg) on a ~40k-triangle
+// office chair: fitSittingPose alone (chair analysed and body built once), median in wasm; goal under 1 s.
+{
+  const bodies = await loadChairfitWithBodies();
+  const design = { ...bodies.defaultChairDesign('office') };
+  let chair;
+  for (let detail = 1; detail <= 8; detail += 0.1) {
+    chair = bodies.generateChair({ ...design, detail: +detail.toFixed(1) });
+    if (chair.triangles >= 40000) break;
+  }
+  const params = JSON.stringify({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
+  const runs = Math.min(RUNS, 7);
+  const wasmMs = bodies.core.fitTimed(chair.glb, params, runs);
+  emit({ name: 'fit', runtime: 'wasm', vertices: 13380, triangles: chair.triangles, median_ms: +wasmMs.toFixed(3), runs });
+  const native = ensureNative();
+  if (native) {
+    const file = join(tmp, 'office-fit-40k.glb');
+    writeFileSync(file, chair.glb);
+    const r = spawnSync(native, ['fit', file, join(ROOT, 'public/data/body-pack.bin'), join(ROOT, 'data/body-calibration.json'), 'male',
+      '1.756', '85.5', '-', String(runs)], { encoding: 'utf8' });
+    const line = JSON.parse(r.stdout.trim());
+    emit(line);
+    emit({ name: 'fit', compare: 'wasm/native', ratio: +(wasmMs / line.median_ms).toFixed(2) });
+  }
+}
+
 // A body from four numbers (issue #3): the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).
 {
