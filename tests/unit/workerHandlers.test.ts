@@ -1,10 +1,14 @@
 // The worker's handlers with the real wasm core, in node: a generated chair gives a result with a usable
 // mesh and a report; a malformed file gives an error reply (no throw); handleRequest posts progress and
-// exactly one final message per request.
+// exactly one final message per request. Bodies: the body data loads, buildBody gives a transferable GLB
+// and its report, importAvatar reads a rigged GLB and a normalised scan (with the stature), and refuses junk.
 import { beforeAll, describe, expect, it } from 'vitest';
+import type * as THREE from 'three';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { loadChairfitNode } from '../../wasm/js/node.js';
+import { readBodyData } from './support/bodyData.js';
 import type { Chairfit } from '../../wasm/js/chairfit.js';
-import { handleAnalyseChair, handleRequest } from '../../web/src/workerHandlers';
+import { handleAnalyseChair, handleBuildBody, handleImportAvatar, handleLoadBodyData, handleRequest } from '../../web/src/workerHandlers';
 import type { AnalyseChairRequest, WorkerResponse } from '../../web/src/protocol';
 
 let core: Chairfit;
@@ -37,7 +41,7 @@ describe('handleAnalyseChair', () => {
   it('returns a result with a report and a part-labelled mesh for a generated office chair', () => {
     const reply = handleAnalyseChair(core, request(7, officeGlb.slice(), 'office.glb'));
     expect(reply.message.type).toBe('result');
-    if (reply.message.type !== 'result') return;
+    if (reply.message.type !== 'result' || reply.message.request !== 'analyseChair') throw new Error('not a chair result');
     const { report, mesh, id, elapsed_ms } = reply.message;
     expect(id).toBe(7);
     expect(elapsed_ms).toBeGreaterThanOrEqual(0);
@@ -139,3 +143,148 @@ describe('handleRequest', () => {
     expect(posted).toEqual([expect.objectContaining({ type: 'error', id: 4, code: 'invalid-request' })]);
   });
 });
+
+// ---- bodies: loadBodyData, buildBody, importAvatar ----
+
+describe('body handlers', () => {
+  let bodyCore: Chairfit;
+  let pack: Uint8Array;
+  let calibration: string;
+  const femaleParams = { sex: 'female' as const, stature_m: 1.63, mass_kg: 68, age_years: 40 };
+
+  beforeAll(async () => {
+    bodyCore = await loadChairfitNode();  // a core of its own: the body data is per module instance
+    ({ pack, calibration } = readBodyData());
+  });
+
+  it('buildBody before loadBodyData is an error reply that says the data is missing', () => {
+    const reply = handleBuildBody(bodyCore, { type: 'buildBody', id: 20, params: femaleParams });
+    expect(reply.message).toMatchObject({ type: 'error', id: 20, code: 'invalid-input' });
+    if (reply.message.type === 'error') expect(reply.message.message).toMatch(/not loaded/);
+  });
+
+  it('loadBodyData refuses a pack that is junk (seed 777), then accepts the real pack and calibration', () => {
+    const bad = handleLoadBodyData(bodyCore, { type: 'loadBodyData', id: 21, pack: junk(4096, 777), calibration });
+    expect(bad.message).toMatchObject({ type: 'error', id: 21 });
+    const good = handleLoadBodyData(bodyCore, { type: 'loadBodyData', id: 22, pack, calibration: JSON.parse(calibration) });
+    expect(good.message).toMatchObject({ type: 'result', request: 'loadBodyData', id: 22 });
+    expect(good.transfer).toEqual([]);
+  });
+
+  it('buildBody returns the report and a transferable skinned GLB of the asked stature and mass', () => {
+    const reply = handleBuildBody(bodyCore, { type: 'buildBody', id: 23, params: femaleParams });
+    if (reply.message.type !== 'result' || reply.message.request !== 'buildBody') throw new Error(JSON.stringify(reply.message));
+    const { report, glb } = reply.message;
+    expect(report.source).toBe('parametric');
+    expect(report.anthropometry.stature_m).toBeCloseTo(1.63, 3);
+    expect(report.anthropometry.mass_kg).toBeCloseTo(68, 0);
+    expect(Object.keys(report.joints)).toHaveLength(18);
+    expect(new TextDecoder().decode(glb.subarray(0, 4))).toBe('glTF');
+    expect(reply.transfer).toEqual([glb.buffer]);
+    expect(glb.byteOffset).toBe(0);
+    expect(glb.byteLength).toBe(glb.buffer.byteLength);
+    const cloned = structuredClone(reply.message, { transfer: reply.transfer });
+    expect(cloned.type).toBe('result');
+    expect(glb.byteLength).toBe(0);  // transferred away
+  });
+
+  it('buildBody honours a measurement the user gives (popliteal height 45 cm)', () => {
+    const plain = handleBuildBody(bodyCore, { type: 'buildBody', id: 24, params: femaleParams }).message;
+    const given = handleBuildBody(bodyCore, { type: 'buildBody', id: 25, params: { ...femaleParams, poplitealHeight_m: 0.45 } }).message;
+    if (plain.type !== 'result' || plain.request !== 'buildBody' || given.type !== 'result' || given.request !== 'buildBody') throw new Error('no body');
+    const err = (r: typeof plain) => Math.abs(Number(r.report.anthropometry.poplitealHeight_m) - 0.45);
+    expect(err(given)).toBeLessThan(err(plain));
+  });
+
+  it('buildBody turns impossible numbers into an error reply naming the problem', () => {
+    const cases: [Record<string, unknown>, RegExp][] = [
+      [{ ...femaleParams, stature_m: 0.5 }, /stature/],
+      [{ ...femaleParams, stature_m: 1.5, mass_kg: 200 }, /BMI/],
+      [{ ...femaleParams, age_years: 5 }, /age/],
+      [{ stature_m: 1.7, mass_kg: 70 }, /sex/],
+    ];
+    for (const [params, pattern] of cases) {
+      const reply = handleBuildBody(bodyCore, { type: 'buildBody', id: 26, params: params as never });
+      expect(reply.message.type, JSON.stringify(params)).toBe('error');
+      if (reply.message.type === 'error') expect(reply.message.message).toMatch(pattern);
+    }
+  });
+
+  it('importAvatar reads the built body back as a rigged avatar of the same stature', () => {
+    const built = handleBuildBody(bodyCore, { type: 'buildBody', id: 27, params: { sex: 'male', stature_m: 1.8, mass_kg: 80 } }).message;
+    if (built.type !== 'result' || built.request !== 'buildBody') throw new Error('no body');
+    const reply = handleImportAvatar(bodyCore, { type: 'importAvatar', id: 28, bytes: built.glb, fileName: 'me.glb', externals: {}, stature_m: 0 });
+    if (reply.message.type !== 'result' || reply.message.request !== 'importAvatar') throw new Error(JSON.stringify(reply.message));
+    expect(reply.message.report.source).toBe('rigged');
+    expect(reply.message.report.anthropometry.stature_m).toBeCloseTo(1.8, 2);
+    expect(reply.transfer).toEqual([reply.message.glb.buffer]);
+  });
+
+  it('importAvatar: a scan normalised to height 1 needs the stature, and gets it from stature_m', async () => {
+    const built = handleBuildBody(bodyCore, { type: 'buildBody', id: 29, params: { sex: 'female', stature_m: 1.6, mass_kg: 60 } }).message;
+    if (built.type !== 'result' || built.request !== 'buildBody') throw new Error('no body');
+    const obj = await objOf(built.glb, 1 / 1.6);
+    const without = handleImportAvatar(bodyCore, { type: 'importAvatar', id: 30, bytes: obj.slice(), fileName: 'scan.obj', externals: {}, stature_m: 0 });
+    expect(without.message).toMatchObject({ type: 'error', id: 30 });
+    if (without.message.type === 'error') expect(without.message.message).toMatch(/normalised to height 1: give your stature/);
+    const withStature = handleImportAvatar(bodyCore, { type: 'importAvatar', id: 31, bytes: obj, fileName: 'scan.obj', externals: {}, stature_m: 1.72 });
+    if (withStature.message.type !== 'result' || withStature.message.request !== 'importAvatar') throw new Error(JSON.stringify(withStature.message));
+    expect(withStature.message.report.source).toBe('scan');
+    expect(withStature.message.report.anthropometry.stature_m).toBeCloseTo(1.72, 2);
+  });
+
+  it('importAvatar returns an error reply naming the file for junk (seed 4242), a chair and an empty file', () => {
+    const chair = core.generateChair(core.defaultChairDesign('dining')).glb;
+    const cases: [string, Uint8Array, RegExp][] = [
+      ['broken.glb', junk(300, 4242), /broken\.glb/],
+      ['chair.glb', chair, /standing person|person/],
+      ['empty.ply', new Uint8Array(0), /empty/],
+    ];
+    for (const [fileName, bytes, pattern] of cases) {
+      const reply = handleImportAvatar(bodyCore, { type: 'importAvatar', id: 32, bytes, fileName, externals: {}, stature_m: 0 });
+      expect(reply.transfer).toEqual([]);
+      expect(reply.message.type, fileName).toBe('error');
+      if (reply.message.type === 'error') {
+        expect(reply.message.message).toContain(fileName);
+        expect(reply.message.message).toMatch(pattern);
+      }
+    }
+  });
+
+  it('handleRequest dispatches buildBody: a building-body progress line, then one result', async () => {
+    const posted: WorkerResponse[] = [];
+    await handleRequest(bodyCore, { type: 'buildBody', id: 33, params: femaleParams }, (m) => { posted.push(m); });
+    expect(posted.map((m) => m.type)).toEqual(['progress', 'result']);
+    expect(posted[0]).toMatchObject({ stage: 'building-body' });
+    expect(posted[1]).toMatchObject({ request: 'buildBody', id: 33 });
+  });
+
+  it('handleRequest refuses malformed body requests as invalid-request', async () => {
+    for (const bad of [
+      { type: 'buildBody', id: 34 },
+      { type: 'importAvatar', id: 35, bytes: 'not bytes', fileName: 'a.glb', externals: {}, stature_m: 0 },
+      { type: 'importAvatar', id: 36, bytes: new Uint8Array(4), fileName: 'a.glb', externals: {} },
+      { type: 'loadBodyData', id: 37, pack: new Uint8Array(4) },
+      { type: 'analyseChair', id: 38, bytes: new Uint8Array(4), fileName: 'a.glb', externals: { 'a.bin': 'text' } },
+    ]) {
+      const posted: WorkerResponse[] = [];
+      await handleRequest(bodyCore, bad, (m) => { posted.push(m); });
+      expect(posted, JSON.stringify(bad)).toEqual([expect.objectContaining({ type: 'error', id: bad.id, code: 'invalid-request' })]);
+    }
+  });
+});
+
+/** The GLB's skinned mesh as OBJ text, scaled by `scale` (a scan as a scanner would write it). */
+async function objOf(glb: Uint8Array, scale: number): Promise<Uint8Array> {
+  const gltf = await new GLTFLoader().parseAsync(glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer, '');
+  let mesh: THREE.SkinnedMesh | null = null;
+  gltf.scene.traverse((o) => { if ((o as THREE.SkinnedMesh).isSkinnedMesh) mesh = o as THREE.SkinnedMesh; });
+  if (!mesh) throw new Error('no skinned mesh');
+  const geometry = (mesh as THREE.SkinnedMesh).geometry;
+  const p = geometry.attributes.position.array;
+  const idx = geometry.index!.array;
+  const lines: string[] = [];
+  for (let i = 0; i < p.length; i += 3) lines.push(`v ${p[i] * scale} ${p[i + 1] * scale} ${p[i + 2] * scale}`);
+  for (let i = 0; i < idx.length; i += 3) lines.push(`f ${idx[i] + 1} ${idx[i + 1] + 1} ${idx[i + 2] + 1}`);
+  return new TextEncoder().encode(lines.join('\n'));
+}

@@ -1,8 +1,19 @@
-// Main-thread side of the core worker: numbered requests, a map of pending promises, buffers transferred.
-import type { ChairReport } from '../../wasm/js/chairfit.js';
-import { ownBuffer, type ChairMeshData, type ProgressResponse, type WorkerRequest, type WorkerResponse } from './protocol';
+// Main-thread side of the core worker: numbered requests, a map of pending promises, buffers transferred,
+// and cancelling (the worker is terminated and a fresh one started: a wasm call cannot be interrupted).
+import type { AvatarReport, BodyParams, ChairReport } from '../../wasm/js/chairfit.js';
+import {
+  ownBuffer,
+  type ChairMeshData,
+  type ProgressResponse,
+  type ResultResponse,
+  type WorkerRequest,
+  type WorkerResponse,
+} from './protocol';
 
-/** A failed request; `code` is the worker's error code (e.g. "invalid-input", "no-seat", "core-load-failed"). */
+/**
+ * A failed request; `code` is the worker's error code (e.g. "invalid-input", "no-seat", "core-load-failed"),
+ * or "cancelled" (CoreClient.cancel), "worker-failed" (the worker crashed), "disposed".
+ */
 export class CoreError extends Error {
   readonly code: string;
   constructor(code: string, message: string) {
@@ -12,9 +23,20 @@ export class CoreError extends Error {
   }
 }
 
+/** True for the rejection of a request stopped by CoreClient.cancel (or an aborted signal). */
+export const isCancelled = (err: unknown): boolean => err instanceof CoreError && err.code === 'cancelled';
+
 export interface AnalysedChair {
   report: ChairReport;
   mesh: ChairMeshData;
+  elapsed_ms: number;
+}
+
+/** A body built from numbers or imported from a file. */
+export interface BodyResult {
+  report: AvatarReport;
+  /** skinned GLB over the 18 joints: feet on y = 0, facing +Z, metres */
+  glb: Uint8Array;
   elapsed_ms: number;
 }
 
@@ -26,8 +48,15 @@ export interface WorkerLike {
   terminate(): void;
 }
 
+/** Options every request takes. */
+export interface RequestOptions {
+  onProgress?: (p: ProgressResponse) => void;
+  /** aborting it cancels the request (and, as the worker is restarted, every other request in flight) */
+  signal?: AbortSignal;
+}
+
 interface Pending {
-  resolve: (value: AnalysedChair) => void;
+  resolve: (value: ResultResponse) => void;
   reject: (reason: CoreError) => void;
   onProgress?: (p: ProgressResponse) => void;
 }
@@ -35,19 +64,33 @@ interface Pending {
 export class CoreClient {
   private nextId = 1;
   private readonly pending = new Map<number, Pending>();
+  private worker: WorkerLike;
+  /** the body data, kept to send it again to a respawned worker */
+  private bodyData: { pack: Uint8Array; calibration: string | object } | null = null;
+  /** settles when the body data is in the current worker */
+  private bodyDataLoaded: Promise<void> | null = null;
+  /** set when workers keep failing to start: every request then fails at once with this */
+  private broken: CoreError | null = null;
+  /** whether the current worker has answered anything (a worker that fails before that is not restarted twice) */
+  private answered = false;
+  private failedStarts = 0;
+  /** how many workers were started (1 + the restarts after cancel or a crash); for tests and diagnostics */
+  workersStarted = 0;
 
-  constructor(private readonly worker: WorkerLike) {
-    worker.onmessage = (event) => this.receive(event.data);
-    worker.onerror = (event) => {
-      event.preventDefault?.();
-      this.rejectAll(new CoreError('worker-failed', `chairfit worker stopped: ${event.message || 'it could not start'}`));
-    };
+  /** `spawn` starts a worker; it is called again after every cancel. */
+  constructor(private readonly spawn: () => WorkerLike) {
+    this.worker = this.start();
   }
 
   /** Starts the real worker (Vite bundles chairfit.worker.ts and the wasm it imports). */
   static create(): CoreClient {
-    const worker = new Worker(new URL('./chairfit.worker.ts', import.meta.url), { type: 'module', name: 'chairfit-core' });
-    return new CoreClient(worker as unknown as WorkerLike);
+    return new CoreClient(() =>
+      new Worker(new URL('./chairfit.worker.ts', import.meta.url), { type: 'module', name: 'chairfit-core' }) as unknown as WorkerLike);
+  }
+
+  /** Number of requests waiting for an answer. */
+  get pendingCount(): number {
+    return this.pending.size;
   }
 
   /**
@@ -55,34 +98,142 @@ export class CoreClient {
    * afterwards); a view into a larger buffer is copied first.
    */
   analyseChair(bytes: Uint8Array, fileName: string, externals: Record<string, Uint8Array> = {},
-    onProgress?: (p: ProgressResponse) => void): Promise<AnalysedChair> {
-    const id = this.nextId++;
+    options: RequestOptions | ((p: ProgressResponse) => void) = {}): Promise<AnalysedChair> {
+    const opts = typeof options === 'function' ? { onProgress: options } : options;
     const own = ownBuffer(bytes);
-    const ext: Record<string, Uint8Array> = {};
-    const transfer: Transferable[] = [own.buffer];
-    for (const [uri, data] of Object.entries(externals)) {
-      const e = ownBuffer(data);
-      ext[uri] = e;
-      if (!transfer.includes(e.buffer)) transfer.push(e.buffer);
-    }
-    return new Promise<AnalysedChair>((resolve, reject) => {
-      this.pending.set(id, { resolve, reject, onProgress });
-      try {
-        this.worker.postMessage({ type: 'analyseChair', id, bytes: own, fileName, externals: ext }, transfer);
-      } catch (err) {
-        this.pending.delete(id);
-        reject(new CoreError('internal', `chairfit: could not send ${fileName} to the worker: ${String(err)}`));
-      }
-    });
+    const { ext, transfer } = ownExternals(externals, [own.buffer]);
+    return this.request((id) => ({ type: 'analyseChair', id, bytes: own, fileName, externals: ext }), transfer, opts)
+      .then((r) => {
+        if (r.request !== 'analyseChair') throw mismatch(r);
+        return { report: r.report, mesh: r.mesh, elapsed_ms: r.elapsed_ms };
+      });
+  }
+
+  /**
+   * Sends the body data buildBody needs (once; it is sent again after a restart). `pack` is copied, not
+   * transferred, because a respawned worker needs it too.
+   */
+  loadBodyData(pack: Uint8Array, calibration: string | object): Promise<void> {
+    this.bodyData = { pack, calibration };
+    this.bodyDataLoaded = this.sendBodyData();
+    return this.bodyDataLoaded;
+  }
+
+  /** Builds a body from its parameters (metres, kg, years). */
+  buildBody(params: BodyParams, options: RequestOptions = {}): Promise<BodyResult> {
+    return this.request((id) => ({ type: 'buildBody', id, params }), [], options).then(bodyResult);
+  }
+
+  /**
+   * Reads an avatar file (rigged GLB/glTF, or an OBJ/PLY/glTF scan). The bytes are transferred.
+   * `stature_m` (0 = unknown) scales a scan normalised to height 1 or in unknown units.
+   */
+  importAvatar(bytes: Uint8Array, fileName: string, externals: Record<string, Uint8Array> = {}, stature_m = 0,
+    options: RequestOptions = {}): Promise<BodyResult> {
+    const own = ownBuffer(bytes);
+    const { ext, transfer } = ownExternals(externals, [own.buffer]);
+    return this.request((id) => ({ type: 'importAvatar', id, bytes: own, fileName, externals: ext, stature_m }), transfer, options)
+      .then(bodyResult);
+  }
+
+  /**
+   * Cancels every request in flight: the worker is terminated (a running wasm call cannot be stopped
+   * otherwise) and a new one started, with the body data sent again. The pending promises reject with a
+   * CoreError whose code is "cancelled". Returns how many requests were cancelled.
+   */
+  cancel(): number {
+    const n = this.pending.size;
+    this.restart(new CoreError('cancelled', 'chairfit: cancelled'));
+    return n;
   }
 
   /** Stops the worker; pending requests are rejected. */
   dispose(): void {
     this.rejectAll(new CoreError('disposed', 'chairfit worker was stopped'));
+    this.detach(this.worker);
     this.worker.terminate();
   }
 
+  private request(make: (id: number) => WorkerRequest, transfer: Transferable[], options: RequestOptions): Promise<ResultResponse> {
+    const id = this.nextId++;
+    const message = make(id);
+    const { signal, onProgress } = options;
+    if (signal?.aborted) return Promise.reject(new CoreError('cancelled', 'chairfit: cancelled'));
+    if (this.broken) return Promise.reject(this.broken);
+    return new Promise<ResultResponse>((resolve, reject) => {
+      const onAbort = (): void => { if (this.pending.has(id)) this.cancel(); };
+      const cleanup = (): void => signal?.removeEventListener('abort', onAbort);
+      this.pending.set(id, {
+        resolve: (v) => { cleanup(); resolve(v); },
+        reject: (e) => { cleanup(); reject(e); },
+        onProgress,
+      });
+      signal?.addEventListener('abort', onAbort);
+      try {
+        this.worker.postMessage(message, transfer);
+      } catch (err) {
+        this.pending.delete(id);
+        cleanup();
+        const what = 'fileName' in message ? message.fileName : message.type;
+        reject(new CoreError('internal', `chairfit: could not send ${what} to the worker: ${String(err)}`));
+      }
+    });
+  }
+
+  private start(): WorkerLike {
+    const worker = this.spawn();
+    this.workersStarted++;
+    worker.onmessage = (event) => this.receive(event.data);
+    this.answered = false;
+    worker.onerror = (event) => {
+      event.preventDefault?.();
+      // A crashed worker answers nothing more: reject what waits and start a fresh one, unless workers
+      // keep failing before their first answer (a missing script would restart forever).
+      const reason = new CoreError('worker-failed', `chairfit worker stopped: ${event.message || 'it could not start'}`);
+      this.failedStarts = this.answered ? 0 : this.failedStarts + 1;
+      if (this.failedStarts >= 2) {
+        this.broken = reason;
+        this.rejectAll(reason);
+        return;
+      }
+      this.restart(reason);
+    };
+    return worker;
+  }
+
+  private restart(reason: CoreError): void {
+    const old = this.worker;
+    this.detach(old);
+    old.terminate();
+    this.rejectAll(reason);
+    this.worker = this.start();
+    if (this.bodyData) this.bodyDataLoaded = this.sendBodyData();
+  }
+
+  private detach(worker: WorkerLike): void {
+    worker.onmessage = null;
+    worker.onerror = null;
+  }
+
+  /**
+   * Posts the body data to the current worker. Not transferred: structured clone copies the pack and
+   * this.bodyData keeps the original. When a cancel stops it, the promise follows the copy sent to the
+   * next worker instead, so whoever awaits loadBodyData hears only of real failures.
+   */
+  private sendBodyData(): Promise<void> {
+    const data = this.bodyData;
+    if (!data) return Promise.resolve();
+    const sent: Promise<void> = this.request((id) => ({ type: 'loadBodyData', id, pack: data.pack, calibration: data.calibration }), [], {})
+      .then(() => undefined, (err: unknown): Promise<void> => {
+        if (err instanceof CoreError && (err.code === 'cancelled' || err.code === 'worker-failed') && this.bodyData === data && this.bodyDataLoaded && this.bodyDataLoaded !== sent) return this.bodyDataLoaded;
+        throw err;
+      });
+    return sent;
+  }
+
   private receive(msg: WorkerResponse): void {
+    this.answered = true;
+    this.failedStarts = 0;
     const p = this.pending.get(msg.id);
     if (!p) return;  // a late answer to a request nobody waits for
     switch (msg.type) {
@@ -91,7 +242,7 @@ export class CoreClient {
         return;
       case 'result':
         this.pending.delete(msg.id);
-        p.resolve({ report: msg.report, mesh: msg.mesh, elapsed_ms: msg.elapsed_ms });
+        p.resolve(msg);
         return;
       case 'error':
         this.pending.delete(msg.id);
@@ -105,4 +256,23 @@ export class CoreClient {
     this.pending.clear();
     for (const p of all) p.reject(err);
   }
+}
+
+function ownExternals(externals: Record<string, Uint8Array>, transfer: Transferable[]): { ext: Record<string, Uint8Array>; transfer: Transferable[] } {
+  const ext: Record<string, Uint8Array> = {};
+  for (const [uri, data] of Object.entries(externals)) {
+    const e = ownBuffer(data);
+    ext[uri] = e;
+    if (!transfer.includes(e.buffer)) transfer.push(e.buffer);
+  }
+  return { ext, transfer };
+}
+
+function mismatch(r: ResultResponse): CoreError {
+  return new CoreError('internal', `chairfit worker answered a ${r.request} result to another request`);
+}
+
+function bodyResult(r: ResultResponse): BodyResult {
+  if (r.request !== 'buildBody' && r.request !== 'importAvatar') throw mismatch(r);
+  return { report: r.report, glb: r.glb, elapsed_ms: r.elapsed_ms };
 }

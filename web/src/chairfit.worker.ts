@@ -1,7 +1,7 @@
 // The core's Web Worker: loads the wasm once and answers requests (protocol.ts) with workerHandlers.ts.
 // self.onmessage is attached only when this file really runs as a worker.
 import wasmUrl from '../../wasm/dist/chairfit_core.wasm?url';
-import { loadChairfit } from '../../wasm/js/chairfit.js';
+import { loadChairfit, type Chairfit } from '../../wasm/js/chairfit.js';
 import type { WorkerResponse } from './protocol';
 import { errorResponse, handleRequest } from './workerHandlers';
 
@@ -18,8 +18,9 @@ if (inWorker) {
   const scope = self as unknown as WorkerScope;
   const post = (message: WorkerResponse, transfer: Transferable[] = []) => scope.postMessage(message, transfer);
   // Start loading right away so the first request does not wait for the download as well.
-  const core = loadChairfit({ locateFile: (path: string) => (path.endsWith('.wasm') ? wasmUrl : path) });
-  core.catch(() => { /* reported per request by handleRequest */ });
+  const loading = loadChairfit({ locateFile: (path: string) => (path.endsWith('.wasm') ? wasmUrl : path) });
+  let core: Chairfit | Promise<Chairfit> = loading;
+  loading.then((c) => { core = c; }, () => { /* reported per request by handleRequest */ });
   // Requests are handled one at a time, in order.
   let queue: Promise<void> = Promise.resolve();
   scope.onmessage = (event) => {

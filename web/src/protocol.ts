@@ -1,7 +1,8 @@
 // Messages between the main thread (CoreClient) and the core's worker (chairfit.worker.ts).
 // Every request carries an id; the worker answers it with zero or more `progress` messages and then
-// exactly one `result` or `error` with the same id. Typed-array buffers travel in transfer lists.
-import type { ChairReport } from '../../wasm/js/chairfit.js';
+// exactly one `result` or `error` with the same id. A `result` names the request it answers in `request`.
+// Typed-array buffers travel in transfer lists. Requests are handled one at a time, in the order sent.
+import type { AvatarReport, BodyParams, ChairReport } from '../../wasm/js/chairfit.js';
 
 /** Analyse a .glb or .gltf held in memory. `externals` maps a buffer URI, as written in the .gltf, to its bytes. */
 export interface AnalyseChairRequest {
@@ -12,7 +13,40 @@ export interface AnalyseChairRequest {
   externals: Record<string, Uint8Array>;
 }
 
-export type WorkerRequest = AnalyseChairRequest;
+/**
+ * Load the body data buildBody needs: the MakeHuman pack (public/data/body-pack.bin) and the ANSUR II
+ * calibration (data/body-calibration.json, as text or parsed). Once per worker; CoreClient sends it again
+ * to a respawned worker.
+ */
+export interface LoadBodyDataRequest {
+  type: 'loadBodyData';
+  id: number;
+  pack: Uint8Array;
+  calibration: string | object;
+}
+
+/** A body from sex, stature, mass, age and optional measurements (metres, kg, years). */
+export interface BuildBodyRequest {
+  type: 'buildBody';
+  id: number;
+  params: BodyParams;
+}
+
+/**
+ * Read, rig and measure the user's own avatar file (rigged GLB/glTF, or an OBJ/PLY/glTF scan). `stature_m`
+ * is the user's stature for a scan normalised to height 1 or in unknown units; 0 = let the file's units decide.
+ */
+export interface ImportAvatarRequest {
+  type: 'importAvatar';
+  id: number;
+  bytes: Uint8Array;
+  fileName: string;
+  externals: Record<string, Uint8Array>;
+  stature_m: number;
+}
+
+export type WorkerRequest = AnalyseChairRequest | LoadBodyDataRequest | BuildBodyRequest | ImportAvatarRequest;
+export type RequestType = WorkerRequest['type'];
 
 /** The analysed mesh: world space, metres, Y up; one part code per triangle (index into PART_NAMES). */
 export interface ChairMeshData {
@@ -21,14 +55,34 @@ export interface ChairMeshData {
   parts: Uint8Array;
 }
 
-export interface ResultResponse {
+interface ResultBase {
   type: 'result';
   id: number;
-  report: ChairReport;
-  mesh: ChairMeshData;
   /** time spent in the worker on this request, including the wait for the core to load */
   elapsed_ms: number;
 }
+
+export interface ChairResultResponse extends ResultBase {
+  request: 'analyseChair';
+  report: ChairReport;
+  mesh: ChairMeshData;
+}
+
+export interface BodyDataResultResponse extends ResultBase {
+  request: 'loadBodyData';
+}
+
+/**
+ * A body, built or imported: the avatar report (joints, anthropometry, warnings) and a skinned GLB over the
+ * 18 joints (feet on y = 0, facing +Z, metres) that three.js GLTFLoader loads as a SkinnedMesh.
+ */
+export interface AvatarResultResponse extends ResultBase {
+  request: 'buildBody' | 'importAvatar';
+  report: AvatarReport;
+  glb: Uint8Array;
+}
+
+export type ResultResponse = ChairResultResponse | BodyDataResultResponse | AvatarResultResponse;
 
 export interface ErrorResponse {
   type: 'error';
@@ -39,7 +93,7 @@ export interface ErrorResponse {
   message: string;
 }
 
-export type ProgressStage = 'loading-core' | 'analysing';
+export type ProgressStage = 'loading-core' | 'analysing' | 'loading-body-data' | 'building-body' | 'importing-avatar';
 
 export interface ProgressResponse {
   type: 'progress';
@@ -53,12 +107,26 @@ export type WorkerResponse = ResultResponse | ErrorResponse | ProgressResponse;
 /** Posts a response, optionally transferring buffers (the worker's `self.postMessage`, or a test's collector). */
 export type PostResponse = (message: WorkerResponse, transfer?: Transferable[]) => void;
 
+const isObject = (x: unknown): x is Record<string, unknown> => typeof x === 'object' && x !== null;
+const isExternals = (x: unknown): x is Record<string, Uint8Array> =>
+  isObject(x) && Object.values(x).every((v) => v instanceof Uint8Array);
+
 /** True when `data` looks like a request this protocol knows. */
 export function isWorkerRequest(data: unknown): data is WorkerRequest {
-  if (typeof data !== 'object' || data === null) return false;
-  const d = data as Partial<AnalyseChairRequest>;
-  return d.type === 'analyseChair' && typeof d.id === 'number' && d.bytes instanceof Uint8Array &&
-    typeof d.fileName === 'string' && typeof d.externals === 'object' && d.externals !== null;
+  if (!isObject(data) || typeof data.id !== 'number') return false;
+  switch (data.type) {
+    case 'analyseChair':
+      return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals);
+    case 'loadBodyData':
+      return data.pack instanceof Uint8Array && (typeof data.calibration === 'string' || isObject(data.calibration));
+    case 'buildBody':
+      return isObject(data.params);
+    case 'importAvatar':
+      return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) &&
+        typeof data.stature_m === 'number';
+    default:
+      return false;
+  }
 }
 
 /**

@@ -5,9 +5,14 @@ import {
   isWorkerRequest,
   ownBuffer,
   type AnalyseChairRequest,
+  type BuildBodyRequest,
   type ErrorResponse,
+  type ImportAvatarRequest,
+  type LoadBodyDataRequest,
   type PostResponse,
+  type ProgressStage,
   type ResultResponse,
+  type WorkerRequest,
 } from './protocol';
 
 /** A final answer and the buffers to transfer with it. */
@@ -38,6 +43,7 @@ export function handleAnalyseChair(core: Chairfit, request: AnalyseChairRequest,
     return {
       message: {
         type: 'result',
+        request: 'analyseChair',
         id: request.id,
         report,
         mesh: { positions, indices, parts },
@@ -47,6 +53,64 @@ export function handleAnalyseChair(core: Chairfit, request: AnalyseChairRequest,
     };
   } catch (err) {
     return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
+/** Loads the body pack and calibration into the core. Never throws. */
+export function handleLoadBodyData(core: Chairfit, request: LoadBodyDataRequest, startedAt = now()): Reply {
+  try {
+    core.loadBodyData(request.pack, request.calibration);
+    return { message: { type: 'result', request: 'loadBodyData', id: request.id, elapsed_ms: now() - startedAt }, transfer: [] };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
+/** Builds a body from its parameters (the body data must be loaded). Never throws: bad numbers become an `error` reply. */
+export function handleBuildBody(core: Chairfit, request: BuildBodyRequest, startedAt = now()): Reply {
+  try {
+    const { report, glb } = core.buildBody(request.params);
+    const own = ownBuffer(glb);
+    return {
+      message: { type: 'result', request: 'buildBody', id: request.id, report, glb: own, elapsed_ms: now() - startedAt },
+      transfer: [own.buffer],
+    };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
+/** Reads, rigs and measures an avatar file. Never throws: an unreadable file or a non-body becomes an `error` reply. */
+export function handleImportAvatar(core: Chairfit, request: ImportAvatarRequest, startedAt = now()): Reply {
+  try {
+    const { report, glb } = core.importAvatar(request.bytes, request.fileName, request.externals, request.stature_m);
+    const own = ownBuffer(glb);
+    return {
+      message: { type: 'result', request: 'importAvatar', id: request.id, report, glb: own, elapsed_ms: now() - startedAt },
+      transfer: [own.buffer],
+    };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
+/** Runs one request on a loaded core. Never throws. */
+export function handle(core: Chairfit, request: WorkerRequest, startedAt = now()): Reply {
+  switch (request.type) {
+    case 'analyseChair': return handleAnalyseChair(core, request, startedAt);
+    case 'loadBodyData': return handleLoadBodyData(core, request, startedAt);
+    case 'buildBody': return handleBuildBody(core, request, startedAt);
+    case 'importAvatar': return handleImportAvatar(core, request, startedAt);
+  }
+}
+
+/** The progress line posted before a request runs. */
+export function progressFor(request: WorkerRequest): { stage: ProgressStage; message: string } {
+  switch (request.type) {
+    case 'analyseChair': return { stage: 'analysing', message: `Analysing ${request.fileName}…` };
+    case 'loadBodyData': return { stage: 'loading-body-data', message: 'Loading the body model…' };
+    case 'buildBody': return { stage: 'building-body', message: 'Building the body…' };
+    case 'importAvatar': return { stage: 'importing-avatar', message: `Reading ${request.fileName}…` };
   }
 }
 
@@ -71,7 +135,7 @@ export async function handleRequest(core: Chairfit | Promise<Chairfit>, data: un
     post({ ...e, code: 'core-load-failed', message: `chairfit worker: could not load the core: ${e.message}` });
     return;
   }
-  post({ type: 'progress', id: data.id, stage: 'analysing', message: `Analysing ${data.fileName}…` });
-  const reply = handleAnalyseChair(instance, data, startedAt);
+  post({ type: 'progress', id: data.id, ...progressFor(data) });
+  const reply = handle(instance, data, startedAt);
   post(reply.message, reply.transfer);
 }
