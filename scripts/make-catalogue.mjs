@@ -1,10 +1,12 @@
 // Writes the demo catalogue (public/catalogue/) with the project's own chair generator: one GLB per
-// chair kind plus a few variants, and index.json listing them with their design and expected parameters.
-// No copied models: everything here is generated.
+// chair kind plus a few variants, a PNG thumbnail of each (the core's analysis of that GLB drawn by
+// scripts/thumbnails.mjs: parts coloured as in the app, the same bytes on every run), and index.json listing
+// them with their design and expected parameters. No copied models: everything here is generated.
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { ROOT } from './lib.mjs';
 import { loadChairfitNode } from '../wasm/js/node.js';
+import { chairThumbnail } from './thumbnails.mjs';
 
 const OUT = join(ROOT, 'public', 'catalogue');
 
@@ -31,7 +33,9 @@ for (const [id, name, kind, overrides, labelled] of CATALOGUE) {
   const design = { ...core.defaultChairDesign(kind), ...overrides };
   const { glb, expected, triangles } = core.generateChair(design, { labelled });
   writeFileSync(join(OUT, `${id}.glb`), glb);
-  chairs.push({ id, name, kind, file: `catalogue/${id}.glb`, labelled, triangles, design, expected });
+  const { report, mesh } = core.analyseChair(glb, `${id}.glb`);
+  writeFileSync(join(OUT, `${id}.png`), chairThumbnail(mesh, report.forward));
+  chairs.push({ id, name, kind, file: `catalogue/${id}.glb`, thumbnail: `catalogue/${id}.png`, labelled, triangles, design, expected });
 }
 writeFileSync(join(OUT, 'index.json'), JSON.stringify({ generator: core.version(), chairs }, null, 1));
 console.log(`catalogue: ${chairs.length} chairs in ${OUT}`);

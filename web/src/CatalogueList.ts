@@ -1,10 +1,13 @@
-// The demo catalogue (public/catalogue/index.json, written by scripts/setup.mjs) as a list of buttons.
+// The demo catalogue (public/catalogue/index.json, written by scripts/make-catalogue.mjs) as a list of
+// buttons, each with the chair's thumbnail (a PNG rendered at setup from the same generated GLB).
 export interface CatalogueEntry {
   id: string;
   name: string;
   kind: string;
   /** path relative to the page, e.g. "catalogue/office.glb" */
   file: string;
+  /** path of a PNG picture of the chair, relative to the page */
+  thumbnail?: string;
   design?: Record<string, unknown>;
   expected?: Record<string, unknown>;
 }
@@ -33,7 +36,8 @@ export class CatalogueList {
     root.classList.add('catalogue');
     const h = document.createElement('h2');
     h.id = 'catalogue-heading';
-    h.textContent = 'Demo chairs';
+    h.className = 'section-heading';
+    h.textContent = 'The chair';
     this.list = document.createElement('ul');
     this.list.className = 'catalogue-list';
     this.list.setAttribute('aria-labelledby', h.id);
@@ -49,7 +53,21 @@ export class CatalogueList {
       b.type = 'button';
       b.className = 'catalogue-button';
       b.dataset.chair = entry.id;
-      b.textContent = entry.name || entry.id;
+      if (entry.thumbnail) {
+        const img = document.createElement('img');
+        img.className = 'catalogue-thumb';
+        img.src = entry.thumbnail;
+        img.alt = '';  // the button's text names the chair
+        img.width = 72;
+        img.height = 72;
+        img.loading = 'lazy';
+        img.decoding = 'async';
+        b.appendChild(img);
+      }
+      const name = document.createElement('span');
+      name.className = 'catalogue-name';
+      name.textContent = entry.name || entry.id;
+      b.appendChild(name);
       b.setAttribute('aria-pressed', 'false');
       b.addEventListener('click', () => this.onPick(entry));
       li.appendChild(b);

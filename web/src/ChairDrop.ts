@@ -1,75 +1,25 @@
 // Open a chair of your own: drop a .glb (or a .gltf together with its .bin files) or choose it with the
 // file button. Files are read in the browser and handed to the worker; they are never uploaded.
-import { MAX_FILE_BYTES } from './constants';
+import { CHAIR_FILES, findModel, readModelFiles, type ModelFile } from './modelFiles';
 
-export interface ChairFile {
-  fileName: string;
-  bytes: Uint8Array;
-  /** buffer URI as written in the .gltf -> bytes */
-  externals: Record<string, Uint8Array>;
-}
-
-const lower = (s: string): string => s.toLowerCase();
-const isModel = (f: File): boolean => /\.(glb|gltf)$/i.test(f.name);
-const baseName = (uri: string): string => {
-  let u = uri.split(/[?#]/)[0];
-  try { u = decodeURIComponent(u); } catch { /* keep as written */ }
-  return u.split(/[\\/]/).pop() ?? u;
-};
-
-/** Buffer URIs (not data:) named in a .gltf's JSON; [] if it does not parse (the core will say why). */
-export function externalUrisOf(gltfBytes: Uint8Array): string[] {
-  try {
-    const json = JSON.parse(new TextDecoder().decode(gltfBytes)) as { buffers?: { uri?: unknown }[] };
-    return (json.buffers ?? [])
-      .map((b) => b.uri)
-      .filter((u): u is string => typeof u === 'string' && !u.startsWith('data:'));
-  } catch {
-    return [];
-  }
-}
-
-/**
- * Reads the chosen files into one ChairFile. Throws an Error with a readable message when no model is
- * among them, a file is too big, or a .gltf's .bin is missing.
- */
-export async function readChairFiles(files: File[]): Promise<ChairFile> {
-  const model = files.find(isModel);
-  if (!model) {
-    const names = files.map((f) => f.name).join(', ') || 'nothing';
-    throw new Error(`${names}: not a chair model. Choose a .glb file, or a .gltf file together with its .bin files.`);
-  }
-  for (const f of files) {
-    if (f.size > MAX_FILE_BYTES) throw new Error(`${f.name} is ${(f.size / 1048576).toFixed(0)} MB; the largest file the analyser takes is ${MAX_FILE_BYTES / 1048576} MB.`);
-  }
-  const bytes = new Uint8Array(await model.arrayBuffer());
-  const externals: Record<string, Uint8Array> = {};
-  if (/\.gltf$/i.test(model.name)) {
-    const others = files.filter((f) => f !== model);
-    const missing: string[] = [];
-    for (const uri of externalUrisOf(bytes)) {
-      const want = lower(baseName(uri));
-      const match = others.find((f) => lower(f.name) === want);
-      if (match) externals[uri] = new Uint8Array(await match.arrayBuffer());
-      else missing.push(baseName(uri));
-    }
-    if (missing.length > 0) {
-      throw new Error(`${model.name} keeps its geometry in ${missing.join(', ')}. Choose or drop ${missing.length > 1 ? 'those files' : 'that file'} together with the .gltf.`);
-    }
-  }
-  return { fileName: model.name, bytes, externals };
-}
+export type ChairFile = ModelFile;
 
 export class ChairDrop {
   readonly input: HTMLInputElement;
   private readonly zone: HTMLElement;
   private dragDepth = 0;
 
+  /**
+   * The whole window takes a dropped chair, except where `elsewhere(target)` says another drop zone
+   * (the avatar's) is under the pointer.
+   */
   constructor(root: HTMLElement, private readonly onFile: (file: ChairFile) => void,
-    private readonly onError: (fileName: string, message: string) => void) {
+    private readonly onError: (fileName: string, message: string) => void,
+    private readonly elsewhere: (target: EventTarget | null) => boolean = () => false) {
     root.classList.add('chair-drop');
-    const h = document.createElement('h2');
-    h.textContent = 'Your own chair';
+    const h = document.createElement('h3');
+    h.className = 'subheading';
+    h.textContent = 'Or your own chair';
     this.zone = document.createElement('div');
     this.zone.className = 'drop-zone';
     this.input = document.createElement('input');
@@ -99,11 +49,17 @@ export class ChairDrop {
       if (files.length) void this.accept(files);
     });
     // The whole window accepts a drop; the zone lights up while something is dragged over the page.
-    window.addEventListener('dragenter', (e) => { if (this.hasFiles(e)) { e.preventDefault(); this.dragDepth++; this.zone.classList.add('dragging'); } });
-    window.addEventListener('dragover', (e) => { if (this.hasFiles(e)) { e.preventDefault(); if (e.dataTransfer) e.dataTransfer.dropEffect = 'copy'; } });
+    window.addEventListener('dragenter', (e) => { if (this.hasFiles(e)) { e.preventDefault(); this.dragDepth++; this.zone.classList.toggle('dragging', !this.elsewhere(e.target)); } });
+    window.addEventListener('dragover', (e) => {
+      if (!this.hasFiles(e)) return;
+      e.preventDefault();
+      this.zone.classList.toggle('dragging', !this.elsewhere(e.target));
+      if (e.dataTransfer && !this.elsewhere(e.target)) e.dataTransfer.dropEffect = 'copy';
+    });
     window.addEventListener('dragleave', () => { if (--this.dragDepth <= 0) this.endDrag(); });
     window.addEventListener('drop', (e) => {
       if (!this.hasFiles(e)) return;
+      if (this.elsewhere(e.target)) { this.endDrag(); return; }
       e.preventDefault();
       this.endDrag();
       const files = [...(e.dataTransfer?.files ?? [])];
@@ -121,9 +77,9 @@ export class ChairDrop {
   }
 
   private async accept(files: File[]): Promise<void> {
-    const name = (files.find(isModel) ?? files[0]).name;
+    const name = (findModel(files, CHAIR_FILES) ?? files[0]).name;
     try {
-      this.onFile(await readChairFiles(files));
+      this.onFile(await readModelFiles(files, CHAIR_FILES));
     } catch (err) {
       this.onError(name, err instanceof Error ? err.message : String(err));
     }

@@ -51,6 +51,11 @@ export const CAMERA_FOV_DEG = 35;
 export const VIEW_AZIMUTH_DEG = 40;
 export const VIEW_ELEVATION_DEG = 22;
 
+/** The live body preview waits this long after the last keystroke before building. */
+export const BODY_DEBOUNCE_MS = 150;
+/** The MakeHuman body pack (made at setup by tools/build_body_pack.py), relative to the page. */
+export const BODY_PACK_URL = 'data/body-pack.bin';
+
 /** Largest file the app reads (the core refuses bigger ones anyway: LoadLimits.maxFileBytes). */
 export const MAX_FILE_BYTES = 512 * 1024 * 1024;
 

@@ -1,13 +1,36 @@
-// chairfit web app: shows the first demo chair straight away, lets the user pick another from the
-// catalogue or open a file of their own, and lists the measured design parameters.
+// chairfit web app. "Your body": a body built in the worker from the saved numbers (live, debounced) or
+// read from the user's own avatar file, shown in a small preview with its measurements. "The chair": the
+// first demo chair straight away, another from the catalogue or a file of the user's own, its measured
+// design parameters listed. The fit of the two comes later; it will use the same worker (CoreClient).
 import './styles.css';
-import type { ChairReport } from '../../wasm/js/chairfit.js';
+import calibration from '../../data/body-calibration.json';
+import type { AvatarReport, ChairReport } from '../../wasm/js/chairfit.js';
+import { AnthropometryTable } from './AnthropometryTable';
+import { AvatarDrop } from './AvatarDrop';
+import { BodyPanel } from './BodyPanel';
+import { BodyPreview } from './BodyPreview';
+import { BodyStore } from './BodyStore';
 import { CatalogueList, loadCatalogue, type CatalogueEntry } from './CatalogueList';
 import { ChairDrop, type ChairFile } from './ChairDrop';
 import { ChairViewer } from './ChairViewer';
-import { CLEAR_COLOUR } from './constants';
-import { CoreClient } from './CoreClient';
+import { BODY_DEBOUNCE_MS, BODY_PACK_URL, CLEAR_COLOUR } from './constants';
+import { CoreClient, isCancelled, type BodyResult } from './CoreClient';
+import { Debounce, LatestOnly } from './LatestOnly';
+import { MEASUREMENTS, bodyParamsOf, sameBody, type BodyProfile, type BodyValues } from './bodyProfile';
+import { avatarProblem, readableMessage, sentence } from './messages';
+import type { ModelFile } from './modelFiles';
 import { ParameterPanel } from './ParameterPanel';
+import { formatLength, formatMass, type UnitSystem } from './units';
+
+/** The body shown, for the e2e tests. */
+export interface BodyState {
+  /** the saved body's name, or the avatar's file name */
+  name: string;
+  source: AvatarReport['source'];
+  /** as measured on the body by the core */
+  stature_m: number;
+  mass_kg: number;
+}
 
 /** State the end-to-end tests read (tests/e2e/run.mjs). */
 export interface AppState {
@@ -27,13 +50,24 @@ export interface AppState {
   clearColour: string;
   /** WebGL renderer string, or "" without WebGL */
   gpu: string;
+  /** the body shown in the preview, null before the first */
+  body: BodyState | null;
+  /** true while a body is being built or read (or waits for the debounce) */
+  bodyBusy: boolean;
+  /** bodies shown so far (increases with every preview update) */
+  bodyUpdates: number;
+  /** error of the latest body action, null when it succeeded */
+  bodyError: string | null;
 }
 
 declare global {
   interface Window { __app: AppState }
 }
 
-const app: AppState = { ready: false, busy: false, report: null, chair: null, error: null, lastError: null, clearColour: CLEAR_COLOUR, gpu: '' };
+const app: AppState = {
+  ready: false, busy: false, report: null, chair: null, error: null, lastError: null, clearColour: CLEAR_COLOUR, gpu: '',
+  body: null, bodyBusy: false, bodyUpdates: 0, bodyError: null,
+};
 window.__app = app;
 
 function byId(id: string): HTMLElement {
@@ -42,16 +76,17 @@ function byId(id: string): HTMLElement {
   return e;
 }
 
-/** The core's message without its "chairfit chair: file.glb: " prefix, as a sentence. */
-function readableMessage(err: unknown, fileName: string): string {
-  let m = err instanceof Error ? err.message : String(err);
-  for (const prefix of [`chairfit chair: ${fileName}: `, 'chairfit chair: ', `${fileName}: `]) {
-    if (m.startsWith(prefix)) { m = m.slice(prefix.length); break; }
-  }
-  m = m.trim() || 'unknown error';
-  m = m.charAt(0).toUpperCase() + m.slice(1);
-  return /[.!?]$/.test(m) ? m : `${m}.`;
+/** Imperial where people measure in feet and pounds; metric everywhere else. */
+function localUnits(): UnitSystem {
+  const lang = (navigator.language || '').toLowerCase();
+  return /^en-(us|lr)$|^my\b/.test(lang) ? 'imperial' : 'metric';
 }
+
+const client = CoreClient.create();
+
+// ---------------------------------------------------------------------------------------------------
+// The chair
+// ---------------------------------------------------------------------------------------------------
 
 const panel = new ParameterPanel(byId('panel'));
 let viewer: ChairViewer | null = null;
@@ -64,7 +99,6 @@ try {
 }
 byId('reset-view').addEventListener('click', () => viewer?.resetView());
 
-const client = CoreClient.create();
 let sequence = 0;  // only the latest request may change what is shown
 
 function fail(title: string, message: string): void {
@@ -94,6 +128,7 @@ async function analyse(bytes: Uint8Array, fileName: string, externals: Record<st
     app.error = null;
   } catch (err) {
     if (mine !== sequence) return;
+    if (isCancelled(err)) return;
     fail(`Could not open ${fileName}`, readableMessage(err, fileName));
   } finally {
     if (mine === sequence) {
@@ -119,11 +154,200 @@ async function pickCatalogueChair(entry: CatalogueEntry): Promise<void> {
 }
 
 const catalogue = new CatalogueList(byId('catalogue'), (entry) => { void pickCatalogueChair(entry); });
+
+// ---------------------------------------------------------------------------------------------------
+// The body
+// ---------------------------------------------------------------------------------------------------
+
+const store = new BodyStore(undefined, localUnits());
+
+/** What the preview shows: the body from the numbers (with the values it was built from) or a file. */
+let shown: { kind: 'numbers'; values: BodyValues } | { kind: 'file'; fileName: string } | null = null;
+/** The body from a file replaces the numbers' body until the numbers are edited again. */
+let usingFile: { fileName: string; report: AvatarReport } | null = null;
+let lastResult: { result: BodyResult; name: string; given: Set<string> } | null = null;
+
+const bodyPanel = new BodyPanel(byId('body'), store, {
+  onValues: (values, profile, immediate) => requestBody(values, profile, immediate),
+  onInvalid: () => { debounce.cancel(); updateBusy(); },
+  onUnits: () => { if (lastResult) anthropometry.show(lastResult.result.report, store.units, lastResult.given); updateCaption(); },
+  onUseNumbers: () => {
+    usingFile = null;
+    bodyPanel.showAvatarInUse(null);
+    requestBody(store.selected, store.selected, true);
+  },
+});
+const anthropometry = new AnthropometryTable(bodyPanel.anthropometryHost);
+let preview: BodyPreview | null = null;
+try {
+  preview = new BodyPreview(bodyPanel.previewHost);
+} catch {
+  bodyPanel.previewHost.textContent = 'The preview needs WebGL. The measurements below still work.';
+  bodyPanel.previewHost.classList.add('no-webgl');
+}
+
+// The body data (the MakeHuman pack and the ANSUR calibration) goes to the worker once; builds wait for it.
+const bodyDataSent: Promise<void> = fetch(BODY_PACK_URL)
+  .then((res) => {
+    if (!res.ok) throw new Error(`HTTP ${res.status}`);
+    return res.arrayBuffer();
+  })
+  .then((buffer) => {
+    client.loadBodyData(new Uint8Array(buffer), calibration).catch((err: unknown) => {
+      bodyFailed(`The body model did not load: ${readableMessage(err, '')}`);
+    });
+  });
+bodyDataSent.catch((err: unknown) => {
+  bodyFailed(`The body model's data (${BODY_PACK_URL}) did not load (${err instanceof Error ? err.message : String(err)}). Run "npm run setup" to make it.`);
+});
+
+interface BuildRequest { values: BodyValues; profile: BodyProfile }
+const builds = new LatestOnly<BuildRequest, BodyResult>(async ({ values }) => {
+  await bodyDataSent;
+  return client.buildBody(bodyParamsOf(values));
+});
+const debounce = new Debounce<BuildRequest>(BODY_DEBOUNCE_MS, (r) => { void build(r); });
+let latestRequest: BuildRequest | null = null;
+
+function requestBody(values: BodyValues, profile: BodyProfile, immediate: boolean): void {
+  if (usingFile) {
+    // Editing the numbers means: use them again.
+    usingFile = null;
+    bodyPanel.showAvatarInUse(null);
+  }
+  const req = { values: { ...values, measurements: { ...values.measurements } }, profile: { ...profile } };
+  latestRequest = req;
+  if (shown?.kind === 'numbers' && sameBody(shown.values, values) && !builds.busy) {
+    // Nothing to build (a rename, or typing back the same number): the names may have changed.
+    debounce.cancel();
+    if (lastResult) lastResult.name = profile.name;
+    updateCaption();
+    updateBusy();
+    return;
+  }
+  if (immediate) { debounce.cancel(); void build(req); }
+  else debounce.push(req);
+  updateBusy();
+}
+
+async function build(req: BuildRequest): Promise<void> {
+  updateBusy(true);
+  try {
+    const outcome = await builds.run(req);
+    if (outcome.status === 'superseded' || usingFile) return;
+    const given = new Set(MEASUREMENTS.filter((m) => req.values.measurements[m.key] !== undefined).map((m) => m.reportKey));
+    await showBody(outcome.result, req.profile.name, given);
+    shown = { kind: 'numbers', values: req.values };
+    bodyPanel.setNote('');
+  } catch (err) {
+    if (isCancelled(err)) {
+      // The worker was restarted for something else (a cancelled fit): build the latest body again.
+      if (req === latestRequest && !usingFile) void build(req);
+      return;
+    }
+    if (req !== latestRequest) return;
+    bodyFailed(`This body could not be made: ${readableMessage(err, '')}${lastResult ? ' The preview shows the last body made.' : ''}`);
+  } finally {
+    updateBusy();
+  }
+}
+
+function bodyFailed(message: string): void {
+  bodyPanel.setNote(message, true);
+  app.bodyError = message;
+  app.lastError = message;
+  updateBusy();
+}
+
+async function showBody(result: BodyResult, name: string, given: Set<string>): Promise<void> {
+  if (preview) await preview.show(result.glb, describeBody(result.report, name));
+  lastResult = { result, name, given };
+  anthropometry.show(result.report, store.units, given);
+  const a = result.report.anthropometry;
+  app.body = { name, source: result.report.source, stature_m: Number(a.stature_m), mass_kg: Number(a.mass_kg) };
+  app.bodyUpdates++;
+  app.bodyError = null;
+  updateCaption();
+}
+
+function describeBody(report: AvatarReport, name: string): string {
+  const a = report.anthropometry;
+  return `${name}: ${formatLength(Number(a.stature_m), store.units)}, ${formatMass(Number(a.mass_kg), store.units)}.`;
+}
+
+function updateCaption(): void {
+  if (!lastResult) { bodyPanel.setCaption(''); return; }
+  const a = lastResult.result.report.anthropometry;
+  bodyPanel.setCaption(`${lastResult.name} · ${formatLength(Number(a.stature_m), store.units)} · ${formatMass(Number(a.mass_kg), store.units)}`);
+}
+
+function updateBusy(force = false): void {
+  const busy = force || builds.busy || debounce.pending || importing;
+  app.bodyBusy = busy;
+  bodyPanel.setBusy(busy);
+}
+
+// --- your own avatar ---
+
+let importing = false;
+let importSequence = 0;
+const avatarDrop = new AvatarDrop(bodyPanel.avatarHost, (file, stature) => { void importAvatar(file, stature); },
+  (fileName, message) => avatarFailed(`Could not use ${fileName}`, sentence(message)),
+  () => store.units);
+
+function avatarFailed(title: string, detail: string): void {
+  const kept = lastResult ? ' The body shown before is still used.' : '';
+  avatarDrop.showError(title, `${detail}${kept}`);
+  app.bodyError = `${title}: ${detail}`;
+  app.lastError = app.bodyError;
+}
+
+async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
+  const mine = ++importSequence;
+  importing = true;
+  updateBusy();
+  avatarDrop.clearError();
+  avatarDrop.setStatus(`Reading ${file.fileName}…`);
+  try {
+    const result = await client.importAvatar(file.bytes, file.fileName, file.externals, stature_m, {
+      onProgress: (p) => { if (mine === importSequence) avatarDrop.setStatus(p.message); },
+    });
+    if (mine !== importSequence) return;
+    await showBody(result, file.fileName, new Set());
+    usingFile = { fileName: file.fileName, report: result.report };
+    shown = { kind: 'file', fileName: file.fileName };
+    debounce.cancel();
+    builds.clear();
+    const kind = result.report.source === 'rigged' ? 'rigged avatar' : 'scan';
+    bodyPanel.showAvatarInUse(`Using your ${kind} ${file.fileName} for this visit; your saved bodies are kept.`);
+    bodyPanel.setNote('');
+  } catch (err) {
+    if (mine !== importSequence || isCancelled(err)) return;
+    const problem = avatarProblem(err, file.fileName);
+    if (problem.needsStature) {
+      avatarDrop.askStature(problem.detail, store.selected.stature_m);
+      app.bodyError = problem.detail;
+    } else {
+      avatarFailed(problem.title, problem.detail);
+    }
+  } finally {
+    if (mine === importSequence) {
+      importing = false;
+      avatarDrop.setStatus('');
+      updateBusy();
+    }
+  }
+}
+
 new ChairDrop(byId('drop'),
   (file: ChairFile) => { void analyse(file.bytes, file.fileName, file.externals, file.fileName, null); },
-  (fileName, message) => fail(`Could not open ${fileName}`, message.endsWith('.') ? message : `${message}.`));
+  (fileName, message) => fail(`Could not open ${fileName}`, message.endsWith('.') ? message : `${message}.`),
+  (target) => avatarDrop.contains(target));
+
+// ---------------------------------------------------------------------------------------------------
 
 async function start(): Promise<void> {
+  bodyPanel.announce();  // the saved body: built once the worker has the body data
   try {
     const entries = await loadCatalogue();
     catalogue.setEntries(entries);

@@ -1,0 +1,54 @@
+// The core's error messages as sentences for the page: the component prefix dropped, a capital and a full
+// stop, and for avatar files a plain explanation of the usual problems and what to do.
+
+/** `err`'s message without the core's "chairfit <component>: <file>: " prefix, as a sentence. */
+export function readableMessage(err: unknown, fileName: string): string {
+  let m = err instanceof Error ? err.message : String(err);
+  const prefixes = ['chair', 'avatar', 'body', 'generator'].flatMap((c) => [`chairfit ${c}: ${fileName}: `, `chairfit ${c}: `]);
+  for (const prefix of [...prefixes, `${fileName}: `]) {
+    if (fileName === '' && prefix.includes(': : ')) continue;
+    if (m.startsWith(prefix)) { m = m.slice(prefix.length); break; }
+  }
+  return sentence(m);
+}
+
+export function sentence(text: string): string {
+  let m = text.trim() || 'unknown error';
+  m = m.charAt(0).toUpperCase() + m.slice(1);
+  return /[.!?]$/.test(m) ? m : `${m}.`;
+}
+
+export interface AvatarProblem {
+  /** one line: "broken.glb is not a file chairfit can read" */
+  title: string;
+  /** what is wrong and what to do */
+  detail: string;
+  /** the file is fine but chairfit needs the person's height to scale it */
+  needsStature: boolean;
+}
+
+/** Explains why an avatar file was refused (the message of importAvatar's error). */
+export function avatarProblem(err: unknown, fileName: string): AvatarProblem {
+  const core = readableMessage(err, fileName);
+  const m = core.toLowerCase();
+  const ext = (fileName.split('.').pop() ?? '').toLowerCase();
+  const make = (title: string, detail: string, needsStature = false): AvatarProblem => ({ title, detail, needsStature });
+  if (/normalised to height 1/.test(m)) {
+    return make(`${fileName} needs your height`, 'This scan is scaled to a height of 1, so chairfit cannot tell how tall the person is. Enter the height of the person in the scan.', true);
+  }
+  if (/cannot tell the units/.test(m) || /give stature/.test(m)) {
+    return make(`${fileName} needs your height`, 'chairfit cannot tell which units this scan is in. Enter the height of the person in the scan to scale it.', true);
+  }
+  // A file that is no glTF is read as OBJ text, so junk named .glb or .ply gets the OBJ reader's complaint.
+  if (/^obj: no vertices/.test(m) && ext !== 'obj') {
+    return make(`${fileName} is not a file chairfit can read`, `It is not a GLB, glTF, OBJ or PLY file, or it is damaged. Export the avatar again as GLB (or OBJ or PLY) and try once more.`);
+  }
+  if (/two people/.test(m)) return make(`${fileName} holds more than one person`, 'Use a file with one person in it.');
+  if (/lying down/.test(m)) return make(`The person in ${fileName} is lying down`, 'Use a file of a person standing (T, A or arms-down pose).');
+  if (/standing person|humanoid|no two legs|legs/.test(m)) {
+    return make(`${fileName} does not look like a person standing`, `${core} chairfit needs one person standing upright, such as a rigged avatar or a body scan (not a chair or another object).`);
+  }
+  if (/no triangles|no vertices|too few triangles/.test(m)) return make(`${fileName} has no usable surface`, `${core} Use a file with the body's triangles (a mesh, not points or lines).`);
+  if (/too large|more than \d+/.test(m)) return make(`${fileName} is too large`, `${core} Simplify the mesh (fewer triangles) and try again.`);
+  return make(`Could not read ${fileName}`, core);
+}
