@@ -2,9 +2,11 @@
 //   npx vite build --config vite.config.js && node tests/e2e/run.mjs
 // Builds dist/ itself only when it is missing. Serves it with vite's preview() on 127.0.0.1:4173 (or uses
 // E2E_URL), loads the page, and checks: the demo chair is analysed and drawn with its parts coloured, the
-// parameters are listed, a second catalogue chair replaces it, a malformed file shows a readable error
-// while the previous chair stays, a .gltf opens with its .bin (and says so when the .bin is missing),
-// the page fits 375 px, no console errors, no request outside the origin.
+// parameters are listed, the catalogue shows its thumbnails, "Your body" (tests/e2e/body.mjs: a body made
+// and drawn, units, typing a height, validation, saved bodies, a reload, a malformed avatar dropped, a
+// normalised scan, keyboard and labels, contrast), a second catalogue chair replaces the first, a malformed
+// file shows a readable error while the previous chair stays, a .gltf opens with its .bin (and says so when
+// the .bin is missing), the page fits 375 px, no console errors, no request outside the origin.
 // Screenshots go to tests/e2e/out/. Prints one line per check and "N passed, N failed"; exit 1 on failure.
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -15,7 +17,7 @@ import { randomBytes } from 'node:crypto';
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
 const CONFIG = join(ROOT, 'vite.config.js');
-const HARD_TIMEOUT_MS = 120_000;
+const HARD_TIMEOUT_MS = 240_000;
 process.chdir(ROOT);  // vite.config.js uses paths relative to the repository root
 
 const t0 = Date.now();
@@ -35,9 +37,12 @@ const guard = setTimeout(() => {
 }, HARD_TIMEOUT_MS);
 
 const { build, preview } = await import('vite');
+const { bodyChecks, narrowBodyChecks } = await import('./body.mjs');
 const { chromium } = await import('playwright-core');
 
 let server = null;
+/** seconds, reported (not asserted): page load to the first chair drawn, typing to the body updated */
+const timings = {};
 let context = null;
 const profile = mkdtempSync(join(tmpdir(), 'chairfit-e2e-'));
 
@@ -128,6 +133,7 @@ try {
   const tLoad = Date.now();
   await page.goto(url, { waitUntil: 'load' });
   await page.waitForFunction(() => window.__app && window.__app.ready, null, { timeout: 45_000 });
+  timings.firstChair_s = Number(secs(tLoad));
   const first = await page.evaluate(() => ({ error: window.__app.error, chair: window.__app.chair, seats: window.__app.report?.seats?.length ?? 0, gpu: window.__app.gpu }));
   check('demo chair analysed on load', first.error === null && first.seats >= 1,
     `${first.chair}, ${first.seats} seat(s), ready after ${secs(tLoad)} s${first.error ? `, error: ${first.error}` : ''}`);
@@ -149,6 +155,12 @@ try {
   const firstPanel = await panelText(page);
   check('panel shows labelsFrom and seat count', /Seats\s+\d+/.test(firstPanel) && /Parts recognised from/.test(firstPanel), firstTitle);
   await page.screenshot({ path: join(OUT, 'desktop-1280x800.png') });
+
+  const thumbs = await page.evaluate(() => [...document.querySelectorAll('img.catalogue-thumb')].map((i) => ({ ok: i.complete && i.naturalWidth > 0, src: i.getAttribute('src') })));
+  check('catalogue chairs have their thumbnails', thumbs.length >= 2 && thumbs.every((t) => t.ok), `${thumbs.filter((t) => t.ok).length} of ${thumbs.length} loaded`);
+
+  // --- 1b. your body --------------------------------------------------------------------------------
+  await bodyChecks({ page, check, OUT, url, timings });
 
   // --- 2. a second catalogue chair ------------------------------------------------------------------
   const buttons = page.locator('.catalogue-button');
@@ -176,7 +188,7 @@ try {
   // --- 3. a malformed file --------------------------------------------------------------------------
   const chairBefore = await page.evaluate(() => window.__app.chair);
   await page.setInputFiles('#chair-file', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: randomBytes(100) });
-  const errorBox = page.locator('.error-box');
+  const errorBox = page.locator('#panel .error-box');
   await errorBox.waitFor({ state: 'visible', timeout: 15_000 }).catch(() => {});
   const errText = (await errorBox.isVisible()) ? (await errorBox.innerText()).trim() : '';
   check('malformed file shows a readable error', errText.includes('broken.glb') && errText.length > 30 && !/undefined|\[object|NaN/.test(errText),
@@ -215,9 +227,10 @@ try {
   }
 
   // --- 5. narrow screen -----------------------------------------------------------------------------
-  if (await page.locator('.error-close').isVisible()) await page.locator('.error-close').click({ timeout: 2_000 });
+  if (await page.locator('#panel .error-close').isVisible()) await page.locator('#panel .error-close').click({ timeout: 2_000 });
   await page.setViewportSize({ width: 375, height: 740 });
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await narrowBodyChecks({ page, check, OUT });
   const overflow = await page.evaluate(() => document.documentElement.scrollWidth);
   check('page fits 375 px without sideways scrolling', overflow <= 375, `scrollWidth ${overflow}`);
   const s4 = await canvasStats(page);
@@ -229,7 +242,8 @@ try {
   check('no console errors', consoleErrors.length === 0, consoleErrors.slice(0, 5).join(' | '));
   check('no request outside the page origin', foreign.length === 0, foreign.slice(0, 5).join(' | '));
   check('no failed requests', badResponses.length === 0, badResponses.slice(0, 5).join(' | '));
-  writeFileSync(join(OUT, 'log.json'), JSON.stringify({ url, consoleErrors, foreign, badResponses, seconds: Number(secs()) }, null, 2));
+  writeFileSync(join(OUT, 'log.json'), JSON.stringify({ url, consoleErrors, foreign, badResponses, timings, seconds: Number(secs()) }, null, 2));
+  console.log(`timings: ${JSON.stringify(timings)}`);
 } catch (err) {
   check('e2e run completed', false, err instanceof Error ? err.stack ?? err.message : String(err));
 } finally {

@@ -21,10 +21,14 @@ describe('avatarProblem', () => {
     }
   });
   it('says that junk named .glb is not a readable file, not "OBJ: no vertices"', () => {
-    const p = avatarProblem(err('broken.glb', 'OBJ: no vertices'), 'broken.glb');
-    expect(p.title).toBe('broken.glb is not a file chairfit can read');
-    expect(p.detail).not.toMatch(/OBJ: no vertices/);
-    expect(p.needsStature).toBe(false);
+    for (const m of ['OBJ: no vertices', 'OBJ: binary data, not an OBJ text file', 'OBJ: bad coordinate "\u0001" (line 1)']) {
+      const p = avatarProblem(err('broken.glb', m), 'broken.glb');
+      expect(p.title).toBe('broken.glb is not a file chairfit can read');
+      expect(p.detail).not.toMatch(/OBJ:/);
+      expect(p.needsStature).toBe(false);
+    }
+    // Named .obj, the OBJ reader's words are the right ones.
+    expect(avatarProblem(err('b.obj', 'OBJ: binary data, not an OBJ text file'), 'b.obj').detail).toMatch(/not an OBJ text file/);
   });
   it('explains a chair, two people, a person lying down, and passes other messages on', () => {
     expect(avatarProblem(err('c.glb', 'this does not look like a standing person (no two legs below and one head above)'), 'c.glb').detail).toMatch(/not a chair/);

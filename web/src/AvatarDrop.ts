@@ -125,6 +125,7 @@ export class AvatarDrop {
     close.addEventListener('click', () => this.clearError());
     this.errorBox.appendChild(close);
     this.errorBox.hidden = false;
+    this.errorBox.scrollIntoView({ block: 'nearest' });
   }
 
   clearError(): void {
@@ -144,6 +145,7 @@ export class AvatarDrop {
     this.promptIn.value = trimNumber(inches);
     this.promptError.hidden = true;
     this.prompt.hidden = false;
+    this.prompt.scrollIntoView({ block: 'nearest' });
     (units === 'metric' ? this.promptCm : this.promptFt).focus();
   }
 

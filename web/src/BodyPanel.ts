@@ -76,6 +76,8 @@ export class BodyPanel {
   private readonly measurementFields = new Map<MeasurementKey, Field>();
   private readonly details: HTMLDetailsElement;
   private readonly formNote: HTMLElement;
+  /** the text loadValues put in the fields: a field still showing it keeps its stored value exactly */
+  private displayed: BodyForm | null = null;
 
   constructor(root: HTMLElement, private readonly store: BodyStore, private readonly handlers: BodyPanelHandlers) {
     root.classList.add('body-panel');
@@ -184,7 +186,7 @@ export class BodyPanel {
     this.avatarHost = el('section', 'avatar-host');
 
     root.append(heading, this.profileBar, this.renameBar, this.deleteBar, this.storageNote, this.avatarBanner, main,
-      this.formNote, this.details, this.anthropometryHost, this.avatarHost);
+      this.formNote, this.details, this.avatarHost, this.anthropometryHost);
 
     // --- behaviour ---
     this.select.addEventListener('change', () => {
@@ -215,12 +217,15 @@ export class BodyPanel {
     for (const u of ['metric', 'imperial'] as const) {
       this.unitRadios[u].addEventListener('change', () => {
         if (!this.unitRadios[u].checked) return;
-        // Show what is stored in the new units; a field with an error keeps nothing to convert.
-        const reading = this.read();
+        // The stored values (valid input is stored as it is typed) in the new units: converting the text
+        // instead would round the body a little at every toggle. A field with an error shows the last
+        // valid value again.
         this.store.units = u;
-        this.loadValues(reading.values ?? this.store.selected);
+        this.loadValues(this.store.selected);
+        this.showErrors({});
+        this.setNote('');
         this.handlers.onUnits(u);
-        this.validate(true);
+        this.handlers.onValues(this.store.selected, this.store.selected, true);
       });
     }
     for (const s of ['female', 'male'] as const) this.sexRadios[s].addEventListener('change', () => this.validate(true));
@@ -293,8 +298,27 @@ export class BodyPanel {
     this.emit(true);
   }
 
+  /**
+   * Reads the form. A field whose text is still what loadValues wrote keeps the stored value (5 ft 5 in
+   * shown for 1.650 m must not become 1.651 m because the weight was edited).
+   */
   private read(): ReturnType<typeof readBodyForm> {
-    return readBodyForm(this.formText(), this.store.units);
+    const text = this.formText();
+    const reading = readBodyForm(text, this.store.units);
+    const d = this.displayed, s = this.store.selected;
+    if (reading.values && d) {
+      const v = reading.values;
+      if (JSON.stringify(text.height) === JSON.stringify(d.height)) v.stature_m = s.stature_m;
+      if (text.weight === d.weight) v.mass_kg = s.mass_kg;
+      if (text.age === d.age) v.age_years = s.age_years;
+      for (const m of MEASUREMENTS) {
+        const given = s.measurements[m.key];
+        if (given !== undefined && v.measurements[m.key] !== undefined && (text.measurements[m.key] ?? '') === (d.measurements[m.key] ?? '')) {
+          v.measurements[m.key] = given;
+        }
+      }
+    }
+    return reading;
   }
 
   private formText(): BodyForm {
@@ -334,6 +358,7 @@ export class BodyPanel {
       f.unit![0].textContent = units === 'metric' ? 'cm' : 'in';
     }
     if (Object.keys(values.measurements).length > 0) this.details.open = true;
+    this.displayed = this.formText();
   }
 
   private showErrors(errors: Partial<Record<FieldKey, string>>): void {

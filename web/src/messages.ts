@@ -39,9 +39,10 @@ export function avatarProblem(err: unknown, fileName: string): AvatarProblem {
   if (/cannot tell the units/.test(m) || /give stature/.test(m)) {
     return make(`${fileName} needs your height`, 'chairfit cannot tell which units this scan is in. Enter the height of the person in the scan to scale it.', true);
   }
-  // A file that is no glTF is read as OBJ text, so junk named .glb or .ply gets the OBJ reader's complaint.
-  if (/^obj: no vertices/.test(m) && ext !== 'obj') {
-    return make(`${fileName} is not a file chairfit can read`, `It is not a GLB, glTF, OBJ or PLY file, or it is damaged. Export the avatar again as GLB (or OBJ or PLY) and try once more.`);
+  // A file that does not start like glTF or PLY is read as OBJ text, so junk named .glb or .ply gets the
+  // OBJ reader's complaint: say what the file is not, rather than quote it.
+  if (/^obj: /.test(m) && ext !== 'obj') {
+    return make(`${fileName} is not a file chairfit can read`, `It does not start like a GLB, glTF, OBJ or PLY file: it may be damaged or have the wrong extension. Export the avatar again (GLB, OBJ or PLY) and try once more.`);
   }
   if (/two people/.test(m)) return make(`${fileName} holds more than one person`, 'Use a file with one person in it.');
   if (/lying down/.test(m)) return make(`The person in ${fileName} is lying down`, 'Use a file of a person standing (T, A or arms-down pose).');
