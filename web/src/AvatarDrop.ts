@@ -189,6 +189,7 @@ export class AvatarDrop {
   private async accept(files: File[], stature_m: number): Promise<void> {
     this.lastFiles = files;
     this.prompt.hidden = true;
+    this.setStatus('');
     const name = (findModel(files, AVATAR_FILES) ?? files[0]).name;
     try {
       this.onFile(await readModelFiles(files, AVATAR_FILES), stature_m);

@@ -260,6 +260,11 @@ export class BodyPanel {
     this.formNote.classList.toggle('error', error);
   }
 
+  /** Scrolls the preview (and the banner above it) into sight, e.g. after an avatar file was read below. */
+  revealPreview(): void {
+    (this.avatarBanner.hidden ? this.previewHost : this.avatarBanner).scrollIntoView({ block: 'nearest' });
+  }
+
   /** Marks the preview as updating (a build in flight). */
   setBusy(busy: boolean): void {
     this.previewHost.parentElement?.classList.toggle('busy', busy);

@@ -174,6 +174,8 @@ const bodyPanel = new BodyPanel(byId('body'), store, {
   onUseNumbers: () => {
     usingFile = null;
     bodyPanel.showAvatarInUse(null);
+    avatarDrop.setStatus('');
+    shown = null;  // the numbers' body is built again, even when it is the one shown before the file
     requestBody(store.selected, store.selected, true);
   },
 });
@@ -214,6 +216,7 @@ function requestBody(values: BodyValues, profile: BodyProfile, immediate: boolea
     // Editing the numbers means: use them again.
     usingFile = null;
     bodyPanel.showAvatarInUse(null);
+    avatarDrop.setStatus('');
   }
   const req = { values: { ...values, measurements: { ...values.measurements } }, profile: { ...profile } };
   latestRequest = req;
@@ -304,6 +307,7 @@ function avatarFailed(title: string, detail: string): void {
 
 async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
   const mine = ++importSequence;
+  let done = '';
   importing = true;
   updateBusy();
   avatarDrop.clearError();
@@ -321,6 +325,8 @@ async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
     const kind = result.report.source === 'rigged' ? 'rigged avatar' : 'scan';
     bodyPanel.showAvatarInUse(`Using your ${kind} ${file.fileName} for this visit; your saved bodies are kept.`);
     bodyPanel.setNote('');
+    done = `Read ${file.fileName}: a ${kind}, ${formatLength(Number(result.report.anthropometry.stature_m), store.units)} tall. It is shown above.`;
+    bodyPanel.revealPreview();
   } catch (err) {
     if (mine !== importSequence || isCancelled(err)) return;
     const problem = avatarProblem(err, file.fileName);
@@ -333,7 +339,7 @@ async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
   } finally {
     if (mine === importSequence) {
       importing = false;
-      avatarDrop.setStatus('');
+      avatarDrop.setStatus(done);
       updateBusy();
     }
   }
