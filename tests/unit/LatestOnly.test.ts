@@ -1,6 +1,7 @@
-// LatestOnly: one run at a time, the newest waiting value replaces older ones; Debounce.
+// LatestOnly: one run at a time, the newest waiting value replaces older ones; and Debounce (Debounce.ts).
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { Debounce, LatestOnly } from '../../web/src/LatestOnly';
+import { Debounce } from '../../web/src/Debounce';
+import { LatestOnly } from '../../web/src/LatestOnly';
 
 function deferred<T>() {
   let resolve!: (v: T) => void, reject!: (e: unknown) => void;
