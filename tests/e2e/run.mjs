@@ -249,8 +249,8 @@ try {
     const wasm = requested.filter((u) => /draco_decoder_gltf[\w-]*\.wasm(\?|$)/.test(u));
     check('the Draco decoder wasm comes from the page origin', wasm.length >= 1 && wasm.every((u) => new URL(u).origin === origin), wasm.join(' | '));
     await page.setInputFiles('#chair-file', { name: 'corrupt-draco.glb', mimeType: 'model/gltf-binary', buffer: corrupt });
-    await page.waitForFunction(() => document.querySelector('.error-box')?.textContent?.includes('corrupt-draco.glb'), null, { timeout: 15_000 }).catch(() => {});
-    const bad = await page.evaluate(() => ({ box: document.querySelector('.error-box')?.textContent ?? '', chair: window.__app.chair }));
+    await page.waitForFunction(() => document.querySelector('#panel .error-box')?.textContent?.includes('corrupt-draco.glb'), null, { timeout: 15_000 }).catch(() => {});
+    const bad = await page.evaluate(() => ({ box: document.querySelector('#panel .error-box')?.textContent ?? '', chair: window.__app.chair }));
     check('a corrupt Draco file shows a readable error and keeps the chair',
       bad.box.includes('corrupt-draco.glb') && /Draco.*corrupt/.test(bad.box) && bad.chair === 'stool-meshopt.glb', JSON.stringify(bad.box.replace(/\s+/g, ' ')));
     await page.screenshot({ path: join(OUT, 'desktop-draco-error.png') });
