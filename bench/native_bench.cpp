@@ -3,6 +3,9 @@
 //   chairfit_native chair <file> [--json]        analyse and print the report
 //   chairfit_native bench-chair <file> <runs>    JSON line: median ms of load + segment + measure
 //   chairfit_native body <pack> <female|male> <stature_m> <mass_kg>   build, pose seated, measure
+//   chairfit_native bvh [runs]                   JSON lines: median ms of the BVH build over a generated
+//                                                ~40k-triangle office chair, and of 13,000 closest-point
+//                                                queries within 5 cm of its surface
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -10,12 +13,15 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "chairfit/anthropometry.h"
 #include "chairfit/body_model.h"
+#include "chairfit/bvh.h"
 #include "chairfit/chair_analysis.h"
+#include "chairfit/chair_generator.h"
 
 using namespace chairfit;
 
@@ -65,9 +71,96 @@ static int bodyCommand(const std::string& packPath, const std::string& sex, floa
   return 0;
 }
 
+static double medianOf(std::vector<double> xs) {
+  std::sort(xs.begin(), xs.end());
+  return xs[xs.size() / 2];
+}
+
+// Median ms of `runs` calls of fn after two warm-up calls.
+template <typename Fn>
+static double medianMs(int runs, Fn&& fn) {
+  std::vector<double> ms;
+  for (int i = 0; i < runs + 2; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    const auto t1 = std::chrono::steady_clock::now();
+    if (i >= 2) ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+  }
+  return medianOf(ms);
+}
+
+// The BVH over the chair-analysis benchmark's office chair (~40k triangles), and the fit's query
+// pattern: points near the chair, here area-weighted random surface points moved by up to 5 cm
+// (uniform in the ball), in random order, fixed seed. Also the seat/back/arm subset the sitting-pose
+// fit queries, as its own BVH and as a masked query with a 5 cm cut-off.
+static int bvhCommand(int runs) {
+  ChairDesign design = defaultDesign(ChairKind::Office);
+  GeneratedChair chair;
+  for (int tenths = 10; tenths <= 80; ++tenths) {  // as bench/run.mjs's chair-analysis mesh
+    design.detail = tenths / 10.0f;
+    Status s = generateChair(design, &chair);
+    if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
+    if (chair.mesh.mesh.triangleCount() >= 40000) break;
+  }
+  const TriangleMesh& mesh = chair.mesh.mesh;
+
+  size_t nodes = 0;
+  int depth = 0;
+  const double buildMs = medianMs(runs, [&] {
+    const TriangleBvh bvh(mesh);
+    nodes = bvh.nodeCount();
+    depth = bvh.depth();
+  });
+
+  constexpr int kQueries = 13000;
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<double> cumulativeArea;
+  double area = 0;
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) cumulativeArea.push_back(area += mesh.triangleArea(t));
+  std::vector<glm::vec3> queries;
+  while (queries.size() < kQueries) {
+    const size_t t = std::lower_bound(cumulativeArea.begin(), cumulativeArea.end(), unit(rng) * area) - cumulativeArea.begin();
+    float u = float(unit(rng)), v = float(unit(rng));
+    if (u + v > 1) { u = 1 - u; v = 1 - v; }
+    const glm::vec3 a = mesh.vertex(t, 0);
+    const glm::vec3 onSurface = a + u * (mesh.vertex(t, 1) - a) + v * (mesh.vertex(t, 2) - a);
+    glm::vec3 offset;
+    do offset = glm::vec3(unit(rng), unit(rng), unit(rng)) * 2.0f - 1.0f; while (glm::dot(offset, offset) > 1);
+    queries.push_back(onSurface + 0.05f * offset);
+  }
+  std::vector<uint8_t> contact(mesh.triangleCount());
+  for (size_t t = 0; t < contact.size(); ++t) {
+    const Part part = chair.mesh.triangleParts[t];
+    contact[t] = part == Part::Seat || part == Part::Back || part == Part::Arm;
+  }
+
+  const TriangleBvh bvh(mesh), contactBvh(mesh, contact);
+  volatile double checksum = 0;  // keeps the queries from being optimised away
+  const double queryMs = medianMs(runs, [&] {
+    for (const glm::vec3& q : queries) checksum += bvh.closestPoint(q).distance;
+  });
+  const double subsetMs = medianMs(runs, [&] {
+    for (const glm::vec3& q : queries) checksum += contactBvh.closestPoint(q).distance;
+  });
+  const double maskedMs = medianMs(runs, [&] {
+    for (const glm::vec3& q : queries) checksum += bvh.closestPoint(q, 0.05f, &contact).distance;
+  });
+  std::printf("{\"name\":\"bvh-build\",\"runtime\":\"native\",\"triangles\":%zu,\"nodes\":%zu,\"depth\":%d,"
+              "\"median_ms\":%.3f,\"runs\":%d}\n",
+              mesh.triangleCount(), nodes, depth, buildMs, runs);
+  const double us = 1000.0 / kQueries;
+  std::printf("{\"name\":\"bvh-closest-point\",\"runtime\":\"native\",\"triangles\":%zu,\"queries\":%d,"
+              "\"within_m\":0.05,\"median_ms\":%.3f,\"per_query_us\":%.3f,\"contact_subset_per_query_us\":%.3f,"
+              "\"contact_masked_5cm_per_query_us\":%.3f,\"runs\":%d}\n",
+              mesh.triangleCount(), kQueries, queryMs, queryMs * us, subsetMs * us, maskedMs * us, runs);
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc >= 2 && std::string(argv[1]) == "bvh") return bvhCommand(argc > 2 ? std::max(1, std::atoi(argv[2])) : 15);
   if (argc < 3) {
-    std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs>\n");
+    std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh [runs]\n");
     return 2;
   }
   const std::string cmd = argv[1], path = argv[2];

@@ -56,6 +56,18 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
 }
 
+// The BVH under the fit's contact queries: build over the same ~40k-triangle office chair (generated
+// natively) and 13,000 closest-point queries at points within 5 cm of its surface, with the
+// seat/back/arm subset as its own tree and as a masked query. Native only: the BVH has no binding yet.
+{
+  const native = ensureNative();
+  if (native) {
+    const r = spawnSync(native, ['bvh', String(RUNS)], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`chairfit_native bvh failed: ${r.stderr}`);
+    for (const line of r.stdout.trim().split('\n')) emit(JSON.parse(line));
+  }
+}
+
 // A body from four numbers (issue #3): the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).
 {
