@@ -1,0 +1,153 @@
+// The ergonomic rating (issue #5; Mao et al. 2021 Sec 5.4, eq. 7): the checklist, the normalised terms and
+// verdict, a chair sized for a body against a body 30 cm shorter, and Kendall's tau.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "chairfit/body_calibration.h"
+#include "chairfit/chair_analysis.h"
+#include "chairfit/chair_generator.h"
+#include "chairfit/ergonomic_rating.h"
+#include "chairfit/glb_writer.h"
+#include "chairfit/sitting_pose.h"
+#include "support/files.h"
+
+using namespace chairfit;
+using namespace chairfit::testing;
+
+namespace {
+
+struct Data {
+  BodyPack pack;
+  BodyCalibration cal;
+  bool ok = false;
+};
+Data& data() {
+  static Data d = [] {
+    Data x;
+    std::vector<uint8_t> bytes;
+    if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
+    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
+    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
+    const auto j = nlohmann::json::parse(jf, nullptr, false);
+    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
+    return x;
+  }();
+  return d;
+}
+
+Avatar bodyOf(Sex sex, float stature, float mass) {
+  BodyParams p;
+  p.sex = sex;
+  p.stature_m = stature;
+  p.mass_kg = mass;
+  Avatar a;
+  EXPECT_TRUE(buildCalibratedBody(data().pack, data().cal, p, &a).ok());
+  return a;
+}
+
+ChairAnalysis chairOf(const ChairDesign& design) {
+  GeneratedChair chair;
+  const Status g = generateChair(design, &chair);
+  EXPECT_TRUE(g.ok()) << g.message;
+  std::vector<uint8_t> glb;
+  EXPECT_TRUE(writeChairGlb(chair, GlbWriteOptions{}, &glb).ok());
+  ChairAnalysis a;
+  EXPECT_TRUE(analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a).ok());
+  return a;
+}
+
+RatingScores rate(const ChairAnalysis& chair, const Avatar& body) {
+  FitResult fit;
+  const Status s = fitSittingPose(chair, body, nullptr, FitOptions{}, &fit);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return rateChair(chair, 0, body, fit, nullptr);
+}
+
+void printScores(const char* title, const RatingScores& r) {
+  std::printf("%s: position %.1f pressure %.1f support %.1f total %.1f (%s)\n", title, r.position, r.pressure, r.support, r.total,
+              r.verdict.c_str());
+  for (const auto& i : r.checklist)
+    std::printf("  %-16s %4d  body %7.3f chair %7.3f  %s\n", i.id.c_str(), i.score, i.body.value_or(NAN), i.chair.value_or(NAN),
+                i.message.c_str());
+}
+
+#define REQUIRE_BODIES() \
+  if (!data().ok) GTEST_SKIP() << "public/data/body-pack.bin is absent: run npm run setup"
+
+}  // namespace
+
+TEST(ErgonomicRating, VerdictScale) {
+  EXPECT_STREQ(verdictOf(95), "excellent");
+  EXPECT_STREQ(verdictOf(80), "excellent");
+  EXPECT_STREQ(verdictOf(79.9f), "good");
+  EXPECT_STREQ(verdictOf(60), "good");
+  EXPECT_STREQ(verdictOf(45), "fair");
+  EXPECT_STREQ(verdictOf(25), "poor");
+  EXPECT_STREQ(verdictOf(5), "bad");
+}
+
+TEST(ErgonomicRating, KendallTau) {
+  EXPECT_DOUBLE_EQ(kendallTau({1, 2, 3, 4}, {10, 20, 30, 40}), 1.0);
+  EXPECT_DOUBLE_EQ(kendallTau({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
+  // One swapped pair of six: (C - D) / pairs = (14 - 1) / 15.
+  EXPECT_NEAR(kendallTau({1, 2, 3, 4, 5, 6}, {1, 2, 4, 3, 5, 6}), 13.0 / 15.0, 1e-12);
+  // tau-b with ties: a = (1, 1, 2), b = (1, 2, 3): C = 2, D = 0, Ta = 1, Tb = 0 -> 2 / sqrt(3 * 2).
+  EXPECT_NEAR(kendallTau({1, 1, 2}, {1, 2, 3}), 2.0 / std::sqrt(6.0), 1e-12);
+  EXPECT_EQ(kendallTau({1}, {2}), 0.0);
+}
+
+// Every item carries its numbers, a target with its source and a sentence; the terms lie in 0-100.
+TEST(ErgonomicRating, ChecklistItemsAreComplete) {
+  REQUIRE_BODIES();
+  const Avatar man = bodyOf(Sex::Male, 1.756f, 85.5f);
+  const RatingScores r = rate(chairOf(defaultDesign(ChairKind::Office)), man);
+  printScores("mean man on the office chair", r);
+  ASSERT_EQ(r.checklist.size(), 10u);
+  for (const auto& i : r.checklist) {
+    EXPECT_TRUE(i.score == 20 || i.score == 10 || i.score == -10) << i.id;
+    EXPECT_FALSE(i.message.empty()) << i.id;
+    EXPECT_NE(i.target.find('('), std::string::npos) << i.id << ": the target names its source";
+  }
+  for (float v : {r.position, r.pressure, r.support, r.total}) {
+    EXPECT_GE(v, 0.0f);
+    EXPECT_LE(v, 100.0f);
+  }
+  EXPECT_NEAR(r.total, 0.5f * r.position + 0.25f * r.pressure + 0.25f * r.support, 1e-4f);
+}
+
+// A seat 6 cm above the range says so in centimetres and that the feet will not rest flat.
+TEST(ErgonomicRating, SeatTooHighMessage) {
+  REQUIRE_BODIES();
+  const Avatar woman = bodyOf(Sex::Female, 1.525f, 53.0f);
+  ChairDesign d = defaultDesign(ChairKind::Dining);
+  d.seatHeight_m = woman.anthropometry.poplitealHeight_m + 0.025f + 0.06f;
+  const RatingScores r = rate(chairOf(d), woman);
+  const ChecklistItem& h = r.checklist[0];
+  std::printf("%s\n", h.message.c_str());
+  EXPECT_EQ(h.id, "seatHeight");
+  EXPECT_EQ(h.score, -10);
+  EXPECT_NE(h.message.find("higher"), std::string::npos);
+  EXPECT_NE(h.message.find("cm"), std::string::npos);
+  EXPECT_NE(h.message.find("feet"), std::string::npos);
+}
+
+// A chair the generator sizes for a body has every parameter in range and rates better for that body
+// than for a body 30 cm shorter.
+TEST(ErgonomicRating, ChairSizedForABodyRatesThatBodyHigher) {
+  REQUIRE_BODIES();
+  const Avatar man = bodyOf(Sex::Male, 1.80f, 80.0f);
+  const Avatar shorter = bodyOf(Sex::Male, 1.50f, 55.0f);
+  const ChairAnalysis chair = chairOf(designFittingBody(man, ChairKind::Office));
+  const RatingScores forMan = rate(chair, man), forShorter = rate(chair, shorter);
+  printScores("sized for 1.80 m", forMan);
+  printScores("same chair, 1.50 m", forShorter);
+  for (const auto& i : forMan.checklist)
+    if (i.id == "seatHeight" || i.id == "seatDepth" || i.id == "seatWidth" || i.id == "armrestHeight" || i.id == "seatAngle" ||
+        i.id == "seatToBackAngle" || i.id == "backrestHeight")
+      EXPECT_EQ(i.score, 20) << i.id << ": " << i.message;
+  EXPECT_GT(forMan.position, forShorter.position + 10.0f);
+  EXPECT_GT(forMan.total, forShorter.total);
+}
