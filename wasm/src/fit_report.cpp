@@ -36,6 +36,7 @@ nlohmann::json poseReportJson(const FitResult& fit, const FitOptions& options) {
           {"angles_deg", angles},
           {"contacts_m2", contacts},
           {"maxPenetration_m", round(fit.maxPenetration_m, 1e-4)},
+          {"maxTissueCompression_m", round(fit.maxTissueCompression_m, 1e-4)},
           {"energy", {{"contact", fit.energy.contact}, {"collision", fit.energy.collision}, {"joint", fit.energy.joint},
                       {"total", fit.energy.total()}}},
           {"iterations", fit.iterations},

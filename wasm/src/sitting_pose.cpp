@@ -85,6 +85,18 @@ bool isOneOf(BodyPart p, std::initializer_list<BodyPart> set) {
   return false;
 }
 
+// Depth of a point inside a part known only by its triangles (legs, frames, bases): within 4 cm of the
+// surface, behind the nearest face (its normal points away) and inside by ray parity along two
+// directions (countCrossings; watertight parts). Both tests must agree: open shells and flipped normals,
+// common in real files, fool either one alone.
+float insideDepth(const TriangleBvh& bvh, const glm::vec3& p) {
+  const ClosestPointHit hit = bvh.closestPoint(p, 0.04f);
+  if (!hit.found || glm::dot(p - hit.point, hit.faceNormal) >= 0) return 0;
+  if (bvh.countCrossings(p, glm::vec3(0.0137f, 1, 0.0071f)) % 2 == 0) return 0;
+  if (bvh.countCrossings(p, glm::vec3(1, 0.0113f, 0.0191f)) % 2 == 0) return 0;
+  return hit.distance;
+}
+
 float pointSegmentDistance(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b) {
   const glm::vec3 ab = b - a;
   const float l2 = glm::dot(ab, ab);
@@ -97,12 +109,29 @@ float pointSegmentDistance(const glm::vec3& p, const glm::vec3& a, const glm::ve
 // contact of the same depth, so the hill climber gives up contact before it accepts penetration (the paper re-solves an iteration rather than accept a collision); joint excess is radians
 // squared (eq. 5) at 10x, so 10 degrees over a limit weighs like 30 contact points 2 cm off.
 constexpr double kWContact = 1.0, kWCollision = 1.0e3, kWJoint = 10.0;
-// Soft tissue: the buttocks, thighs, calves and back compress under load (gluteal tissue loses ~40-60% of its
-// 3-5 cm thickness under the ischial tuberosities: Linder-Ganz et al., J Biomech 40 (2007) 1443-1454),
-// so their first 5 mm inside a seat or a backrest is not a collision.
+// Soft tissue: the body is rigid in the fit, but a sitter's tissue compresses where it bears load.
+// Under the buttocks and thighs by 2 cm, the compression the body's anthropometry assumes for their
+// lowest point (anthropometry.cpp kSeatCompression_m: gluteal tissue of 3-5 cm loses ~40-60% of its thickness under the ischial
+// tuberosities, Linder-Ganz et al., J Biomech 40 (2007) 1443-1454); the calves and back by 5 mm.
+// The buttocks' and thighs' seat contact aims at that depth; only what lies deeper is a collision, and the
+// reported penetration is what lies deeper (the compression itself is reported apart).
+constexpr float kButtockCompression_m = 0.02f;
 constexpr float kSoftTissue_m = 0.005f;
+float tissueAllowance(BodyPart p) {
+  switch (p) {
+    case BodyPart::Buttocks: case BodyPart::Thighs: return kButtockCompression_m + kSoftTissue_m;
+    case BodyPart::Back: case BodyPart::Waist: case BodyPart::Legs: return kSoftTissue_m;
+    default: return 0.0f;
+  }
+}
 // The paper's 10 mm receptor distance (Sec 5.3), for contact areas.
 constexpr float kContactArea_m = 0.010f;
+// How far beyond the backrest's own recline a sitter leans back to reach it (ours: a slouch of ~10
+// degrees is common in lounge seating; it brings the shoulder blades ~8 cm back).
+constexpr float kExtraRecline_deg = 12.0f;
+// Contact distance charged to a candidate off its compartment's surface map (the contact threshold of 2
+// cm plus the 3 cm a thigh's curve lifts its side off a flat pan).
+constexpr float kOffSurface_m = 0.05f;
 
 class SittingFit {
  public:
@@ -268,9 +297,7 @@ float SittingFit::groundAt(const glm::vec3& p) const {
 float SittingFit::otherPenetration(const glm::vec3& p) const {
   const auto& part = scene_.parts[int(Compartment::Other)];
   if (part.bvh.empty()) return 0;
-  const ClosestPointHit hit = part.bvh.closestPoint(p, 0.04f);
-  if (!hit.found) return 0;
-  return glm::dot(p - hit.point, hit.faceNormal) < 0 ? hit.distance : 0.0f;
+  return insideDepth(part.bvh, p);
 }
 
 float SittingFit::chairPenetration(const glm::vec3& p, bool withOther) const {
@@ -291,13 +318,18 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
   const auto& backMap = scene_.parts[int(Compartment::Back)].map;
   const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
   double contact = 0;
+  // A candidate that has left its compartment (off the seat's edge, past the backrest's side) costs
+  // as much as one kOffSurface_m away, so sliding off the seat does not pay.
   for (uint32_t i : seatCandidates_) {
     float d;
-    if (seatMap.frontDistance(posed_[i], &d)) contact += double(d) * d;
+    if (!seatMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
+    else if (isOneOf(samples_[i].part, {BodyPart::Buttocks, BodyPart::Thighs})) d += kButtockCompression_m;
+    contact += double(d) * d;
   }
   for (uint32_t i : backCandidates_) {
     float d;
-    if (backMap.frontDistance(posed_[i], &d)) contact += double(d) * d;
+    if (!backMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
+    contact += double(d) * d;
   }
   for (uint32_t i : footCandidates_) {
     const float d = posed_[i].y - groundAt(posed_[i]);
@@ -312,8 +344,10 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
       const SurfaceSample b = backMap.empty() ? SurfaceSample() : backMap.at(posed_[i].x, posed_[i].y);
       target += b.valid ? std::max(b.front, sitBackTargetZ_) : sitBackTargetZ_;
     }
+    // One pair (the mean rear point to the mean target), weighted as one candidate: sliding back stops
+    // at the first collision.
     const double d = (z - target) / rearButtocks_.size();
-    contact += d * d * rearButtocks_.size();
+    contact += d * d;
   }
   for (int side = 0; side < 2; ++side) {
     const glm::vec3 elbow = joints_[jointIndex(sided(Joint::LElbow, side))];
@@ -345,7 +379,7 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
     const Sample& s = samples_[i];
     const bool limbEnd = isOneOf(s.part, {BodyPart::Legs, BodyPart::Feet, BodyPart::Hands, BodyPart::Forearms});
     float d = chairPenetration(posed_[i], checkOther_ && limbEnd);
-    if (isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Back, BodyPart::Waist, BodyPart::Legs})) d = std::max(0.0f, d - kSoftTissue_m);
+    d = std::max(0.0f, d - tissueAllowance(s.part));
     if (selfCollision_ && isOneOf(s.part, {BodyPart::Hands, BodyPart::Forearms})) {
       for (int side = 0; side < 2; ++side) {
         const float dist = pointSegmentDistance(posed_[i], joints_[jointIndex(sided(Joint::LHip, side))],
@@ -428,7 +462,7 @@ void SittingFit::placeOnSeat(Params* x) {
       const Sample& s = samples_[i];
       if (!isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs})) continue;
       float d;
-      if (seatMap.frontDistance(posed_[i], &d)) lift = std::max(lift, -d);
+      if (seatMap.frontDistance(posed_[i], &d)) lift = std::max(lift, -d - kButtockCompression_m);
       if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
     }
     if (lift > -1e29f) (*x)[Ty] += lift;
@@ -562,8 +596,15 @@ Status SittingFit::run(FitResult* out) {
     for (uint32_t i : active_)
       if (samples_[i].part == BodyPart::Buttocks && posed_[i].z < rear + 0.01f) rearButtocks_.push_back(i);
     sitBack_ = true;
-    backCandidates_.clear();
+    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "step2 start: knee %.1f elev %.1f foot %.3f\n", x[LKnee], x[LThighElev], lowestFootY());
+    // A back already on the backrest (round 2) stays on it while the body re-seats.
+    if (!backContact) backCandidates_.clear();
+    // Feet already on the floor stay there while the body slides (ours: otherwise the shanks' swing that
+    // clears the calves would lift them).
     footCandidates_.clear();
+    for (uint32_t i : active_)
+      if (samples_[i].part == BodyPart::Feet && posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m)
+        footCandidates_.push_back(i);
     checkOther_ = true;
     selfCollision_ = false;
     armContact_ = {false, false};
@@ -584,7 +625,7 @@ Status SittingFit::run(FitResult* out) {
       poseSamples(x);
       double z = 0;
       for (uint32_t i : rearButtocks_) z += posed_[i].z;
-      std::fprintf(stderr, "step2 t=(%.3f %.3f %.3f) rear=%.3f seatCand=%zu\n", x[Tx], x[Ty], x[Tz], z / std::max<size_t>(1, rearButtocks_.size()), seatCandidates_.size());
+      std::fprintf(stderr, "step2 t=(%.3f %.3f %.3f) rear=%.3f seatCand=%zu footCand=%zu knee %.1f foot %.3f\n", x[Tx], x[Ty], x[Tz], z / std::max<size_t>(1, rearButtocks_.size()), seatCandidates_.size(), footCandidates_.size(), x[LKnee], lowestFootY());
       for (uint32_t i : active_) {
         const glm::vec3 p = posed_[i];
         float pen[5] = {std::max(0.0f, -p.y), 0, 0, 0, otherPenetration(p)};
@@ -599,18 +640,31 @@ Status SittingFit::run(FitResult* out) {
     // (theta_b - 90 + theta_s, design_parameters.h), so a reclined backrest reclines the trunk.
     if (!scene_.hasBack()) break;
     const Params upright = x;
-    if (dp.seatToBackAngle_deg && round == 0)
-      x[PelvisPitch] = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
-    poseSamples(x);
+    auto nearestBack = [&](std::vector<uint32_t>* within) {
+      poseSamples(x);
+      float nearest = 1e30f;
+      for (uint32_t i : active_) {
+        if (samples_[i].part != BodyPart::Back) continue;
+        float d;
+        if (!backMap.frontDistance(posed_[i], &d)) continue;
+        nearest = std::min(nearest, d);
+        if (within && d < options_.backReach_m) within->push_back(i);
+      }
+      return nearest;
+    };
     float nearest = 1e30f;
-    std::vector<uint32_t> back;
-    for (uint32_t i : active_) {
-      if (samples_[i].part != BodyPart::Back) continue;
-      float d;
-      if (!backMap.frontDistance(posed_[i], &d)) continue;
-      nearest = std::min(nearest, d);
-      if (d < options_.backReach_m) back.push_back(i);
+    if (round == 0 && dp.seatToBackAngle_deg) {
+      // Lean back to the backrest's angle, and on by up to kExtraRecline_deg until the back touches it.
+      const float base = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
+      for (float extra = 0; extra <= kExtraRecline_deg; extra += 2) {
+        x[PelvisPitch] = base + extra;
+        nearest = nearestBack(nullptr);
+        if (nearest < options_.contactThreshold_m) break;
+      }
+      if (!(nearest < options_.contactThreshold_m)) x[PelvisPitch] = base;
     }
+    std::vector<uint32_t> back;
+    nearest = nearestBack(&back);
     if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "step3 nearest back %.3f over %zu samples\n", nearest, back.size());
     if (!(nearest < options_.backReach_m)) {
       x = upright;
@@ -759,7 +813,7 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
     const size_t n = posed.positions.size();
     enum Touch : uint8_t { kSeat = 1, kBack = 2, kArm = 4, kFloor = 8 };
     std::vector<uint8_t> touch(n, 0);
-    float maxPen = 0;
+    float maxPen = 0, maxTissue = 0;
     const auto& otherBvh = scene.parts[int(Compartment::Other)].bvh;
     for (size_t i = 0; i < n; ++i) {
       const glm::vec3& p = posed.positions[i];
@@ -773,16 +827,27 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
       float pen = std::max(0.0f, -p.y);
       for (const SurfaceMap* m : {&seatMap, &backMap, &armMap, &footMap})
         if (!m->empty()) pen = std::max(pen, m->penetration(p));
-      if (!otherBvh.empty()) {
-        const ClosestPointHit hit = otherBvh.closestPoint(p, 0.04f);
-        if (hit.found && glm::dot(p - hit.point, hit.faceNormal) < 0) pen = std::max(pen, hit.distance);
-      }
+      if (!otherBvh.empty()) pen = std::max(pen, insideDepth(otherBvh, p));
+      const float allowance = tissueAllowance(avatar.vertexParts[i]);
+      maxTissue = std::max(maxTissue, std::min(pen, allowance));
+      pen = std::max(0.0f, pen - allowance);
       if (pen > maxPen && std::getenv("CF_DEBUG"))
         std::fprintf(stderr, "pen %.3f %s at %.3f %.3f %.3f seat %.3f back %.3f arm %.3f\n", pen, bodyPartName(avatar.vertexParts[i]), p.x, p.y,
                      p.z, seatMap.penetration(p), backMap.empty() ? 0 : backMap.penetration(p), armMap.empty() ? 0 : armMap.penetration(p));
       maxPen = std::max(maxPen, pen);
     }
     out->maxPenetration_m = maxPen;
+    out->maxTissueCompression_m = maxTissue;
+    if (std::getenv("CF_DEBUG")) {
+      int nb = 0, ns = 0; float dmin = 1e30f;
+      for (size_t i = 0; i < n; ++i) {
+        if (avatar.vertexParts[i] != BodyPart::Buttocks) continue;
+        ++nb;
+        float d;
+        if (seatMap.frontDistance(posed.positions[i], &d)) { dmin = std::min(dmin, d); if (touch[i] & kSeat) ++ns; }
+      }
+      std::fprintf(stderr, "buttock vertices %d, touching seat %d, min seat distance %.4f\n", nb, ns, dmin);
+    }
     FitContacts& c = out->contacts;
     for (size_t t = 0; t < posed.triangleCount(); ++t) {
       const uint32_t i0 = posed.indices[3 * t], i1 = posed.indices[3 * t + 1], i2 = posed.indices[3 * t + 2];

@@ -103,7 +103,8 @@ struct FitResult {
   TriangleMesh posedMesh;    // skinned body, chair world
   FitAngles angles;
   FitContacts contacts;
-  float maxPenetration_m = 0;
+  float maxPenetration_m = 0;        // deepest body point inside the chair beyond the sitter's tissue compression
+  float maxTissueCompression_m = 0;  // deepest compression of the sitter's soft tissue (buttocks up to 2.5 cm)
   FitEnergyTerms energy;
   int iterations = 0, resolvedIterations = 0;
   bool converged = false;
