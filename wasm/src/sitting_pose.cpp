@@ -482,7 +482,14 @@ float SittingFit::kneeWidth() {
   float lo = 1e30f, hi = -1e30f;
   for (uint32_t i : active_) {
     const Sample& s = samples_[i];
-    if (!isOneOf(s.part, {BodyPart::Thighs, BodyPart::Legs})) continue;
+    if (!isOneOf(s.part, {BodyPart::Thighs, BodyPart::Legs, BodyPart::Feet})) continue;
+    // Legs lying on a long seat must fit on it over their whole length (shanks and feet too).
+    if (legsOnSeat_ && isOneOf(s.part, {BodyPart::Legs, BodyPart::Feet})) {
+      lo = std::min(lo, posed_[i].x);
+      hi = std::max(hi, posed_[i].x);
+      continue;
+    }
+    if (s.part == BodyPart::Feet) continue;
     const glm::vec3 knee = joints_[jointIndex(sided(Joint::LKnee, s.side))];
     // The knee's own cross-section: within 4 cm of the joint along the thigh, at any distance across it.
     const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, s.side))];
@@ -583,6 +590,8 @@ Status SittingFit::run(FitResult* out) {
     // Step 2: buttocks (and the thighs' rear) onto the pan, back towards the seat's rear.
     active_ = noArms;
     poseSamples(x);
+    // Round 2 keeps round 1's seat contacts (the trunk's turn may have lifted them past the threshold).
+    const std::vector<uint32_t> previousSeat = seatCandidates_;
     seatCandidates_.clear();
     rearButtocks_.clear();
     float rear = 1e30f;
@@ -593,6 +602,8 @@ Status SittingFit::run(FitResult* out) {
       if (seatMap.frontDistance(posed_[i], &d) && d < options_.contactThreshold_m) seatCandidates_.push_back(i);
       if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
     }
+    for (uint32_t i : previousSeat)
+      if (std::find(seatCandidates_.begin(), seatCandidates_.end(), i) == seatCandidates_.end()) seatCandidates_.push_back(i);
     for (uint32_t i : active_)
       if (samples_[i].part == BodyPart::Buttocks && posed_[i].z < rear + 0.01f) rearButtocks_.push_back(i);
     sitBack_ = true;
