@@ -230,7 +230,8 @@ bool validParents(const std::vector<RigBone>& bones) {
 
 Joint sided(Joint left, int side) { return side > 0 ? mirrorJoint(left) : left; }
 
-// The chest: the bone on the path from the neck (or head) down to the pelvis nearest 35% of the way up.
+// The chest: the bone on the path from the neck (or head) down to the pelvis nearest kChestFraction of the
+// way up (rig_mapping.h).
 int chooseChest(const std::vector<RigBone>& bones, const RigMapping& m) {
   const int pelvis = m.bone[jointIndex(Joint::Pelvis)];
   const int neck = m.bone[jointIndex(Joint::Neck)];
@@ -248,7 +249,7 @@ int chooseChest(const std::vector<RigBone>& bones, const RigMapping& m) {
   for (int b = bones[top].parent; b >= 0 && guard <= static_cast<int>(bones.size()); b = bones[b].parent, ++guard) {
     if (b == pelvis || isAncestor(bones, b, pelvis)) break;
     const float t = glm::dot(bones[b].position - p0, axis) / len2;
-    const float err = std::fabs(t - 0.35f);
+    const float err = std::fabs(t - kChestFraction);
     if (t > -0.05f && t < 0.95f && err < bestErr) { bestErr = err; best = b; }
   }
   return best;

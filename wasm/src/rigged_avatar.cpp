@@ -895,7 +895,7 @@ class Importer {
       a.warnings.push_back("no neck bone: neck joint estimated between the pelvis and the head");
     }
     if (!has(Joint::Chest)) {
-      J(Joint::Chest) = J(Joint::Pelvis) + 0.35f * (J(Joint::Neck) - J(Joint::Pelvis));
+      J(Joint::Chest) = J(Joint::Pelvis) + kChestFraction * (J(Joint::Neck) - J(Joint::Pelvis));
       a.warnings.push_back("no spine bone between the pelvis and the neck: chest joint estimated");
     }
 

@@ -108,10 +108,17 @@ struct RigMapping {
 // 0.8 upper-arm lengths past the elbow; the elbow is near 55% of shoulder-to-wrist. Along the head
 // chain: the neck is the first bone, the head the most weighted one after it.
 //
-// The chest joint, in every convention, is the trunk bone between the pelvis and the neck nearest 35%
-// of the way up from the pelvis to the neck (the thoracolumbar junction, where the paper's chest-waist
-// line lies; Mixamo Spine1, game_engine spine_02, VRM chest).
+// The chest joint, in every convention, is the trunk bone between the pelvis and the neck nearest
+// kChestFraction of the way up from the pelvis to the neck (the thoracolumbar junction, where the paper's
+// chest-waist line lies; Mixamo Spine1, game_engine spine_03, VRM chest).
 Status mapRig(const std::vector<RigBone>& bones, const HumanoidMap* humanoid, RigMapping* out);
+
+// Where the chest joint lies between the pelvis and the neck joints, as a fraction of the way: the body
+// model's chest joint is the MakeHuman game_engine rig's spine_03 head (joint-spine-2, ~T12/L1;
+// tools/build_body_pack.py), 0.41 of the way in MPFB2's default rig (rig.game_engine.json: pelvis,
+// spine_03 and neck_01 heads at 0.056, 0.277 and 0.596) and 0.36-0.45 (mean 0.42) on the calibrated
+// bodies. The rigged importer (when a rig has no spine bone) and the scan rigger use the same definition.
+constexpr float kChestFraction = 0.42f;
 
 // Maps with one convention only (for tests and diagnostics); false when it does not name the core joints.
 bool mapRigByNames(const std::vector<RigBone>& bones, RigConvention convention, RigMapping* out);
