@@ -1,12 +1,19 @@
 // Rigging raw body scans (scan_rigging.h), on the procedural mannequin with known joints
-// (support/mannequin.h): all three poses, two statures, other units, height 1, Z up, turned, and bad inputs.
+// (support/mannequin.h): all three poses, two statures, other units, height 1, Z up, turned, and bad inputs;
+// and the body model's bare mesh rigged as a scan (joints and seated measurements against its own).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
+#include "chairfit/anthropometry.h"
+#include "chairfit/avatar_import.h"
+#include "chairfit/body_calibration.h"
+#include "chairfit/body_pack.h"
 #include "chairfit/gltf_loader.h"
 #include "chairfit/mesh_io.h"
 #include "chairfit/scan_rigging.h"
@@ -186,8 +193,11 @@ TEST(ScanRigging, LabelsFollowTheBody) {
     if (p.y > J[jointIndex(Joint::Head)].y + 0.03f) EXPECT_EQ(part, BodyPart::Head) << p.y;
     if (p.y < 0.02f) EXPECT_EQ(part, BodyPart::Feet) << p.y;
     if (part == BodyPart::Buttocks) {
-      EXPECT_LT(p.z, J[jointIndex(Joint::LHip)].z);  // behind ...
-      EXPECT_LT(p.y, J[jointIndex(Joint::LHip)].y + 0.02f);  // ... and below the hip joints
+      // Behind the hip joints or the spine (the pelvis joint), as the body model labels them ...
+      EXPECT_LT(p.z, std::max(J[jointIndex(Joint::LHip)].z, J[jointIndex(Joint::Pelvis)].z) + 1e-4f);
+      // ... and below the top of the buttocks, 0.042 H above the hip joints (the body model's definition,
+      // tools/build_body_pack.py: its lowest lumbar joint; H = 1.75 m here), within a centimetre.
+      EXPECT_LT(p.y, J[jointIndex(Joint::LHip)].y + 0.042f * 1.75f + 0.01f);
     }
     if (part == BodyPart::Hands) EXPECT_LT(p.y, J[jointIndex(Joint::LWrist)].y + 0.03f);
     // The dominant influence of a hand vertex is the wrist (the bone that starts at the wrist).
@@ -367,4 +377,164 @@ TEST(ScanRigging, Timing50kTriangles) {
               m.mesh.vertexCount(), best);
   EXPECT_GT(m.mesh.triangleCount(), 45000u);
   EXPECT_LT(best, 5000.0);
+}
+
+// ------------------------------------------------------------------ round trip of the parametric body
+// Issue #3 acceptance: "A generated body exported as an unskinned OBJ and re-imported as a scan: joints
+// within 3 cm of the originals, anthropometry within 1.5 cm". The generated body (buildCalibratedBody)
+// is written as a bare OBJ (positions and triangles: no skin, no labels, no joints), read back and rigged
+// as a scan; its joints and measurements are compared with the body model's own (the MakeHuman rig's
+// joint cubes, tools/build_body_pack.py, and the same anthropometry module).
+
+namespace {
+
+struct RoundTripFixture {
+  BodyPack pack;
+  BodyCalibration cal;
+  bool ok = false;
+};
+
+RoundTripFixture& roundTripFixture() {
+  static RoundTripFixture f = [] {
+    RoundTripFixture x;
+    std::vector<uint8_t> bytes;
+    if (!chairfit::testing::readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
+    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
+    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
+    const auto j = nlohmann::json::parse(jf, nullptr, false);
+    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
+    return x;
+  }();
+  return f;
+}
+
+struct RoundTripBody {
+  const char* name;
+  Sex sex;
+  float stature_m, mass_kg;
+};
+
+// ANSUR II (2012, the even-id rows in ../shared/data/ansur, 990 women and 2040 men): the 5th-percentile
+// woman (stature p5 152.5 cm, mass p5 50.8 kg), the mean woman (162.8 cm, 67.8 kg), the mean man
+// (175.6 cm, 85.4 kg) and the 95th-percentile man (stature p95 186.7 cm, mass p95 109.6 kg), percentiles
+// taken separately per variable from those files.
+const RoundTripBody kRoundTripBodies[] = {
+    {"p5 woman", Sex::Female, 1.525f, 50.8f},
+    {"mean woman", Sex::Female, 1.628f, 67.8f},
+    {"mean man", Sex::Male, 1.756f, 85.4f},
+    {"p95 man", Sex::Male, 1.867f, 109.6f},
+};
+
+// The compared measurements (issue #3 sec 4 / Fig 8 of the paper).
+struct Dim { const char* name; float Anthropometry::*field; };
+const Dim kRoundTripDims[] = {
+    {"poplitealHeight", &Anthropometry::poplitealHeight_m},
+    {"buttockPopliteal", &Anthropometry::buttockPoplitealLength_m},
+    {"hipBreadthSitting", &Anthropometry::hipBreadthSitting_m},
+    {"sittingHeight", &Anthropometry::sittingHeight_m},
+    {"kneeHeight", &Anthropometry::kneeHeight_m},
+    {"elbowRestHeight", &Anthropometry::sittingElbowHeight_m},
+    {"shoulderBreadth", &Anthropometry::shoulderBreadth_m},
+};
+constexpr int kRoundTripDimCount = int(sizeof(kRoundTripDims) / sizeof(kRoundTripDims[0]));
+
+// Issue #3 acceptance (above).
+constexpr float kRoundTripJointTolerance_m = 0.03f;
+constexpr float kRoundTripAnthropometryTolerance_m = 0.015f;
+
+enum class ScanFileKind { Metres, Centimetres, HeightOne };
+
+struct RoundTripResult {
+  bool ok = false;
+  std::array<float, kJointCount> jointError{};
+  std::array<float, kRoundTripDimCount> dimError{};  // scan - body, signed
+};
+
+// Writes the body's bare mesh as OBJ (in metres, centimetres, or scaled to height 1), imports it as a
+// scan and compares.
+RoundTripResult roundTrip(const Avatar& body, ScanFileKind kind) {
+  RoundTripResult r;
+  TriangleMesh bare;
+  bare.positions = body.mesh.positions;
+  bare.indices = body.mesh.indices;
+  const float H = body.anthropometry.stature_m;
+  const float fileScale = kind == ScanFileKind::Centimetres ? 100.0f : kind == ScanFileKind::HeightOne ? 1.0f / H : 1.0f;
+  for (glm::vec3& p : bare.positions) p *= fileScale;
+  const std::string text = writeObj(bare);
+  TriangleMesh file;
+  EXPECT_TRUE(readObj(reinterpret_cast<const uint8_t*>(text.data()), text.size(), &file).ok());
+  ScanRigOptions o;
+  if (kind == ScanFileKind::HeightOne) o.stature_m = H;  // the user's stature
+  Avatar scan;
+  ScanRigInfo info;
+  const Status s = rigScan(file, o, &scan, &info);
+  EXPECT_TRUE(s.ok()) << s.message;
+  if (!s.ok()) return r;
+  EXPECT_TRUE(measureAvatar(&scan).ok());
+  // The same file through the avatar importer (what the CLI and the app do) measures the same.
+  AvatarImportOptions io;
+  io.stature_m = o.stature_m;
+  Avatar imported;
+  EXPECT_TRUE(importAvatar(reinterpret_cast<const uint8_t*>(text.data()), text.size(), {}, io, &imported).ok());
+  EXPECT_EQ(imported.source, AvatarSource::Scan);
+  EXPECT_NEAR(imported.anthropometry.poplitealHeight_m, scan.anthropometry.poplitealHeight_m, 1e-4f);
+  EXPECT_NEAR(imported.anthropometry.shoulderBreadth_m, scan.anthropometry.shoulderBreadth_m, 1e-4f);
+  for (int j = 0; j < kJointCount; ++j) {
+    const glm::vec3 want = info.rotation * (body.joints[size_t(j)] * fileScale - info.fileOrigin) * info.scale;
+    r.jointError[size_t(j)] = glm::length(scan.joints[size_t(j)] - want);
+  }
+  for (int d = 0; d < kRoundTripDimCount; ++d)
+    r.dimError[size_t(d)] = scan.anthropometry.*kRoundTripDims[d].field - body.anthropometry.*kRoundTripDims[d].field;
+  r.ok = true;
+  return r;
+}
+
+}  // namespace
+
+TEST(ScanRigging, ParametricBodyRoundTrip) {
+  RoundTripFixture& fx = roundTripFixture();
+  ASSERT_TRUE(fx.ok) << "the body pack (npm run setup) and data/body-calibration.json are needed";
+  std::string jointTable, dimTable;
+  for (const RoundTripBody& rb : kRoundTripBodies) {
+    BodyParams p;
+    p.sex = rb.sex;
+    p.stature_m = rb.stature_m;
+    p.mass_kg = rb.mass_kg;
+    Avatar body;
+    ASSERT_TRUE(buildCalibratedBody(fx.pack, fx.cal, p, &body).ok()) << rb.name;
+    for (ScanFileKind kind : {ScanFileKind::Metres, ScanFileKind::Centimetres, ScanFileKind::HeightOne}) {
+      const char* kn = kind == ScanFileKind::Metres ? "m" : kind == ScanFileKind::Centimetres ? "cm" : "H=1";
+      const RoundTripResult r = roundTrip(body, kind);
+      ASSERT_TRUE(r.ok) << rb.name << " " << kn;
+      std::string line;
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "%-11s %-5s", rb.name, kn);
+      line = buf;
+      float worst = 0;
+      int worstJ = 0;
+      for (int j = 0; j < kJointCount; ++j) {
+        std::snprintf(buf, sizeof(buf), " %5.1f", 100 * r.jointError[size_t(j)]);
+        line += buf;
+        if (r.jointError[size_t(j)] > worst) { worst = r.jointError[size_t(j)]; worstJ = j; }
+        EXPECT_LT(r.jointError[size_t(j)], kRoundTripJointTolerance_m) << rb.name << " " << kn << " " << jointName(jointAt(j));
+      }
+      std::snprintf(buf, sizeof(buf), " | %.1f %s\n", 100 * worst, jointName(jointAt(worstJ)));
+      jointTable += line + buf;
+      std::snprintf(buf, sizeof(buf), "%-11s %-5s", rb.name, kn);
+      dimTable += buf;
+      for (int d = 0; d < kRoundTripDimCount; ++d) {
+        std::snprintf(buf, sizeof(buf), " %+8.1f", 1000 * r.dimError[size_t(d)]);
+        dimTable += buf;
+        EXPECT_LT(std::fabs(r.dimError[size_t(d)]), kRoundTripAnthropometryTolerance_m)
+            << rb.name << " " << kn << " " << kRoundTripDims[d].name;
+      }
+      dimTable += "\n";
+    }
+  }
+  std::printf("joint errors, cm\n%-11s %-5s", "body", "file");
+  for (int j = 0; j < kJointCount; ++j) std::printf(" %5.5s", jointName(jointAt(j)));
+  std::printf(" | worst\n%s", jointTable.c_str());
+  std::printf("anthropometry, scan - generated body, mm\n%-11s %-5s", "body", "file");
+  for (const Dim& d : kRoundTripDims) std::printf(" %8.8s", d.name);
+  std::printf("\n%s", dimTable.c_str());
 }

@@ -13,37 +13,33 @@
 //     The armpit is where the level set stops being a ring around the arm and spills into the trunk
 //     (Xiao, Siebert & Werghi 2003, "A discrete Reeb graph approach for the segmentation of human body
 //     scans", 3DIM).
-// Joints then come from slice-property extrema and segmentation lines, with anthropometric priors as
-// fractions of stature H. Priors: Drillis & Contini 1966 ("Body segment parameters", NYU report 1166-03;
-// the segment-length fractions reproduced in Winter, "Biomechanics and Motor Control of Human Movement",
-// 4th ed., Fig 4.1). Joint-centre offsets from the surface landmarks, and how cues are weighed, are
-// calibrated on MakeHuman MPFB2 (CC0) bodies with the game_engine rig's joint cubes (anatomical joint
-// centres, mapped to the 18 joints as tools/build_body_pack.py does): 13 stock-slider bodies (1.59-2.09 m;
-// male, female, average, heavy; A pose, arms down, T) and 8 calibrated bodies of the project's body model
-// (1.45-2.00 m, 45-110 kg), whose limb proportions vary widely (upper arm 0.12-0.18 H, forearm 0.13-0.17 H):
+// Joints then come from slice properties, segmentation lines and the centre lines, combined with
+// anthropometric priors (fractions of stature H) by least squares or weighted means. Priors and weights
+// are fitted on a training set of 24 bodies of the project's body model (buildCalibratedBody: 12 women
+// 1.51-1.77 m and 12 men 1.63-1.95 m, BMI 19.5-32.7; none of them the test bodies of
+// tests/native/scan_rigging_test.cpp) against the MakeHuman MPFB2 (CC0) game_engine rig joints they carry
+// (tools/build_body_pack.py), so that a scan gets the same anatomical joint centres as the body model;
+// the sd / leave-one-out RMS on those bodies is quoted with each rule below, and the procedural mannequin
+// (tests/native/support/mannequin.h) checks them on other shapes and poses. Drillis & Contini 1966 ("Body
+// segment parameters", NYU report 1166-03; in Winter, "Biomechanics and Motor Control of Human Movement",
+// 4th ed., Fig 4.1) for comparison:
 //   crotch: where the two leg slices merge, moved up while the merged slice is still two lobes (touching
 //         thighs: thinner between the thigh centres than half a thigh);
-//   hip joints: crotch + 0.045 H (MakeHuman 0.045-0.055 H; Drillis: greater trochanter 0.530 H); half
-//         spacing 70% of 0.065 H (MakeHuman 0.061-0.068 H, steadier than any surface cue) and 30% of the
-//         thigh axes (leg-slice centroids, knee to crotch) extrapolated; depth 0.45 of the trunk slice;
-//         pelvis: 0.008 H above the hips' mid-point;
-//   knee: the smallest leg slice within +-0.03 H of the prior (0.49 of the way from the ankle to the hip,
-//         MakeHuman 0.47-0.51; Drillis knee height 0.285 H), averaged with that prior;
-//   ankle: 0.043 H (Drillis 0.039 H to the malleolus, MakeHuman 0.043 H) on the shank axis, 0.006 H medial
-//         and 0.013 H forward of it; toe (ball of the foot): on the sole, 0.70 of the foot from the heel;
-//   neck (base, C7): the mean of (a) going down from the neck's smallest slice, where the slices widen to
-//         1.6 x (into the trapezius) and (b) 0.059 H above the shoulder joints (MakeHuman 0.051-0.067 H);
-//         head (skull base): the mean of 0.09 H below the vertex (MakeHuman 0.081-0.105 H; Drillis head
-//         height 0.130 H less the chin) and 0.061 H above the neck (0.051-0.072 H); depths at 0.3 / 0.45 of
-//         the slice (the spine lies behind the centre); chest: 0.40 of the way from the pelvis to the neck,
-//         at 0.25 of the trunk's depth on the midline;
-//   wrist: the smallest arm slice 0.08-0.15 H from the fingertip (hand 0.108 H, Drillis); elbow: the
-//         forearm (0.137 H; Drillis 0.146 H) further along the arm skeleton, or, when the skeleton bends by
-//         more than 25 degrees within +-0.05 H of there, the meeting point of the forearm and upper-arm axes;
-//   shoulder: along the upper-arm axis from the elbow by the mean of 0.146 H and of the arm's length to
-//         the armpit junction plus an abduction-dependent offset (0.06 H arm down, 0 at 60 degrees, -0.03 H
-//         in a T); below 50 degrees of abduction, moved (up to halfway) toward the point of that axis
-//         0.031 H below the top of the shoulder in the front view (MakeHuman 0.030-0.032 H).
+//   hips: above the crotch by 0.316 x the hips' width less 0.139 x the waist's (a wide pelvis over a narrow
+//         waist has a deep crotch); 0.0655 H either side of the trunk's centre; in depth 0.564 of the way
+//         from the back of the hips to the front of the knee; pelvis 0.0088 H above, 0.0049 H in front;
+//   knees: 0.340 x the crotch height + 0.111 H, on the leg slice's centroid (+0.0024 H lateral);
+//   ankles: from the narrowest slice of the lower shank, on the shank's centre line; toe (ball of the
+//         foot): on the sole, 0.72 of the foot from the heel;
+//   neck (C7): 0.0177 H above the front-view silhouette top 0.09 H either side of the midline (the top of
+//         the shoulders); head (skull base): the mean of 0.091 H below the vertex and 0.059 H above the
+//         neck; chest (the body model's chest joint: game_engine spine_03's head, ~T12): 1.548 x the pelvis
+//         height - 0.167 H, 0.36-0.45 of the way from the pelvis to the neck;
+//   arms (centre line from the fingertip): wrist at the mean of 0.1055 H and the narrowest slice; elbow
+//         0.139 H further, averaged, when bent, with where the forearm and upper-arm axes meet, then off
+//         the centre line toward the outside of the bend; shoulder on the upper-arm axis by least squares on
+//         the upper-arm length prior, the arm's length to the armpit junction and the silhouette top; in
+//         the A pose refined on the trunk (height, depth, spacing).
 // Arms: the fingertip is the body voxel farthest from the shoulder region on each side (off the legs).
 // A trace whose shoulder lands more than 0.09 H from the shoulder region, or that reaches the trunk before
 // the elbow, is retried in the body eroded by 1 and 2 voxels (breaks thin arm-trunk contacts), then with
@@ -56,20 +52,24 @@
 // axis is the major horizontal principal axis of the body (snapped to a file axis within 10 degrees).
 // Units: the first of m, dm, cm, mm, inch that puts the stature in 1.2-2.2 m (their ranges do not overlap);
 // a height of 0.9-1.1 in the file is taken as normalised to 1 and needs stature_m.
-// Labels: arm voxels (the level-set rings before the armpit, and the whole hand up to the wrist's ring) and
-// leg voxels (the leg components below the crotch) are split at the joints by the nearest bone; the trunk
-// by height at the joints, chest / back by the trunk slice's centre, the jaw (outside the neck's cylinder
-// above the neck) with the head, buttocks = behind and below the hip joints. On the 8 calibrated bodies
-// 91-94% of the vertices get the body model's own label (the rest along the part borders).
-// Skin weights: rigid per bone with a smoothstep blend across each joint over +-weightBlend of the shorter
-// adjacent bone (bone-distance weighting along the chain), then smoothed over the surface by Jacobi
-// averaging with the edge neighbours for a diffusion length of ~0.015 H, so the seams between branches
-// (groin, armpit) blend as well; the 4 largest are kept and normalised.
+// Skin weights: along each chain (pelvis - hip - knee - ankle - toe, chest - shoulder - elbow - wrist,
+// pelvis - chest - neck - head) the child bone's share across each joint is a smoothstep whose centre and
+// width vary around the bone, fitted on the same 24 bodies' MakeHuman skin weights (blendAcross below),
+// so a scan bends in the seated pose (hips, knees, shoulders, elbows) as the body model does; the trunk
+// near the shoulder has its own fit. The voxel parts (arm rings before the armpit, leg components below
+// the crotch, the trunk) choose the chain; a short surface diffusion (0.006 H) hides the seams between
+// chains; the 4 largest are kept and normalised.
+// Labels: the dominant weight, with the body model's own rules (tools/build_body_pack.py) for the
+// buttocks (behind the hip joints above the gluteal fold, and the trunk behind the spine below the top of
+// the buttocks), chest / back (in front of / behind the spine) and waist. On the training bodies 95% of
+// the vertices get the body model's label (the rest along the part borders); the seated measurements of
+// a body model's bare mesh rigged as a scan are within 1 cm of the body model's own on the test bodies.
 // Not handled: hands on the thighs or arms pressed to the trunk along their length (the arm is not
 // separable; arms pressed at the armpit only are cut apart, with shoulders off by up to ~5 cm), legs
 // touching from the knees down, sitting or crouching scans, a person lying along Z in a Y-up file (it
-// looks like a standing person in a Z-up file), cartoon proportions (CesiumMan: a head 0.2 H wide). Very
-// heavy bodies (BMI 30-40) lose accuracy at the chest depth and the elbows (up to ~5 cm).
+// looks like a standing person in a Z-up file), cartoon proportions (CesiumMan: a head 0.2 H wide). Bodies
+// heavier than the training set (BMI above ~33) lose accuracy: thighs that touch lower the crotch, and
+// with it the hips and knees (up to ~4 cm at BMI 35-37; seated measurements up to ~4 cm off).
 #include "chairfit/scan_rigging.h"
 
 #include <algorithm>
@@ -88,7 +88,7 @@ Status invalid(std::string m) { return Status::error(StatusCode::InvalidInput, s
 
 // Joint depth within the body's horizontal slice, 0 = back surface, 1 = front surface (MakeHuman joint
 // cubes; the spine lies behind the trunk's centre).
-constexpr float kNeckZ = 0.3f, kHeadZ = 0.45f, kHipZ = 0.45f, kChestZ = 0.25f;
+constexpr float kNeckZ = 0.3f, kHeadZ = 0.36f, kChestZ = 0.25f;
 
 // ------------------------------------------------------------------------------------------ voxels
 
@@ -344,14 +344,6 @@ float smoothstep01(float t) {
   return t * t * (3 - 2 * t);
 }
 
-glm::vec3 closestOnSegment(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b, float* tOut) {
-  const glm::vec3 ab = b - a;
-  const float L2 = glm::dot(ab, ab);
-  const float t = L2 > 0 ? std::clamp(glm::dot(p - a, ab) / L2, 0.0f, 1.0f) : 0.0f;
-  if (tOut) *tOut = t;
-  return a + ab * t;
-}
-
 // Least-squares line through points (centroid + principal direction).
 void fitLine(const std::vector<glm::vec3>& pts, glm::vec3* c, glm::vec3* dir) {
   glm::vec3 m(0);
@@ -373,10 +365,49 @@ void fitLine(const std::vector<glm::vec3>& pts, glm::vec3* c, glm::vec3* dir) {
   *dir = v;
 }
 
+// How the skin's weight passes from a parent bone to the child bone across a joint: the child's share
+// is smoothstep(0.5 + 0.5 (d - centre) / halfWidth), d the distance past the joint along the child bone
+// (fraction of stature H). The centre and half-width vary around the bone with c (cosine of the angle from
+// the forward direction, perpendicular to the bone) and s (sine, toward the body's midline for the legs
+// and the armpit for the arms): centre = c0 + cc c + cs s + cc2 (c^2 - s^2) + cs2 2cs, halfWidth = h0 +
+// hc c + hs s. Least-squares fits to the MakeHuman MPFB2 (CC0) game_engine rig's skin weights (folded
+// onto the 18 joints as tools/build_body_pack.py does) of 24 bodies of the project's calibrated body
+// model (1.51-1.95 m, BMI 19-33, both sexes), with that rig's joints; residual RMS 0.06-0.08 (hip, knee,
+// elbow) and 0.15 (shoulder, whose armpit side the trunk shares). A scan then bends at the hips, knees,
+// shoulders and elbows (the joints the seated pose moves) as the body model does.
+struct BlendModel { float c0, cc, cs, cc2, cs2, h0, hc, hs; };
+constexpr BlendModel kHipBlend{0.0206f, -0.0024f, 0.0329f, -0.0082f, 0.0030f, 0.0754f, -0.0184f, -0.0263f};
+constexpr BlendModel kKneeBlend{0.0173f, 0.0080f, 0.0050f, -0.0026f, 0.0021f, 0.0529f, 0.0045f, -0.0033f};
+constexpr BlendModel kShoulderBlend{-0.0088f, -0.0120f, 0.0516f, -0.0017f, 0.0112f, 0.0846f, 0.0265f, -0.0354f};
+constexpr BlendModel kElbowBlend{-0.0096f, 0.0109f, 0.0007f, 0.0022f, 0.0017f, 0.0273f, -0.0043f, 0.0013f};
+// Diffusion length of the final weight smoothing (fraction of H): wide enough to hide the seams between
+// the chains, short against the joint blends above.
+constexpr float kSeamDiffusion = 0.006f;
+
+float blendAcross(const BlendModel& m, const glm::vec3& p, const glm::vec3& joint, const glm::vec3& childEnd, bool left,
+                  float H, float* radOut) {
+  glm::vec3 u = childEnd - joint;
+  const float L = glm::length(u);
+  u = L > 1e-6f ? u / L : glm::vec3(0, -1, 0);
+  glm::vec3 f = glm::vec3(0, 0, 1) - u * u.z;
+  f = glm::length(f) > 1e-4f ? glm::normalize(f) : glm::vec3(0, 1, 0);
+  const glm::vec3 sideAxis = glm::cross(u, f) * (left ? 1.0f : -1.0f);
+  const glm::vec3 r = p - joint;
+  const float along = glm::dot(r, u);
+  const glm::vec3 rr = r - u * along;
+  const float rad = glm::length(rr);
+  if (radOut) *radOut = rad;
+  const float c = rad > 1e-6f ? glm::dot(rr, f) / rad : 0.0f, s = rad > 1e-6f ? glm::dot(rr, sideAxis) / rad : 0.0f;
+  const float centre = m.c0 + m.cc * c + m.cs * s + m.cc2 * (c * c - s * s) + m.cs2 * 2 * c * s;
+  const float hw = std::max(m.h0 + m.hc * c + m.hs * s, 0.005f);
+  return smoothstep01(0.5f + 0.5f * (along / H - centre) / hw);
+}
+
 // One arm's analysis.
 struct ArmResult {
   bool ok = false;
   glm::vec3 tip{0}, shoulder{0}, elbow{0}, wrist{0};
+  glm::vec3 junction{0};  // centre of the last ring before the armpit
   float abductionDeg = 0;
   std::vector<size_t> voxels;  // arm voxels (rings before the armpit)
 };
@@ -624,93 +655,106 @@ ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const st
     }
     as[i] = s / float(cnt);
   }
-  // Wrist: the smallest slice 0.08-0.15 H from the fingertip (the tip lies ~0.005 H in from the skin).
-  size_t iw = indexAtArc(0.105f * H);
+  // Wrist and elbow along the centre line (arc length s from the fingertip). Priors (MakeHuman game_engine
+  // rig on the 24 training bodies, see the header): wrist 0.1055 H from the fingertip (sd 0.004 H; Drillis
+  // hand 0.108 H), forearm 0.139 H along the line (sd 0.005 H; Drillis 0.146 H). Cues: the narrowest slice
+  // 0.08-0.15 H from the tip (the wrist), and, for an elbow bent by more than ~15 degrees (MakeHuman's rest
+  // pose: ~44), where the lines fitted to the forearm and the upper arm meet.
+  float sWmin = 0.105f * H;
   {
     const size_t i0 = indexAtArc(0.08f * H), i1 = indexAtArc(0.15f * H);
     float bestA = 1e30f;
     for (size_t i = i0; i <= i1 && i < n; ++i)
-      if (as[i] < bestA) { bestA = as[i]; iw = i; }
+      if (as[i] < bestA) { bestA = as[i]; sWmin = arc[i]; }
   }
-  const float sWrist = arc[iw];
-  // Elbow: the forearm length further; if the arm skeleton bends there, its sharpest bend.
-  const float forearm = 0.137f * H, upperArm = 0.146f * H;
-  float sElbow = sWrist + forearm;
-  bool bent = false;
+  auto lineThrough = [&](float s0, float s1, glm::vec3* c, glm::vec3* d) {
+    std::vector<glm::vec3> pts;
+    for (size_t i = 0; i < n; ++i)
+      if (arc[i] > s0 && arc[i] < s1) pts.push_back(sm[i]);
+    if (pts.size() < 3) return false;
+    fitLine(pts, c, d);
+    if (glm::dot(*d, pts.back() - pts.front()) < 0) *d = -*d;  // toward the shoulder
+    return true;
+  };
+  const float sW0 = 0.1055f * H, sE0 = sW0 + 0.139f * H;
+  // Wrist: the mean of the prior and the narrowest slice less 0.0044 H (sd 0.0029 H). Elbow: the forearm
+  // prior past the wrist, averaged, when the elbow is bent, with the meeting point of the two axes less
+  // 0.0106 H (sd 0.0040 H against 0.0057 H for either alone).
+  float sW = 0.5f * sW0 + 0.5f * (sWmin - 0.0044f * H), sElbow = sW + 0.139f * H;
+  float bentW = 0;
+  glm::vec3 bendN(0), foreDir(0);
   {
-    const float reach = 0.05f * H, lever = 0.06f * H;
-    float bestAng = 0, bestS = sElbow;
-    const float sLo = std::max(sElbow - reach, sWrist + lever), sHi = std::min(sElbow + reach, arc[n - 1] - 0.03f * H - lever);
-    for (float s = sLo; s <= sHi; s += g.h) {
-      const glm::vec3 p = atArc(s), a = atArc(s - lever), c = atArc(s + lever);
-      const glm::vec3 u = glm::normalize(p - a), v = glm::normalize(c - p);
-      const float ang = std::acos(std::clamp(glm::dot(u, v), -1.0f, 1.0f));
-      if (ang > bestAng) { bestAng = ang; bestS = s; }
-    }
-    if (bestAng > 0.44f) { sElbow = bestS; bent = true; }  // > 25 degrees of bend
-  }
-  r.wrist = atArc(sWrist);
-  r.elbow = atArc(sElbow);
-  if (bent) {
-    // A bent elbow: the centre line cuts the corner; the joint is where the forearm and upper-arm axes meet
-    // (closest points of the two fitted lines).
-    std::vector<glm::vec3> fa, ua;
-    for (size_t i = 0; i < n; ++i) {
-      if (arc[i] > sWrist + 0.02f * H && arc[i] < sElbow - 0.04f * H) fa.push_back(sm[i]);
-      if (arc[i] > sElbow + 0.04f * H && arc[i] < arc[n - 1] - 0.02f * H) ua.push_back(sm[i]);
-    }
-    if (fa.size() >= 3 && ua.size() >= 3) {
-      glm::vec3 c1, d1, c2, d2;
-      fitLine(fa, &c1, &d1);
-      fitLine(ua, &c2, &d2);
+    glm::vec3 c1, d1, c2, d2;
+    if (lineThrough(sW0 + 0.02f * H, sE0 - 0.04f * H, &c1, &d1) && lineThrough(sE0 + 0.04f * H, arc[n - 1] - 0.02f * H, &c2, &d2)) {
+      foreDir = -d1;  // toward the wrist
+      const float bendDeg = std::acos(std::clamp(glm::dot(d1, d2), -1.0f, 1.0f)) * 57.2957795f;
       const glm::vec3 w = c1 - c2;
-      const float a = glm::dot(d1, d1), bb = glm::dot(d1, d2), c = glm::dot(d2, d2), d = glm::dot(d1, w),
-                  e = glm::dot(d2, w);
-      const float den = a * c - bb * bb;
+      const float aa = glm::dot(d1, d1), bb = glm::dot(d1, d2), cc = glm::dot(d2, d2), dd = glm::dot(d1, w), ee = glm::dot(d2, w);
+      const float den = aa * cc - bb * bb;
       if (den > 1e-4f) {
-        const float t1 = (bb * e - c * d) / den, t2 = (a * e - bb * d) / den;
-        const glm::vec3 p = 0.5f * ((c1 + d1 * t1) + (c2 + d2 * t2));
-        if (glm::length(p - r.elbow) < 0.06f * H) r.elbow = p;
+        const float t1 = (bb * ee - cc * dd) / den, t2 = (aa * ee - bb * dd) / den;
+        const glm::vec3 X = 0.5f * ((c1 + d1 * t1) + (c2 + d2 * t2));
+        // Arc position of the nearest centre-line point to X.
+        float bestD = 1e30f, sX = sE0;
+        for (size_t i = 0; i < n; ++i) {
+          const float dd2 = glm::dot(sm[i] - X, sm[i] - X);
+          if (dd2 < bestD) { bestD = dd2; sX = arc[i]; }
+        }
+        bentW = smoothstep01((bendDeg - 12.0f) / 13.0f) * (std::fabs(sX - sE0) < 0.06f * H ? 1.0f : 0.0f);
+        sElbow += bentW * 0.5f * (sX - 0.0106f * H - sElbow);
+        bendN = -d1 - d2 * glm::dot(-d1, d2);
+        if (glm::length(bendN) > 1e-3f) bendN = glm::normalize(bendN);
+        else bentW = 0;
       }
     }
   }
-  // Upper-arm axis: centre line from just above the elbow to before the armpit; the shoulder is the
-  // upper-arm length from the elbow along it.
-  std::vector<glm::vec3> pts;
-  const float sEnd = arc[n - 1] - 0.02f * H;
-  for (size_t i = 0; i < n; ++i)
-    if (arc[i] > sElbow + 0.02f * H && arc[i] < sEnd) pts.push_back(sm[i]);
+  sW = std::clamp(sW, 0.08f * H, 0.15f * H);
+  const size_t iw = indexAtArc(sW);
+  r.wrist = atArc(sW);
+  r.elbow = atArc(sElbow);
+  // Upper-arm axis: centre line from just above the elbow to before the armpit.
   glm::vec3 dir;
-  if (pts.size() >= 3) {
+  {
     glm::vec3 c;
-    fitLine(pts, &c, &dir);
-    if (glm::dot(dir, pts.back() - pts.front()) < 0) dir = -dir;
-  } else {
-    dir = glm::normalize(atArc(arc[n - 1]) - r.elbow);
+    if (!lineThrough(sElbow + 0.04f * H, arc[n - 1] - 0.02f * H, &c, &dir)) dir = glm::normalize(atArc(arc[n - 1]) - r.elbow);
   }
-  // Upper-arm length: the mean of the proportion (0.146 H) and of where the arm's rings reach the trunk
-  // plus an offset that depends on the abduction (the junction is 0.06 H short of the shoulder with the
-  // arm down, at the shoulder at 60 degrees, 0.03 H beyond it in a T; fitted on MakeHuman bodies whose
-  // upper arms span 0.12-0.18 H).
-  const float abdDeg = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) * 57.2957795f;
-  const float fromJunction = (arc[n - 1] - sElbow) + (0.06f - 0.09f * std::min(abdDeg, 100.0f) / 90.0f) * H;
-  const float upperArmLen = 0.5f * (upperArm + std::clamp(fromJunction, 0.11f * H, 0.19f * H));
-  r.shoulder = r.elbow + dir * upperArmLen;
-  // Unless the arm is near horizontal (T), the shoulder centre lies 0.031 H below the top of the shoulder
-  // in the front view (MakeHuman: 0.030-0.032 H): walk up the upper-arm axis to that depth.
-  // The rule fades out between 35 and 50 degrees of abduction, where the top of the shoulder becomes the
-  // top of the arm; the walk starts 0.11 H above the elbow (shorter upper arms are not adult).
-  const float topWeight = 0.5f * std::clamp((dir.y - 0.64f) / (0.82f - 0.64f), 0.0f, 1.0f);
-  if (topWeight > 0) {
-    for (float t = 0.11f * H; t <= 0.2f * H; t += 0.25f * g.h) {
-      const glm::vec3 q = r.elbow + dir * t;
-      const int xi = std::clamp(int(std::floor((q.x - g.origin.x) / g.h)), 0, g.nx - 1);
-      if (topAt[size_t(xi)] - 0.031f * H <= q.y) {
-        // At most halfway to it from the length prior: the silhouette is noisy at the deltoid.
-        r.shoulder += (q - r.shoulder) * topWeight;
-        break;
-      }
+  // The joint centres lie off the centre line (it cuts the inside of a bent elbow): offsets in the frame of
+  // the upper arm (t, toward the shoulder), the bend (n, toward the forearm) and b = t x n, sign by side
+  // (training bodies: elbow -0.0064 H n - 0.0028 H t, wrist 0.0009 H along the forearm, -0.0019 H toward
+  // the upper arm's side and -0.0026 H b; sd 0.001-0.0035 H).
+  if (bentW > 0) {
+    const glm::vec3 bAxis = glm::cross(dir, bendN) * float(side);
+    r.elbow += bentW * H * (-0.0064f * bendN - 0.0028f * dir + 0.0004f * bAxis);
+    glm::vec3 n2 = dir - foreDir * glm::dot(dir, foreDir);
+    if (glm::length(n2) > 1e-3f) {
+      n2 = glm::normalize(n2);
+      r.wrist += H * (0.0009f * foreDir + bentW * (-0.0019f * n2 - 0.0026f * glm::cross(foreDir, n2) * float(side)));
     }
+  }
+  // Shoulder: on the upper-arm axis, at the distance t from the elbow that best fits (least squares) the
+  // upper-arm length 0.157 H (sd 0.0119 H), the arm's length past the elbow to the armpit junction (where
+  // its rings reach the trunk) plus a pose-dependent offset (below), and the shoulder's height 0.040 H
+  // below the front-view silhouette top 0.09 H either side of the midline (the top of the shoulders; sd
+  // 0.0034 H; in a T pose the axis is level and this term drops out); then 0.001 H up and 0.0025 H forward
+  // (training bodies).
+  {
+    auto topAtX = [&](float x) {
+      const float q = (x - g.origin.x) / g.h - 0.5f;
+      const int i0 = std::clamp(int(std::floor(q)), 0, g.nx - 1), i1 = std::min(i0 + 1, g.nx - 1);
+      const float t = std::clamp(q - float(i0), 0.0f, 1.0f);
+      return topAt[size_t(i0)] * (1 - t) + topAt[size_t(i1)] * t;
+    };
+    const float shoulderTop = 0.5f * (topAtX(chestCentre.x + 0.09f * H) + topAtX(chestCentre.x - 0.09f * H));
+    r.junction = sm[n - 1];
+    // The upper arm past the last ring: 0.06 H with the arm down, 0 at 60 degrees, -0.03 H in a T
+    // (mannequin and MakeHuman bodies; 0.0185 H at MakeHuman's 43 degrees, sd 0.0056 H).
+    const float abdDeg0 = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) * 57.2957795f;
+    const float tArc = (arc[n - 1] - sElbow) + (0.06f - 0.09f * std::min(abdDeg0, 100.0f) / 90.0f) * H;
+    const float sp = 0.0119f * H, sy = 0.0034f * H, sa = 0.0056f * H;
+    const float num = 0.157f * H / (sp * sp) + dir.y * (shoulderTop - 0.040f * H - r.elbow.y) / (sy * sy) + tArc / (sa * sa);
+    const float den = 1 / (sp * sp) + dir.y * dir.y / (sy * sy) + 1 / (sa * sa);
+    const float t = std::clamp(num / den, 0.11f * H, 0.20f * H);
+    r.shoulder = r.elbow + dir * t + H * glm::vec3(0.0007f * float(side), 0.001f, 0.0025f);
   }
   // Plausible only if the upper arm was seen past the elbow and the shoulder is where shoulders are
   // (otherwise the arm touched the trunk lower down and the caller retries with the contact cut).
@@ -1133,49 +1177,76 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     if (z1 < 0) return trunkZ(y, frac);
     return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
   };
+  // The same over every voxel of the layer on the midline (at the skull base the chin may be a separate
+  // slice component in front of the neck's).
+  auto midlineZAll = [&](float y, float frac) {
+    const int l = layerOf(b, y);
+    const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
+    int z0 = 1 << 30, z1 = -1;
+    for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
+      for (int z = 0; z < g.nz; ++z)
+        if (g.v[g.idx(x, l, z)]) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
+    if (z1 < 0) return midlineZ(y, frac);
+    return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
+  };
   const glm::vec2 neckC = compCentroid(b, neckLayer, b.trunk[size_t(neckLayer)]);
   JointPositions J{};
   J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY0, trunkZ(neckY0 + 0.01f * H, kNeckZ));
   J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY0, trunkZ(headY0 - 0.01f * H, kHeadZ));
 
-  // ---- 5. Legs: knee, ankle, toe, hip.
+  // ---- 5. Legs: hip, knee, ankle, toe heights, then each leg's joints. The constants are least-squares
+  // fits on the training bodies (header; leave-one-out RMS in brackets).
+  auto trunkWidth = [&](int y) {
+    const int t = b.trunk[size_t(y)];
+    return t ? g.h * float(b.layers[size_t(y)][size_t(t)].umax - b.layers[size_t(y)][size_t(t)].umin + 1) : 0.0f;
+  };
+  // Hip joints above the crotch by 0.316 of the hips' width just above it (at the crotch + 0.03 H) less 0.139
+  // of the waist's (the narrowest trunk slice 0.55-0.68 H): a wide pelvis over a narrow waist has a deep
+  // crotch (3.0 mm). Within 0.03-0.08 H of the crotch (MakeHuman 0.040-0.056 H).
+  float waistW = 1e30f;
+  for (int y = std::max(b.crotchLayer, layerOf(b, 0.55f * H)); y <= std::min(topLayer, layerOf(b, 0.68f * H)); ++y)
+    if (trunkWidth(y) > 0) waistW = std::min(waistW, trunkWidth(y));
+  const float hipsW = trunkWidth(std::min(topLayer, layerOf(b, crotchY + 0.03f * H)));
+  if (!(waistW < 1e29f)) waistW = 0.8f * hipsW;
+  const float hipY = std::clamp(crotchY + 0.316f * hipsW - 0.139f * waistW, crotchY + 0.03f * H, crotchY + 0.08f * H);
+  // Knees at 0.340 of the crotch height + 0.111 H (3.0 mm; Drillis & Contini: knee 0.285 H, crotch 0.47 H).
+  const float kneeY = 0.340f * crotchY + 0.111f * H;
+  // Ankles from the narrowest slice of the lower shank, 0.05-0.15 H (the ankle is 0.61 of its height above
+  // the floor): 0.313 of its height + 0.0229 H (5 mm; Drillis: malleolus 0.039 H).
+  float ankleMinY = 0;
   for (int side = 0; side < 2; ++side) {
     const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
     auto legArea = [&](int y) { return leg[size_t(y)] ? b.layers[size_t(y)][size_t(leg[size_t(y)])].area : 0; };
+    float bestA = 1e30f, by = 0.1f * H;
+    for (int y = layerOf(b, 0.05f * H); y <= layerOf(b, 0.15f * H); ++y) {
+      float s3 = 0;
+      for (int o = -1; o <= 1; ++o) s3 += float(legArea(y + o));
+      if (s3 < bestA) { bestA = s3; by = layerY(b, y); }
+    }
+    ankleMinY += 0.5f * by;
+  }
+  const float ankleY = 0.313f * ankleMinY + 0.0229f * H;
+  const glm::vec2 crotchC = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]);
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
+    const float lat = side == 0 ? 1.0f : -1.0f;  // +X is the left leg's lateral side
     auto legC = [&](int y) {
       int yy = y;
       while (yy < b.crotchLayer && !leg[size_t(yy)]) ++yy;
       return compCentroid(b, yy, leg[size_t(yy)]);
     };
-    // Knee: the smallest (smoothed) leg slice within +-0.03 H of the proportional prior (0.49 of the way
-    // from the ankle to the hip joint, MakeHuman bodies 0.47-0.51), averaged with that prior.
-    const float hipY = crotchY + 0.045f * H;
-    const float kneePrior = 0.043f * H + 0.49f * (hipY - 0.043f * H);
-    int yk = layerOf(b, kneePrior);
-    {
-      const int y0 = layerOf(b, kneePrior - 0.03f * H), y1 = layerOf(b, kneePrior + 0.03f * H);
-      float bestA = 1e30f;
-      for (int y = y0; y <= y1; ++y) {
-        float s = 0;
-        for (int o = -1; o <= 1; ++o) s += float(legArea(y + o));
-        if (s < bestA) { bestA = s; yk = y; }
-      }
-      yk = layerOf(b, 0.5f * (layerY(b, yk) + kneePrior));
-    }
+    // Knee: the leg slice's centroid, 0.0024 H lateral and 0.0007 H forward of it (sd 3.3 / 2.3 mm).
+    const int yk = layerOf(b, kneeY);
     const glm::vec2 kc = legC(yk);
-    const glm::vec3 knee(kc.x, layerY(b, yk), kc.y + 0.004f * H);
-    // Ankle: 0.043 H, on the shank axis (centroids at 0.08-0.12 H, above the foot).
-    const float ankleY = 0.043f * H;
+    const glm::vec3 knee(kc.x + lat * 0.0024f * H, kneeY, kc.y + 0.0007f * H);
+    // Ankle: on the shank's centre line (centroids at 0.08-0.12 H, above the foot), 0.0015 H lateral and
+    // 0.0016 H forward of it (sd 0.8 / 1.9 mm).
     glm::vec2 shankC(0);
     int cnt = 0;
     for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.12f * H); ++y) { shankC += legC(y); ++cnt; }
-    shankC /= float(cnt);
-    const glm::vec2 kneeXZ(knee.x, knee.z);
-    const glm::vec2 dxz = (kneeXZ - shankC) / ((knee.y - 0.10f * H) > 0 ? (knee.y - 0.10f * H) : 1.0f);
-    const glm::vec2 ankXZ = shankC + dxz * (ankleY - 0.10f * H);
-    // The ankle centre (MakeHuman) lies 0.006 H medial and 0.013 H in front of the shank's centre line.
-    const glm::vec3 ankle(ankXZ.x - (side == 0 ? 1.0f : -1.0f) * 0.006f * H, ankleY, ankXZ.y + 0.009f * H);
-    // Toe (ball of the foot): foot voxels below 0.04 H: heel to tip along +Z.
+    shankC /= float(std::max(cnt, 1));
+    const glm::vec3 ankle(shankC.x + lat * 0.0015f * H, ankleY, shankC.y + 0.0016f * H);
+    // Toe (ball of the foot): foot voxels below 0.035 H: 0.72 of the way from the heel to the tip.
     float zmin = 1e30f, zmax = -1e30f, xs = 0;
     int fc = 0;
     for (int y = 0; y <= layerOf(b, 0.035f * H); ++y) {
@@ -1189,52 +1260,45 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     glm::vec3 toe = ankle + glm::vec3(0, -ankle.y + 0.006f * H, 0.072f * H);
     if (fc > 0) {
       const float fx = g.origin.x + g.h * (xs / float(fc) + 0.5f);
-      toe = glm::vec3(fx, 0.006f * H, zmin + 0.70f * (zmax - zmin));
+      toe = glm::vec3(fx, 0.006f * H, zmin + 0.72f * (zmax - zmin));
     }
-    // Hip: the thigh axis (centroids from 0.06 H above the knee to 0.03 H below the crotch) at 0.52 H.
-    std::vector<glm::vec3> pts;
-    for (int y = layerOf(b, knee.y + 0.06f * H); y <= b.crotchLayer - int(0.03f * H / g.h); ++y)
-      if (leg[size_t(y)]) {
-        const glm::vec2 c = legC(y);
-        pts.emplace_back(c.x, layerY(b, y), c.y);
-      }
-    glm::vec3 hip;
-    if (pts.size() >= 3) {
-      glm::vec3 c, d;
-      fitLine(pts, &c, &d);
-      if (std::fabs(d.y) < 0.5f) d = glm::vec3(0, 1, 0);
-      hip = c + d * ((hipY - c.y) / d.y);
-    } else {
-      hip = glm::vec3(knee.x, hipY, knee.z);
+    // Hip: 0.0655 H either side of the trunk's centre at the crotch (3.1 mm; MakeHuman's tightest joint
+    // ratio, steadier than the thigh axes); in depth 0.564 of the way from the back of the hips (the trunk
+    // slice at the hip joints) to the front of the knee (3.3 mm).
+    glm::vec3 hip(crotchC.x + lat * 0.0655f * H, hipY, 0.0f);
+    {
+      const int yh = layerOf(b, hipY);
+      const int t = b.trunk[size_t(yh)];
+      const float back = t ? g.origin.z + g.h * float(b.layers[size_t(yh)][size_t(t)].vmin) : trunkZ(hipY, 0.0f);
+      float kneeFront = knee.z + 0.05f * H;
+      if (leg[size_t(yk)]) kneeFront = g.origin.z + g.h * float(b.layers[size_t(yk)][size_t(leg[size_t(yk)])].vmax + 1);
+      hip.z = back + 0.564f * (kneeFront - back);
     }
-    hip.z = trunkZ(hipY, kHipZ);
     const bool left = side == 0;
     J[jointIndex(left ? Joint::LKnee : Joint::RKnee)] = knee;
     J[jointIndex(left ? Joint::LAnkle : Joint::RAnkle)] = ankle;
     J[jointIndex(left ? Joint::LToe : Joint::RToe)] = toe;
     J[jointIndex(left ? Joint::LHip : Joint::RHip)] = hip;
   }
-  // Hips symmetric about the trunk: the trochanter region is hidden, so average their spread.
   {
     glm::vec3& hl = J[jointIndex(Joint::LHip)];
     glm::vec3& hr = J[jointIndex(Joint::RHip)];
-    const glm::vec2 tc = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]);
-    // The thigh axes scatter (+-1.5 cm): 70% of the proportion 0.065 H (MakeHuman 0.061-0.068 H, its
-    // tightest joint ratio), 30% of the measured half spacing.
-    const float half = 0.7f * 0.065f * H + 0.3f * 0.5f * (hl.x - hr.x);
-    hl.x = tc.x + half;
-    hr.x = tc.x - half;
-    const float hz = 0.5f * (hl.z + hr.z);
-    hl.z = hr.z = hz;
+    hl.z = hr.z = 0.5f * (hl.z + hr.z);
   }
+  // Pelvis (MakeHuman's joint-pelvis cube): 0.0088 H above and 0.0049 H in front of the hips' mid-point
+  // (sd 0.0007 / 0.0009 H).
   const glm::vec3 hipMid = 0.5f * (J[jointIndex(Joint::LHip)] + J[jointIndex(Joint::RHip)]);
-  J[jointIndex(Joint::Pelvis)] = hipMid + glm::vec3(0, 0.008f * H, 0);
-  {
-    const glm::vec3 nk = J[jointIndex(Joint::Neck)];
-    const glm::vec3 pv = J[jointIndex(Joint::Pelvis)];
-    const float cy = pv.y + 0.40f * (nk.y - pv.y);
+  J[jointIndex(Joint::Pelvis)] = hipMid + glm::vec3(0, 0.0088f * H, 0.0049f * H);
+  // Chest: the body model's chest joint is the game_engine rig's spine_03 head (~T12, tools/
+  // build_body_pack.py), on average kChestFraction (0.42, rig_mapping.h: the rigged importer's definition
+  // too) of the way from the pelvis to the neck (0.36-0.45); its height follows the pelvis: 1.548 pelvis
+  // height - 0.167 H (4.6 mm); depth 0.25 of the trunk's on the midline.
+  auto placeChest = [&]() {
+    const glm::vec3 nk = J[jointIndex(Joint::Neck)], pv = J[jointIndex(Joint::Pelvis)];
+    const float cy = std::clamp(1.548f * pv.y - 0.167f * H, pv.y + 0.3f * (nk.y - pv.y), pv.y + 0.55f * (nk.y - pv.y));
     J[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, midlineZ(cy, kChestZ));
-  }
+  };
+  placeChest();
 
   // ---- 6. Arms.
   std::vector<uint8_t> mask(g.v.begin(), g.v.end());
@@ -1245,6 +1309,23 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     for (int y = 0; y < std::min(g.ny, layerOf(b, 0.92f * H)); ++y)
       for (int x = 0; x < g.nx; ++x)
         if (g.v[g.idx(x, y, z)]) topAt[size_t(x)] = std::max(topAt[size_t(x)], layerY(b, y) + 0.5f * g.h);
+  // Neck (C7) 0.0177 H above the front-view silhouette top 0.09 H either side of the midline, the top of the
+  // shoulders (5.7 mm on the training bodies; the slices alone, neckY0, give 11 mm); the skull base the mean
+  // of 0.091 H below the vertex and 0.059 H above the neck (MakeHuman sd 0.0045 / 0.0059 H), at 0.386 of
+  // the head's depth on the midline (sd 0.012). The chest follows the pelvis (above).
+  {
+    auto topAtX = [&](float x) {
+      const int i = std::clamp(int(std::floor((x - g.origin.x) / g.h)), 0, g.nx - 1);
+      return topAt[size_t(i)];
+    };
+    const float mid = J[jointIndex(Joint::Chest)].x;
+    const float shoulderTop = 0.5f * (topAtX(mid + 0.09f * H) + topAtX(mid - 0.09f * H));
+    const float neckY = std::clamp(shoulderTop + 0.0177f * H, neckY0 - 0.04f * H, neckY0 + 0.04f * H);
+    const float headY = std::max(neckY + 0.03f * H, 0.5f * (topY - 0.091f * H + neckY + 0.059f * H));
+    J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY, trunkZ(neckY + 0.01f * H, kNeckZ));
+    J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY, midlineZAll(headY, kHeadZ));
+    placeChest();
+  }
   ArmResult arms[2];
   std::vector<uint8_t> eroded[2];  // the body eroded by 1 and 2 voxels (6-neighbourhood), made when needed
   auto erode = [&](const std::vector<uint8_t>& in) {
@@ -1324,25 +1405,63 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     for (size_t q : arms[side].voxels) b.part[q] = uint8_t(4 + side);
     info.armAbductionDeg[side] = arms[side].abductionDeg;
   }
+  // Shoulder height and depth refined on the trunk (training bodies, A pose): height 0.3205 of the way from
+  // the shoulders' silhouette top (0.09 H either side of the midline) down to the armpit junction, less
+  // 0.0204 H (3.8 mm against 4.7 mm); depth 0.4478 of the way from the back of the trunk 0.03 H below the
+  // joint to its front 0.02 H above it, plus 0.018 H (4.5 mm against 7.1 mm). Faded in with the abduction
+  // like the spacing below.
+  {
+    const float mid = chestC.x;
+    const int i0 = std::clamp(int(std::floor((mid + 0.09f * H - g.origin.x) / g.h)), 0, g.nx - 1);
+    const int i1 = std::clamp(int(std::floor((mid - 0.09f * H - g.origin.x) / g.h)), 0, g.nx - 1);
+    const float shoulderTop = 0.5f * (topAt[size_t(i0)] + topAt[size_t(i1)]);
+    for (ArmResult& a : arms) {
+      if (armsCut) break;
+      const float abd = a.abductionDeg;
+      const float wAbd = smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
+      const float y = shoulderTop + 0.3205f * (a.junction.y - shoulderTop) - 0.0204f * H;
+      const int yb = layerOf(b, a.shoulder.y - 0.03f * H), yf = layerOf(b, a.shoulder.y + 0.02f * H);
+      const int tb = b.trunk[size_t(yb)], tf = b.trunk[size_t(yf)];
+      a.shoulder.y += wAbd * (y - a.shoulder.y);
+      if (tb && tf) {
+        const float back = g.origin.z + g.h * float(b.layers[size_t(yb)][size_t(tb)].vmin);
+        const float front = g.origin.z + g.h * float(b.layers[size_t(yf)][size_t(tf)].vmax + 1);
+        a.shoulder.z += wAbd * (back + 0.4478f * (front - back) + 0.018f * H - a.shoulder.z);
+      }
+    }
+  }
+  // Shoulder spacing: the mean of the arm-axis estimate and 1.1695 x the armpit junction's distance from
+  // the midline less 0.2683 x the chest's half-width 0.08 H below the shoulders (training bodies, A pose:
+  // 3.3 mm against 5.7 mm for the axes alone); used with the arms 30-60 degrees from the body, faded out
+  // by 20 and 75 degrees (the armpit moves with the pose).
+  {
+    const float mid = chestC.x;
+    const float sy = 0.5f * (arms[0].shoulder.y + arms[1].shoulder.y);
+    const int yc = layerOf(b, sy - 0.08f * H);
+    const int tc = b.trunk[size_t(yc)];
+    if (tc && !armsCut) {
+      const Comp2& c = b.layers[size_t(yc)][size_t(tc)];
+      const float halfChest = 0.5f * g.h * float(c.umax - c.umin + 1);
+      for (int side = 0; side < 2; ++side) {
+        ArmResult& a = arms[side];
+        const float sgn = side == 0 ? 1.0f : -1.0f;
+        const float abd = a.abductionDeg;
+        const float wAbd = smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
+        const float halfJ = 1.1695f * sgn * (a.junction.x - mid) - 0.2683f * halfChest;
+        const float halfA = sgn * (a.shoulder.x - mid);
+        // The two cues scatter by ~0.006 H on MakeHuman bodies; a larger disagreement means the armpit is not
+        // shaped like theirs, and the axis estimate stands.
+        const float agree = 1.0f - smoothstep01((std::fabs(halfJ - halfA) - 0.008f * H) / (0.004f * H));
+        a.shoulder.x = mid + sgn * (halfA + 0.5f * wAbd * agree * (halfJ - halfA));
+      }
+    }
+  }
   J[jointIndex(Joint::LShoulder)] = arms[0].shoulder;
   J[jointIndex(Joint::LElbow)] = arms[0].elbow;
   J[jointIndex(Joint::LWrist)] = arms[0].wrist;
   J[jointIndex(Joint::RShoulder)] = arms[1].shoulder;
   J[jointIndex(Joint::RElbow)] = arms[1].elbow;
   J[jointIndex(Joint::RWrist)] = arms[1].wrist;
-  // Neck and head refined: the neck base (C7) lies 0.059 H above the shoulder joints (MakeHuman
-  // 0.051-0.067 H), the skull base 0.061 H above the neck base (0.051-0.072 H); each is averaged with the
-  // slice estimate above (both are +-1-2 cm on their own).
-  if (!armsCut) {
-    const float fromShoulders = 0.5f * (arms[0].shoulder.y + arms[1].shoulder.y) + 0.059f * H;
-    const float neckY = 0.5f * (neckY0 + fromShoulders);
-    const float headY = std::max(neckY + 0.03f * H, 0.5f * (headY0 + neckY + 0.061f * H));
-    J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY, trunkZ(neckY + 0.01f * H, kNeckZ));
-    J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY, trunkZ(headY - 0.01f * H, kHeadZ));
-    const glm::vec3 nk = J[jointIndex(Joint::Neck)], pv = J[jointIndex(Joint::Pelvis)];
-    const float cy = pv.y + 0.40f * (nk.y - pv.y);
-    J[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, midlineZ(cy, kChestZ));
-  }
   const float abd = 0.5f * (arms[0].abductionDeg + arms[1].abductionDeg);
   info.pose = abd > 67.5f ? ScanPose::T : abd > 25.0f ? ScanPose::A : ScanPose::ArmsDown;
 
@@ -1361,30 +1480,37 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
   a.anthropometry.stature_m = H;
   if (armsCut)
     a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
-  // ---- 8. Labels and skin weights per vertex.
+  // ---- 8. Skin weights and labels per vertex.
   const size_t nv = P.size();
-  a.vertexParts.assign(nv, BodyPart::Chest);
-  a.skin.joints.assign(nv, {0, 0, 0, 0});
-  a.skin.weights.assign(nv, {1, 0, 0, 0});
   auto jp = [&](Joint j) { return J[jointIndex(j)]; };
-  auto setW = [&](size_t v, Joint j0, Joint j1, float w1) {
-    // Weight w1 on j1, 1 - w1 on j0 (the heavier first).
-    if (w1 > 0.5f) { std::swap(j0, j1); w1 = 1 - w1; }
-    a.skin.joints[v] = {uint8_t(jointIndex(j0)), uint8_t(jointIndex(j1)), 0, 0};
-    a.skin.weights[v] = {1 - w1, w1, 0, 0};
-    if (w1 <= 0) a.skin.joints[v][1] = 0;
-  };
   const float blend = options.weightBlend;
   // Blend weight of the child bone at a point `d` past the joint (d < 0 before it), half-width `hw`.
   auto cross = [&](float d, float hw) { return smoothstep01(0.5f + 0.5f * d / std::max(hw, 1e-4f)); };
   const float neckY = jp(Joint::Neck).y, headY = jp(Joint::Head).y, chestY = jp(Joint::Chest).y,
               pelvisY = jp(Joint::Pelvis).y;
-  const float hipY = 0.5f * (jp(Joint::LHip).y + jp(Joint::RHip).y);
-  const float hipZ = 0.5f * (jp(Joint::LHip).z + jp(Joint::RHip).z);
+  const float midPelvisX = jp(Joint::Pelvis).x;
   const glm::vec2 neckAxis = neckC + glm::vec2(shift.x, shift.z);
   const float neckRadius = std::sqrt(neckArea / 3.14159265f) * g.h;
+  const float lTrunk = neckY - pelvisY;
+  using Dense = std::array<float, kJointCount>;
+  std::vector<Dense> w(nv);
+  // The trunk's share `s` of a vertex spread over pelvis, chest, neck and head by height (the trunk is rigid
+  // in the seated pose, so these blends only need to be smooth).
+  auto addTrunk = [&](const glm::vec3& p, float s, Dense* wv) {
+    auto put = [&](Joint j0, Joint j1, float t) {
+      (*wv)[size_t(jointIndex(j0))] += s * (1 - t);
+      (*wv)[size_t(jointIndex(j1))] += s * t;
+    };
+    const bool jaw = p.y >= neckY + 0.02f * H &&
+                     glm::length(glm::vec2(p.x - neckAxis.x, p.z - neckAxis.y)) > 1.3f * neckRadius;
+    if (jaw || p.y > 0.5f * (neckY + headY)) put(Joint::Neck, Joint::Head, jaw ? 1.0f : cross(p.y - headY, 0.02f * H));
+    else if (p.y > 0.5f * (chestY + neckY)) put(Joint::Chest, Joint::Neck, cross(p.y - neckY, 0.02f * H));
+    else put(Joint::Pelvis, Joint::Chest, cross(p.y - chestY, blend * lTrunk * 0.5f));
+  };
   for (size_t v = 0; v < nv; ++v) {
     const glm::vec3 p = P[v];
+    Dense& wv = w[v];
+    wv.fill(0);
     // Voxel part at or next to the vertex (the vertex is on the surface: look 2 voxels around).
     const glm::ivec3 c = g.cell(p);
     int part = 0;
@@ -1399,114 +1525,80 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
           const float d = glm::dot(q - p, q - p);
           if (d < bestD) { bestD = d; part = b.part[id]; }
         }
-    if (part == 0 || (part == 1 && p.y < crotchY)) part = p.y < crotchY ? (p.x > 0 ? 2 : 3) : 1;
-    if (part >= 4) {
-      const bool left = part == 4;
+    if (part == 0 || (part == 1 && p.y < crotchY)) part = p.y < crotchY ? (p.x > midPelvisX ? 2 : 3) : 1;
+    if (part >= 4 || (part == 1 && p.y > chestY)) {
+      // Arm chain: chest -> shoulder -> elbow -> wrist. Trunk vertices take the shoulder's share only near
+      // the upper-arm axis (the deltoid and the top of the shoulder).
+      const bool left = part == 4 || (part == 1 && p.x > midPelvisX);
       const glm::vec3 S = jp(left ? Joint::LShoulder : Joint::RShoulder), E = jp(left ? Joint::LElbow : Joint::RElbow),
                       W = jp(left ? Joint::LWrist : Joint::RWrist), T = arms[left ? 0 : 1].tip + shift;
-      float t1, t2, t3;
-      const float d1 = glm::length(p - closestOnSegment(p, S, E, &t1));
-      const float d2 = glm::length(p - closestOnSegment(p, E, W, &t2));
-      const float d3 = glm::length(p - closestOnSegment(p, W, T, &t3));
-      const float lu = glm::length(E - S), lf = glm::length(W - E), lh = glm::length(T - W);
-      const Joint js = left ? Joint::LShoulder : Joint::RShoulder, je = left ? Joint::LElbow : Joint::RElbow,
-                  jw = left ? Joint::LWrist : Joint::RWrist;
-      if (d3 < d2 && d3 < d1) {
-        a.vertexParts[v] = BodyPart::Hands;
-        setW(v, je, jw, cross(glm::dot(p - W, glm::normalize(T - W)), blend * std::min(lf, lh)));
-      } else if (d2 <= d1) {
-        const float along = glm::dot(p - W, glm::normalize(E - W));  // > 0 toward the elbow from the wrist
-        a.vertexParts[v] = BodyPart::Forearms;
-        const float dE = glm::dot(p - E, glm::normalize(W - E));
-        if (along < glm::length(E - W) * 0.5f) setW(v, je, jw, cross(-along, blend * std::min(lf, lh)));
-        else setW(v, js, je, cross(dE, blend * std::min(lu, lf)));
+      float rad = 0;
+      float wS = blendAcross(kShoulderBlend, p, S, E, left, H, &rad);
+      float wE = 0, wW = 0;
+      if (part >= 4) {
+        wE = blendAcross(kElbowBlend, p, E, W, left, H, nullptr);
+        wW = cross(glm::dot(p - W, glm::normalize(T - W)), blend * std::min(glm::length(W - E), glm::length(T - W)));
       } else {
-        a.vertexParts[v] = BodyPart::UpperArms;
-        const float dE = glm::dot(p - E, glm::normalize(W - E));
-        const float dS = glm::dot(p - S, glm::normalize(E - S));
-        if (t1 > 0.5f) setW(v, js, je, cross(dE, blend * std::min(lu, lf)));
-        else setW(v, Joint::Chest, js, cross(dS, blend * lu));
+        // The trunk around the shoulder (the deltoid cap, the top of the shoulder, the armpit's chest wall):
+        // the upper arm's share by the lateral offset dx from the joint, a boundary that leans medially with
+        // height dy and laterally with depth |dz| (fraction of H): smoothstep(0.5 + 0.5 (dx - c) / w),
+        // c = -0.0068 - 0.0345 dy + 0.0334 |dz|, w = 0.0511 + 0.507 dy (fitted like the blends above on
+        // the trunk within 0.18 m of the joint and above 0.06 H below it; RMS 0.09); fading out from 0.06
+        // to 0.09 H below the joint (MakeHuman's chest wall under the armpit) and from 0.08 to 0.11 H away
+        // from it (the fitted region).
+        // Above the joint (the top of the shoulder, where the biacromial breadth is measured) a fit on that
+        // region alone (dy 0-0.05 H; RMS 0.07): c = -0.0348 + 0.4505 dy + 0.7853 |dz|, w = 0.0802 + 0.165 dy.
+        const glm::vec3 r = (p - S) / H;
+        const float dx = r.x * (left ? 1.0f : -1.0f);
+        const float below = smoothstep01(0.5f + 0.5f * (dx - (-0.0068f - 0.0345f * r.y + 0.0334f * std::fabs(r.z))) /
+                                                     std::max(0.0511f + 0.507f * r.y, 0.01f));
+        const float above = smoothstep01(0.5f + 0.5f * (dx - (-0.0348f + 0.4505f * r.y + 0.7853f * std::fabs(r.z))) /
+                                                     std::max(0.0802f + 0.165f * r.y, 0.01f));
+        const float t = std::clamp((r.y + 0.01f) / 0.01f, 0.0f, 1.0f);
+        wS = (below + (above - below) * t) * (1.0f - smoothstep01((-r.y - 0.06f) / 0.03f)) *
+             (1.0f - smoothstep01((glm::length(r) - 0.08f) / 0.03f));
+        (void)rad;
       }
+      addTrunk(p, 1 - wS, &wv);
+      wv[size_t(jointIndex(left ? Joint::LShoulder : Joint::RShoulder))] += wS * (1 - wE);
+      wv[size_t(jointIndex(left ? Joint::LElbow : Joint::RElbow))] += wS * wE * (1 - wW);
+      wv[size_t(jointIndex(left ? Joint::LWrist : Joint::RWrist))] += wS * wE * wW;
       continue;
     }
+    // Leg chain: pelvis -> hip -> knee -> ankle -> toe; trunk vertices below the chest joint take the hip's
+    // share (the buttocks, the groin).
+    const bool left = part == 2 || (part == 1 && p.x > midPelvisX);
+    const Joint jh = left ? Joint::LHip : Joint::RHip, jk = left ? Joint::LKnee : Joint::RKnee,
+                ja = left ? Joint::LAnkle : Joint::RAnkle, jt = left ? Joint::LToe : Joint::RToe;
+    const glm::vec3 Hh = jp(jh), K = jp(jk), A = jp(ja), T = jp(jt);
+    const float wH = blendAcross(kHipBlend, p, Hh, K, left, H, nullptr);
+    float wK = 0, wA = 0, wT = 0;
     if (part == 2 || part == 3) {
-      const bool left = part == 2;
-      const Joint jh = left ? Joint::LHip : Joint::RHip, jk = left ? Joint::LKnee : Joint::RKnee,
-                  ja = left ? Joint::LAnkle : Joint::RAnkle, jt = left ? Joint::LToe : Joint::RToe;
-      const glm::vec3 Hh = jp(jh), K = jp(jk), A = jp(ja), T = jp(jt);
-      const float lt = glm::length(K - Hh), ls = glm::length(A - K);
+      wK = blendAcross(kKneeBlend, p, K, A, left, H, nullptr);
+      const float ls = glm::length(A - K);
       if (p.y < A.y || (p.y < A.y + 0.015f * H && p.z > A.z + 0.02f * H)) {
-        a.vertexParts[v] = BodyPart::Feet;
-        setW(v, ja, jt, cross(p.z - T.z, 0.02f * H));
-      } else if (p.y < K.y) {
-        a.vertexParts[v] = BodyPart::Legs;
-        const float dA = A.y - p.y;  // > 0 below the ankle
-        if (p.y < 0.5f * (A.y + K.y)) setW(v, jk, ja, cross(dA, blend * 0.5f * ls));
-        else setW(v, jh, jk, cross(K.y - p.y, blend * std::min(lt, ls)));
-      } else {
-        const bool buttock = p.z < hipZ - 0.01f * H && p.y > crotchY - 0.06f * H;
-        a.vertexParts[v] = buttock ? BodyPart::Buttocks : BodyPart::Thighs;
-        if (p.y < 0.5f * (K.y + Hh.y)) setW(v, jh, jk, cross(K.y - p.y, blend * std::min(lt, ls)));
-        else setW(v, Joint::Pelvis, jh, cross(Hh.y - p.y, blend * lt));
-      }
-      continue;
-    }
-    // The shoulder cap (deltoid) above the armpit belongs to the upper arm: trunk vertices lateral of the
-    // shoulder joint, from 0.05 H below it to 0.08 H above (the acromion and trapezius, medial of it, stay
-    // chest / back, so a biacromial breadth measured on chest / back matches the body model's within
-    // ~2 cm). Their weight moves from the chest to the upper arm across the joint's vertical.
-    {
-      const bool left = p.x > 0;
-      const glm::vec3 S = jp(left ? Joint::LShoulder : Joint::RShoulder);
-      const float lateral = (left ? 1.0f : -1.0f) * (p.x - S.x);
-      if (lateral > 0.0f && p.y > S.y - 0.05f * H && p.y < S.y + 0.08f * H) {
-        a.vertexParts[v] = BodyPart::UpperArms;
-        setW(v, Joint::Chest, left ? Joint::LShoulder : Joint::RShoulder, cross(lateral + 0.005f * H, 0.025f * H));
-        continue;
+        wA = 1;
+        wT = cross(p.z - T.z, 0.02f * H);
+      } else if (p.y < 0.5f * (A.y + K.y)) {
+        wA = cross(A.y - p.y, blend * 0.5f * ls);
       }
     }
-    // Trunk, neck and head by height.
-    const float lTrunk = neckY - pelvisY;
-    // The jaw and chin hang below the skull base in front of the neck: head too (outside the neck's
-    // cylinder, radius from its smallest slice).
-    const bool jaw = p.y >= neckY + 0.02f * H &&
-                     glm::length(glm::vec2(p.x - neckAxis.x, p.z - neckAxis.y)) > 1.3f * neckRadius;
-    if (p.y >= headY - 0.01f * H || jaw) {
-      a.vertexParts[v] = BodyPart::Head;
-      setW(v, Joint::Neck, Joint::Head, cross(p.y - headY, 0.02f * H));
-    } else if (p.y >= neckY) {
-      a.vertexParts[v] = BodyPart::Neck;
-      if (p.y > 0.5f * (neckY + headY)) setW(v, Joint::Neck, Joint::Head, cross(p.y - headY, 0.02f * H));
-      else setW(v, Joint::Chest, Joint::Neck, cross(p.y - neckY, 0.02f * H));
-    } else if (p.y >= chestY) {
-      const int cl = layerOf(b, p.y - shift.y);
-      float cz = jp(Joint::Chest).z;
-      if (b.trunk[size_t(cl)]) cz = compCentroid(b, cl, b.trunk[size_t(cl)]).y;
-      a.vertexParts[v] = p.z >= cz ? BodyPart::Chest : BodyPart::Back;
-      if (p.y > 0.5f * (chestY + neckY)) setW(v, Joint::Chest, Joint::Neck, cross(p.y - neckY, 0.02f * H));
-      else setW(v, Joint::Pelvis, Joint::Chest, cross(p.y - chestY, blend * lTrunk * 0.5f));
-    } else if (p.y >= hipY || p.z >= hipZ - 0.01f * H) {
-      a.vertexParts[v] = BodyPart::Waist;
-      // The groin in front below the hip joints moves with the thigh (as the buttocks do behind): without
-      // it the thigh's top sags when the hip flexes (thigh clearance 1 cm low on the body model's bodies).
-      if (p.y < hipY) setW(v, Joint::Pelvis, p.x > 0 ? Joint::LHip : Joint::RHip, cross(hipY - p.y, 0.04f * H));
-      else setW(v, Joint::Pelvis, Joint::Chest, cross(p.y - chestY, blend * lTrunk * 0.5f));
-    } else {
-      a.vertexParts[v] = BodyPart::Buttocks;
-      const Joint jh = p.x > 0 ? Joint::LHip : Joint::RHip;
-      setW(v, Joint::Pelvis, jh, cross(hipY - p.y, 0.04f * H));
-    }
+    addTrunk(p, 1 - wH, &wv);
+    wv[size_t(jointIndex(jh))] += wH * (1 - wK);
+    wv[size_t(jointIndex(jk))] += wH * wK * (1 - wA);
+    wv[size_t(jointIndex(ja))] += wH * wK * wA * (1 - wT);
+    wv[size_t(jointIndex(jt))] += wH * wK * wA * wT;
   }
   // Smooth the weights over the surface (Jacobi averaging with the edge neighbours) so the seams between
-  // the branches (trunk / thigh at the groin, trunk / arm at the armpit) blend too. The iteration count
-  // makes the diffusion length ~0.015 H whatever the mesh resolution; then the 4 largest are kept.
+  // the chains (trunk / thigh at the groin and the midline, trunk / arm at the armpit) blend too. The
+  // iteration count makes the diffusion length ~kSeamDiffusion H whatever the mesh resolution.
   {
     std::vector<std::vector<uint32_t>> nbr(nv);
     double edgeSum = 0;
     size_t edgeN = 0;
-    for (size_t t = 0; t + 2 < a.mesh.indices.size(); t += 3)
+    for (size_t t = 0; t + 2 < scan.indices.size(); t += 3)
       for (int c = 0; c < 3; ++c) {
-        const uint32_t i = a.mesh.indices[t + size_t(c)], j = a.mesh.indices[t + size_t((c + 1) % 3)];
+        const uint32_t i = scan.indices[t + size_t(c)], j = scan.indices[t + size_t((c + 1) % 3)];
         if (i == j) continue;
         nbr[i].push_back(j);
         nbr[j].push_back(i);
@@ -1518,14 +1610,9 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
       n.erase(std::unique(n.begin(), n.end()), n.end());
     }
     const float e = edgeN ? float(edgeSum / double(edgeN)) : 0.01f * H;
-    const float ratio = 0.015f * H / std::max(e, 1e-6f);
+    const float ratio = kSeamDiffusion * H / std::max(e, 1e-6f);
     const int iters = std::clamp(int(2 * ratio * ratio), 0, 40);
-    using Dense = std::array<float, kJointCount>;
-    std::vector<Dense> w(nv), w2(nv);
-    for (size_t v = 0; v < nv; ++v) {
-      w[v].fill(0);
-      for (int k = 0; k < 4; ++k) w[v][a.skin.joints[v][size_t(k)]] += a.skin.weights[v][size_t(k)];
-    }
+    std::vector<Dense> w2(nv);
     for (int it = 0; it < iters; ++it) {
       for (size_t v = 0; v < nv; ++v) {
         Dense acc = w[v];
@@ -1536,19 +1623,60 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
       }
       std::swap(w, w2);
     }
-    for (size_t v = 0; v < nv; ++v) {
-      std::array<int, kJointCount> ord;
-      for (int j = 0; j < kJointCount; ++j) ord[size_t(j)] = j;
-      std::partial_sort(ord.begin(), ord.begin() + 4, ord.end(),
-                        [&](int x, int y) { return w[v][size_t(x)] > w[v][size_t(y)]; });
-      float sum = 0;
-      for (int k = 0; k < 4; ++k) sum += w[v][size_t(ord[size_t(k)])];
-      for (int k = 0; k < 4; ++k) {
-        const float wk = sum > 0 ? w[v][size_t(ord[size_t(k)])] / sum : (k == 0 ? 1.0f : 0.0f);
-        a.skin.joints[v][size_t(k)] = wk > 0 ? uint8_t(ord[size_t(k)]) : 0;
-        a.skin.weights[v][size_t(k)] = wk;
-      }
+  }
+  // The 4 largest weights, normalised; the label from the dominant joint (as the body model labels its
+  // vertices, tools/build_body_pack.py): limbs, neck and head by that joint; thigh-dominated vertices behind
+  // the hip joint and above the gluteal fold (0.2 of the thigh below the hip) are buttocks; the rigid trunk
+  // is chest (in front of the spine) or back above the chest joint, buttocks behind the spine below the
+  // top of the buttocks (0.042 H above the hip joints, MakeHuman's lowest lumbar joint), waist otherwise.
+  a.skin.joints.assign(nv, {0, 0, 0, 0});
+  a.skin.weights.assign(nv, {1, 0, 0, 0});
+  a.vertexParts.assign(nv, BodyPart::Chest);
+  const float hipYm = 0.5f * (jp(Joint::LHip).y + jp(Joint::RHip).y);
+  const float thighLen = hipYm - 0.5f * (jp(Joint::LKnee).y + jp(Joint::RKnee).y);
+  const float glutealFold = hipYm - 0.2f * thighLen, buttockTop = hipYm + 0.042f * H;
+  auto spineZ = [&](float y) {
+    const glm::vec3 pv = jp(Joint::Pelvis), ch = jp(Joint::Chest), nk = jp(Joint::Neck);
+    if (y <= pv.y) return pv.z;
+    if (y <= ch.y) return pv.z + (ch.z - pv.z) * (y - pv.y) / std::max(ch.y - pv.y, 1e-6f);
+    if (y <= nk.y) return ch.z + (nk.z - ch.z) * (y - ch.y) / std::max(nk.y - ch.y, 1e-6f);
+    return nk.z;
+  };
+  for (size_t v = 0; v < nv; ++v) {
+    std::array<int, kJointCount> ord;
+    for (int j = 0; j < kJointCount; ++j) ord[size_t(j)] = j;
+    std::partial_sort(ord.begin(), ord.begin() + 4, ord.end(),
+                      [&](int x, int y) { return w[v][size_t(x)] > w[v][size_t(y)]; });
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) sum += w[v][size_t(ord[size_t(k)])];
+    for (int k = 0; k < 4; ++k) {
+      const float wk = sum > 0 ? w[v][size_t(ord[size_t(k)])] / sum : (k == 0 ? 1.0f : 0.0f);
+      a.skin.joints[v][size_t(k)] = wk > 0 ? uint8_t(ord[size_t(k)]) : 0;
+      a.skin.weights[v][size_t(k)] = wk;
     }
+    const glm::vec3 p = P[v];
+    const Joint dom = jointAt(ord[0]);
+    BodyPart part = BodyPart::Chest;
+    switch (dom) {
+      case Joint::Head: part = BodyPart::Head; break;
+      case Joint::Neck: part = BodyPart::Neck; break;
+      case Joint::LShoulder: case Joint::RShoulder: part = BodyPart::UpperArms; break;
+      case Joint::LElbow: case Joint::RElbow: part = BodyPart::Forearms; break;
+      case Joint::LWrist: case Joint::RWrist: part = BodyPart::Hands; break;
+      case Joint::LKnee: case Joint::RKnee: part = BodyPart::Legs; break;
+      case Joint::LAnkle: case Joint::RAnkle: case Joint::LToe: case Joint::RToe: part = BodyPart::Feet; break;
+      case Joint::LHip: case Joint::RHip: {
+        const glm::vec3 hp = jp(dom);
+        const bool behind = p.z < hp.z - 0.15f * std::fabs(p.x - hp.x);
+        part = behind && p.y > glutealFold ? BodyPart::Buttocks : BodyPart::Thighs;
+        break;
+      }
+      default:
+        if (p.y >= chestY) part = p.z >= spineZ(p.y) ? BodyPart::Chest : BodyPart::Back;
+        else if (p.y >= buttockTop || p.z >= spineZ(p.y)) part = BodyPart::Waist;
+        else part = BodyPart::Buttocks;
+    }
+    a.vertexParts[v] = part;
   }
   // avatar = R (file - c0) scale + t  =>  fileOrigin = c0 - R^T t / scale.
   const glm::vec3 t = floorShift + shift;

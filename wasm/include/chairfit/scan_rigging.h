@@ -32,7 +32,9 @@ struct ScanRigOptions {
   // Voxel edge for the shape analysis, as a fraction of stature (1/200: 8.8 mm for 1.75 m). Smaller is
   // slower (cubic) and finer.
   float voxelFraction = 1.0f / 200.0f;
-  // Skin weights: the blend across each joint spans +-this fraction of the shorter adjacent bone.
+  // Skin weights at the joints the seated pose leaves as they are (ankles, wrists, the spine): the blend
+  // spans +-this fraction of the shorter adjacent bone. Hips, knees, shoulders and elbows follow blends
+  // fitted on the body model's skin weights (scan_rigging.cpp).
   float weightBlend = 0.25f;
 };
 
