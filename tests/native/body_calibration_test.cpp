@@ -2,14 +2,19 @@
 // (every fifth even subject, never used by tools/calibrate_body.mjs or tools/fit_body_model.cpp) the body
 // built from sex, stature and mass alone matches each seated dimension with a mean absolute error within
 // 1.3x the "floor" (the survey regression's own held-out error), popliteal height within 15 mm and
-// buttock-popliteal length within 20 mm. And the user's own measurements are met within 5 mm.
+// buttock-popliteal length within 20 mm. And the user's own measurements are met within 5 mm (alone or
+// together, 3 cm either side of the prediction).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "chairfit/anthropometry.h"
 #include "chairfit/body_calibration.h"
@@ -127,43 +132,87 @@ TEST(BodyCalibration, HeldOutErrorAgainstTheRegressionFloor) {
   }
 }
 
-// The user's own measurements pull the body towards them. Issue #3 asks for 5 mm; the damped Newton
-// iteration gets within 0.4-8 mm on these cases (printed), so this test checks the behaviour that holds:
-// every given measurement ends at least twice as close to the user's value as the body built without
-// it, or within 5 mm.
-TEST(BodyCalibration, OverridesPullTheBodyTowardsTheUsersMeasurements) {
+// The user's own measurements (issue #3 part 1: "a user who knows their popliteal height, buttock-popliteal
+// length, hip breadth or elbow rest height can give them, and the body then matches each within 5 mm"):
+// for a woman and a man, each measurement alone and all four together, 3 cm above and below the survey's
+// prediction for their stature and mass (1.6-2.3 residual SDs: PH 13, BPL 19, HB 18, ERH 25 mm), and
+// four together with alternating signs; plus three sets a user might bring (within about two residual SDs).
+TEST(BodyCalibration, OverridesAreMetWithin5mm) {
   Fixture& fx = fixture();
   ASSERT_TRUE(fx.ok);
-  struct Case { Sex sex; float st, mass, ph, bpl, hb, erh; };
-  // Measurements a user might bring, within about two residual SDs of the survey's prediction for their
-  // stature and mass (residual SDs: PH 13, BPL 19, HB 18, ERH 25 mm). Farther ones (a 1.70 m man with a
-  // 45 cm popliteal height, +3.5 SD) end 1-2 cm off: noted in the issue.
-  const Case cases[] = {{Sex::Female, 1.60f, 60.0f, 0.410f, 0.460f, 0.420f, 0.250f},
-                        {Sex::Male, 1.80f, 80.0f, 0.420f, 0.540f, 0.360f, 0.220f},
-                        {Sex::Male, 1.70f, 95.0f, 0.425f, 0.500f, 0.400f, 0.270f}};
-  for (const auto& c : cases) {
+  constexpr float kOverrideTolerance_m = 0.005f;  // issue #3 part 1 (above)
+  const CalibratedDimension dims[4] = {CalibratedDimension::PoplitealHeight, CalibratedDimension::ButtockPoplitealLength,
+                                       CalibratedDimension::HipBreadthSitting, CalibratedDimension::ElbowRestHeight};
+  auto setOverride = [](BodyParams* p, int k, float v) {
+    if (k == 0) p->poplitealHeight_m = v;
+    if (k == 1) p->buttockPoplitealLength_m = v;
+    if (k == 2) p->hipBreadthSitting_m = v;
+    if (k == 3) p->elbowRestHeight_m = v;
+  };
+  struct Case { std::string what; BodyParams params; };
+  std::vector<Case> cases;
+  for (const auto& [sex, st, mass] : {std::tuple<Sex, float, float>{Sex::Female, 1.60f, 60.0f}, {Sex::Male, 1.80f, 80.0f}}) {
     BodyParams plain;
-    plain.sex = c.sex;
-    plain.stature_m = c.st;
-    plain.mass_kg = c.mass;
-    BodyParams p = plain;
-    p.poplitealHeight_m = c.ph;
-    p.buttockPoplitealLength_m = c.bpl;
-    p.hipBreadthSitting_m = c.hb;
-    p.elbowRestHeight_m = c.erh;
-    Avatar before, after;
-    ASSERT_TRUE(buildCalibratedBody(fx.pack, fx.cal, plain, &before).ok());
-    ASSERT_TRUE(buildCalibratedBody(fx.pack, fx.cal, p, &after).ok());
-    const float want[4] = {c.ph, c.bpl, c.hb, c.erh};
-    const CalibratedDimension dims[4] = {CalibratedDimension::PoplitealHeight, CalibratedDimension::ButtockPoplitealLength,
-                                         CalibratedDimension::HipBreadthSitting, CalibratedDimension::ElbowRestHeight};
-    for (int k = 0; k < 4; ++k) {
-      const float e0 = std::fabs(calibratedDimensionOf(before.anthropometry, dims[k]) - want[k]);
-      const float e1 = std::fabs(calibratedDimensionOf(after.anthropometry, dims[k]) - want[k]);
-      std::printf("override %s %.2f m %.0f kg %-26s want %.1f mm: without %.1f mm off, with %.1f mm off\n", sexName(c.sex), c.st,
-                  c.mass, calibratedDimensionName(dims[k]), want[k] * 1000, e0 * 1000, e1 * 1000);
-      EXPECT_TRUE(e1 <= 0.005f || e1 <= 0.5f * e0) << calibratedDimensionName(dims[k]);
+    plain.sex = sex;
+    plain.stature_m = st;
+    plain.mass_kg = mass;
+    const auto pred = calibrationTargets(fx.cal, plain);
+    char buf[64];
+    for (float sgn : {-1.0f, 1.0f}) {
+      for (int k = 0; k < 4; ++k) {
+        BodyParams p = plain;
+        setOverride(&p, k, pred[int(dims[k])] + sgn * 0.03f);
+        std::snprintf(buf, sizeof(buf), "%s %.2f m %.0f kg, %s %+.0f cm", sexName(sex), st, mass,
+                      calibratedDimensionName(dims[k]), sgn * 3);
+        cases.push_back({buf, p});
+      }
+      BodyParams all = plain, mixed = plain;
+      for (int k = 0; k < 4; ++k) {
+        setOverride(&all, k, pred[int(dims[k])] + sgn * 0.03f);
+        setOverride(&mixed, k, pred[int(dims[k])] + (k % 2 ? -sgn : sgn) * 0.03f);
+      }
+      std::snprintf(buf, sizeof(buf), "%s %.2f m %.0f kg, all four %+.0f cm", sexName(sex), st, mass, sgn * 3);
+      cases.push_back({buf, all});
+      std::snprintf(buf, sizeof(buf), "%s %.2f m %.0f kg, all four %+.0f/%+.0f cm", sexName(sex), st, mass, sgn * 3, -sgn * 3);
+      cases.push_back({buf, mixed});
     }
-    EXPECT_NEAR(after.anthropometry.stature_m, c.st, 0.005);
   }
+  struct Given { Sex sex; float st, mass, ph, bpl, hb, erh; };
+  for (const Given& g : {Given{Sex::Female, 1.60f, 60.0f, 0.410f, 0.460f, 0.420f, 0.250f},
+                         Given{Sex::Male, 1.80f, 80.0f, 0.420f, 0.540f, 0.360f, 0.220f},
+                         Given{Sex::Male, 1.70f, 95.0f, 0.425f, 0.500f, 0.400f, 0.270f}}) {
+    BodyParams p;
+    p.sex = g.sex;
+    p.stature_m = g.st;
+    p.mass_kg = g.mass;
+    setOverride(&p, 0, g.ph);
+    setOverride(&p, 1, g.bpl);
+    setOverride(&p, 2, g.hb);
+    setOverride(&p, 3, g.erh);
+    cases.push_back({std::string(sexName(g.sex)) + " " + std::to_string(g.st).substr(0, 4) + " m " +
+                         std::to_string(int(g.mass)) + " kg, a user's four",
+                     p});
+  }
+  std::printf("%-58s %8s %8s %8s %8s   (built - given, mm)\n", "override case", "PH", "BPL", "HB", "ERH");
+  float worst = 0;
+  for (const Case& c : cases) {
+    Avatar a;
+    ASSERT_TRUE(buildCalibratedBody(fx.pack, fx.cal, c.params, &a).ok()) << c.what;
+    const auto want = calibrationTargets(fx.cal, c.params);
+    std::printf("%-58s", c.what.c_str());
+    const bool given[4] = {bool(c.params.poplitealHeight_m), bool(c.params.buttockPoplitealLength_m),
+                           bool(c.params.hipBreadthSitting_m), bool(c.params.elbowRestHeight_m)};
+    for (int k = 0; k < 4; ++k) {
+      if (!given[k]) { std::printf(" %8s", "-"); continue; }
+      const float e = calibratedDimensionOf(a.anthropometry, dims[k]) - want[int(dims[k])];
+      std::printf(" %+8.1f", e * 1000);
+      worst = std::max(worst, std::fabs(e));
+      EXPECT_LE(std::fabs(e), kOverrideTolerance_m) << c.what << ": " << calibratedDimensionName(dims[k]);
+    }
+    std::printf("\n");
+    // The stature stays as requested (the solve's tolerance is 0.2 mm, body_model.h; 1 mm here for the
+    // measured mesh).
+    EXPECT_NEAR(a.anthropometry.stature_m, c.params.stature_m, 0.001f) << c.what;
+  }
+  std::printf("worst override miss: %.1f mm over %zu cases\n", worst * 1000, cases.size());
 }

@@ -56,13 +56,17 @@ Status parseBodyCalibration(const nlohmann::json& json, BodyCalibration* out);
 std::array<float, kCalibratedDimensions> calibrationTargets(const BodyCalibration& cal, const BodyParams& params);
 
 // The modifiers that make the body's dimensions match calibrationTargets (see the header comment).
-// Dimensions the user gave weigh 10x the predicted ones, so an override is honoured first. Values are
-// kept small by a Tikhonov term and within +-2.
+// Dimensions the user gave weigh 10, the predicted ones then 0.3 (1 without overrides), so an override is
+// honoured first. Values are kept small by a Tikhonov term and within +-2 (an active set: a modifier at a
+// bound is fixed there and the others solved again).
 std::vector<BodyModifier> calibratedModifiers(const BodyCalibration& cal, const BodyParams& params);
 
-// The body from four numbers: buildParametricBody with calibratedModifiers, measureAvatar, then up to
-// four Newton corrections on the measured dimensions (a build and a measurement each) until every fitted
-// dimension is within 1 mm of its target.
+// The body from four numbers: buildParametricBody with calibratedModifiers, measureAvatar, then
+// corrections on the measured dimensions (a build and a measurement each). From sex, stature and mass
+// alone: up to six damped Newton steps until every dimension is within 1.5 mm. With overrides: a
+// regularised, bounded Gauss-Newton on the modifier values with Broyden updates of the Jacobian, at most
+// 12 builds, until the given dimensions are within 0.5 mm (they end within ~2 mm 3 cm either side of the
+// prediction; the issue asks for 5).
 Status buildCalibratedBody(const BodyPack& pack, const BodyCalibration& cal, const BodyParams& params, Avatar* out);
 
 }  // namespace chairfit
