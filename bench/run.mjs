@@ -113,6 +113,11 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   const { glb } = bodies.buildBody({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
   const rigged = timeRuns(() => bodies.importAvatar(glb, 'body.glb'), 7, 1);
   emit({ name: 'avatar-import-rigged', runtime: 'wasm', vertices: 13380, median_ms: +rigged.toFixed(3), runs: 7 });
+  // The issue's size: a 30k-vertex rigged avatar (the same body, every triangle split at its longest edge;
+  // a new vertex takes the skin weights of the split edge's first end).
+  const big = await splitSkinnedGlb(glb);
+  const riggedBig = timeRuns(() => bodies.importAvatar(big.glb, 'body-30k.glb'), 5, 1);
+  emit({ name: 'avatar-import-rigged', runtime: 'wasm', vertices: big.vertices, median_ms: +riggedBig.toFixed(3), runs: 5 });
   const scan = scanObj(glb);
   const rigScan = timeRuns(() => bodies.importAvatar(scan.bytes, 'scan.obj'), 5, 1);
   emit({ name: 'avatar-import-scan', runtime: 'wasm', triangles: scan.triangles, median_ms: +rigScan.toFixed(3), runs: 5 });
@@ -155,4 +160,53 @@ function scanObj(glb) {
   for (let i = 0; i < pos.length; i += 3) text += `v ${pos[i]} ${pos[i + 1]} ${pos[i + 2]}\n`;
   for (const f of faces) text += `f ${f[0] + 1} ${f[1] + 1} ${f[2] + 1}\n`;
   return { bytes: new TextEncoder().encode(text), triangles: faces.length };
+}
+
+/** A skinned GLB with every triangle split in two at its longest edge (gltf-transform). */
+async function splitSkinnedGlb(glb) {
+  const { NodeIO } = await import('@gltf-transform/core');
+  const io = new NodeIO();
+  const doc = await io.readBinary(glb);
+  let vertices = 0;
+  for (const mesh of doc.getRoot().listMeshes())
+    for (const prim of mesh.listPrimitives()) {
+      const semantics = prim.listSemantics();
+      const attrs = Object.fromEntries(semantics.map((k) => [k, prim.getAttribute(k)]));
+      const pos = attrs.POSITION;
+      const n = pos.getCount();
+      const data = Object.fromEntries(semantics.map((k) => [k, Array.from({ length: n }, (_, i) => attrs[k].getElement(i, []))]));
+      const idx = prim.getIndices().getArray();
+      const mid = new Map();
+      const d2 = (a, b) => { const p = data.POSITION[a], q = data.POSITION[b]; return (p[0] - q[0]) ** 2 + (p[1] - q[1]) ** 2 + (p[2] - q[2]) ** 2; };
+      const midpoint = (a, b) => {
+        const key = a < b ? `${a},${b}` : `${b},${a}`;
+        if (!mid.has(key)) {
+          mid.set(key, data.POSITION.length);
+          for (const k of semantics) {
+            const u = data[k][a], v = data[k][b];
+            data[k].push(k === 'JOINTS_0' || k === 'WEIGHTS_0' ? [...u] : u.map((x, i) => (x + v[i]) / 2));
+          }
+        }
+        return mid.get(key);
+      };
+      const out = [];
+      for (let t = 0; t < idx.length; t += 3) {
+        let [a, b, c] = [idx[t], idx[t + 1], idx[t + 2]];
+        if (d2(b, c) > d2(a, b) && d2(b, c) >= d2(c, a)) [a, b, c] = [b, c, a];
+        else if (d2(c, a) > d2(a, b)) [a, b, c] = [c, a, b];
+        const m = midpoint(a, b);
+        out.push(a, m, c, m, b, c);
+      }
+      for (const k of semantics) {
+        const acc = attrs[k];
+        const size = acc.getElementSize();
+        const Ctor = acc.getArray().constructor;
+        const arr = new Ctor(data[k].length * size);
+        data[k].forEach((e, i) => arr.set(e, i * size));
+        acc.setArray(arr);
+      }
+      prim.getIndices().setArray(new Uint32Array(out));
+      vertices += data.POSITION.length;
+    }
+  return { glb: await io.writeBinary(doc), vertices };
 }

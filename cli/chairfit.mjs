@@ -19,11 +19,17 @@ const USAGE = `usage:
   chairfit fit --chair C.glb (--avatar A.glb | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]
                [--posed out.glb] [--json]        sit the body on the chair (paper Sec 5.2)
   chairfit mpjpe A.json B.json                   mean per-joint position error (paper eq. 8) between two
-                                                 poses: fit JSON files, or {joint: [x, y, z]} maps`;
+                                                 poses: fit JSON files, or {joint: [x, y, z]} maps
+  chairfit rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] chairs... [--json]
+                                                 one body on many chairs, best first
+  chairfit rank --chair C.glb --family family.json [--json]
+                                                 many bodies on one chair (family.json: [{"name", "sex",
+                                                 "stature_cm", "mass_kg", "age"?} | {"name", "avatar": path}])
+  chairfit kendall A.json B.json                 Kendall's tau between two rankings (rank --json outputs)`;
 
 // Options that take a value.
 const VALUED = new Set(['sex', 'stature-cm', 'mass-kg', 'age', 'popliteal-cm', 'buttock-popliteal-cm', 'hip-breadth-cm',
-  'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed']);
+  'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed', 'material', 'pressure-map', 'family', 'top']);
 
 const MAX_BYTES = 512 * 1024 * 1024;
 
@@ -177,7 +183,13 @@ async function fitCommand(args) {
     body = { params: bodyParamsFrom(args, 'fit') };
   }
   const t0 = performance.now();
-  const { report, glb } = core.fitChair(chair.bytes, basename(chairFile), chair.externals, body, seat === undefined ? {} : { seat });
+  const options = fitOptions(args);
+  if (args.values.has('pressure-map')) options.pressureMap = true;
+  const { report, glb, pressureMap } = core.fitChair(chair.bytes, basename(chairFile), chair.externals, body, options);
+  if (args.values.has('pressure-map')) {
+    if (!pressureMap) throw new InputError('fit: no pressure map: the seat was not deformed');
+    writeFileSync(args.values.get('pressure-map'), JSON.stringify(pressureMap));
+  }
   report.chair.file = chairFile;
   if (avatarFile) report.avatar.file = avatarFile;
   report.timings_ms.cli = Math.round((performance.now() - t0) * 100) / 100;
@@ -211,6 +223,128 @@ async function mpjpeCommand(args) {
   else process.stdout.write(`MPJPE ${(v * 1000).toFixed(1)} mm\n`);
 }
 
+function fitOptions(args) {
+  const o = {};
+  if (args.values.has('seat')) {
+    const text = args.values.get('seat');
+    o.seat = Number(text);
+    if (!Number.isInteger(o.seat) || o.seat < 0) throw new InputError(`--seat must be a seat number from 0, not '${text}'`);
+  }
+  if (args.values.has('material')) o.material = args.values.get('material');
+  return o;
+}
+
+/** One line of a ranking: what a shopper compares. */
+function rankRow(name, report) {
+  const s = report.scores;
+  const worst = s ? [...s.checklist].sort((a, b) => a.score - b.score)[0] : null;
+  return {
+    name, total: s ? s.total : null, verdict: s ? s.verdict : null,
+    position: s ? s.position : null, pressure: s ? s.pressure : null, support: s ? s.support : null,
+    seatPeak_kPa: report.pressure ? report.pressure.seatPeak_kPa : null,
+    worstIssue: worst && worst.score < 20 ? worst.message : null,
+  };
+}
+
+function printRanking(all, title, json, top = all.length) {
+  all.sort((a, b) => (b.total ?? -1) - (a.total ?? -1));
+  all.forEach((r, i) => { r.rank = i + 1; });
+  const rows = all.slice(0, top);
+  if (json) {
+    process.stdout.write(JSON.stringify({ title, ranking: rows }) + '\n');
+    return;
+  }
+  const out = [title];
+  const w = Math.max(6, ...rows.map((r) => r.name.length));
+  out.push(`  ${'#'.padStart(2)}  ${'name'.padEnd(w)}  total  verdict    position pressure support  main issue`);
+  for (const r of rows) {
+    const f = (v) => (v === null ? '   -' : v.toFixed(0).padStart(4));
+    out.push(`  ${String(r.rank).padStart(2)}  ${r.name.padEnd(w)}  ${f(r.total)}   ${(r.verdict ?? '-').padEnd(9)}  ${f(r.position)}     ${f(r.pressure)}    ${f(r.support)}  ${r.worstIssue ?? ''}`);
+  }
+  process.stdout.write(out.join('\n') + '\n');
+}
+
+async function rankCommand(args) {
+  const options = fitOptions(args);
+  if (args.values.has('family')) {
+    const chairFile = args.values.get('chair');
+    if (!chairFile) throw new InputError('rank: --family needs --chair C.glb');
+    let family;
+    try {
+      family = JSON.parse(readFileSync(args.values.get('family'), 'utf8'));
+    } catch (e) {
+      throw new InputError(`rank: ${args.values.get('family')}: ${e.code === 'ENOENT' ? 'no such file' : 'not JSON'}`);
+    }
+    const members = Array.isArray(family) ? family : family.members;
+    if (!Array.isArray(members) || members.length === 0) throw new InputError(`rank: ${args.values.get('family')}: give a list of people`);
+    const core = await loadChairfitWithBodies();
+    const chair = await forCore(core, chairFile, readInput(chairFile), 'chair');
+    const rows = [];
+    for (const [i, m] of members.entries()) {
+      const name = String(m.name ?? `person ${i + 1}`);
+      let body;
+      if (m.avatar) {
+        const a = await forCore(core, m.avatar, readInput(m.avatar), 'avatar');
+        body = { bytes: a.bytes, fileName: basename(m.avatar), externals: a.externals, stature_m: m.stature_cm ? m.stature_cm / 100 : 0 };
+      } else {
+        if (!['female', 'male'].includes(m.sex)) throw new InputError(`rank: ${name}: "sex" must be "female" or "male"`);
+        const st = Number(m.stature_cm), ma = Number(m.mass_kg);
+        if (!(st > 0) || !(ma > 0)) throw new InputError(`rank: ${name}: give "stature_cm" and "mass_kg" as positive numbers`);
+        body = { params: { sex: m.sex, stature_m: st / 100, mass_kg: ma, ...(m.age ? { age_years: Number(m.age) } : {}) } };
+      }
+      const { report } = core.fitChair(chair.bytes, basename(chairFile), chair.externals, body, options);
+      rows.push(rankRow(name, report));
+    }
+    printRanking(rows, `${chairFile} for ${rows.length} people`, args.flags.has('json'));
+    return;
+  }
+  const chairs = args.positional.slice(1);
+  if (chairs.length === 0) throw new InputError('rank: give the chairs to compare (or --chair C.glb --family family.json)');
+  const avatarFile = args.values.get('avatar');
+  const core = avatarFile ? await loadChairfitNode() : await loadChairfitWithBodies();
+  let body;
+  if (avatarFile) {
+    const a = await forCore(core, avatarFile, readInput(avatarFile), 'avatar');
+    body = { bytes: a.bytes, fileName: basename(avatarFile), externals: a.externals, stature_m: numberOption(args, 'stature-cm', { scale: 0.01 }) || 0 };
+  } else {
+    body = { params: bodyParamsFrom(args, 'rank') };
+  }
+  const rows = [];
+  for (const file of chairs) {
+    const chair = await forCore(core, file, readInput(file), 'chair');
+    const { report } = core.fitChair(chair.bytes, basename(file), chair.externals, body, options);
+    rows.push(rankRow(file, report));
+  }
+  let top = rows.length;
+  if (args.values.has('top')) {
+    top = Number(args.values.get('top'));
+    if (!Number.isInteger(top) || top < 1) throw new InputError(`rank: --top must be a whole number from 1, not '${args.values.get('top')}'`);
+  }
+  printRanking(rows, `${rows.length} chairs for ${avatarFile ?? `${body.params.sex}, ${(body.params.stature_m * 100).toFixed(0)} cm, ${body.params.mass_kg} kg`}`,
+    args.flags.has('json'), top);
+}
+
+async function kendallCommand(args) {
+  const [a, b] = args.positional.slice(1);
+  if (!a || !b) throw new InputError('kendall: give two rankings (chairfit rank --json outputs)');
+  const read = (p) => {
+    try {
+      const j = JSON.parse(readFileSync(p, 'utf8'));
+      if (!Array.isArray(j.ranking)) throw new Error();
+      return new Map(j.ranking.map((r) => [basename(r.name), r.total]));
+    } catch (e) {
+      throw new InputError(`kendall: ${p}: ${e.code === 'ENOENT' ? 'no such file' : 'not a chairfit rank --json output'}`);
+    }
+  };
+  const ra = read(a), rb = read(b);
+  const names = [...ra.keys()].filter((n) => rb.has(n));
+  if (names.length < 2) throw new InputError('kendall: the two rankings share fewer than two items');
+  const core = await loadChairfitNode();
+  const tau = core.kendallTau(names.map((n) => ra.get(n)), names.map((n) => rb.get(n)));
+  if (args.flags.has('json')) process.stdout.write(JSON.stringify({ tau, items: names.length }) + '\n');
+  else process.stdout.write(`Kendall's tau ${tau.toFixed(3)} over ${names.length} items\n`);
+}
+
 async function main() {
   let args;
   try {
@@ -237,6 +371,14 @@ async function main() {
   }
   if (command === 'mpjpe') {
     await mpjpeCommand(args);
+    return 0;
+  }
+  if (command === 'rank') {
+    await rankCommand(args);
+    return 0;
+  }
+  if (command === 'kendall') {
+    await kendallCommand(args);
     return 0;
   }
   throw new InputError(`unknown command '${command}'\n${USAGE}`);

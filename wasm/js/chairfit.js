@@ -105,7 +105,8 @@ export const PART_NAMES = ['unknown', 'seat', 'back', 'arm', 'headrest', 'footre
 /**
  * Sits a body on a chair (paper Sec 5.2): {report: {chair, avatar, pose, timings_ms}, glb (posed body), chairMesh}.
  * body: {params: {sex, stature_m, mass_kg, ...}} (needs loadBodyData) or {bytes, fileName, externals?, stature_m?}.
- * options: {seat?: number}
+ * options: {seat?: number, material?: string (seat material preset), deform?: boolean (default true),
+ *           solver?: 'static'|'midpoint', load?: 'contact'|'paper', pressureMap?: boolean}
  */
 Chairfit.prototype.fitChair = function fitChair(chairBytes, chairFile = 'chair.glb', chairExternals = {}, body = {}, options = {}) {
   const ext = {};
@@ -119,7 +120,18 @@ Chairfit.prototype.fitChair = function fitChair(chairBytes, chairFile = 'chair.g
   } else throw new ChairfitError('invalid-input', 'chairfit fit: give a body ({params}) or an avatar file ({bytes, fileName})');
   const r = this.core.fitChair(asBytes(chairBytes, chairFile), String(chairFile), ext, b, JSON.stringify(options));
   if (!r.ok) throw new ChairfitError(r.code, `chairfit fit: ${r.error}`);
-  return { report: JSON.parse(r.report), glb: r.glb, chairMesh: { positions: r.positions, indices: r.indices, parts: r.parts } };
+  return {
+    report: JSON.parse(r.report), glb: r.glb,
+    chairMesh: { positions: r.positions, indices: r.indices, parts: r.parts, pressure_kPa: r.chairPressure ?? null },
+    bodyPressure_kPa: r.bodyPressure ?? null,
+    pressureMap: r.pressureMap ? JSON.parse(r.pressureMap) : null,
+  };
+};
+
+/** Kendall's tau-b between two lists of scores for the same items (higher = better), in [-1, 1]. */
+Chairfit.prototype.kendallTau = function kendallTau(a, b) {
+  if (!Array.isArray(a) || !Array.isArray(b) || a.length !== b.length) throw new ChairfitError('invalid-input', 'chairfit kendall: two lists of equal length');
+  return this.core.kendallTau(JSON.stringify(a.map(Number)), JSON.stringify(b.map(Number)));
 };
 
 /** Mean per-joint position error (paper eq. 8) between two joint maps {name: [x,y,z]} of the 18 joints, metres. */
