@@ -47,6 +47,19 @@ float partArea(const Avatar& a, std::initializer_list<BodyPart> parts) {
 
 }  // namespace
 
+float checklistDeviation(const RatingScores& scores) {
+  float sum = 0;
+  for (const auto& i : scores.checklist) {
+    if (!i.chair || (!i.targetMin && !i.targetMax)) continue;
+    const float v = *i.chair;
+    float out = 0;
+    if (i.targetMin && v < *i.targetMin) out = *i.targetMin - v;
+    if (i.targetMax && v > *i.targetMax) out = v - *i.targetMax;
+    sum += out / (i.unit == "deg" ? 5.0f : 0.02f);
+  }
+  return sum;
+}
+
 const char* verdictOf(float s) {
   // The paper's five-level scale (Sec 6.2).
   if (s >= 80) return "excellent";
@@ -74,6 +87,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.chair = dp.seatHeight_m;
     it.unit = "m";
     it.target = range(lo, hi, "m", "Parcells et al. 1999: (popliteal height + 2.5 cm shoe) x cos 30..cos 5");
+    it.targetMin = lo;
+    it.targetMax = hi;
     it.score = bandScore(dp.seatHeight_m, lo, hi, 0.02f);
     if (dp.seatHeight_m > hi)
       it.message = "The seat is " + cm(dp.seatHeight_m - hi) + " higher than your knees allow: your feet will not rest flat on the floor.";
@@ -91,6 +106,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.chair = dp.seatDepth_m;
     it.unit = "m";
     it.target = range(lo, hi, "m", "Parcells et al. 1999: 0.80-0.95 x buttock-popliteal length");
+    it.targetMin = lo;
+    it.targetMax = hi;
     it.score = bandScore(dp.seatDepth_m, lo, hi, 0.03f);
     if (dp.seatDepth_m > hi)
       it.message = "The seat is " + cm(dp.seatDepth_m - hi) + " too deep for your thighs: the front edge will press behind your knees, or you cannot lean back.";
@@ -109,6 +126,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.chair = dp.seatWidth_m;
     it.unit = "m";
     it.target = range(lo, std::max(lo, dp.seatWidth_m), "m", "Parcells et al. 1999: at least 1.10 x hip breadth");
+    it.targetMin = lo;
     it.score = dp.seatWidth_m >= lo ? kGood : dp.seatWidth_m >= a.hipBreadthSitting_m ? kFair : kBad;
     if (it.score == kGood) it.message = "The seat is wide enough for your hips.";
     else if (it.score == kFair) it.message = "The seat is just wide enough: " + cm(lo - dp.seatWidth_m) + " more would leave room to move.";
@@ -125,6 +143,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.body = ssh;
     it.unit = "m";
     it.target = range(lo, hi, "m", "Parcells et al. 1999: 0.6-0.8 x sitting shoulder height");
+    it.targetMin = lo;
     if (!dp.backrestTop_m) {
       it.score = kBad;
       it.message = "There is no backrest to lean on.";
@@ -143,6 +162,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.body = a.lumbarHeight_m;
     it.unit = "m";
     it.target = range(a.lumbarHeight_m - 0.03f, a.lumbarHeight_m + 0.03f, "m", "your lumbar curve; BIFMA G1-2013: 15-25 cm above the seat");
+    it.targetMin = a.lumbarHeight_m - 0.03f;
+    it.targetMax = a.lumbarHeight_m + 0.03f;
     if (!dp.backrestTop_m) {
       it.score = kBad;
       it.message = "Without a backrest nothing supports your lower back.";
@@ -166,6 +187,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.body = seh;
     it.unit = "m";
     it.target = range(seh - 0.01f, seh + 0.04f, "m", "elbow rest height + 2.5 cm, wheelchair fitting rule");
+    it.targetMin = seh - 0.01f;
+    it.targetMax = seh + 0.04f;
     if (!dp.armrestHeight_m) {
       it.score = kFair;
       it.message = "There are no armrests: your forearms rest on your thighs.";
@@ -186,6 +209,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.chair = dp.seatAngle_deg;
     it.unit = "deg";
     it.target = range(0, 7, "deg", "ANSI/HFES 100-2007: a pan reclined a few degrees");
+    it.targetMin = 0.0f;
+    it.targetMax = 7.0f;
     it.score = bandScore(dp.seatAngle_deg, 0, 7, 4);
     it.message = it.score == kGood ? "The seat tilts back slightly, which keeps you from sliding forward."
                  : dp.seatAngle_deg < 0 ? "The seat tips forward: you will tend to slide off it."
@@ -198,6 +223,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     ChecklistItem it{"seatToBackAngle"};
     it.unit = "deg";
     it.target = range(100, 120, "deg", "SS 514; ANSI/HFES 100-2007");
+    it.targetMin = 100.0f;
+    it.targetMax = 120.0f;
     if (!dp.seatToBackAngle_deg) {
       it.score = kBad;
       it.message = "There is no backrest.";

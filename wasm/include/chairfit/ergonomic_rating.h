@@ -26,6 +26,7 @@ struct ChecklistItem {
   std::optional<float> body, chair;  // the body's and the chair's value (metres, degrees or a count); none when absent
   std::string unit;        // "m", "deg", "m2" or ""
   std::string target;      // the target range in words ("0.33-0.39 m (Parcells et al. 1999)")
+  std::optional<float> targetMin, targetMax;  // the range in numbers, where the item has one for the chair's value
   std::string message;     // one plain sentence for a shopper
 };
 
@@ -54,6 +55,11 @@ struct RatingScores {
 // deformation has run: the pressure term is then 0 and says so.
 RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avatar& avatar, const FitResult& fit,
                        const PressureInputs* pressure);
+
+// How far the chair's values lie outside their target ranges, summed over the checklist, in units of
+// 2 cm (lengths) and 5 degrees (angles): 0 when every value is in range. A smooth companion of
+// E_position's 20 / 10 / -10 steps, for searching designs (design_search.h).
+float checklistDeviation(const RatingScores& scores);
 
 // The verdict of a 0-100 score.
 const char* verdictOf(float score);
