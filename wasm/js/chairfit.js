@@ -140,3 +140,13 @@ Chairfit.prototype.mpjpe = function mpjpe(jointsA, jointsB) {
   if (v < 0) throw new ChairfitError('invalid-input', 'chairfit mpjpe: each pose needs the 18 joints as {name: [x, y, z]}');
   return v;
 };
+
+/**
+ * Searches a generated chair design for a better score for one or more bodies (paper Sec 6.3):
+ * {start: {design, meanScore, scores}, best: {...}, evaluations, changed: string[], history: number[]}.
+ */
+Chairfit.prototype.suggestDesign = function suggestDesign(design, bodies, options = {}) {
+  const r = this.core.suggestDesign(JSON.stringify(design), JSON.stringify(bodies), JSON.stringify(options));
+  if (!r.ok) throw new ChairfitError(r.code, `chairfit design: ${r.error}`);
+  return JSON.parse(r.result);
+};
