@@ -5,10 +5,10 @@
 import { beforeAll, describe, expect, it } from 'vitest';
 import { CoreClient, CoreError, isCancelled, type WorkerLike } from '../../web/src/CoreClient';
 import type { WorkerRequest, WorkerResponse } from '../../web/src/protocol';
-import { handleRequest } from '../../web/src/workerHandlers';
 import { loadChairfitNode } from '../../wasm/js/node.js';
 import type { Chairfit } from '../../wasm/js/chairfit.js';
 import { readBodyData } from './support/bodyData.js';
+import { InProcessWorker } from './support/InProcessWorker';
 
 /** A worker that records what it is sent; the test answers by hand. */
 class FakeWorker implements WorkerLike {
@@ -78,6 +78,32 @@ describe('CoreClient with a fake worker', () => {
     expect(err).toBeInstanceOf(CoreError);
     expect((err as CoreError).code).toBe('invalid-input');
     expect(isCancelled(err)).toBe(false);
+  });
+
+  it('fitChair sends the chair and the avatar file with their buffers in the transfer list, and the seat', async () => {
+    const { client, workers } = fakeClient();
+    const chair = new Uint8Array(12);
+    const bin = new Uint8Array(4);
+    const avatar = new Uint8Array(64).subarray(8, 24);
+    const done = client.fitChair({ bytes: chair, fileName: 'sofa.gltf', externals: { 'sofa.bin': bin } },
+      { bytes: avatar, fileName: 'me.glb', externals: {}, stature_m: 1.7 }, { seat: 1 });
+    const { message, transfer } = workers[0].sent[0];
+    if (message.type !== 'fitChair' || !('bytes' in message.body)) throw new Error(message.type);
+    expect(message).toMatchObject({ fileName: 'sofa.gltf', seat: 1, body: { fileName: 'me.glb', stature_m: 1.7 } });
+    expect(message.body.bytes.byteLength).toBe(16);
+    expect(transfer).toEqual([chair.buffer, bin.buffer, message.body.bytes.buffer]);
+    const chairMesh = { positions: new Float32Array(9), indices: new Uint32Array(3), parts: new Uint8Array(1) };
+    const glb = glbBytes();
+    workers[0].answer({ type: 'result', request: 'fitChair', id: message.id, report: { pose: {} } as never, glb, chairMesh, elapsed_ms: 9 });
+    const r = await done;
+    expect(r.glb).toBe(glb);
+    expect(r.chairMesh).toBe(chairMesh);
+    // A body from numbers sends nothing but the chair; no seat given, none sent.
+    void client.fitChair({ bytes: new Uint8Array(4), fileName: 'c.glb' }, { params });
+    const second = workers[0].sent[1];
+    expect(second.message).toMatchObject({ type: 'fitChair', body: { params } });
+    expect('seat' in second.message).toBe(false);
+    expect(second.transfer).toHaveLength(1);
   });
 
   it('refuses a result of the wrong kind', async () => {
@@ -183,24 +209,6 @@ describe('CoreClient with a fake worker', () => {
 });
 
 // ---- the real handlers and core behind the client ----
-
-/** Runs the handlers in this process, asynchronously and in order, cloning messages as postMessage does. */
-class InProcessWorker implements WorkerLike {
-  onmessage: ((event: MessageEvent<WorkerResponse>) => void) | null = null;
-  onerror: ((event: ErrorEvent) => void) | null = null;
-  private queue: Promise<void> = Promise.resolve();
-  private terminated = false;
-  constructor(private readonly core: Promise<Chairfit>) {}
-  postMessage(message: WorkerRequest, transfer: Transferable[]): void {
-    const data = structuredClone(message, { transfer });
-    this.queue = this.queue.then(() => new Promise((r) => setTimeout(r, 1))).then(() => handleRequest(this.core, data, (m, t = []) => {
-      if (this.terminated) return;
-      const copy = structuredClone(m, { transfer: t });
-      setTimeout(() => { if (!this.terminated) this.onmessage?.({ data: copy } as MessageEvent<WorkerResponse>); }, 0);
-    }));
-  }
-  terminate(): void { this.terminated = true; }
-}
 
 describe('CoreClient through the real handlers', () => {
   let cores: Promise<Chairfit>[];

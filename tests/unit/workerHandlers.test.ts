@@ -3,13 +3,15 @@
 // exactly one final message per request. Bodies: the body data loads, buildBody gives a transferable GLB
 // and its report, importAvatar reads a rigged GLB and a normalised scan (with the stature), and refuses junk.
 import { beforeAll, describe, expect, it } from 'vitest';
-import type * as THREE from 'three';
+import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { loadChairfitNode } from '../../wasm/js/node.js';
 import { readBodyData } from './support/bodyData.js';
 import type { Chairfit } from '../../wasm/js/chairfit.js';
-import { handleAnalyseChair, handleBuildBody, handleImportAvatar, handleLoadBodyData, handleRequest } from '../../web/src/workerHandlers';
-import type { AnalyseChairRequest, WorkerResponse } from '../../web/src/protocol';
+import { handleAnalyseChair, handleBuildBody, handleFitChair, handleImportAvatar, handleLoadBodyData, handleRequest } from '../../web/src/workerHandlers';
+import type { AnalyseChairRequest, FitChairRequest, WorkerResponse } from '../../web/src/protocol';
+import { CoreClient, CoreError } from '../../web/src/CoreClient';
+import { InProcessWorker } from './support/InProcessWorker';
 import { compressGlb, corruptDraco } from './support/compress.js';
 
 let core: Chairfit;
@@ -302,6 +304,139 @@ describe('body handlers', () => {
       await handleRequest(bodyCore, bad, (m) => { posted.push(m); });
       expect(posted, JSON.stringify(bad)).toEqual([expect.objectContaining({ type: 'error', id: bad.id, code: 'invalid-request' })]);
     }
+  });
+});
+
+// ---- fits: fitChair ----
+
+describe('fit handler', () => {
+  let fitCore: Chairfit;
+  /** the mean man (ANSUR II): the app's default body */
+  const man = { sex: 'male' as const, stature_m: 1.756, mass_kg: 85.5 };
+  const fit = (id: number, bytes: Uint8Array, fileName: string, body: FitChairRequest['body'], seat?: number): FitChairRequest =>
+    ({ type: 'fitChair', id, bytes, fileName, externals: {}, body, ...(seat !== undefined ? { seat } : {}) });
+
+  beforeAll(async () => {
+    fitCore = await loadChairfitNode();
+    const { pack, calibration } = readBodyData();
+    fitCore.loadBodyData(pack, calibration);
+  });
+
+  it('seats a body from numbers on a generated office chair: converged, 18 joints, the GLB and mesh transferred', async () => {
+    const reply = handleFitChair(fitCore, fit(40, officeGlb.slice(), 'office.glb', { params: man }));
+    if (reply.message.type !== 'result' || reply.message.request !== 'fitChair') throw new Error(JSON.stringify(reply.message));
+    const { report, glb, chairMesh, id } = reply.message;
+    expect(id).toBe(40);
+    expect(report.pose.converged).toBe(true);
+    expect(Object.keys(report.pose.joints)).toHaveLength(18);
+    expect(report.avatar.source).toBe('parametric');
+    expect(report.avatar.anthropometry.stature_m).toBeCloseTo(1.756, 3);
+    expect(report.pose.contacts_m2['buttocks-seat']).toBeGreaterThan(0);
+    expect(report.chair.seats.length).toBe(1);
+    expect(new TextDecoder().decode(glb.subarray(0, 4))).toBe('glTF');
+    expect(chairMesh.parts.length).toBe(chairMesh.indices.length / 3);
+    expect(reply.transfer).toHaveLength(4);
+    for (const a of [glb, chairMesh.positions, chairMesh.indices, chairMesh.parts]) {
+      expect(reply.transfer).toContain(a.buffer);
+      expect(a.byteLength).toBe(a.buffer.byteLength);
+    }
+    // The GLB loads as a SkinnedMesh already seated: its pelvis bone is where the report puts the pelvis,
+    // and the skinned body is over the seat.
+    const gltf = await new GLTFLoader().parseAsync(glb.buffer.slice(0) as ArrayBuffer, '');
+    gltf.scene.updateMatrixWorld(true);
+    let skinned: THREE.SkinnedMesh | null = null;
+    gltf.scene.traverse((o) => { if ((o as THREE.SkinnedMesh).isSkinnedMesh) skinned = o as THREE.SkinnedMesh; });
+    if (!skinned) throw new Error('no skinned mesh');
+    const mesh: THREE.SkinnedMesh = skinned;
+    expect(mesh.skeleton.bones).toHaveLength(18);
+    const pelvis = mesh.skeleton.bones.find((b) => b.name === 'pelvis');
+    const at = pelvis!.getWorldPosition(new THREE.Vector3());
+    const want = report.pose.joints.pelvis;
+    expect(at.distanceTo(new THREE.Vector3(...want))).toBeLessThan(0.002);
+    const box = new THREE.Box3();
+    const v = new THREE.Vector3();
+    for (let i = 0; i < mesh.geometry.attributes.position.count; i += 7) box.expandByPoint(mesh.getVertexPosition(i, v));
+    const seat = report.chair.seats[0];
+    expect(Math.abs((box.min.x + box.max.x) / 2 - seat.centre[0])).toBeLessThan(0.05);
+    expect(box.max.y - box.min.y).toBeLessThan(1.5);  // seated, not standing (1.76 m)
+    const cloned = structuredClone(reply.message, { transfer: reply.transfer });
+    expect(cloned.type).toBe('result');
+  });
+
+  it('a bad chair gives one error reply naming the file, after the fitting progress line', async () => {
+    const posted: WorkerResponse[] = [];
+    await handleRequest(fitCore, fit(41, junk(200, 31337), 'broken.glb', { params: man }), (m) => { posted.push(m); });
+    expect(posted.map((m) => m.type === 'progress' ? m.stage : m.type)).toEqual(['fitting', 'error']);
+    expect(posted[1]).toMatchObject({ type: 'error', id: 41, code: 'invalid-input', message: expect.stringMatching(/^chairfit fit: broken\.glb: /) });
+  });
+
+  it('an unreadable avatar file is one error naming the avatar; a rigged one is seated', () => {
+    const bad = handleFitChair(fitCore, fit(42, officeGlb.slice(), 'office.glb', { bytes: junk(300, 4242), fileName: 'me.glb', externals: {}, stature_m: 0 }));
+    expect(bad.transfer).toEqual([]);
+    expect(bad.message).toMatchObject({ type: 'error', id: 42, message: expect.stringMatching(/^chairfit fit: me\.glb: /) });
+    const built = handleBuildBody(fitCore, { type: 'buildBody', id: 43, params: man }).message;
+    if (built.type !== 'result' || built.request !== 'buildBody') throw new Error('no body');
+    const good = handleFitChair(fitCore, fit(44, officeGlb.slice(), 'office.glb', { bytes: built.glb, fileName: 'me.glb', externals: {}, stature_m: 0 }));
+    if (good.message.type !== 'result' || good.message.request !== 'fitChair') throw new Error(JSON.stringify(good.message));
+    expect(good.message.report.avatar.source).toBe('rigged');
+    expect(good.message.report.pose.converged).toBe(true);
+  });
+
+  it('numbers the body model cannot make, and a seat the chair lacks, are error replies', () => {
+    const tall = handleFitChair(fitCore, fit(45, officeGlb.slice(), 'office.glb', { params: { ...man, stature_m: 0.5 } }));
+    expect(tall.message).toMatchObject({ type: 'error', id: 45, message: expect.stringMatching(/stature/) });
+    const seat = handleFitChair(fitCore, fit(46, officeGlb.slice(), 'office.glb', { params: man }, 3));
+    expect(seat.message).toMatchObject({ type: 'error', id: 46, message: expect.stringMatching(/seat 3 does not exist/) });
+  });
+
+  it('sits on the chosen seat of a sofa', () => {
+    const sofa = fitCore.generateChair(fitCore.defaultChairDesign('sofa3')).glb;
+    const reply = handleFitChair(fitCore, fit(47, sofa, 'sofa3.glb', { params: man }, 2));
+    if (reply.message.type !== 'result' || reply.message.request !== 'fitChair') throw new Error(JSON.stringify(reply.message));
+    const { pose, chair } = reply.message.report;
+    expect(pose.seat).toBe(2);
+    expect(Math.abs(pose.joints.pelvis[0] - chair.seats[2].centre[0])).toBeLessThan(0.05);
+  });
+
+  it('handleRequest refuses malformed fit requests as invalid-request', async () => {
+    for (const bad of [
+      { type: 'fitChair', id: 48, bytes: officeGlb, fileName: 'office.glb', externals: {} },
+      { type: 'fitChair', id: 49, bytes: officeGlb, fileName: 'office.glb', externals: {}, body: { bytes: 'x', fileName: 'a.glb', externals: {}, stature_m: 0 } },
+      { type: 'fitChair', id: 50, bytes: officeGlb, fileName: 'office.glb', externals: {}, body: { params: man }, seat: -1 },
+    ]) {
+      const posted: WorkerResponse[] = [];
+      await handleRequest(fitCore, bad, (m) => { posted.push(m); });
+      expect(posted, JSON.stringify(bad.id)).toEqual([expect.objectContaining({ type: 'error', id: bad.id, code: 'invalid-request' })]);
+    }
+  });
+
+  it('decompresses a Draco chair before the fit', async () => {
+    const draco = new Uint8Array(await compressGlb(officeGlb, 'draco'));
+    const posted: WorkerResponse[] = [];
+    await handleRequest(fitCore, fit(51, draco, 'office-draco.glb', { params: man }), (m) => { posted.push(m); });
+    expect(posted.map((m) => m.type === 'progress' ? m.stage : m.type)).toEqual(['decompressing', 'fitting', 'result']);
+    const last = posted[2];
+    if (last.type !== 'result' || last.request !== 'fitChair') throw new Error('no fit');
+    expect(last.report.pose.converged).toBe(true);
+  });
+
+  it('through CoreClient: a fit in flight that is cancelled rejects with "cancelled"; the next fit works', async () => {
+    const client = new CoreClient(() => new InProcessWorker(loadChairfitNode() as Promise<Chairfit>));
+    const { pack, calibration } = readBodyData();
+    await client.loadBodyData(pack, calibration);
+    const stages: string[] = [];
+    const inFlight = client.fitChair({ bytes: officeGlb.slice(), fileName: 'office.glb' }, { params: man }, { onProgress: (p) => stages.push(p.stage) });
+    await new Promise((r) => setTimeout(r, 5));
+    expect(client.cancel()).toBe(1);
+    const err = await inFlight.catch((e: unknown) => e);
+    expect(err).toBeInstanceOf(CoreError);
+    expect((err as CoreError).code).toBe('cancelled');
+    const again = await client.fitChair({ bytes: officeGlb.slice(), fileName: 'office.glb' }, { params: man }, { onProgress: (p) => stages.push(p.stage) });
+    expect(again.report.pose.converged).toBe(true);
+    expect(Object.keys(again.report.pose.joints)).toHaveLength(18);
+    expect(stages).toContain('fitting');
+    expect(client.workersStarted).toBe(2);
+    client.dispose();
   });
 });
 

@@ -1,9 +1,11 @@
 // Main-thread side of the core worker: numbered requests, a map of pending promises, buffers transferred,
 // and cancelling (the worker is terminated and a fresh one started: a wasm call cannot be interrupted).
 import type { AvatarReport, BodyParams, ChairReport } from '../../wasm/js/chairfit.js';
+import type { FitResultReport } from './fitReport';
 import {
   ownBuffer,
   type ChairMeshData,
+  type FitBodyInput,
   type ProgressResponse,
   type ResultResponse,
   type WorkerRequest,
@@ -38,6 +40,23 @@ export interface BodyResult {
   /** skinned GLB over the 18 joints: feet on y = 0, facing +Z, metres */
   glb: Uint8Array;
   elapsed_ms: number;
+}
+
+/** A body seated on a chair (CoreClient.fitChair). */
+export interface FitResult {
+  report: FitResultReport;
+  /** the posed, skinned body in the chair's world coordinates (GLTFLoader: a SkinnedMesh already seated) */
+  glb: Uint8Array;
+  /** the chair as the fit saw it, in the same coordinates */
+  chairMesh: ChairMeshData;
+  elapsed_ms: number;
+}
+
+/** The chair file of a fit, as for analyseChair. */
+export interface FitChairFile {
+  bytes: Uint8Array;
+  fileName: string;
+  externals?: Record<string, Uint8Array>;
 }
 
 /** What CoreClient needs of a Worker (so tests can pass a fake). */
@@ -134,6 +153,29 @@ export class CoreClient {
     const { ext, transfer } = ownExternals(externals, [own.buffer]);
     return this.request((id) => ({ type: 'importAvatar', id, bytes: own, fileName, externals: ext, stature_m }), transfer, options)
       .then(bodyResult);
+  }
+
+  /**
+   * Seats `body` (numbers, or an avatar file) on seat `seat` (default 0) of the chair. The chair's and the
+   * avatar's buffers are transferred (pass copies to keep them). A body from numbers needs loadBodyData
+   * first. Progress: "loading-core", "decompressing", "fitting".
+   */
+  fitChair(chair: FitChairFile, body: FitBodyInput, options: RequestOptions & { seat?: number } = {}): Promise<FitResult> {
+    const own = ownBuffer(chair.bytes);
+    const { ext, transfer } = ownExternals(chair.externals ?? {}, [own.buffer]);
+    let sentBody: FitBodyInput = body;
+    if ('bytes' in body) {
+      const bytes = ownBuffer(body.bytes);
+      if (!transfer.includes(bytes.buffer)) transfer.push(bytes.buffer);
+      sentBody = { ...body, bytes, externals: ownExternals(body.externals, transfer).ext };
+    }
+    const seat = options.seat;
+    return this.request((id) => ({ type: 'fitChair', id, bytes: own, fileName: chair.fileName, externals: ext, body: sentBody,
+      ...(seat !== undefined ? { seat } : {}) }), transfer, options)
+      .then((r) => {
+        if (r.request !== 'fitChair') throw mismatch(r);
+        return { report: r.report, glb: r.glb, chairMesh: r.chairMesh, elapsed_ms: r.elapsed_ms };
+      });
   }
 
   /**

@@ -3,6 +3,7 @@
 // exactly one `result` or `error` with the same id. A `result` names the request it answers in `request`.
 // Typed-array buffers travel in transfer lists. Requests are handled one at a time, in the order sent.
 import type { AvatarReport, BodyParams, ChairReport } from '../../wasm/js/chairfit.js';
+import type { FitResultReport } from './fitReport';
 
 /** Analyse a .glb or .gltf held in memory. `externals` maps a buffer URI, as written in the .gltf, to its bytes. */
 export interface AnalyseChairRequest {
@@ -45,7 +46,29 @@ export interface ImportAvatarRequest {
   stature_m: number;
 }
 
-export type WorkerRequest = AnalyseChairRequest | LoadBodyDataRequest | BuildBodyRequest | ImportAvatarRequest;
+/**
+ * The body a fit seats: one from numbers (metres, kg, years; the worker must have the body data, as for
+ * buildBody), or the user's own avatar file (as for importAvatar; `stature_m` 0 = let the file decide).
+ */
+export type FitBodyInput =
+  | { params: BodyParams }
+  | { bytes: Uint8Array; fileName: string; externals: Record<string, Uint8Array>; stature_m: number };
+
+/**
+ * Seat a body on a chair (the core's fitChair): the chair file as for analyseChair, the body, and the seat
+ * to sit on (default 0; sofas and benches have several). The chair is analysed again in the same call.
+ */
+export interface FitChairRequest {
+  type: 'fitChair';
+  id: number;
+  bytes: Uint8Array;
+  fileName: string;
+  externals: Record<string, Uint8Array>;
+  body: FitBodyInput;
+  seat?: number;
+}
+
+export type WorkerRequest = AnalyseChairRequest | LoadBodyDataRequest | BuildBodyRequest | ImportAvatarRequest | FitChairRequest;
 export type RequestType = WorkerRequest['type'];
 
 /** The analysed mesh: world space, metres, Y up; one part code per triangle (index into PART_NAMES). */
@@ -82,7 +105,19 @@ export interface AvatarResultResponse extends ResultBase {
   glb: Uint8Array;
 }
 
-export type ResultResponse = ChairResultResponse | BodyDataResultResponse | AvatarResultResponse;
+/**
+ * A fit: the report (chair, avatar, pose, timings_ms; later also scores and pressure), the posed body as a
+ * skinned GLB in the chair's world coordinates (the pose is in its joint nodes: GLTFLoader gives a
+ * SkinnedMesh already seated), and the chair's mesh in the same coordinates.
+ */
+export interface FitResultResponse extends ResultBase {
+  request: 'fitChair';
+  report: FitResultReport;
+  glb: Uint8Array;
+  chairMesh: ChairMeshData;
+}
+
+export type ResultResponse = ChairResultResponse | BodyDataResultResponse | AvatarResultResponse | FitResultResponse;
 
 export interface ErrorResponse {
   type: 'error';
@@ -93,7 +128,7 @@ export interface ErrorResponse {
   message: string;
 }
 
-export type ProgressStage = 'loading-core' | 'decompressing' | 'analysing' | 'loading-body-data' | 'building-body' | 'importing-avatar';
+export type ProgressStage = 'loading-core' | 'decompressing' | 'analysing' | 'loading-body-data' | 'building-body' | 'importing-avatar' | 'fitting';
 
 export interface ProgressResponse {
   type: 'progress';
@@ -111,6 +146,10 @@ const isObject = (x: unknown): x is Record<string, unknown> => typeof x === 'obj
 const isExternals = (x: unknown): x is Record<string, Uint8Array> =>
   isObject(x) && Object.values(x).every((v) => v instanceof Uint8Array);
 
+const isFitBody = (x: unknown): x is FitBodyInput =>
+  isObject(x) && (isObject(x.params) ||
+    (x.bytes instanceof Uint8Array && typeof x.fileName === 'string' && isExternals(x.externals) && typeof x.stature_m === 'number'));
+
 /** True when `data` looks like a request this protocol knows. */
 export function isWorkerRequest(data: unknown): data is WorkerRequest {
   if (!isObject(data) || typeof data.id !== 'number') return false;
@@ -124,6 +163,9 @@ export function isWorkerRequest(data: unknown): data is WorkerRequest {
     case 'importAvatar':
       return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) &&
         typeof data.stature_m === 'number';
+    case 'fitChair':
+      return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) &&
+        isFitBody(data.body) && (data.seat === undefined || (Number.isInteger(data.seat) && (data.seat as number) >= 0));
     default:
       return false;
   }

@@ -8,6 +8,7 @@ import {
   type AnalyseChairRequest,
   type BuildBodyRequest,
   type ErrorResponse,
+  type FitChairRequest,
   type ImportAvatarRequest,
   type LoadBodyDataRequest,
   type PostResponse,
@@ -98,6 +99,33 @@ export function handleImportAvatar(core: Chairfit, request: ImportAvatarRequest,
   }
 }
 
+/**
+ * Seats a body on a chair. Never throws: a chair without a seat, an unreadable avatar or numbers the body
+ * model cannot make become an `error` reply (the core's message names the file). The posed GLB and the
+ * chair's mesh buffers are transferred.
+ */
+export function handleFitChair(core: Chairfit, request: FitChairRequest, startedAt = now()): Reply {
+  try {
+    const b = request.body;
+    const body = 'params' in b ? { params: b.params } : { bytes: b.bytes, fileName: b.fileName, externals: b.externals, stature_m: b.stature_m };
+    const options = request.seat !== undefined ? { seat: request.seat } : {};
+    const { report, glb, chairMesh } = core.fitChair(request.bytes, request.fileName, request.externals, body, options);
+    const own = ownBuffer(glb);
+    const positions = ownBuffer(chairMesh.positions);
+    const indices = ownBuffer(chairMesh.indices);
+    const parts = ownBuffer(chairMesh.parts);
+    return {
+      message: {
+        type: 'result', request: 'fitChair', id: request.id, report, glb: own,
+        chairMesh: { positions, indices, parts }, elapsed_ms: now() - startedAt,
+      },
+      transfer: [own.buffer, positions.buffer, indices.buffer, parts.buffer],
+    };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
 /** Runs one request on a loaded core. Never throws. */
 export function handle(core: Chairfit, request: WorkerRequest, startedAt = now()): Reply {
   switch (request.type) {
@@ -105,6 +133,7 @@ export function handle(core: Chairfit, request: WorkerRequest, startedAt = now()
     case 'loadBodyData': return handleLoadBodyData(core, request, startedAt);
     case 'buildBody': return handleBuildBody(core, request, startedAt);
     case 'importAvatar': return handleImportAvatar(core, request, startedAt);
+    case 'fitChair': return handleFitChair(core, request, startedAt);
   }
 }
 
@@ -115,18 +144,41 @@ export function progressFor(request: WorkerRequest): { stage: ProgressStage; mes
     case 'loadBodyData': return { stage: 'loading-body-data', message: 'Loading the body model…' };
     case 'buildBody': return { stage: 'building-body', message: 'Building the body…' };
     case 'importAvatar': return { stage: 'importing-avatar', message: `Reading ${request.fileName}…` };
+    case 'fitChair': return { stage: 'fitting', message: `Seating the body on ${request.fileName}…` };
+  }
+}
+
+/** True when a request carries a file (the chair, or the avatar of a fit) with Draco or meshopt geometry. */
+export function requestNeedsDecompression(request: WorkerRequest): boolean {
+  switch (request.type) {
+    case 'analyseChair':
+    case 'importAvatar':
+      return needsDecompression(request.bytes);
+    case 'fitChair':
+      return needsDecompression(request.bytes) || ('bytes' in request.body && needsDecompression(request.body.bytes));
+    default:
+      return false;
   }
 }
 
 /**
- * A request whose file uses Draco or meshopt compression, made plain for the core (which refuses
- * compressed geometry); other requests are returned as they are. Throws a ChairfitError naming the file.
+ * A request whose files use Draco or meshopt compression, made plain for the core (which refuses
+ * compressed geometry); other requests are returned as they are. A fit's chair and avatar are each
+ * decompressed when they need it. Throws a ChairfitError naming the file.
  */
-export async function decompressRequest<R extends AnalyseChairRequest | ImportAvatarRequest>(request: R, decoders: DecoderOptions = {}): Promise<R> {
-  if (!needsDecompression(request.bytes)) return request;
-  const component = request.type === 'analyseChair' ? 'chair' : 'avatar';
-  const bytes = await decompressGltf(request.bytes, request.externals, { ...decoders, fileName: request.fileName, component });
-  return { ...request, bytes, externals: {} };
+export async function decompressRequest<R extends AnalyseChairRequest | ImportAvatarRequest | FitChairRequest>(request: R, decoders: DecoderOptions = {}): Promise<R> {
+  let out: R = request;
+  if (needsDecompression(request.bytes)) {
+    const component = request.type === 'importAvatar' ? 'avatar' : 'chair';
+    const bytes = await decompressGltf(request.bytes, request.externals, { ...decoders, fileName: request.fileName, component });
+    out = { ...out, bytes, externals: {} };
+  }
+  if (out.type === 'fitChair' && 'bytes' in out.body && needsDecompression(out.body.bytes)) {
+    const b = out.body;
+    const bytes = await decompressGltf(b.bytes, b.externals, { ...decoders, fileName: b.fileName, component: 'avatar' });
+    out = { ...out, body: { ...b, bytes, externals: {} } };
+  }
+  return out;
 }
 
 /**
@@ -153,8 +205,9 @@ export async function handleRequest(core: Chairfit | Promise<Chairfit>, data: un
     return;
   }
   let request: WorkerRequest = data;
-  if ((data.type === 'analyseChair' || data.type === 'importAvatar') && needsDecompression(data.bytes)) {
-    post({ type: 'progress', id: data.id, stage: 'decompressing', message: `Decompressing ${data.fileName}…` });
+  if ((data.type === 'analyseChair' || data.type === 'importAvatar' || data.type === 'fitChair') && requestNeedsDecompression(data)) {
+    const name = needsDecompression(data.bytes) || data.type !== 'fitChair' || !('bytes' in data.body) ? data.fileName : data.body.fileName;
+    post({ type: 'progress', id: data.id, stage: 'decompressing', message: `Decompressing ${name}…` });
     try {
       request = await decompressRequest(data, decoders);
     } catch (err) {

@@ -1,0 +1,201 @@
+// What a fit says, in plain words: the fitChair report (chair, avatar, pose, timings_ms) read into the
+// sentences and numbers the result card shows, and the ranking of the chairs tried for one body. The
+// ergonomic scores (E and its three terms, the verdict, the checklist: ergonomic_rating.h scoresJson) and
+// the pressure summary are optional: they are read only when the report has them and are valid, and
+// nothing stands in for them otherwise. Pure functions, no DOM (tests/unit/fitReport.test.ts).
+import type { FitReport, PoseReport } from '../../wasm/js/chairfit.js';
+
+/** One checklist item of the rating (ergonomic_rating.h ChecklistItem). */
+export interface ChecklistItem {
+  /** "seatHeight", "seatDepth", "seatWidth", "backrestHeight", "lumbarSupport", "armrestHeight", "seatAngle", "seatToBackAngle", "feetOnFloor", "backSupport" */
+  id: string;
+  /** 20 (good), 10 (fair) or -10 (poor) */
+  score: number;
+  body: number | null;
+  chair: number | null;
+  unit?: string;
+  /** the target range in words, with its source */
+  target: string;
+  /** one plain sentence for a shopper */
+  message: string;
+}
+
+/** The ergonomic rating (paper eq. 7): every term and the total in 0-100. */
+export interface FitScores {
+  position: number;
+  pressure: number;
+  support: number;
+  total: number;
+  /** "excellent", "good", "fair", "poor", "bad" */
+  verdict: string;
+  checklist: ChecklistItem[];
+}
+
+/** The pressure summary (kPa, m²); the per-vertex maps travel apart. */
+export interface FitPressure {
+  seatPeak_kPa: number;
+  seatMean_kPa?: number;
+  seatContact_m2?: number;
+  backContact_m2?: number;
+  [key: string]: unknown;
+}
+
+/** The fitChair report, with what later versions of the core add. */
+export type FitResultReport = FitReport & { scores?: unknown; pressure?: unknown };
+
+const finite = (x: unknown): x is number => typeof x === 'number' && Number.isFinite(x);
+const isObject = (x: unknown): x is Record<string, unknown> => typeof x === 'object' && x !== null;
+
+/** The report's scores when it has them and they are whole; null otherwise (nothing is made up). */
+export function scoresOf(report: FitResultReport): FitScores | null {
+  const s = report.scores;
+  if (!isObject(s) || !finite(s.position) || !finite(s.pressure) || !finite(s.support) || !finite(s.total) ||
+    typeof s.verdict !== 'string') return null;
+  const list = Array.isArray(s.checklist) ? s.checklist : [];
+  const checklist = list.filter((i): i is ChecklistItem => isObject(i) && typeof i.id === 'string' && finite(i.score) &&
+    typeof i.message === 'string' && i.message.trim() !== '').map((i) => ({
+    id: i.id, score: i.score, message: i.message.trim(), target: typeof i.target === 'string' ? i.target : '',
+    body: finite(i.body) ? i.body : null, chair: finite(i.chair) ? i.chair : null, unit: typeof i.unit === 'string' ? i.unit : undefined,
+  }));
+  return { position: s.position, pressure: s.pressure, support: s.support, total: s.total, verdict: s.verdict, checklist };
+}
+
+/** The report's pressure summary when it has a seat peak; null otherwise. */
+export function pressureOf(report: FitResultReport): FitPressure | null {
+  const p = report.pressure;
+  if (!isObject(p) || !finite(p.seatPeak_kPa) || p.seatPeak_kPa < 0) return null;
+  return p as FitPressure;
+}
+
+/** A checklist score as a word (the rating scores each item 20, 10 or -10). */
+export function checklistGrade(score: number): 'good' | 'fair' | 'poor' {
+  return score >= 20 ? 'good' : score > 0 ? 'fair' : 'poor';
+}
+
+/** The verdict with a capital, for a heading. */
+export function verdictLabel(verdict: string): string {
+  const v = verdict.trim();
+  return v ? v.charAt(0).toUpperCase() + v.slice(1) : '';
+}
+
+export interface FitAngleRow {
+  key: 'knees' | 'hips' | 'elbows' | 'trunk';
+  label: string;
+  /** "93°", or "93° left, 96° right" when the sides differ by 2° or more */
+  value: string;
+  hint: string;
+}
+
+export interface FitSupportLine {
+  key: 'feet' | 'back' | 'arms';
+  /** true when the body rests on that support */
+  ok: boolean;
+  text: string;
+}
+
+export interface FitContactRow {
+  key: keyof PoseReport['contacts_m2'];
+  label: string;
+  cm2: number;
+}
+
+export interface FitDescription {
+  angles: FitAngleRow[];
+  support: FitSupportLine[];
+  contacts: FitContactRow[];
+  /** cautions about the fit itself (did not settle, sinks into the chair) */
+  notes: string[];
+  /** the core's time for the whole fit, in ms (chair, body, pose), or null */
+  coreMs: number | null;
+  seat: number;
+}
+
+const deg = (x: number): string => `${Math.round(x)}°`;
+
+function pair(l: number, r: number): string {
+  if (!finite(l) && !finite(r)) return '–';
+  if (!finite(l) || !finite(r)) return deg(finite(l) ? l : r);
+  return Math.abs(l - r) >= 2 ? `${deg(l)} left, ${deg(r)} right` : deg((l + r) / 2);
+}
+
+const CONTACTS: readonly [FitContactRow['key'], string][] = [
+  ['buttocks-seat', 'Buttocks on the seat'],
+  ['thighs-seat', 'Thighs on the seat'],
+  ['back-backrest', 'Back on the backrest'],
+  ['feet-floor', 'Feet on the floor'],
+  ['forearms-armrest', 'Forearms on the armrests'],
+];
+
+/** A penetration deeper than this is mentioned on the card. */
+export const DEEP_PENETRATION_M = 0.02;
+
+/** Reads a fit report into the card's rows and sentences. */
+export function describeFit(report: FitReport): FitDescription {
+  const p = report.pose;
+  const a = p.angles_deg;
+  const s = p.support;
+  const seat = finite(p.seat) ? p.seat : 0;
+  const dp = report.chair?.seats?.[seat]?.designParameters;
+  const hasBack = !!dp && dp.backrestTop_m !== null && dp.backrestTop_m !== undefined;
+  const hasArms = !!dp && dp.armrestHeight_m !== null && dp.armrestHeight_m !== undefined;
+
+  const angles: FitAngleRow[] = [
+    { key: 'knees', label: 'Knees', value: pair(a.l_knee, a.r_knee), hint: 'bent from straight; 90° is a right angle' },
+    { key: 'hips', label: 'Hips', value: pair(a.l_hipFlexion, a.r_hipFlexion), hint: 'thighs raised from standing' },
+    { key: 'elbows', label: 'Elbows', value: pair(a.l_elbow, a.r_elbow), hint: 'bent from straight' },
+    { key: 'trunk', label: 'Trunk', value: finite(a.trunkRecline) ? `${deg(Math.abs(a.trunkRecline))} ${a.trunkRecline >= 0 ? 'back' : 'forward'}` : '–', hint: 'leaning from upright' },
+  ];
+
+  const support: FitSupportLine[] = [];
+  if (s.feetOnFootrest) support.push({ key: 'feet', ok: true, text: 'Your feet rest on the footrest.' });
+  else if (s.feetOnFloor) support.push({ key: 'feet', ok: true, text: 'Your feet rest on the floor.' });
+  else support.push({ key: 'feet', ok: false, text: 'Your feet do not reach the floor.' });
+  if (s.backOnBackrest) support.push({ key: 'back', ok: true, text: 'Your back rests on the backrest.' });
+  else support.push({ key: 'back', ok: false, text: hasBack ? 'Your back does not reach the backrest.' : 'There is no backrest to lean on.' });
+  if (s.forearmsOnArmrests) support.push({ key: 'arms', ok: true, text: 'Your forearms rest on the armrests.' });
+  else if (s.handsOnThighs) support.push({ key: 'arms', ok: false, text: hasArms ? 'Your forearms do not reach the armrests: your hands rest on your thighs.' : 'There are no armrests: your hands rest on your thighs.' });
+  else support.push({ key: 'arms', ok: false, text: hasArms ? 'Your forearms do not rest on the armrests.' : 'There are no armrests.' });
+
+  const contacts = CONTACTS.map(([key, label]) => ({ key, label, cm2: finite(p.contacts_m2?.[key]) ? p.contacts_m2[key] * 1e4 : 0 }));
+
+  const notes: string[] = [];
+  if (p.converged === false) notes.push('The pose search stopped before it settled, so this pose may be rough.');
+  if (finite(p.maxPenetration_m) && p.maxPenetration_m > DEEP_PENETRATION_M) {
+    notes.push(`The body sinks up to ${(p.maxPenetration_m * 100).toFixed(1)} cm into the chair somewhere: the picture is less exact there.`);
+  }
+  const t = report.timings_ms ?? {};
+  const coreMs = finite(t.all) ? t.all : finite(t.total) ? t.total : null;
+  return { angles, support, contacts, notes, coreMs, seat };
+}
+
+/** One line for the comparison list: "feet on the floor · back on the backrest · knees 93°". */
+export function fitSummary(report: FitReport): string {
+  const s = report.pose.support;
+  const feet = s.feetOnFootrest ? 'feet on the footrest' : s.feetOnFloor ? 'feet on the floor' : 'feet off the floor';
+  const back = s.backOnBackrest ? 'back on the backrest' : 'back unsupported';
+  const arms = s.forearmsOnArmrests ? 'forearms on the armrests' : null;
+  const knees = report.pose.angles_deg;
+  return [feet, back, arms, `knees ${pair(knees.l_knee, knees.r_knee)}`].filter(Boolean).join(' · ');
+}
+
+/** A chair tried for a body, as the comparison list needs it. */
+export interface TriedChair {
+  chairKey: string;
+  report: FitResultReport;
+  /** when it was tried (a counter or a time): the order without scores, newest first */
+  order: number;
+}
+
+/**
+ * The chairs tried, best first: by scores.total where the reports have it (then the newest first); chairs
+ * without scores after those with, newest first. Returns a new array.
+ */
+export function rankTried<T extends TriedChair>(tried: readonly T[]): T[] {
+  return [...tried].sort((x, y) => {
+    const sx = scoresOf(x.report), sy = scoresOf(y.report);
+    if (sx && sy && sx.total !== sy.total) return sy.total - sx.total;
+    if (sx && !sy) return -1;
+    if (!sx && sy) return 1;
+    return y.order - x.order;
+  });
+}
