@@ -1,6 +1,7 @@
 // The core's messages as sentences, and the avatar problems explained.
 import { describe, expect, it } from 'vitest';
-import { avatarProblem, readableMessage } from '../../web/src/messages';
+import { avatarProblem, fitProblem, readableMessage } from '../../web/src/messages';
+import { CoreError } from '../../web/src/CoreClient';
 
 describe('readableMessage', () => {
   it('drops the component and file prefix and makes a sentence', () => {
@@ -36,5 +37,28 @@ describe('avatarProblem', () => {
     expect(avatarProblem(err('l.obj', 'the person is lying down: rig a standing scan'), 'l.obj').title).toMatch(/lying down/);
     const t = avatarProblem(err('t.glb', 'truncated GLB: header says 914476 bytes but the file has 200 bytes'), 't.glb');
     expect(t).toEqual({ title: 'Could not read t.glb', detail: 'Truncated GLB: header says 914476 bytes but the file has 200 bytes.', needsStature: false });
+  });
+});
+
+describe('fitProblem', () => {
+  const core = (code: string, m: string) => new CoreError(code, m);
+  it('a chair without a seat: says so, names the chair, offers what to do', () => {
+    const p = fitProblem(core('no-seat', 'chairfit fit: the seat pan has no top surface the body could rest on'), 'odd.glb', 'odd.glb', null);
+    expect(p.kind).toBe('chair');
+    expect(p.title).toBe('No seat found on odd.glb');
+    expect(p.detail).toMatch(/^The seat pan has no top surface the body could rest on\. .*Pick another chair/);
+  });
+  it('an unreadable avatar: explained as for the avatar panel, with the way back to the numbers', () => {
+    const p = fitProblem(core('invalid-input', 'chairfit fit: me.glb: OBJ: no vertices'), 'office.glb', 'Office chair', 'me.glb');
+    expect(p.kind).toBe('avatar');
+    expect(p.title).toBe('me.glb is not a file chairfit can read');
+    expect(p.detail).toMatch(/body from your numbers/);
+  });
+  it('a broken chair file, numbers the body model refuses, a stopped worker, anything else', () => {
+    expect(fitProblem(core('invalid-input', 'chairfit fit: c.glb: truncated GLB'), 'c.glb', 'My chair', null)).toMatchObject({ kind: 'chair', title: 'Could not fit My chair', detail: expect.stringMatching(/^Truncated GLB\. Pick another chair/) });
+    expect(fitProblem(core('invalid-input', 'chairfit fit: seat 3 does not exist: the chair has 1 seat'), 'c.glb', 'Sofa', null).title).toBe('Sofa has no such seat');
+    expect(fitProblem(core('invalid-input', 'body: stature 0.50 m is outside the supported 1.0-2.3 m'), 'c.glb', 'C', null)).toMatchObject({ kind: 'body', detail: expect.stringMatching(/Check your numbers/) });
+    expect(fitProblem(core('worker-failed', 'chairfit worker stopped: out of memory'), 'c.glb', 'C', null)).toMatchObject({ kind: 'stopped', detail: expect.stringMatching(/out of memory.*Try it/) });
+    expect(fitProblem(new Error('odd'), 'c.glb', 'C', null)).toMatchObject({ kind: 'other', title: 'The fit did not work', detail: 'Odd. Try it again, or pick another chair.' });
   });
 });

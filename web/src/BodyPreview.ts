@@ -3,10 +3,8 @@
 // taller or heavier body looks taller or wider; drag or the arrow keys turn the body. Renders on demand.
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
-import { CLEAR_COLOUR } from './constants';
+import { BODY_COLOUR, CLEAR_COLOUR } from './constants';
 
-/** The clay the body is drawn in (the core's GLB has a plain "skin" material; this reads better small). */
-const BODY_COLOUR = '#c8a58c';
 const RULER_COLOUR = '#6b7584';
 const CAMERA_FOV_DEG = 28;
 /** The view always holds this box (metres; the body stands at the origin facing +Z), and the body's own. */

@@ -1,9 +1,12 @@
 // The 3D view: the analysed chair mesh coloured by part, on a floor grid in metres, with orbit controls
-// and a colour legend. Renders on demand (after a change, a resize or a camera move), not every frame.
+// and a colour legend; after a fit, the seated body on it (the posed, skinned GLB from the core, in the
+// chair's coordinates). Renders on demand (after a change, a resize or a camera move), not every frame.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
+import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { ChairReport } from '../../wasm/js/chairfit.js';
 import {
+  BODY_COLOUR,
   CAMERA_FOV_DEG,
   CLEAR_COLOUR,
   GRID_MAJOR_COLOUR,
@@ -130,7 +133,18 @@ export class ChairViewer {
   private readonly outlineMaterial = new THREE.LineBasicMaterial({ color: 0x1b2330, transparent: true, opacity: 0.35 });
   private chair: THREE.Group | null = null;
   private positions: Float32Array | null = null;
-  private bounds = new THREE.Box3(new THREE.Vector3(-0.3, 0, -0.3), new THREE.Vector3(0.3, 1, 0.3));
+  /** the chair's box (the floor sits at its bottom) */
+  private chairBounds = new THREE.Box3(new THREE.Vector3(-0.3, 0, -0.3), new THREE.Vector3(0.3, 1, 0.3));
+  /** what the camera frames: the chair, and the seated body when there is one */
+  private bounds = this.chairBounds.clone();
+  private readonly loader = new GLTFLoader();
+  private readonly bodyMaterial = new THREE.MeshStandardMaterial({ color: BODY_COLOUR, roughness: 0.72, metalness: 0, transparent: false });
+  private body: THREE.Object3D | null = null;
+  /** positions of the chair and a sample of the seated body's skinned vertices, for framing */
+  private framePositions: Float32Array | null = null;
+  /** increases with every body shown or cleared: a slow parse of an older GLB must not come back */
+  private bodyGeneration = 0;
+  private chairLabel = 'the chair';
   private forward = new THREE.Vector3(0, 0, 1);
   private frameRequested = false;
   /** true once the user moved the camera: a resize then keeps their view instead of framing again */
@@ -195,9 +209,12 @@ export class ChairViewer {
     this.frame();
   }
 
-  /** Replaces the chair shown. The mesh's arrays are used directly (not copied). */
-  showChair(mesh: ChairMeshData, report: ChairReport): void {
+  /** Replaces the chair shown (and removes a seated body). The mesh's arrays are used directly (not copied). */
+  showChair(mesh: ChairMeshData, report: ChairReport, label = 'the chair'): void {
+    this.clearBody(false);
     this.clearChair();
+    this.chairLabel = label;
+    this.describe(null);
     const { geometry, triangles } = buildPartGeometry(mesh);
     const group = new THREE.Group();
     const solid = new THREE.Mesh(geometry, this.materials);
@@ -212,7 +229,9 @@ export class ChairViewer {
     this.scene.add(group);
     this.chair = group;
     this.positions = mesh.positions;
-    this.bounds = geometry.boundingBox ? geometry.boundingBox.clone() : new THREE.Box3().setFromObject(group);
+    this.framePositions = mesh.positions;
+    this.chairBounds = geometry.boundingBox ? geometry.boundingBox.clone() : new THREE.Box3().setFromObject(group);
+    this.bounds = this.chairBounds.clone();
     const f = report.forward;
     const fw = new THREE.Vector3(f?.[0] ?? 0, 0, f?.[2] ?? 1);
     this.forward = fw.lengthSq() > 1e-8 ? fw.normalize() : new THREE.Vector3(0, 0, 1);
@@ -222,7 +241,87 @@ export class ChairViewer {
     this.resetView();
   }
 
-  /** Frames the chair from its front-left three-quarter view (the sitter's left, slightly above). */
+  /**
+   * Seats a body on the chair shown: `glb` is the core's posed, skinned body in the chair's coordinates
+   * (the pose is in its joint nodes). Replaces any body shown before and frames both. `description` names
+   * the body for the canvas's accessible text. Resolves once drawn; rejects if the GLB does not load.
+   */
+  async showSeatedBody(glb: Uint8Array, description: string): Promise<void> {
+    const mine = ++this.bodyGeneration;
+    const buffer = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
+    const gltf = await this.loader.parseAsync(buffer, '');
+    if (mine !== this.bodyGeneration) { disposeTree(gltf.scene, this.bodyMaterial); return; }
+    this.clearBody(false);
+    this.bodyGeneration = mine;
+    const root = gltf.scene;
+    root.updateMatrixWorld(true);
+    const sample: number[] = [];
+    const v = new THREE.Vector3();
+    root.traverse((o) => {
+      const mesh = o as THREE.Mesh;
+      if (!mesh.isMesh) return;
+      const old = mesh.material;
+      for (const m of Array.isArray(old) ? old : [old]) m.dispose();
+      mesh.material = this.bodyMaterial;
+      mesh.castShadow = true;
+      mesh.receiveShadow = true;
+      mesh.frustumCulled = false;  // a skinned mesh's bounds are those of its bind pose
+      const skinned = o as THREE.SkinnedMesh;
+      const count = mesh.geometry.attributes.position?.count ?? 0;
+      const stride = Math.max(1, Math.ceil(count / 4000));
+      for (let i = 0; i < count; i += stride) {
+        if (skinned.isSkinnedMesh) skinned.getVertexPosition(i, v);
+        else v.fromBufferAttribute(mesh.geometry.attributes.position, i);
+        v.applyMatrix4(mesh.matrixWorld);
+        sample.push(v.x, v.y, v.z);
+      }
+    });
+    this.body = root;
+    this.scene.add(root);
+    this.setBodyStale(false);
+    const bodyPositions = new Float32Array(sample);
+    const bodyBox = new THREE.Box3().setFromArray(bodyPositions);
+    this.bounds = this.chairBounds.clone().union(bodyBox);
+    const chairN = this.positions ? this.positions.length : 0;
+    const stride = Math.max(1, Math.ceil(chairN / 3 / 20000));
+    const merged: number[] = [];
+    if (this.positions) for (let i = 0; i < chairN; i += 3 * stride) merged.push(this.positions[i], this.positions[i + 1], this.positions[i + 2]);
+    for (const x of bodyPositions) merged.push(x);
+    this.framePositions = new Float32Array(merged);
+    this.describe(description);
+    this.placeLight();
+    this.resetView();
+  }
+
+  /** True when a seated body is shown. */
+  get hasBody(): boolean {
+    return this.body !== null;
+  }
+
+  /** Draws the seated body faded (its fit is for another body or chair than those chosen now), or solid again. */
+  setBodyStale(stale: boolean): void {
+    this.bodyMaterial.transparent = stale;
+    this.bodyMaterial.opacity = stale ? 0.38 : 1;
+    this.bodyMaterial.depthWrite = !stale;
+    this.bodyMaterial.color.set(stale ? '#8d96a3' : BODY_COLOUR);
+    this.bodyMaterial.needsUpdate = true;
+    this.requestRender();
+  }
+
+  /** Removes the seated body; the chair stays. */
+  clearBody(render = true): void {
+    this.bodyGeneration++;
+    if (!this.body) return;
+    this.scene.remove(this.body);
+    disposeTree(this.body, this.bodyMaterial);
+    this.body = null;
+    this.bounds = this.chairBounds.clone();
+    this.framePositions = this.positions;
+    this.describe(null);
+    if (render) { this.placeLight(); this.resetView(); }
+  }
+
+  /** Frames the chair (and a seated body) from its front-left three-quarter view (the sitter's left, slightly above). */
   resetView(): void {
     this.userMoved = false;
     const box = this.bounds;
@@ -236,7 +335,7 @@ export class ChairViewer {
       .addScaledVector(up, Math.sin(el))
       .normalize();
     const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
-    const { target, distance: dist } = frameView(this.positions, box, dir, tanV, tanV * this.camera.aspect, 1.16);
+    const { target, distance: dist } = frameView(this.framePositions, box, dir, tanV, tanV * this.camera.aspect, 1.16);
     const size = box.getSize(new THREE.Vector3()).length();
     this.camera.near = Math.max(0.01, dist / 100);
     this.camera.far = dist * 10 + size * 4 + GRID_SIZE_M * 2;
@@ -270,6 +369,8 @@ export class ChairViewer {
 
   dispose(): void {
     this.resizeObserver.disconnect();
+    this.clearBody(false);
+    this.bodyMaterial.dispose();
     this.clearChair();
     this.controls.dispose();
     for (const m of this.materials) m.dispose();
@@ -311,7 +412,7 @@ export class ChairViewer {
         (child.material as THREE.Material).dispose();
       }
     }
-    const centre = this.bounds.getCenter(new THREE.Vector3());
+    const centre = this.chairBounds.getCenter(new THREE.Vector3());
     const minor = new THREE.GridHelper(GRID_SIZE_M, GRID_SIZE_M * 10, GRID_MINOR_COLOUR, GRID_MINOR_COLOUR);
     const major = new THREE.GridHelper(GRID_SIZE_M, GRID_SIZE_M, GRID_MAJOR_COLOUR, GRID_MAJOR_COLOUR);
     major.position.y = 0.0005;
@@ -321,7 +422,7 @@ export class ChairViewer {
     shadow.receiveShadow = true;
     this.floor.add(minor, major, shadow);
     // Grid lines on whole metres of the chair's own coordinates.
-    this.floor.position.set(Math.round(centre.x), this.bounds.min.y, Math.round(centre.z));
+    this.floor.position.set(Math.round(centre.x), this.chairBounds.min.y, Math.round(centre.z));
   }
 
   private placeLight(): void {
@@ -340,6 +441,12 @@ export class ChairViewer {
     this.keyLight.shadow.normalBias = 0.012 * r;
     cam.updateProjectionMatrix();
     this.keyLight.target.updateMatrixWorld();
+  }
+
+  /** The canvas's accessible text: the chair, and the body seated on it. */
+  private describe(body: string | null): void {
+    const what = body ? `${body} seated on ${this.chairLabel}, the chair coloured by part` : `${this.chairLabel}, coloured by part`;
+    this.canvas.setAttribute('aria-label', `3D view of ${what}. Drag or use the arrow keys to move the view; scroll or pinch to zoom.`);
   }
 
   private renderLegend(triangles: Record<PartGroup, number> | null): void {
@@ -367,4 +474,15 @@ export class ChairViewer {
     }
     this.legend.append(title, list);
   }
+}
+
+function disposeTree(root: THREE.Object3D, keep: THREE.Material): void {
+  root.traverse((o) => {
+    const mesh = o as THREE.Mesh;
+    if (mesh.geometry) mesh.geometry.dispose();
+    const mats = mesh.material ? (Array.isArray(mesh.material) ? mesh.material : [mesh.material]) : [];
+    for (const m of mats) if (m !== keep) m.dispose();
+    const skinned = o as THREE.SkinnedMesh;
+    if (skinned.isSkinnedMesh) skinned.skeleton.dispose();
+  });
 }

@@ -39,6 +39,9 @@ export const GROUP_LABELS: readonly { group: PartGroup; label: string }[] = [
   { group: 'unknown', label: 'Not recognised' },
 ];
 
+/** The clay the bodies are drawn in (preview and seated); the e2e test counts its pixels. */
+export const BODY_COLOUR = '#c8a58c';
+
 /** The viewer's clear colour (sRGB); the e2e test counts canvas pixels that differ from it. */
 export const CLEAR_COLOUR = '#eef1f5';
 export const GRID_MINOR_COLOUR = '#d5dae2';

@@ -1,7 +1,8 @@
 // chairfit web app. "Your body": a body built in the worker from the saved numbers (live, debounced) or
 // read from the user's own avatar file, shown in a small preview with its measurements. "The chair": the
 // first demo chair straight away, another from the catalogue or a file of the user's own, its measured
-// design parameters listed. The fit of the two comes later; it will use the same worker (CoreClient).
+// design parameters listed. "Try it": the body seated on the chair in the worker (cancellable), drawn in
+// the 3D view and told in words on the result card; the chairs tried for a body are compared.
 import './styles.css';
 import calibration from '../../data/body-calibration.json';
 import type { AvatarReport, ChairReport } from '../../wasm/js/chairfit.js';
@@ -16,10 +17,15 @@ import { ChairViewer } from './ChairViewer';
 import { BODY_DEBOUNCE_MS, BODY_PACK_URL, CLEAR_COLOUR } from './constants';
 import { CoreClient, isCancelled, type BodyResult } from './CoreClient';
 import { Debounce } from './Debounce';
+import { FitBar } from './FitBar';
+import { FitCard } from './FitCard';
+import { FitComparison, type ComparisonEntry } from './FitComparison';
+import type { FitResultReport } from './fitReport';
 import { LatestOnly } from './LatestOnly';
 import { MEASUREMENTS, bodyParamsOf, sameBody, type BodyProfile, type BodyValues } from './bodyProfile';
-import { avatarProblem, readableMessage, sentence } from './messages';
+import { avatarProblem, fitProblem, readableMessage, sentence } from './messages';
 import type { ModelFile } from './modelFiles';
+import type { FitBodyInput, ProgressResponse } from './protocol';
 import { ParameterPanel } from './ParameterPanel';
 import { formatLength, formatMass, type UnitSystem } from './units';
 
@@ -59,6 +65,28 @@ export interface AppState {
   bodyUpdates: number;
   /** error of the latest body action, null when it succeeded */
   bodyError: string | null;
+  fit: FitState;
+}
+
+/** "Try it", for the e2e tests. */
+export interface FitState {
+  /** idle before the first fit; running; done (the result is drawn); failed; cancelled */
+  state: 'idle' | 'running' | 'done' | 'failed' | 'cancelled';
+  /** the stage shown while running */
+  stage: string;
+  /** the latest fit's error ("title: detail"), null when it succeeded */
+  error: string | null;
+  /** the fit shown on the card and in the 3D view */
+  shown: { chair: string; body: string; seat: number } | null;
+  report: FitResultReport | null;
+  /** true when the shown fit is for another body or chair than those chosen now */
+  stale: boolean;
+  /** fits shown so far (increases with every result drawn) */
+  results: number;
+  /** from the click on Try it to the seated body drawn, ms (the latest fit) */
+  roundTrip_ms: number | null;
+  /** chairs in the comparison list */
+  compared: number;
 }
 
 declare global {
@@ -68,6 +96,7 @@ declare global {
 const app: AppState = {
   ready: false, busy: false, report: null, chair: null, error: null, lastError: null, clearColour: CLEAR_COLOUR, gpu: '',
   body: null, bodyBusy: false, bodyUpdates: 0, bodyError: null,
+  fit: { state: 'idle', stage: '', error: null, shown: null, report: null, stale: false, results: 0, roundTrip_ms: null, compared: 0 },
 };
 window.__app = app;
 
@@ -102,6 +131,22 @@ byId('reset-view').addEventListener('click', () => viewer?.resetView());
 
 let sequence = 0;  // only the latest request may change what is shown
 
+/** The chair shown, with its file kept for the fits (the worker gets copies: buffers are transferred). */
+interface ChairSource {
+  /** "catalogue:<id>" or "file:<name>:<bytes>" */
+  key: string;
+  title: string;
+  fileName: string;
+  bytes: Uint8Array;
+  externals: Record<string, Uint8Array>;
+  catalogueId: string | null;
+  report: ChairReport;
+}
+let currentChair: ChairSource | null = null;
+
+const copyExternals = (ext: Record<string, Uint8Array>): Record<string, Uint8Array> =>
+  Object.fromEntries(Object.entries(ext).map(([k, v]) => [k, v.slice()]));
+
 function fail(title: string, message: string): void {
   const detail = app.report ? `${message} The chair shown before is still displayed.` : message;
   panel.showError(title, detail);
@@ -112,30 +157,40 @@ function fail(title: string, message: string): void {
 async function analyse(bytes: Uint8Array, fileName: string, externals: Record<string, Uint8Array>,
   title: string, catalogueId: string | null): Promise<void> {
   const mine = ++sequence;
+  const key = catalogueId !== null ? `catalogue:${catalogueId}` : `file:${fileName}:${bytes.byteLength}`;
+  const kept = { bytes: bytes.slice(), externals: copyExternals(externals) };
   app.busy = true;
   catalogue.setBusy(true);
   panel.setStatus(`Analysing ${title}…`);
+  updateFitTarget();
   try {
     const result = await client.analyseChair(bytes, fileName, externals, (p) => {
       if (mine === sequence) panel.setStatus(p.message);
     });
     if (mine !== sequence) return;
-    viewer?.showChair(result.mesh, result.report);
+    viewer?.showChair(result.mesh, result.report, title);
     panel.clearError();
     panel.showReport(result.report, title, result.elapsed_ms);
     catalogue.setSelected(catalogueId);
     app.report = result.report;
     app.chair = title;
     app.error = null;
+    currentChair = { key, title, fileName, bytes: kept.bytes, externals: kept.externals, catalogueId, report: result.report };
+    void chairOrBodyChanged();
   } catch (err) {
     if (mine !== sequence) return;
-    if (isCancelled(err)) return;
+    if (isCancelled(err)) {
+      // The worker was restarted for something else (a cancelled fit): read the chair again.
+      void analyse(kept.bytes, fileName, kept.externals, title, catalogueId);
+      return;
+    }
     fail(`Could not open ${fileName}`, readableMessage(err, fileName));
   } finally {
     if (mine === sequence) {
       app.busy = false;
       catalogue.setBusy(false);
       panel.setStatus('');
+      updateFitTarget();
     }
   }
 }
@@ -165,20 +220,14 @@ const store = new BodyStore(undefined, localUnits());
 /** What the preview shows: the body from the numbers (with the values it was built from) or a file. */
 let shown: { kind: 'numbers'; values: BodyValues } | { kind: 'file'; fileName: string } | null = null;
 /** The body from a file replaces the numbers' body until the numbers are edited again. */
-let usingFile: { fileName: string; report: AvatarReport } | null = null;
+let usingFile: { fileName: string; report: AvatarReport; file: ModelFile & { stature_m: number } } | null = null;
 let lastResult: { result: BodyResult; name: string; given: Set<string> } | null = null;
 
 const bodyPanel = new BodyPanel(byId('body'), store, {
   onValues: (values, profile, immediate) => requestBody(values, profile, immediate),
   onInvalid: () => { debounce.cancel(); updateBusy(); },
   onUnits: () => { if (lastResult) anthropometry.show(lastResult.result.report, store.units, lastResult.given); updateCaption(); },
-  onUseNumbers: () => {
-    usingFile = null;
-    bodyPanel.showAvatarInUse(null);
-    avatarDrop.setStatus('');
-    shown = null;  // the numbers' body is built again, even when it is the one shown before the file
-    requestBody(store.selected, store.selected, true);
-  },
+  onUseNumbers: () => useNumbers(),
 });
 const anthropometry = new AnthropometryTable(bodyPanel.anthropometryHost);
 let preview: BodyPreview | null = null;
@@ -212,6 +261,14 @@ const builds = new LatestOnly<BuildRequest, BodyResult>(async ({ values }) => {
 const debounce = new Debounce<BuildRequest>(BODY_DEBOUNCE_MS, (r) => { void build(r); });
 let latestRequest: BuildRequest | null = null;
 
+function useNumbers(): void {
+  usingFile = null;
+  bodyPanel.showAvatarInUse(null);
+  avatarDrop.setStatus('');
+  shown = null;  // the numbers' body is built again, even when it is the one shown before the file
+  requestBody(store.selected, store.selected, true);
+}
+
 function requestBody(values: BodyValues, profile: BodyProfile, immediate: boolean): void {
   if (usingFile) {
     // Editing the numbers means: use them again.
@@ -219,6 +276,7 @@ function requestBody(values: BodyValues, profile: BodyProfile, immediate: boolea
     bodyPanel.showAvatarInUse(null);
     avatarDrop.setStatus('');
   }
+  void chairOrBodyChanged();
   const req = { values: { ...values, measurements: { ...values.measurements } }, profile: { ...profile } };
   latestRequest = req;
   if (shown?.kind === 'numbers' && sameBody(shown.values, values) && !builds.busy) {
@@ -309,8 +367,10 @@ function avatarFailed(title: string, detail: string): void {
 async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
   const mine = ++importSequence;
   let done = '';
+  const kept = { fileName: file.fileName, bytes: file.bytes.slice(), externals: copyExternals(file.externals), stature_m };
   importing = true;
   updateBusy();
+  updateFitTarget();
   avatarDrop.clearError();
   avatarDrop.setStatus(`Reading ${file.fileName}…`);
   try {
@@ -319,7 +379,7 @@ async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
     });
     if (mine !== importSequence) return;
     await showBody(result, file.fileName, new Set());
-    usingFile = { fileName: file.fileName, report: result.report };
+    usingFile = { fileName: file.fileName, report: result.report, file: kept };
     shown = { kind: 'file', fileName: file.fileName };
     debounce.cancel();
     builds.clear();
@@ -328,8 +388,14 @@ async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
     bodyPanel.setNote('');
     done = `Read ${file.fileName}: a ${kind}, ${formatLength(Number(result.report.anthropometry.stature_m), store.units)} tall. It is shown above.`;
     bodyPanel.revealPreview();
+    void chairOrBodyChanged();
   } catch (err) {
-    if (mine !== importSequence || isCancelled(err)) return;
+    if (mine !== importSequence) return;
+    if (isCancelled(err)) {
+      // The worker was restarted for something else (a cancelled fit): read the file again.
+      void importAvatar({ fileName: kept.fileName, bytes: kept.bytes.slice(), externals: copyExternals(kept.externals) }, stature_m);
+      return;
+    }
     const problem = avatarProblem(err, file.fileName);
     if (problem.needsStature) {
       avatarDrop.askStature(problem.detail, store.selected.stature_m);
@@ -342,6 +408,7 @@ async function importAvatar(file: ModelFile, stature_m: number): Promise<void> {
       importing = false;
       avatarDrop.setStatus(done);
       updateBusy();
+      updateFitTarget();
     }
   }
 }
@@ -350,6 +417,206 @@ new ChairDrop(byId('drop'),
   (file: ChairFile) => { void analyse(file.bytes, file.fileName, file.externals, file.fileName, null); },
   (fileName, message) => fail(`Could not open ${fileName}`, message.endsWith('.') ? message : `${message}.`),
   (target) => avatarDrop.contains(target));
+
+// ---------------------------------------------------------------------------------------------------
+// Try it
+// ---------------------------------------------------------------------------------------------------
+
+/** The body a fit would seat now: the avatar file in use, or the selected body's numbers. */
+function currentBody(): { key: string; name: string; input: () => FitBodyInput } {
+  if (usingFile) {
+    const f = usingFile.file;
+    return {
+      key: `file:${f.fileName}:${f.bytes.byteLength}:${f.stature_m}`, name: f.fileName,
+      input: () => ({ bytes: f.bytes.slice(), fileName: f.fileName, externals: copyExternals(f.externals), stature_m: f.stature_m }),
+    };
+  }
+  const params = bodyParamsOf(store.selected);
+  return { key: `numbers:${JSON.stringify(params)}`, name: store.selected.name, input: () => ({ params }) };
+}
+
+/** A fit made, kept for the comparison and to show it again when its chair and body are chosen again. */
+interface TriedFit extends ComparisonEntry {
+  /** "<chair key>#<seat>" (chairKey); the chair itself: */
+  chair: ChairSource;
+  seat: number;
+  bodyKey: string;
+  bodyName: string;
+  glb: Uint8Array;
+}
+/** body key -> the fits for that body, by "<chair key>#<seat>" */
+const tried = new Map<string, Map<string, TriedFit>>();
+/** At most this many fits are kept per body (each holds its posed GLB, about 1 MB). */
+const MAX_TRIED_PER_BODY = 12;
+let triedCounter = 0;
+let shownFit: TriedFit | null = null;
+let fitting = false;
+let fitSequence = 0;
+/** the seat to prefer when a chair is shown again from the comparison list */
+let preferredSeat: number | null = null;
+
+const fitBar = new FitBar(byId('fit-bar'), { onTry: (seat) => { void runFit(seat); }, onCancel: () => cancelFit() });
+const fitCard = new FitCard(byId('fit'), () => { void runFit(fitBar.seat); });
+const comparison = new FitComparison(fitCard.comparisonHost, (key) => pickTried(key));
+
+function updateFitTarget(): void {
+  const body = currentBody();
+  const blocked = !currentChair ? (app.busy ? 'Reading the chair…' : 'Choose a chair first.')
+    : app.busy ? 'Reading the chair…' : importing ? 'Reading your avatar…' : null;
+  fitBar.setTarget(body.name, currentChair?.title ?? null, currentChair?.report.seats.length ?? 0, blocked);
+}
+
+const STAGES: Partial<Record<ProgressResponse['stage'], string>> = {
+  'loading-core': 'Starting the fitting engine…',
+  'loading-body-data': 'Loading the body model…',
+  decompressing: 'Decompressing the file…',
+  fitting: 'Seating the body on the chair…',
+};
+
+async function runFit(seat: number): Promise<void> {
+  const chair = currentChair;
+  if (!chair || fitting) return;
+  const body = currentBody();
+  const mine = ++fitSequence;
+  const t0 = performance.now();
+  fitting = true;
+  app.fit.state = 'running';
+  app.fit.error = null;
+  const stage = (text: string): void => { if (mine === fitSequence) { fitBar.setStage(text); app.fit.stage = text; } };
+  fitBar.setRunning('Preparing the fit…');
+  app.fit.stage = 'Preparing the fit…';
+  fitCard.clearError();
+  try {
+    const input = body.input();
+    if ('params' in input) {
+      stage('Waiting for the body model…');
+      await bodyDataSent;
+    }
+    stage('Seating the body on the chair…');
+    const result = await client.fitChair({ bytes: chair.bytes.slice(), fileName: chair.fileName, externals: copyExternals(chair.externals) }, input, {
+      seat, onProgress: (p) => stage(STAGES[p.stage] ?? p.message),
+    });
+    if (mine !== fitSequence) return;
+    stage('Drawing the result…');
+    const entry: TriedFit = {
+      chairKey: `${chair.key}#${result.report.pose.seat ?? seat}`, chairTitle: seatTitle(chair.title, result.report.pose.seat ?? seat, chair.report.seats.length),
+      report: result.report, order: ++triedCounter, chair, seat: result.report.pose.seat ?? seat, bodyKey: body.key, bodyName: body.name, glb: result.glb,
+    };
+    remember(entry);
+    await showFit(entry, t0);
+    if (mine !== fitSequence) return;
+    app.fit.state = 'done';
+    fitCard.reveal();
+  } catch (err) {
+    if (mine !== fitSequence) return;
+    if (isCancelled(err)) {
+      app.fit.state = 'cancelled';
+      fitBar.setNote(shownFit ? 'Fit cancelled. The result shown before stays.' : 'Fit cancelled.');
+      return;
+    }
+    const avatarFile = usingFile && body.key.startsWith('file:') ? usingFile.fileName : null;
+    const problem = fitProblem(err, chair.fileName, chair.title, avatarFile);
+    const actions = problem.kind === 'avatar' ? [{ label: 'Use the body from my numbers', run: () => useNumbers() }]
+      : problem.kind === 'stopped' || problem.kind === 'other' ? [{ label: 'Try it again', run: () => { void runFit(seat); } }] : [];
+    fitCard.showError(problem.title, problem.detail, actions);
+    app.fit.state = 'failed';
+    app.fit.error = `${problem.title}: ${problem.detail}`;
+    app.lastError = app.fit.error;
+  } finally {
+    if (mine === fitSequence) {
+      fitting = false;
+      app.fit.stage = '';
+      fitBar.setIdle();
+      updateFitTarget();
+    }
+  }
+}
+
+function cancelFit(): void {
+  if (!fitting) return;
+  client.cancel();  // the worker is restarted; the chair, avatar or body it was also working on are sent again
+}
+
+function seatTitle(title: string, seat: number, seats: number): string {
+  return seats > 1 ? `${title}, seat ${seat + 1}` : title;
+}
+
+function remember(entry: TriedFit): void {
+  let forBody = tried.get(entry.bodyKey);
+  if (!forBody) { forBody = new Map(); tried.set(entry.bodyKey, forBody); }
+  forBody.delete(entry.chairKey);
+  forBody.set(entry.chairKey, entry);
+  while (forBody.size > MAX_TRIED_PER_BODY) forBody.delete(forBody.keys().next().value as string);
+}
+
+/**
+ * Draws a fit on the chair shown (when it is that chair) and shows it on the card; `t0` is when Try it
+ * was pressed (null for a fit shown again).
+ */
+async function showFit(entry: TriedFit, t0: number | null): Promise<void> {
+  let drawError: unknown = null;
+  if (viewer && currentChair?.key === entry.chair.key) {
+    await viewer.showSeatedBody(entry.glb, entry.bodyName).catch((err: unknown) => { drawError = err; });
+  }
+  const roundTrip_ms = t0 !== null ? performance.now() - t0 : null;
+  if (roundTrip_ms !== null) app.fit.roundTrip_ms = roundTrip_ms;
+  fitCard.show({ report: entry.report, bodyName: entry.bodyName, chairTitle: entry.chairTitle, roundTrip_ms });
+  if (drawError) fitCard.showError('The seated body could not be drawn', `${readableMessage(drawError, '')} The numbers below are still right.`);
+  shownFit = entry;
+  fitBar.selectSeat(entry.seat);
+  app.fit.shown = { chair: entry.chairTitle, body: entry.bodyName, seat: entry.seat };
+  app.fit.report = entry.report;
+  app.fit.results++;
+  refreshStale();
+}
+
+/** After the chair or the body changed: show a fit already made for both, or mark the one shown as stale. */
+async function chairOrBodyChanged(): Promise<void> {
+  updateFitTarget();
+  const body = currentBody();
+  const chair = currentChair;
+  if (chair && !fitting) {
+    const forBody = tried.get(body.key);
+    const candidates = forBody ? [...forBody.values()].filter((e) => e.chair.key === chair.key) : [];
+    const best = candidates.find((e) => e.seat === preferredSeat) ?? candidates.sort((a, b) => b.order - a.order)[0];
+    preferredSeat = null;
+    if (best && !(shownFit === best && viewer?.hasBody)) {
+      best.bodyName = body.name;
+      await showFit(best, null);
+      return;
+    }
+  }
+  refreshStale();
+}
+
+function refreshStale(): void {
+  const f = shownFit;
+  if (!f) { app.fit.stale = false; return; }
+  const body = currentBody();
+  const sameBody = f.bodyKey === body.key;
+  const sameChair = currentChair?.key === f.chair.key;
+  let why: string | null = null;
+  if (!sameBody && !sameChair) why = `This fit is for ${f.bodyName} on ${f.chairTitle}; you have chosen another body and chair since.`;
+  else if (!sameBody) why = `This fit is for ${f.bodyName} as it was; you have changed the body since.`;
+  else if (!sameChair) why = `This fit is for ${f.chairTitle}; the chair shown now is ${currentChair?.title ?? 'another'}.`;
+  fitCard.setStale(why);
+  viewer?.setBodyStale(why !== null);
+  app.fit.stale = why !== null;
+  const forBody = tried.get(f.bodyKey);
+  const entries = forBody ? [...forBody.values()] : [];
+  comparison.show(f.bodyName, entries, f.chairKey);
+  app.fit.compared = entries.length;
+}
+
+/** A row of the comparison list: that chair again (its fit for the body shows once it is read). */
+function pickTried(key: string): void {
+  const entry = shownFit ? tried.get(shownFit.bodyKey)?.get(key) : undefined;
+  if (!entry) return;
+  preferredSeat = entry.seat;
+  if (currentChair?.key === entry.chair.key) { void chairOrBodyChanged(); return; }
+  const c = entry.chair;
+  void analyse(c.bytes.slice(), c.fileName, copyExternals(c.externals), c.title, c.catalogueId);
+}
 
 // ---------------------------------------------------------------------------------------------------
 

@@ -4,7 +4,7 @@
 /** `err`'s message without the core's "chairfit <component>: <file>: " prefix, as a sentence. */
 export function readableMessage(err: unknown, fileName: string): string {
   let m = err instanceof Error ? err.message : String(err);
-  const prefixes = ['chair', 'avatar', 'body', 'generator'].flatMap((c) => [`chairfit ${c}: ${fileName}: `, `chairfit ${c}: `]);
+  const prefixes = ['chair', 'avatar', 'body', 'generator', 'fit'].flatMap((c) => [`chairfit ${c}: ${fileName}: `, `chairfit ${c}: `]);
   for (const prefix of [...prefixes, `${fileName}: `]) {
     if (fileName === '' && prefix.includes(': : ')) continue;
     if (m.startsWith(prefix)) { m = m.slice(prefix.length); break; }
@@ -52,4 +52,43 @@ export function avatarProblem(err: unknown, fileName: string): AvatarProblem {
   if (/no triangles|no vertices|too few triangles/.test(m)) return make(`${fileName} has no usable surface`, `${core} Use a file with the body's triangles (a mesh, not points or lines).`);
   if (/too large|more than \d+/.test(m)) return make(`${fileName} is too large`, `${core} Simplify the mesh (fewer triangles) and try again.`);
   return make(`Could not read ${fileName}`, core);
+}
+
+export interface FitProblem {
+  /** what failed: the chair, the avatar file, the body's numbers, the worker, or something else */
+  kind: 'chair' | 'avatar' | 'body' | 'stopped' | 'other';
+  /** one line: "No seat found on Office chair" */
+  title: string;
+  /** what is wrong and what to do */
+  detail: string;
+}
+
+/**
+ * Explains why a fit failed (the message of fitChair's error: "chairfit fit: <file>: <problem>" for the
+ * chair or the avatar file, or the body model's words). `chairFile` is the chair's file name and
+ * `chairTitle` its name on the page; `avatarFile` the avatar's file name when the body came from a file.
+ */
+export function fitProblem(err: unknown, chairFile: string, chairTitle: string, avatarFile: string | null): FitProblem {
+  const raw = err instanceof Error ? err.message : String(err);
+  const code = typeof err === 'object' && err !== null && typeof (err as { code?: unknown }).code === 'string' ? (err as { code: string }).code : '';
+  const make = (kind: FitProblem['kind'], title: string, detail: string): FitProblem => ({ kind, title, detail });
+  if (code === 'worker-failed' || code === 'core-load-failed') {
+    return make('stopped', 'The fit stopped', `${readableMessage(err, '')} Press Try it to run it again; if it keeps failing, reload the page.`);
+  }
+  if (avatarFile && (raw.startsWith(`chairfit fit: ${avatarFile}: `) || raw.startsWith(`chairfit avatar: ${avatarFile}: `))) {
+    const p = avatarProblem(new Error(raw.replace(/^chairfit fit: /, 'chairfit avatar: ')), avatarFile);
+    return make('avatar', p.title, `${p.detail} Use the body from your numbers, or export the avatar again and choose it under “Your body”.`);
+  }
+  const chairMsg = raw.startsWith(`chairfit fit: ${chairFile}: `) || raw.startsWith(`chairfit chair: ${chairFile}: `);
+  const readable = readableMessage(err, chairMsg ? chairFile : avatarFile ?? '');
+  if (code === 'no-seat') {
+    return make('chair', `No seat found on ${chairTitle}`, `${readable} chairfit needs a surface a person fits on (at least 12 × 12 cm). Pick another chair, or label the seat in the file (a part named “Seat”).`);
+  }
+  if (/seat \d+ does not exist/.test(raw)) return make('chair', `${chairTitle} has no such seat`, `${readable} Choose one of its seats and try again.`);
+  if (chairMsg) return make('chair', `Could not fit ${chairTitle}`, `${readable} Pick another chair, or open the file again.`);
+  if (/body data is not loaded/.test(raw)) return make('body', 'The body model has not loaded', 'The body model’s data is missing in the worker. Reload the page and try again.');
+  if (/stature|mass|BMI|\bage\b|\bsex\b|body:/.test(raw)) {
+    return make('body', 'This body could not be made', `${readable} Check your numbers under “Your body”.`);
+  }
+  return make('other', 'The fit did not work', `${readable} Try it again, or pick another chair.`);
 }

@@ -1,0 +1,355 @@
+// The "Try it" checks of the e2e run (tests/e2e/run.mjs calls them with its page and check()): make a
+// body (the mean man), pick a chair, Try it, wait for the result, the seated body drawn (skin-coloured
+// pixels the chair alone does not have), the result read on the page; the result marked stale when the
+// body changes, and fresh again when it changes back; a second chair and the ranked comparison;
+// a fit cancelled mid-way (the UI recovers); a fit the core refuses (a broken chair file put into the
+// request) says why and keeps the previous result. corpusFits: a fit on every chair of
+// ../shared/corpus/chairs with the mean man, a screenshot each, and the numbers in a check line (recorded,
+// not asserted). Times from Try it to the result drawn go to `timings` (reported, not asserted).
+//   Alone, against a running server:  E2E_URL=http://127.0.0.1:5181/ node tests/e2e/fit.mjs [--corpus]
+import { existsSync, readdirSync, readFileSync } from 'node:fs';
+import { basename, dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
+export const CORPUS_CHAIRS = join(ROOT, '..', 'shared', 'corpus', 'chairs');
+/** The mean man of ANSUR II: the default body of the corpus fits. */
+export const MEAN_MAN = { sex: 'male', stature_cm: '175.6', mass_kg: '85.5' };
+
+const fitState = (page) => page.evaluate(() => ({ ...window.__app.fit, report: undefined }));
+
+/**
+ * Shares of the main viewer's pixels: drawn (differ from the clear colour) and skin (the clay of the
+ * bodies: hue 8-36°, saturation 0.15-0.5; the seat's orange is far more saturated), and a hash.
+ */
+export function viewerPixels(page) {
+  return page.evaluate(() => {
+    const c = document.querySelector('canvas.viewer-canvas');
+    if (!c) return null;
+    const copy = document.createElement('canvas');
+    copy.width = c.width; copy.height = c.height;
+    const ctx = copy.getContext('2d');
+    ctx.drawImage(c, 0, 0);
+    const d = ctx.getImageData(0, 0, c.width, c.height).data;
+    const hex = window.__app.clearColour;
+    const clear = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+    let drawn = 0, skin = 0, hash = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const r = d[i], g = d[i + 1], b = d[i + 2];
+      if (Math.abs(r - clear[0]) > 6 || Math.abs(g - clear[1]) > 6 || Math.abs(b - clear[2]) > 6) drawn++;
+      if ((i & 63) === 0) hash = (hash * 31 + r + 7 * g + 13 * b) >>> 0;
+      const max = Math.max(r, g, b), min = Math.min(r, g, b);
+      if (max < 60 || max === min || max !== r) continue;
+      const sat = (max - min) / max;
+      const hue = 60 * (((g - b) / (max - min) + 6) % 6);
+      if (sat >= 0.15 && sat <= 0.5 && hue >= 8 && hue <= 36) skin++;
+    }
+    const n = c.width * c.height;
+    return { drawn: drawn / n, skin: skin / n, hash };
+  });
+}
+
+/** Sets the body's numbers (metric) and waits for the preview to show it. */
+async function setBody(page, { sex, stature_cm, mass_kg }) {
+  await page.locator('label[for="body-units-metric"]').click();
+  await page.locator(`label[for="body-sex-${sex}"]`).click();
+  await page.locator('details.measurements').evaluate((d) => { d.open = true; });
+  for (const input of await page.locator('details.measurements input').all()) if ((await input.inputValue()) !== '') await input.fill('');
+  await page.locator('#body-height-cm').fill(stature_cm);
+  await page.locator('#body-weight').fill(mass_kg);
+  await page.waitForTimeout(250);  // the debounce
+  await page.waitForFunction(([s, m]) => window.__app.body && Math.abs(window.__app.body.stature_m - s) < 0.002 &&
+    Math.abs(window.__app.body.mass_kg - m) < 0.3 && !window.__app.bodyBusy, [Number(stature_cm) / 100, Number(mass_kg)], { timeout: 30_000 }).catch(() => {});
+  return page.evaluate(() => window.__app.body);
+}
+
+/** Clicks a catalogue chair by its index and waits until it is shown. */
+async function pickCatalogue(page, index) {
+  const b = page.locator('.catalogue-button').nth(index);
+  const name = (await b.innerText()).trim();
+  await b.click();
+  await page.waitForFunction((n) => window.__app.chair === n && !window.__app.busy, name, { timeout: 30_000 }).catch(() => {});
+  return name;
+}
+
+/**
+ * Clicks Try it and waits for the fit to end (done, failed or cancelled). Returns the state and the
+ * seconds from the click to the result drawn.
+ */
+async function tryIt(page, timeout = 90_000) {
+  const before = (await fitState(page)).results;
+  const t = Date.now();
+  await page.locator('#try-it').click();
+  await page.waitForFunction((n) => (window.__app.fit.state === 'done' && window.__app.fit.results > n) ||
+    window.__app.fit.state === 'failed' || window.__app.fit.state === 'cancelled', before, { timeout, polling: 20 }).catch(() => {});
+  const s = await fitState(page);
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  return { ...s, seconds: (Date.now() - t) / 1000 };
+}
+
+const clean = (t) => (t ?? '').replace(/\s+/g, ' ').trim();
+
+export async function fitChecks({ page, check, OUT, timings }) {
+  // --- make a body, pick a chair --------------------------------------------------------------------
+  const body = await setBody(page, MEAN_MAN);
+  check('the body for the fit is made: the mean man, 175.6 cm, 85.5 kg', !!body && Math.abs(body.stature_m - 1.756) < 0.002 && Math.abs(body.mass_kg - 85.5) < 0.3,
+    body ? `${body.name}, ${body.stature_m} m, ${body.mass_kg} kg` : 'no body');
+  const dining = await pickCatalogue(page, 1);
+  const alone = await viewerPixels(page);
+  const tryLabel = clean(await page.locator('#try-it').innerText());
+  const target = clean(await page.locator('#try-it-target').innerText());
+  check('"Try it" is a labelled, enabled button that says what it will fit', tryLabel === 'Try it' && (await page.locator('#try-it').isEnabled()) &&
+    target.includes(dining) && target.includes(body?.name ?? '?'), `"${tryLabel}": "${target}"`);
+  check('no result card before the first fit', await page.locator('#fit').isHidden());
+
+  // --- Try it -----------------------------------------------------------------------------------------
+  const first = await tryIt(page);
+  timings.tryIt_s = first.seconds;
+  timings.tryItPage_ms = first.roundTrip_ms !== null ? Math.round(first.roundTrip_ms) : null;
+  check('Try it runs the fit and shows the result', first.state === 'done' && first.shown?.chair === dining && !first.stale && first.error === null,
+    `${first.state} in ${first.seconds.toFixed(1)} s (page: ${timings.tryItPage_ms} ms), ${first.shown?.body} on ${first.shown?.chair}${first.error ? `, ${first.error}` : ''}`);
+  const seated = await viewerPixels(page);
+  check('the seated body is drawn (skin pixels the chair alone does not have)', !!alone && !!seated && seated.skin > 0.02 && alone.skin < 0.002 && seated.hash !== alone.hash,
+    alone && seated ? `skin ${(alone.skin * 100).toFixed(2)}% -> ${(seated.skin * 100).toFixed(2)}%` : 'no canvas');
+  const report = await page.evaluate(() => window.__app.fit.report?.pose);
+  const card = clean(await page.locator('[data-testid="fit-result"]').innerText());
+  const feetText = clean(await page.locator('[data-support="feet"]').innerText());
+  const feetOk = report ? (report.support.feetOnFloor ? /Your feet rest on the (floor|footrest)\./.test(feetText) : feetText === '✗ Your feet do not reach the floor.') : false;
+  check('the result card says where the body rests, as the fit found', feetOk && /back/i.test(card) && /forearms|armrests/i.test(card), `"${feetText}"; converged ${report?.converged}`);
+  const knees = clean(await page.locator('[data-angle="knees"] td').innerText());
+  const kneeWant = report ? Math.round((report.angles_deg.l_knee + report.angles_deg.r_knee) / 2) : NaN;
+  check('the card lists the knee, hip, elbow and trunk angles', (await page.locator('[data-testid="fit-angles"] tr').count()) === 4 &&
+    !!report && (knees.includes(`${kneeWant}°`) || knees.includes(`${Math.round(report.angles_deg.l_knee)}°`)), `knees "${knees}" (report ${kneeWant}°)`);
+  const buttocks = clean(await page.locator('[data-contact="buttocks-seat"] td').innerText());
+  const buttocksWant = report ? Math.round(report.contacts_m2['buttocks-seat'] * 1e4) : NaN;
+  check('the card gives the contact areas in cm²', buttocks === (buttocksWant > 0 ? `${buttocksWant} cm²` : 'none'), `buttocks on the seat: "${buttocks}"`);
+  const time = clean(await page.locator('[data-testid="fit-time"]').innerText().catch(() => ''));
+  check('the card says how long the fit took', /Fitted on this device in [\d.]+ (ms|s); [\d.]+ (ms|s) from Try it to the picture\./.test(time), `"${time}"`);
+  const hasScores = await page.evaluate(() => !!window.__app.fit.report?.scores);
+  const scoreShown = await page.locator('[data-testid="score-card"]').count();
+  check(hasScores ? 'the score card is shown (the report has scores)' : 'no score card without scores in the report (nothing made up)',
+    hasScores ? scoreShown === 1 : scoreShown === 0 && !/score/i.test(card), hasScores ? clean(await page.locator('[data-testid="score-card"]').innerText()).slice(0, 120) : 'report has no scores');
+  const hasPressure = await page.evaluate(() => !!window.__app.fit.report?.pressure);
+  check(hasPressure ? 'the pressure legend is shown' : 'no pressure legend without pressure in the report', (await page.locator('[data-testid="pressure-legend"]').count()) === (hasPressure ? 1 : 0));
+  await page.screenshot({ path: join(OUT, 'desktop-fit.png') });
+
+  // --- the body changes: the result is stale; back to the same numbers: shown again from memory ---------
+  const shownBefore = first.results;
+  await page.locator('#body-weight').fill('95');
+  await page.waitForFunction(() => window.__app.fit.stale, null, { timeout: 5_000 }).catch(() => {});
+  const staleText = clean(await page.locator('[data-testid="fit-stale"]').innerText().catch(() => ''));
+  const faded = await viewerPixels(page);
+  check('changing the body marks the result stale and offers Try it again', (await fitState(page)).stale && /changed the body/.test(staleText) &&
+    (await page.locator('#fit-again').isVisible()) && !!faded && faded.skin < (seated?.skin ?? 0) * 0.5, `"${staleText}"; skin ${(faded?.skin * 100).toFixed(2)}%`);
+  await page.locator('#body-weight').fill(MEAN_MAN.mass_kg);
+  await page.waitForFunction(() => !window.__app.fit.stale, null, { timeout: 5_000 }).catch(() => {});
+  const back = await fitState(page);
+  const solid = await viewerPixels(page);
+  check('back to the same body: its fit counts again, drawn solid, without running it', !back.stale && back.results === shownBefore && back.state === 'done' &&
+    (await page.locator('[data-testid="fit-stale"]').isHidden()) && !!solid && Math.abs(solid.skin - (seated?.skin ?? 0)) < 0.002,
+    `skin ${(solid?.skin * 100).toFixed(2)}%`);
+
+  // --- a second chair: the first result goes stale; Try it; the comparison list ------------------------
+  const stool = await pickCatalogue(page, 4);
+  const afterPick = await fitState(page);
+  const pickStale = clean(await page.locator('[data-testid="fit-stale"]').innerText().catch(() => ''));
+  check('another chair marks the result stale', afterPick.stale && pickStale.includes(dining) && pickStale.includes(stool), `"${pickStale}"`);
+  const second = await tryIt(page);
+  timings.tryItSecond_s = second.seconds;
+  check('Try it on the second chair', second.state === 'done' && second.shown?.chair === stool && !second.stale, `${second.state} in ${second.seconds.toFixed(1)} s`);
+  const rows = await page.locator('.compare-row').allInnerTexts();
+  const hasRowScores = await page.locator('.compare-score').count();
+  check('the chairs tried are compared (newest first without scores, no score made up)', rows.length === 2 && rows[0].includes(stool) && rows[1].includes(dining) &&
+    (hasScores || hasRowScores === 0) && rows.every((r) => /knees \d+°/.test(r)), rows.map(clean).join(' | '));
+  await page.locator(`.compare-row:has-text("${dining}")`).click();
+  await page.waitForFunction((n) => window.__app.chair === n && !window.__app.busy && window.__app.fit.shown?.chair === n && !window.__app.fit.stale, dining, { timeout: 30_000 }).catch(() => {});
+  const again = await fitState(page);
+  const againPixels = await viewerPixels(page);
+  check('a row of the comparison shows that chair with its fit again', again.shown?.chair === dining && !again.stale && !!againPixels && againPixels.skin > 0.02,
+    `${again.shown?.chair}, skin ${(againPixels?.skin * 100).toFixed(2)}%`);
+
+  // --- cancel a fit mid-way ---------------------------------------------------------------------------
+  const beforeCancel = await fitState(page);
+  await page.locator('#try-it').click();
+  await page.locator('#fit-cancel').waitFor({ state: 'visible', timeout: 5_000 }).catch(() => {});
+  const stageText = clean(await page.locator('#fit-stage').innerText().catch(() => ''));
+  const running = await fitState(page);
+  const tryDisabled = await page.locator('#try-it').isDisabled();
+  await page.locator('#fit-cancel').click();
+  await page.waitForFunction(() => window.__app.fit.state === 'cancelled', null, { timeout: 10_000 }).catch(() => {});
+  const cancelled = await fitState(page);
+  const note = clean(await page.locator('[data-testid="fit-note"]').innerText().catch(() => ''));
+  check('while fitting: a progress bar with the stage, Try it disabled, a Cancel button', running.state === 'running' && tryDisabled && stageText.length > 5 &&
+    (await page.locator('[role="progressbar"]').count()) === 1, `"${stageText}"`);
+  check('Cancel stops the fit; the previous result stays', cancelled.state === 'cancelled' && cancelled.results === beforeCancel.results &&
+    cancelled.shown?.chair === beforeCancel.shown?.chair && (await page.locator('.fit-progress').isHidden()) && /cancelled/i.test(note), `"${note}"`);
+  await page.waitForFunction(() => !window.__app.bodyBusy && !window.__app.busy, null, { timeout: 30_000 }).catch(() => {});
+  const recovered = await tryIt(page);
+  check('after a cancel the UI recovers: Try it works again', recovered.state === 'done' && recovered.results > cancelled.results, `${recovered.state} in ${recovered.seconds.toFixed(1)} s`);
+
+  // --- a fit the core refuses: a broken chair file put into the request by the test ----------------------
+  const beforeError = await fitState(page);
+  const skinBefore = (await viewerPixels(page))?.skin ?? 0;
+  await page.evaluate(() => {
+    const post = Worker.prototype.postMessage;
+    Worker.prototype.postMessage = function (message, transfer) {
+      if (message && message.type === 'fitChair') {
+        Worker.prototype.postMessage = post;
+        const junk = new Uint8Array(200);
+        for (let i = 0; i < junk.length; i++) junk[i] = (i * 73 + 11) & 255;
+        return post.call(this, { ...message, bytes: junk }, [junk.buffer]);
+      }
+      return post.call(this, message, transfer);
+    };
+  });
+  const failed = await tryIt(page);
+  const errBox = page.locator('[data-testid="fit-error"]');
+  const errText = clean(await errBox.innerText().catch(() => ''));
+  check('a fit that fails says why in plain words and what to do', failed.state === 'failed' && (await errBox.isVisible()) && errText.includes(dining) &&
+    /not a glTF file/i.test(errText) && /Pick another chair/.test(errText) && !/undefined|\[object|chairfit fit:/.test(errText), `"${errText}"`);
+  const kept = await fitState(page);
+  const skinKept = (await viewerPixels(page))?.skin ?? 0;
+  check('...and the previous result stays', kept.shown?.chair === beforeError.shown?.chair && kept.results === beforeError.results &&
+    (await page.locator('[data-testid="fit-result"]').isVisible()) && Math.abs(skinKept - skinBefore) < 0.002, `still ${kept.shown?.body} on ${kept.shown?.chair}`);
+  await page.screenshot({ path: join(OUT, 'desktop-fit-error.png') });
+  await errBox.locator('.error-close').click();
+
+  // --- keyboard: Try it is reached with Tab and runs with Enter ----------------------------------------
+  await page.locator('.catalogue-button').nth(4).focus();
+  let reached = false;
+  for (let i = 0; i < 40 && !reached; i++) {
+    await page.keyboard.press('Shift+Tab');
+    reached = await page.evaluate(() => document.activeElement?.id === 'try-it');
+  }
+  const viaKey = await fitState(page);
+  if (reached) await page.keyboard.press('Enter');
+  await page.waitForFunction((n) => window.__app.fit.results > n && window.__app.fit.state === 'done', viaKey.results, { timeout: 60_000 }).catch(() => {});
+  check('Try it is reachable with the keyboard and runs with Enter', reached && (await fitState(page)).results > viaKey.results);
+
+  // Leave the page as run.mjs expects it: the first demo chair, no fit for it with this body.
+  await pickCatalogue(page, 0);
+}
+
+/** The corpus chairs: .glb files, and .gltf files with the files they name (the .bin). */
+export function corpusChairs(dir = CORPUS_CHAIRS) {
+  const out = [];
+  const walk = (d) => {
+    for (const f of readdirSync(d, { withFileTypes: true }).sort((a, b) => a.name.localeCompare(b.name))) {
+      const p = join(d, f.name);
+      if (f.isDirectory()) walk(p);
+      else if (/\.glb$/i.test(f.name)) out.push({ name: f.name.replace(/\.glb$/i, ''), files: [{ name: f.name, buffer: readFileSync(p) }] });
+      else if (/\.gltf$/i.test(f.name)) {
+        const json = JSON.parse(readFileSync(p, 'utf8'));
+        const files = [{ name: f.name, buffer: readFileSync(p) }];
+        for (const b of json.buffers ?? []) if (b.uri && !b.uri.startsWith('data:')) files.push({ name: basename(b.uri), buffer: readFileSync(join(d, decodeURIComponent(b.uri))) });
+        out.push({ name: `${basename(d)}_${f.name.replace(/\.gltf$/i, '')}`, files });
+      }
+    }
+  };
+  walk(dir);
+  return out;
+}
+
+/**
+ * A fit on each corpus chair with the mean man: a screenshot of the 3D view each (fit-<name>.png), and a
+ * check line per chair with the seat, whether the buttocks touch it and the deepest penetration. The
+ * check asserts only that the page shows a result or a readable error; the numbers are recorded.
+ */
+export async function corpusFits({ page, check, OUT, timings }) {
+  if (!existsSync(CORPUS_CHAIRS)) {
+    console.log(`SKIP corpus fits: ${CORPUS_CHAIRS} is absent (../shared/corpus)`);
+    return [];
+  }
+  const body = await setBody(page, MEAN_MAN);
+  if (!body || Math.abs(body.stature_m - 1.756) > 0.002) check('corpus fits: the mean man is made', false, JSON.stringify(body));
+  const rows = [];
+  const seconds = [];
+  for (const chair of corpusChairs()) {
+    const main = chair.files[0].name;
+    await page.setInputFiles('#chair-file', chair.files.map((f) => ({ name: f.name, mimeType: 'application/octet-stream', buffer: f.buffer })));
+    await page.waitForFunction((n) => (window.__app.chair === n && !window.__app.busy) || (window.__app.error && window.__app.error.includes(n)), main, { timeout: 60_000 }).catch(() => {});
+    const opened = await page.evaluate(() => ({ chair: window.__app.chair, error: window.__app.error, busy: window.__app.busy }));
+    if (opened.chair !== main) {
+      check(`corpus ${chair.name}: the chair opens or says why`, !!opened.error, `not opened: ${opened.error ?? 'no message'}`);
+      rows.push({ name: chair.name, opened: false, error: opened.error });
+      continue;
+    }
+    const r = await tryIt(page, 120_000);
+    const pose = await page.evaluate(() => window.__app.fit.report?.pose ?? null);
+    const chairReport = await page.evaluate(() => window.__app.report);
+    if (r.state !== 'done' || !pose) {
+      const msg = clean(await page.locator('[data-testid="fit-error"]').innerText().catch(() => ''));
+      check(`corpus ${chair.name}: the fit shows a result or says why`, r.state === 'failed' && msg.length > 20, `${r.state}: "${msg}"`);
+      rows.push({ name: chair.name, opened: true, state: r.state, error: msg });
+      await page.locator('[data-testid="fit-error"] .error-close').click().catch(() => {});
+      continue;
+    }
+    seconds.push(r.seconds);
+    await page.waitForTimeout(100);
+    await page.locator('#viewer').screenshot({ path: join(OUT, `fit-${chair.name}.png`) });
+    const buttocks = pose.contacts_m2['buttocks-seat'];
+    const seat = chairReport?.seats?.[pose.seat];
+    const row = {
+      name: chair.name, opened: true, state: r.state, seconds: r.seconds, seat: pose.seat, seats: chairReport?.seats?.length ?? 0,
+      seatHeight_m: seat?.designParameters?.seatHeight_m ?? null, forward: chairReport?.forward,
+      buttocksSeat_cm2: Math.round(buttocks * 1e4), buttocksTouch: buttocks > 0, maxPenetration_m: pose.maxPenetration_m, penetrationOk: pose.maxPenetration_m < 0.02,
+      converged: pose.converged, support: pose.support, knees: Math.round((pose.angles_deg.l_knee + pose.angles_deg.r_knee) / 2),
+      pelvis: pose.joints.pelvis, warnings: (chairReport?.warnings ?? []).map((w) => w.code),
+    };
+    rows.push(row);
+    check(`corpus ${chair.name}: seated`, true,
+      `seat ${row.seat + 1}/${row.seats} (height ${row.seatHeight_m?.toFixed(3)} m), buttocks touch the seat: ${row.buttocksTouch ? 'yes' : 'NO'} (${row.buttocksSeat_cm2} cm²), ` +
+      `max penetration ${(row.maxPenetration_m * 100).toFixed(1)} cm ${row.penetrationOk ? '< 2 cm' : '>= 2 cm (!)'}, converged ${row.converged}, ` +
+      `feet ${row.support.feetOnFloor ? 'on the floor' : 'off the floor'}, back ${row.support.backOnBackrest ? 'on the backrest' : 'free'}, knees ${row.knees}°, ${r.seconds.toFixed(1)} s` +
+      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}`);
+  }
+  if (seconds.length) {
+    const sorted = [...seconds].sort((a, b) => a - b);
+    timings.corpusTryIt_s = { n: seconds.length, median: Number(sorted[Math.floor(sorted.length / 2)].toFixed(2)), max: Number(sorted[sorted.length - 1].toFixed(2)) };
+  }
+  return rows;
+}
+
+// Alone: E2E_URL=http://127.0.0.1:5181/ node tests/e2e/fit.mjs [--corpus]
+if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
+  const { chromium } = await import('playwright-core');
+  const { mkdirSync, mkdtempSync, rmSync, writeFileSync } = await import('node:fs');
+  const { tmpdir } = await import('node:os');
+  const url = process.env.E2E_URL ?? 'http://127.0.0.1:5181/';
+  const OUT = join(ROOT, 'tests', 'e2e', 'out');
+  mkdirSync(OUT, { recursive: true });
+  const profile = mkdtempSync(join(tmpdir(), 'chairfit-e2e-fit-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1,
+    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+  let passed = 0, failed = 0;
+  const check = (name, ok, detail = '') => { if (ok) passed++; else failed++; console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''}`); return ok; };
+  const timings = {};
+  const errors = [];
+  const foreign = [];
+  try {
+    const page = context.pages()[0] ?? (await context.newPage());
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+    page.on('pageerror', (e) => errors.push(e.message));
+    context.on('request', (r) => { const u = r.url(); if (!u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).origin !== new URL(url).origin) foreign.push(u); });
+    await page.goto(url, { waitUntil: 'load' });
+    await page.waitForFunction(() => window.__app && window.__app.ready && window.__app.body, null, { timeout: 60_000 });
+    if (process.argv.includes('--corpus')) {
+      const rows = await corpusFits({ page, check, OUT, timings });
+      writeFileSync(join(OUT, 'corpus-fits.json'), JSON.stringify(rows, null, 2));
+    } else {
+      await fitChecks({ page, check, OUT, timings });
+    }
+    check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
+    check('no request outside the page origin', foreign.length === 0, foreign.slice(0, 3).join(' | '));
+  } catch (err) {
+    check('fit checks completed', false, err instanceof Error ? err.stack ?? err.message : String(err));
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+  }
+  console.log(`timings: ${JSON.stringify(timings)}`);
+  console.log(`${passed} passed, ${failed} failed`);
+  process.exit(failed > 0 ? 1 : 0);
+}
