@@ -154,9 +154,29 @@ export async function fitChecks({ page, check, OUT, timings }) {
   const afterPick = await fitState(page);
   const pickStale = clean(await page.locator('[data-testid="fit-stale"]').innerText().catch(() => ''));
   check('another chair marks the result stale', afterPick.stale && pickStale.includes(dining) && pickStale.includes(stool), `"${pickStale}"`);
+  // The longest gap between two animation frames while the worker fits (the page must stay responsive).
+  await page.evaluate(() => {
+    const w = window;
+    w.__frames = { maxGap: 0, frames: 0, last: 0, on: true };
+    const tick = (t) => {
+      const f = w.__frames;
+      if (!f.on) return;
+      if (w.__app.fit.state === 'running' && /^Seating/.test(w.__app.fit.stage)) {
+        if (f.last) f.maxGap = Math.max(f.maxGap, t - f.last);
+        f.frames++;
+        f.last = t;
+      } else f.last = 0;
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
   const second = await tryIt(page);
   timings.tryItSecond_s = second.seconds;
+  const frames = await page.evaluate(() => { window.__frames.on = false; return window.__frames; });
+  timings.longestFrameWhileFitting_ms = Math.round(frames.maxGap);
   check('Try it on the second chair', second.state === 'done' && second.shown?.chair === stool && !second.stale, `${second.state} in ${second.seconds.toFixed(1)} s`);
+  check('the page stays responsive while the worker fits (frames keep coming)', frames.frames >= 5 && frames.maxGap < 250,
+    `${frames.frames} frames, longest gap ${Math.round(frames.maxGap)} ms`);
   const rows = await page.locator('.compare-row').allInnerTexts();
   const hasRowScores = await page.locator('.compare-score').count();
   check('the chairs tried are compared (newest first without scores, no score made up)', rows.length === 2 && rows[0].includes(stool) && rows[1].includes(dining) &&
@@ -170,17 +190,27 @@ export async function fitChecks({ page, check, OUT, timings }) {
 
   // --- cancel a fit mid-way ---------------------------------------------------------------------------
   const beforeCancel = await fitState(page);
-  await page.locator('#try-it').click();
-  await page.locator('#fit-cancel').waitFor({ state: 'visible', timeout: 5_000 }).catch(() => {});
-  const stageText = clean(await page.locator('#fit-stage').innerText().catch(() => ''));
-  const running = await fitState(page);
-  const tryDisabled = await page.locator('#try-it').isDisabled();
-  await page.locator('#fit-cancel').click();
+  // In the page, so the click lands while the worker is still fitting (a fit takes well under a second).
+  const running = await page.evaluate(async () => {
+    document.getElementById('try-it').click();
+    const until = performance.now() + 10_000;
+    while (!/^Seating/.test(window.__app.fit.stage) && performance.now() < until) await new Promise((r) => setTimeout(r, 2));
+    const cancel = document.getElementById('fit-cancel');
+    const seen = {
+      state: window.__app.fit.state, stage: document.getElementById('fit-stage')?.textContent ?? '',
+      tryDisabled: document.getElementById('try-it').disabled, cancelShown: !!cancel && cancel.offsetParent !== null,
+      progressbar: document.querySelectorAll('.fit-progress:not([hidden]) [role="progressbar"]').length,
+    };
+    cancel.click();
+    return seen;
+  });
+  const stageText = clean(running.stage);
+  const tryDisabled = running.tryDisabled;
   await page.waitForFunction(() => window.__app.fit.state === 'cancelled', null, { timeout: 10_000 }).catch(() => {});
   const cancelled = await fitState(page);
   const note = clean(await page.locator('[data-testid="fit-note"]').innerText().catch(() => ''));
   check('while fitting: a progress bar with the stage, Try it disabled, a Cancel button', running.state === 'running' && tryDisabled && stageText.length > 5 &&
-    (await page.locator('[role="progressbar"]').count()) === 1, `"${stageText}"`);
+    running.cancelShown && running.progressbar === 1, `"${stageText}"`);
   check('Cancel stops the fit; the previous result stays', cancelled.state === 'cancelled' && cancelled.results === beforeCancel.results &&
     cancelled.shown?.chair === beforeCancel.shown?.chair && (await page.locator('.fit-progress').isHidden()) && /cancelled/i.test(note), `"${note}"`);
   await page.waitForFunction(() => !window.__app.bodyBusy && !window.__app.busy, null, { timeout: 30_000 }).catch(() => {});

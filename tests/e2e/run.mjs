@@ -4,11 +4,14 @@
 // E2E_URL), loads the page, and checks: the demo chair is analysed and drawn with its parts coloured, the
 // parameters are listed, the catalogue shows its thumbnails, "Your body" (tests/e2e/body.mjs: a body made
 // and drawn, units, typing a height, validation, saved bodies, a reload, a malformed avatar dropped, a
-// normalised scan, keyboard and labels, contrast), a second catalogue chair replaces the first, a malformed
+// normalised scan, keyboard and labels, contrast), "Try it" (tests/e2e/fit.mjs: the mean man seated on a
+// catalogue chair, the seated body drawn, the result read, stale marking, the comparison, cancel, a fit
+// error), a second catalogue chair replaces the first, a malformed
 // file shows a readable error while the previous chair stays, a .gltf opens with its .bin (and says so when
 // the .bin is missing), Draco- and meshopt-compressed chairs open (the decoders are fetched from the origin,
-// only then) and a corrupt Draco file gives a readable error, the page fits 375 px, no console errors, no
-// request outside the origin.
+// only then) and a corrupt Draco file gives a readable error, the page fits 375 px, a fit on every chair of
+// ../shared/corpus/chairs (screenshots fit-<name>.png; numbers recorded, not asserted), no console errors,
+// no request outside the origin.
 // Screenshots go to tests/e2e/out/. Prints one line per check and "N passed, N failed"; exit 1 on failure.
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -19,7 +22,7 @@ import { randomBytes } from 'node:crypto';
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
 const CONFIG = join(ROOT, 'vite.config.js');
-const HARD_TIMEOUT_MS = 240_000;
+const HARD_TIMEOUT_MS = 600_000;
 process.chdir(ROOT);  // vite.config.js uses paths relative to the repository root
 
 const t0 = Date.now();
@@ -40,10 +43,11 @@ const guard = setTimeout(() => {
 
 const { build, preview } = await import('vite');
 const { bodyChecks, narrowBodyChecks } = await import('./body.mjs');
+const { fitChecks, corpusFits } = await import('./fit.mjs');
 const { chromium } = await import('playwright-core');
 
 let server = null;
-/** seconds, reported (not asserted): page load to the first chair drawn, typing to the body updated */
+/** seconds, reported (not asserted): page load to the first chair drawn, typing to the body updated, Try it to the result */
 const timings = {};
 let context = null;
 const profile = mkdtempSync(join(tmpdir(), 'chairfit-e2e-'));
@@ -172,6 +176,9 @@ try {
   // --- 1b. your body --------------------------------------------------------------------------------
   await bodyChecks({ page, check, OUT, url, timings });
 
+  // --- 1c. Try it -----------------------------------------------------------------------------------
+  await fitChecks({ page, check, OUT, timings });
+
   // --- 2. a second catalogue chair ------------------------------------------------------------------
   const buttons = page.locator('.catalogue-button');
   const nButtons = await buttons.count();
@@ -272,6 +279,13 @@ try {
   check('canvas is drawn at 375x740', !!s4 && s4.drawn > 0.02 && s4.seat > 0.002, s4 ? `${pct(s4.drawn)} of ${s4.w}x${s4.h}, seat ${pct(s4.seat)}` : 'no canvas');
   await page.screenshot({ path: join(OUT, 'mobile-375x740.png') });
   await page.screenshot({ path: join(OUT, 'mobile-375-full.png'), fullPage: true });
+  await page.locator('#fit').scrollIntoViewIfNeeded().catch(() => {});
+  await page.screenshot({ path: join(OUT, 'mobile-375-fit.png') });
+
+  // --- 5b. a fit on each corpus chair, at the desktop size ---------------------------------------------
+  await page.setViewportSize({ width: 1280, height: 800 });
+  const corpus = await corpusFits({ page, check, OUT, timings });
+  if (corpus.length) writeFileSync(join(OUT, 'corpus-fits.json'), JSON.stringify(corpus, null, 2));
 
   // --- 6. hygiene -----------------------------------------------------------------------------------
   check('no console errors', consoleErrors.length === 0, consoleErrors.slice(0, 5).join(' | '));
