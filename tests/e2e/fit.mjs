@@ -309,7 +309,10 @@ export async function fitChecks({ page, check, OUT, timings }) {
     /Support.*70/.test(scoreCard) && scoreCard.includes('The seat height suits your legs: feet flat, thighs level.') && /Good.*Target: 0\.38-0\.48 m/.test(scoreCard), `"${scoreCard.slice(0, 200)}…"`);
   check('...and the pressure legend in kPa', /Pressure on the seat/i.test(legend) && /6\.2 kPa/.test(legend) && /peak 6\.2 kPa, mean 2\.4 kPa, over 610 cm²/.test(legend), `"${legend}"`);
   await page.screenshot({ path: join(OUT, 'desktop-fit-scores.png') });
-  await page.locator('[data-testid="score-card"]').screenshot({ path: join(OUT, 'fit-score-card.png') }).catch(() => {});
+  const size = page.viewportSize();
+  await page.setViewportSize({ width: size.width, height: 1500 });
+  await page.locator('#fit').screenshot({ path: join(OUT, 'fit-card-scores.png') }).catch(() => {});
+  await page.setViewportSize(size);
   await pickCatalogue(page, 4);
   await tryIt(page);
   const ranked = (await page.locator('.compare-row').allInnerTexts()).map(clean);
