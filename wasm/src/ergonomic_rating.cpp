@@ -82,7 +82,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   {
     const float ph = a.poplitealHeight_m + 0.025f;
     const float lo = ph * std::cos(30.0f * 3.14159265f / 180), hi = ph * std::cos(5.0f * 3.14159265f / 180);
-    ChecklistItem it{"seatHeight"};
+    ChecklistItem it;
+    it.id = "seatHeight";
     it.body = a.poplitealHeight_m;
     it.chair = dp.seatHeight_m;
     it.unit = "m";
@@ -101,7 +102,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // 2 Seat depth vs buttock-popliteal length: 0.80 BPL <= SD <= 0.95 BPL (Parcells et al. 1999).
   {
     const float lo = 0.80f * a.buttockPoplitealLength_m, hi = 0.95f * a.buttockPoplitealLength_m;
-    ChecklistItem it{"seatDepth"};
+    ChecklistItem it;
+    it.id = "seatDepth";
     it.body = a.buttockPoplitealLength_m;
     it.chair = dp.seatDepth_m;
     it.unit = "m";
@@ -121,7 +123,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // furniture does not apply to a chair of one's own, where more room is no fault).
   {
     const float lo = 1.10f * a.hipBreadthSitting_m;
-    ChecklistItem it{"seatWidth"};
+    ChecklistItem it;
+    it.id = "seatWidth";
     it.body = a.hipBreadthSitting_m;
     it.chair = dp.seatWidth_m;
     it.unit = "m";
@@ -139,7 +142,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     const float srpY = seat.referencePoint.y;
     const float ssh = 0.5f * (fit.joints[jointIndex(Joint::LShoulder)].y + fit.joints[jointIndex(Joint::RShoulder)].y) + 0.03f - srpY;
     const float lo = 0.6f * ssh, hi = 0.8f * ssh;
-    ChecklistItem it{"backrestHeight"};
+    ChecklistItem it;
+    it.id = "backrestHeight";
     it.body = ssh;
     it.unit = "m";
     it.target = range(lo, hi, "m", "Parcells et al. 1999: 0.6-0.8 x sitting shoulder height");
@@ -158,7 +162,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // 5 Lumbar support: BIFMA G1-2013 puts it 15-25 cm above the seat; for this body, within 3 cm of its own
   // lumbar apex (anthropometry.h lumbarHeight) is good, 6 cm fair.
   {
-    ChecklistItem it{"lumbarSupport"};
+    ChecklistItem it;
+    it.id = "lumbarSupport";
     it.body = a.lumbarHeight_m;
     it.unit = "m";
     it.target = range(a.lumbarHeight_m - 0.03f, a.lumbarHeight_m + 0.03f, "m", "your lumbar curve; BIFMA G1-2013: 15-25 cm above the seat");
@@ -183,7 +188,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // rule, ERGONOMICS.md); good from 1 cm below to 4 cm above the elbow, fair 3 cm beyond.
   {
     const float seh = a.sittingElbowHeight_m;
-    ChecklistItem it{"armrestHeight"};
+    ChecklistItem it;
+    it.id = "armrestHeight";
     it.body = seh;
     it.unit = "m";
     it.target = range(seh - 0.01f, seh + 0.04f, "m", "elbow rest height + 2.5 cm, wheelchair fitting rule");
@@ -205,7 +211,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // 7 Seat-pan angle: 0-7 degrees front-up is good (ANSI/HFES 100-2007 asks for a pan adjustable over >= 4
   // degrees including a 3-degree recline), forward tilts up to 3 and backward up to 12 fair.
   {
-    ChecklistItem it{"seatAngle"};
+    ChecklistItem it;
+    it.id = "seatAngle";
     it.chair = dp.seatAngle_deg;
     it.unit = "deg";
     it.target = range(0, 7, "deg", "ANSI/HFES 100-2007: a pan reclined a few degrees");
@@ -220,7 +227,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // 8 Seat-to-back angle: 100-120 degrees (SS 514; ANSI/HFES 100-2007 asks for >= 90 with a recline);
   // fair 95-100 and 120-130.
   {
-    ChecklistItem it{"seatToBackAngle"};
+    ChecklistItem it;
+    it.id = "seatToBackAngle";
     it.unit = "deg";
     it.target = range(100, 120, "deg", "SS 514; ANSI/HFES 100-2007");
     it.targetMin = 100.0f;
@@ -245,7 +253,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     float lowest = 1e30f;
     for (size_t i = 0; i < fit.posedMesh.positions.size() && i < avatar.vertexParts.size(); ++i)
       if (avatar.vertexParts[i] == BodyPart::Feet) lowest = std::min(lowest, fit.posedMesh.positions[i].y - chair.floorY);
-    ChecklistItem it{"feetOnFloor"};
+    ChecklistItem it;
+    it.id = "feetOnFloor";
     it.unit = "m";
     it.body = lowest < 1e29f ? lowest : 0.0f;
     it.target = "feet flat on the floor or a footrest (Pheasant, Bodyspace)";
@@ -257,7 +266,8 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
   // 10 Back support (the fit): the back touches the backrest over at least 80 cm2, the published office
   // chair mean of 81 +- 45 cm2 (PMC7334977), is good; less contact fair; none bad.
   {
-    ChecklistItem it{"backSupport"};
+    ChecklistItem it;
+    it.id = "backSupport";
     it.unit = "m2";
     it.body = fit.contacts.backBackrest;
     it.target = "back on the backrest over >= 80 cm2 (office chairs: 81 +- 45 cm2, PMC7334977)";
