@@ -1,13 +1,34 @@
-// Vite: the app lives in web/, static files (the generated catalogue) in public/, the site goes to dist/.
+// Vite: the app lives in web/, static files (the generated catalogue, the body pack) in public/, the site
+// goes to dist/. Three entries: the app (index.html), the example product page, and the embed script with a
+// fixed name (dist/chairfit-embed.js, the one script tag a store adds; its chunks, worker and wasm are
+// hashed in assets/).
+import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
+import { EMBED_SCRIPT, embedEntry } from './scripts/vite-plugins.mjs';
+
+const here = (p) => fileURLToPath(new URL(p, import.meta.url));
 
 export default defineConfig({
   root: 'web',
   publicDir: '../public',
   base: './',
+  // Several pages, no client-side routes: an unknown path is a 404 (in the dev server and preview too).
+  appType: 'mpa',
+  plugins: [embedEntry()],
   build: {
     outDir: '../dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 1000,
     rolldownOptions: {
+      input: {
+        index: here('./web/index.html'),
+        'example-product': here('./web/example-product.html'),
+        'chairfit-embed': here('./web/src/embed/chairfit-embed.ts'),
+      },
+      // The embed script keeps its name (pages link to it); every other chunk is content-hashed.
+      // three.js, shared by the app and the embed, is a chunk of its own.
+      output: {
+        entryFileNames: (chunk) => (chunk.name === 'chairfit-embed' ? EMBED_SCRIPT : 'assets/[name]-[hash].js'),
+        codeSplitting: { groups: [{ name: 'three', test: /[\\/]node_modules[\\/]three[\\/]/ }] },
+      },
       // draco3dgltf's decoder and glTF Transform name node's fs/path on code paths the browser never takes
       // (web/src/decoders.ts hands the decoder its wasm URL); Vite stubs them out and says so. Only that is
       // hushed. (The worker bundle's logs come through here too.)
