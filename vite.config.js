@@ -1,10 +1,10 @@
 // Vite: the app lives in web/, static files (the generated catalogue, the body pack) in public/, the site
 // goes to dist/. Three entries: the app (index.html), the example product page, and the embed script with a
 // fixed name (dist/chairfit-embed.js, the one script tag a store adds; its chunks, worker and wasm are
-// hashed in assets/).
+// hashed in assets/). After the build, dist/sw.js is written with the list of every file (offline).
 import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
-import { EMBED_SCRIPT, embedEntry } from './scripts/vite-plugins.mjs';
+import { EMBED_SCRIPT, embedEntry, serviceWorker } from './scripts/vite-plugins.mjs';
 
 const here = (p) => fileURLToPath(new URL(p, import.meta.url));
 
@@ -14,7 +14,7 @@ export default defineConfig({
   base: './',
   // Several pages, no client-side routes: an unknown path is a 404 (in the dev server and preview too).
   appType: 'mpa',
-  plugins: [embedEntry()],
+  plugins: [embedEntry(), serviceWorker(here('./web/sw/sw.js'))],
   build: {
     outDir: '../dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 1000,
     rolldownOptions: {

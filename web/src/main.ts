@@ -3,6 +3,7 @@
 // first demo chair straight away, another from the catalogue or a file of the user's own, its measured
 // design parameters listed. The fit of the two comes later; it will use the same worker (CoreClient).
 import './styles.css';
+import './registerServiceWorker';  // offline use (dist/sw.js)
 import calibration from '../../data/body-calibration.json';
 import type { AvatarReport, ChairReport } from '../../wasm/js/chairfit.js';
 import { AnthropometryTable } from './AnthropometryTable';
