@@ -2,7 +2,8 @@
 //   1. native: configure + build + ctest (GoogleTest)
 //   2. the same GoogleTest binary built with emscripten, run under node
 //   3. vitest: the wasm module loaded in node (CLI, worker handlers, JS wrapper)
-//   4. the browser: a production build served locally and driven in Debian's chromium (playwright-core)
+//   4. the browser: a production build served locally and driven in Debian's chromium (playwright-core):
+//      the app (run.mjs), then the embed on the example page and offline use (embed.mjs)
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { spawnSync } from 'node:child_process';
@@ -36,6 +37,7 @@ if (layer('wasm test build', 'cmake', ['--build', wasmDir, '--target', 'chairfit
 layer('vitest', process.execPath, [join(ROOT, 'node_modules', 'vitest', 'vitest.mjs'), 'run']);
 if (layer('vite build', process.execPath, [join(ROOT, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--config', 'vite.config.js', '--logLevel', 'warn'])) {
   layer('browser e2e', process.execPath, [join(ROOT, 'tests', 'e2e', 'run.mjs')]);
+  layer('browser e2e: embed, offline', process.execPath, [join(ROOT, 'tests', 'e2e', 'embed.mjs')]);
 }
 
 const failed = results.filter((r) => !r.ok);
