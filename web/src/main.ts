@@ -4,6 +4,7 @@
 // design parameters listed. "Try it": the body seated on the chair in the worker (cancellable), drawn in
 // the 3D view and told in words on the result card; the chairs tried for a body are compared.
 import './styles.css';
+import './registerServiceWorker';  // offline use (dist/sw.js)
 import calibration from '../../data/body-calibration.json';
 import type { AvatarReport, ChairReport } from '../../wasm/js/chairfit.js';
 import { AnthropometryTable } from './AnthropometryTable';
