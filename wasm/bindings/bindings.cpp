@@ -15,6 +15,8 @@
 #include "chairfit/body_calibration.h"
 #include "chairfit/chair_analysis.h"
 #include "chairfit/chair_generator.h"
+#include "chairfit/design_search.h"
+#include "chairfit/ergonomic_rating.h"
 #include "chairfit/fit_report.h"
 #include "chairfit/glb_writer.h"
 #include "chairfit/sitting_pose.h"
@@ -276,6 +278,50 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   return r;
 }
 
+// suggestDesign(designJson, bodiesJson, optionsJson): bodies = [{sex, stature_m, mass_kg, ...}, ...];
+// options {maxEvaluations?} -> {ok, result: string(JSON: designSearchJson)} | {ok: false, code, error}
+val suggestDesignJs(std::string designJson, std::string bodiesJson, std::string optionsJson) {
+  BodyData& d = bodyData();
+  if (!d.loaded) return errorResult(Status::error(StatusCode::InvalidInput, "body: the body data is not loaded"));
+  ChairDesign design;
+  Status s = chairDesignFromJson(nlohmann::json::parse(designJson, nullptr, false), &design);
+  if (!s.ok()) return errorResult(s);
+  const auto bj = nlohmann::json::parse(bodiesJson, nullptr, false);
+  if (!bj.is_array() || bj.empty() || bj.size() > 8)
+    return errorResult(Status::error(StatusCode::InvalidInput, "design search: give 1 to 8 bodies"));
+  std::vector<Avatar> avatars(bj.size());
+  std::vector<const Avatar*> bodies;
+  for (size_t i = 0; i < bj.size(); ++i) {
+    BodyParams params;
+    s = bodyParamsFromJson(bj[i], &params);
+    if (s.ok()) s = buildCalibratedBody(d.pack, d.calibration, params, &avatars[i]);
+    if (!s.ok()) return errorResult(s);
+    bodies.push_back(&avatars[i]);
+  }
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  DesignSearchOptions o;
+  if (oj.is_object() && oj.contains("maxEvaluations") && oj["maxEvaluations"].is_number_integer())
+    o.maxEvaluations = std::max(1, std::min(200, oj["maxEvaluations"].get<int>()));
+  DesignSearchResult result;
+  s = suggestDesign(design, bodies, o, &result);
+  if (!s.ok()) return errorResult(s);
+  val r = val::object();
+  r.set("ok", true);
+  r.set("result", designSearchJson(result).dump());
+  return r;
+}
+
+// kendallTau(aJson, bJson): two JSON arrays of numbers -> tau-b.
+double kendallTauJs(std::string a, std::string b) {
+  const auto ja = nlohmann::json::parse(a, nullptr, false), jb = nlohmann::json::parse(b, nullptr, false);
+  std::vector<double> va, vb;
+  if (ja.is_array())
+    for (const auto& v : ja) va.push_back(v.is_number() ? v.get<double>() : 0.0);
+  if (jb.is_array())
+    for (const auto& v : jb) vb.push_back(v.is_number() ? v.get<double>() : 0.0);
+  return kendallTau(va, vb);
+}
+
 // fitTimed(chairBytes, paramsJson, runs) -> median milliseconds of fitSittingPose alone (chair analysed and
 // body built once), for `npm run bench`; -1 on failure.
 double fitTimedJs(val chairBytes, std::string paramsJson, int runs) {
@@ -334,5 +380,7 @@ EMSCRIPTEN_BINDINGS(chairfit) {
   emscripten::function("fitChair", &fitChairJs);
   emscripten::function("fitTimed", &fitTimedJs);
   emscripten::function("mpjpe", &mpjpeJs);
+  emscripten::function("kendallTau", &kendallTauJs);
+  emscripten::function("suggestDesign", &suggestDesignJs);
   emscripten::function("version", &versionJs);
 }
