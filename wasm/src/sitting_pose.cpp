@@ -685,6 +685,13 @@ Status SittingFit::run(FitResult* out) {
     backCandidates_ = back;
     hillClimb(&x, {PelvisPitch, ChestPitch}, &torso);
   }
+  // The trunk's last turn rolled the pelvis: settle the buttocks once more with the back held on the
+  // backrest (the translation of step 2 again, without sliding back).
+  if (backContact) {
+    active_ = noArms;
+    sitBack_ = false;
+    hillClimb(&x, {Ty, Tz}, &translation);
+  }
   out->steps.push_back(translation);
   if (scene_.hasBack()) out->steps.push_back(torso);
 
