@@ -5,8 +5,14 @@
 //   chairfit_native body <pack> <female|male> <stature_m> <mass_kg>   build, pose seated, measure
 //   chairfit_native fit <chair> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [posed.glb] [runs]
 //                                                fit a calibrated body on the chair; print the fit JSON
+//   chairfit_native deform <chair.glb|gen:KIND> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [runs]
+//                  [--material NAME] [--solver static|dynamic] [--load contact|paper] [--voxel M] [--rigid-body]
+//                  [--share SEAT_LOAD_SHARE] [--feet-on-floor | --feet-free] (else the fit's)     (gen:KIND@H: that kind with seat height H metres)
+//                                                fit, then deformSeat `runs` times; JSON line: median ms and summary
+//                                                (gen:KIND = the generator's default design of that kind)
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -19,8 +25,10 @@
 #include "chairfit/body_model.h"
 #include "chairfit/body_calibration.h"
 #include "chairfit/chair_analysis.h"
+#include "chairfit/chair_generator.h"
 #include "chairfit/fit_report.h"
 #include "chairfit/glb_writer.h"
+#include "chairfit/seat_deformation.h"
 #include "chairfit/sitting_pose.h"
 
 using namespace chairfit;
@@ -130,8 +138,108 @@ static int fitCommand(int argc, char** argv) {
   return 0;
 }
 
+static int deformCommand(int argc, char** argv) {
+  std::vector<uint8_t> chairBytes, packBytes, calBytes;
+  const std::string chairPath = argv[2];
+  if (chairPath.rfind("gen:", 0) == 0) {
+    // gen:KIND or gen:KIND@SEAT_HEIGHT_M
+    const std::string spec = chairPath.substr(4);
+    const size_t at = spec.find('@');
+    ChairKind kind;
+    if (!parseChairKind(spec.substr(0, at), &kind)) { std::fprintf(stderr, "deform: unknown chair kind\n"); return 2; }
+    ChairDesign design = defaultDesign(kind);
+    if (at != std::string::npos) design.seatHeight_m = float(std::atof(spec.c_str() + at + 1));
+    GeneratedChair g;
+    if (!generateChair(design, &g).ok() || !writeChairGlb(g, GlbWriteOptions{}, &chairBytes).ok()) {
+      std::fprintf(stderr, "deform: cannot generate the chair\n");
+      return 2;
+    }
+  } else if (!readFile(chairPath, &chairBytes)) {
+    std::fprintf(stderr, "deform: cannot read %s\n", chairPath.c_str());
+    return 2;
+  }
+  if (!readFile(argv[3], &packBytes) || !readFile(argv[4], &calBytes)) { std::fprintf(stderr, "deform: cannot read the body data\n"); return 2; }
+  int runs = 1, feetOverride = -1;
+  DeformationOptions dopt;
+  for (int i = 8; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool more = i + 1 < argc;
+    if (a == "--material" && more) dopt.material = argv[++i];
+    else if (a == "--solver" && more) dopt.solver = std::string(argv[++i]) == "dynamic" ? DeformationSolver::MidpointDynamic : DeformationSolver::Static;
+    else if (a == "--load" && more) dopt.load = std::string(argv[++i]) == "paper" ? LoadModel::Paper : LoadModel::Contact;
+    else if (a == "--voxel" && more) dopt.voxel_m = float(std::atof(argv[++i]));
+    else if (a == "--rigid-body") dopt.rigidBody = true;
+    else if (a == "--feet-on-floor") feetOverride = 1;
+    else if (a == "--feet-free") feetOverride = 0;
+    else if (a == "--share" && more) dopt.seatLoadShare = float(std::atof(argv[++i]));
+    else if (a[0] != '-') runs = std::max(1, std::atoi(a.c_str()));
+    else { std::fprintf(stderr, "deform: unknown option %s\n", a.c_str()); return 2; }
+  }
+  ChairAnalysis chair;
+  Status s = analyseChair(chairBytes.data(), chairBytes.size(), externalsFor(chairPath, chairBytes), ChairAnalysisOptions{}, &chair);
+  if (!s.ok()) { std::fprintf(stderr, "%s: %s\n", chairPath.c_str(), s.message.c_str()); return 2; }
+  BodyPack pack;
+  BodyCalibration cal;
+  s = parseBodyPack(packBytes.data(), packBytes.size(), &pack);
+  if (s.ok()) s = parseBodyCalibration(nlohmann::json::parse(calBytes.begin(), calBytes.end(), nullptr, false), &cal);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
+  BodyParams params;
+  params.sex = std::string(argv[5]) == "male" ? Sex::Male : Sex::Female;
+  params.stature_m = float(std::atof(argv[6]));
+  params.mass_kg = float(std::atof(argv[7]));
+  Avatar avatar;
+  s = buildCalibratedBody(pack, cal, params, &avatar);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
+  Skinner skinner;
+  skinner.build(avatar.mesh, avatar.joints, avatar.skin);
+  FitResult fit;
+  s = fitSittingPose(chair, avatar, &skinner, FitOptions{}, &fit);
+  if (!s.ok()) { std::fprintf(stderr, "fit: %s\n", s.message.c_str()); return 2; }
+  FitScene scene;
+  s = buildFitScene(chair, 0, FitSceneOptions{}, &scene);
+  if (!s.ok()) { std::fprintf(stderr, "scene: %s\n", s.message.c_str()); return 2; }
+  TriangleMesh posed = fit.posedMesh;
+  for (auto& p : posed.positions) p = scene.frame.toSeat(p);
+  JointPositions joints = fit.joints;
+  for (auto& j : joints) j = scene.frame.toSeat(j);
+  SeatedBody sb;
+  sb.mesh = &posed;
+  sb.parts = &avatar.vertexParts;
+  sb.mass_kg = params.mass_kg;
+  sb.feetOnFloor = feetOverride >= 0 ? feetOverride == 1 : fit.feetOnFloor || fit.feetOnFootrest;
+  sb.joints = &joints;
+  const std::vector<int> materials = chairTriangleMaterials(chair, "");
+  std::vector<double> ms, cpu;
+  SeatDeformation d;
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    s = deformSeat(scene, materials, sb, dopt, &d);
+    cpu.push_back(1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (!s.ok()) { std::fprintf(stderr, "deform: %s\n", s.message.c_str()); return 2; }
+  }
+  std::sort(ms.begin(), ms.end());
+  std::sort(cpu.begin(), cpu.end());
+  const PressureSummary& p = d.summary;
+  nlohmann::json j = {{"name", "deform"}, {"runtime", "native"}, {"chair", chairPath}, {"seatHeight_m", scene.parameters.seatHeight_m}, {"triangles", chair.scene.mesh.triangleCount()},
+                      {"bodyVertices", posed.vertexCount()}, {"feetOnFloor", sb.feetOnFloor}, {"voxel_mm", d.voxel_m * 1000}, {"nodes", d.nodes}, {"springs", d.springs},
+                      {"fixedNodes", d.fixedNodes}, {"iterations", d.iterations}, {"converged", d.converged},
+                      {"median_ms", ms[ms.size() / 2]}, {"cpu_median_ms", cpu[cpu.size() / 2]}, {"runs", runs},
+                      {"summary", {{"seatContact_cm2", p.seatContact_m2 * 1e4}, {"seatMean_kPa", p.seatMean_kPa}, {"seatPeak_kPa", p.seatPeak_kPa},
+                                   {"backContact_cm2", p.backContact_m2 * 1e4}, {"backMean_kPa", p.backMean_kPa}, {"backPeak_kPa", p.backPeak_kPa},
+                                   {"seatForce_N", p.seatForce_N}, {"backForce_N", p.backForce_N}, {"seatTarget_N", p.seatTarget_N},
+                                   {"backTarget_N", p.backTarget_N}, {"seatIndentation_mm", p.seatIndentation_m * 1000},
+                                   {"backIndentation_mm", p.backIndentation_m * 1000}, {"pitch_deg", p.bodyPitch_deg}, {"pivotZ", p.pitchPivotZ_m}, {"ischialShare", p.ischialShare},
+                                   {"buttocksShare", p.buttocksShare}, {"thighsShare", p.thighsShare}, {"backShare", p.backShare},
+                                   {"contactVoxels", d.contactVoxels}}}};
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 8 && std::string(argv[1]) == "fit") return fitCommand(argc, argv);
+  if (argc >= 8 && std::string(argv[1]) == "deform") return deformCommand(argc, argv);
   if (argc < 3) {
     std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs>\n");
     return 2;
