@@ -15,6 +15,7 @@
 #include "chairfit/body_calibration.h"
 #include "chairfit/chair_analysis.h"
 #include "chairfit/chair_generator.h"
+#include "chairfit/chair_trial.h"
 #include "chairfit/design_search.h"
 #include "chairfit/ergonomic_rating.h"
 #include "chairfit/fit_report.h"
@@ -223,19 +224,33 @@ double blendBodyOnlyJs(std::string paramsJson) {
 
 // fitChair(chairBytes, chairFile, chairExternals, body, optionsJson)
 //   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
-//   for the user's avatar file; options: {seat?}
-//   -> {ok, report: string(JSON: chair, avatar, pose, timings_ms), glb: Uint8Array (posed, skinned),
-//       positions/indices/parts of the chair} | {ok: false, code, error}
+//   for the user's avatar file; options: {seat?, material?, deform? (default true), solver? "static" |
+//   "midpoint", load? "contact" | "paper", pressureMap? (default false)}
+//   -> {ok, report: string(JSON: chair, avatar, pose, pressure, scores, timings_ms), glb: Uint8Array (posed,
+//       skinned), positions/indices/parts of the (deformed) chair, chairPressure: Float32Array (kPa per
+//       chair vertex), bodyPressure: Float32Array (kPa per body vertex), pressureMap?: string(JSON)}
+//    | {ok: false, code, error}
 val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val body, std::string optionsJson) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
   if (oj.is_discarded() || !oj.is_object()) return errorResult(Status::error(StatusCode::InvalidInput, "fit options: bad JSON"));
-  FitOptions options;
+  TrialOptions options;
   if (oj.contains("seat")) {
     if (!oj["seat"].is_number_integer() || oj["seat"].get<long long>() < 0)
       return errorResult(Status::error(StatusCode::InvalidInput, "--seat must be a seat number from 0"));
-    options.seatIndex = size_t(oj["seat"].get<long long>());
+    options.fit.seatIndex = size_t(oj["seat"].get<long long>());
   }
+  if (oj.contains("material")) {
+    if (!oj["material"].is_string() || !findSeatMaterial(oj["material"].get<std::string>())) {
+      std::string names;
+      for (const auto& m : seatMaterials()) names += (names.empty() ? "" : ", ") + m.name;
+      return errorResult(Status::error(StatusCode::InvalidInput, "--material must be one of " + names));
+    }
+    options.deformation.material = oj["material"].get<std::string>();
+  }
+  options.deform = oj.value("deform", true);
+  if (oj.value("solver", std::string("static")) == "midpoint") options.deformation.solver = DeformationSolver::MidpointDynamic;
+  if (oj.value("load", std::string("contact")) == "paper") options.deformation.load = LoadModel::Paper;
   const std::vector<uint8_t> data = bytesFrom(chairBytes);
   ChairAnalysis chair;
   Status s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), ChairAnalysisOptions{}, &chair);
@@ -257,13 +272,13 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
     if (!s.ok()) return errorResult(Status::error(s.code, name + ": " + s.message));
   }
   const auto t1 = std::chrono::steady_clock::now();
-  FitResult fit;
-  s = fitSittingPose(chair, avatar, nullptr, options, &fit);
+  ChairTrial trial;
+  s = tryChair(chair, avatar, nullptr, options, &trial);
   if (!s.ok()) return errorResult(s);
   std::vector<uint8_t> glb;
-  s = writeAvatarGlb(avatar, &fit.pose.local, fit.pose.rootTranslation, &glb);
+  s = writeAvatarGlb(avatar, &trial.fit.pose.local, trial.fit.pose.rootTranslation, &glb);
   if (!s.ok()) return errorResult(s);
-  nlohmann::json report = fitReportJson(chair, chairFile, avatar, fit, options);
+  nlohmann::json report = trialReportJson(chair, chairFile, avatar, trial, options);
   const auto ms = [](auto a, auto b) { return std::round(std::chrono::duration<double, std::milli>(b - a).count() * 100) / 100; };
   report["timings_ms"]["chairAndBody"] = ms(t0, t1);
   report["timings_ms"]["all"] = ms(t0, std::chrono::steady_clock::now());
@@ -271,10 +286,20 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   r.set("ok", true);
   r.set("report", report.dump());
   r.set("glb", typedCopy("Uint8Array", glb.data(), glb.size()));
-  const auto& mesh = chair.scene.mesh;
-  r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(mesh.positions.data()), mesh.positions.size() * 3));
-  r.set("indices", typedCopy("Uint32Array", mesh.indices.data(), mesh.indices.size()));
+  std::vector<glm::vec3> positions = chair.scene.mesh.positions;
+  if (trial.deformed)
+    for (size_t i = 0; i < positions.size() && i < trial.deformation.deformedChair.positions.size(); ++i)
+      positions[i] = trial.scene.frame.toWorld(trial.deformation.deformedChair.positions[i]);
+  r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(positions.data()), positions.size() * 3));
+  r.set("indices", typedCopy("Uint32Array", chair.scene.mesh.indices.data(), chair.scene.mesh.indices.size()));
   r.set("parts", typedCopy("Uint8Array", reinterpret_cast<const uint8_t*>(chair.triangleParts.data()), chair.triangleParts.size()));
+  if (trial.deformed) {
+    const auto& cp = trial.deformation.chairVertexPressure_kPa;
+    const auto& bp = trial.deformation.bodyVertexPressure_kPa;
+    r.set("chairPressure", typedCopy("Float32Array", cp.data(), cp.size()));
+    r.set("bodyPressure", typedCopy("Float32Array", bp.data(), bp.size()));
+    if (oj.value("pressureMap", false)) r.set("pressureMap", pressureMapJson(trial).dump());
+  }
   return r;
 }
 

@@ -580,6 +580,11 @@ Status SittingFit::run(FitResult* out) {
     if (kneeWidth() <= 2 * scene_.seatHalfWidth_m) break;
   }
   placeOnSeat(&x);
+  // The fine level again from a previous fit (the paper's alternation with the seat's deformation):
+  // its degrees of freedom replace the coarse initialisation.
+  const bool warm = options_.warmStart.size() == size_t(kDofCount);
+  if (warm)
+    for (int k = 0; k < kDofCount; ++k) x[k] = glm::clamp(options_.warmStart[k], lower_[k], upper_[k]);
   init.ms = nowMs() - t1;
   out->steps.push_back(init);
 
@@ -664,7 +669,7 @@ Status SittingFit::run(FitResult* out) {
       return nearest;
     };
     float nearest = 1e30f;
-    if (round == 0 && dp.seatToBackAngle_deg) {
+    if (round == 0 && !warm && dp.seatToBackAngle_deg) {
       // Lean back to the backrest's angle, and on by up to kExtraRecline_deg until the back touches it.
       const float base = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
       for (float extra = 0; extra <= kExtraRecline_deg; extra += 2) {
@@ -744,6 +749,7 @@ Status SittingFit::run(FitResult* out) {
       seatCandidates_.push_back(i);
   }
   out->energy = evaluate(x);
+  out->dofs.assign(x.begin(), x.end());
   if (std::getenv("CF_DEBUG")) {
     float worst = 0; uint32_t wi = 0;
     for (uint32_t i : active_) { const float d = chairPenetration(posed_[i], true); if (d > worst) { worst = d; wi = i; } }

@@ -68,6 +68,9 @@ struct FitOptions {
   int maxIterationsPerStep = 300;
   // Steps 2-3 are repeated this many times (the trunk's rotation moves the buttocks).
   int translationTorsoRounds = 2;
+  // The fit's degrees of freedom from a previous result (FitResult::dofs) to start the fine level from
+  // instead of the coarse initialisation (used when alternating with the seat's deformation); empty: none.
+  std::vector<float> warmStart;
   // Skin the output with optimised centres of rotation (the paper's eq. 1 with Le & Hodgins' CoRs).
   SkinningMethod skinning = SkinningMethod::OptimizedCentersOfRotation;
 };
@@ -111,6 +114,7 @@ struct FitResult {
   bool feetOnFloor = false, feetOnFootrest = false, backOnBackrest = false, forearmsOnArmrests = false,
        handsOnThighs = false;
   std::vector<FitStepReport> steps;
+  std::vector<float> dofs;   // the fit's internal degrees of freedom (translation, trunk, limb angles), for warmStart
   double skinningMs = 0, sceneMs = 0, totalMs = 0;
 };
 
