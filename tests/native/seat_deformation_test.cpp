@@ -302,3 +302,255 @@ TEST(SeatDeformation, StaticAndDynamicReachTheSameSteadyState) {
   }
 }
 
+
+// k = E L: a rigid plate pressed flat into the cushion (rigid-body contact, every top node moved by the
+// same amount) gives, away from the free edges, the material's stress at the column's strain (the
+// lattice's confined modulus is (1 + 2 kappa) / s = 1.05 times E, see seat_deformation.cpp).
+TEST(SeatDeformation, APlatePressedFlatFollowsTheFoamCurve) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  Blob plate;
+  const glm::vec3 lo(-0.4f, top + 0.001f, -0.4f), hi(0.4f, top + 0.05f, 0.4f);
+  for (int k = 0; k < 8; ++k) plate.mesh.positions.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  plate.mesh.indices = {0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  plate.parts.assign(8, BodyPart::Buttocks);
+  SeatedBody body;
+  body.mesh = &plate.mesh;
+  body.parts = &plate.parts;
+  body.mass_kg = 60;
+  DeformationOptions o;
+  o.rigidBody = true;
+  o.seatLoadShare = 1.0f;
+  o.voxel_m = 0.01f;
+  SeatDeformation d;
+  const Status s = deformSeat(scene, chairTriangleMaterials(chair, ""), body, o, &d);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_NEAR(d.summary.seatForce_N, 60 * 9.81f, 0.01f * 60 * 9.81f);
+  // The centre column (the middle of the loaded nodes; the seat frame's origin is at the seat's rear):
+  // its top node's displacement over the distance to the fixed underside node.
+  glm::vec2 mid(0);
+  int loaded = 0;
+  for (size_t a = 0; a < d.nodes; ++a)
+    if (d.nodePressure_kPa[a] > 0) {
+      mid += glm::vec2(d.nodePositions[a].x, d.nodePositions[a].z);
+      ++loaded;
+    }
+  mid /= float(std::max(1, loaded));
+  size_t centre = 0;
+  float best = 1e30f;
+  for (size_t a = 0; a < d.nodes; ++a) {
+    if (d.nodePressure_kPa[a] <= 0) continue;
+    const float r = glm::length(glm::vec2(d.nodePositions[a].x, d.nodePositions[a].z) - mid);
+    if (r < best) {
+      best = r;
+      centre = a;
+    }
+  }
+  float bottom = d.nodePositions[centre].y;
+  for (size_t a = 0; a < d.nodes; ++a)
+    if (glm::length(glm::vec2(d.nodePositions[a].x - d.nodePositions[centre].x, d.nodePositions[a].z - d.nodePositions[centre].z)) < 1e-4f)
+      bottom = std::min(bottom, d.nodePositions[a].y);
+  const float strain = -d.nodeDisplacements[centre].y / (d.nodePositions[centre].y - bottom);
+  const float expected = seatMaterialStress_kPa(*findSeatMaterial("medium-foam"), strain);
+  std::printf("plate: strain %.3f at the centre, pressure %.2f kPa, medium-foam curve %.2f kPa (x %.3f)\n", strain,
+              d.nodePressure_kPa[centre], expected, d.nodePressure_kPa[centre] / expected);
+  EXPECT_GT(strain, 0.1f);
+  EXPECT_NEAR(d.nodePressure_kPa[centre] / expected, 1.05f, 0.1f);
+}
+
+// The paper's load model: the body weight shared by the receptor nodes within 10 mm of the skin.
+TEST(SeatDeformation, PaperLoadModelSharesTheWeightOverTheReceptors) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  const Blob blob = ellipsoid({0, 0, 0}, top, {0.13f, 0.09f, 0.11f}, 0.002f);
+  SeatedBody body;
+  body.mesh = &blob.mesh;
+  body.parts = &blob.parts;
+  body.mass_kg = 20;
+  DeformationOptions o;
+  o.load = LoadModel::Paper;
+  SeatDeformation d;
+  ASSERT_TRUE(deformSeat(scene, chairTriangleMaterials(chair, ""), body, o, &d).ok());
+  EXPECT_NEAR(d.summary.seatForce_N, 20 * 9.81f, 1e-3f * 20 * 9.81f);
+  float lo = 1e30f, hi = 0;
+  for (float p : d.nodePressure_kPa)
+    if (p > 0) {
+      lo = std::min(lo, p);
+      hi = std::max(hi, p);
+    }
+  EXPECT_NEAR(lo, hi, 1e-3f * hi) << "every receptor carries G / A_touch";
+  EXPECT_NEAR(hi * d.voxel_m * d.voxel_m * 1000 * float(d.contactVoxels), 20 * 9.81f, 0.01f * 20 * 9.81f);
+}
+
+// Plausibility against measured seat pressures. A mean man (ANSUR II: 1.756 m, 85.5 kg) fitted onto the
+// generator's office chair (7 cm medium-foam seat) and onto its wooden dining chair, with the feet on
+// the floor as in the measurements (the fit leaves the feet just off the floor on these 46 cm seats, so
+// the flag is set; the seat then carries 75% of the weight). Ranges used:
+//   contact area (pressure > 0.5 kPa): 630-1100 cm2 = the rear + front seat halves of BMC Biomed Eng
+//     2018 (s12938-018-0621-2, ERGONOMICS.md), 838-877 cm2, +-25% (the relative spread of PMC7334977's
+//     office-chair figure). PMC7334977's 394 +- 99 cm2 itself is not used: at the measured mean
+//     pressures of 4-8 kPa it carries 160-315 N, under half of the 629 N the seat pan must carry here
+//     (force = mean pressure x area), so that figure cannot describe this sitter's whole contact;
+//   mean pressure over the contact: 4-8 kPa (BMC 2018: rear 7.1-8.1, front 3.5-4.9 kPa);
+//   peak pressure: 20-45 kPa (BMC 2018: rear 36-41 kPa; the brief's range);
+//   and a hard seat concentrates the load: smaller area and a higher peak than the cushion.
+TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
+  REQUIRE_BODIES();
+  const ChairAnalysis office = chairOf(defaultDesign(ChairKind::Office));
+  const ChairAnalysis dining = chairOf(defaultDesign(ChairKind::Dining));
+  struct Row {
+    const char* name;
+    const ChairAnalysis* chair;
+    SeatDeformation d;
+    bool fitFeet = false;
+    double ms = 0;
+  } rows[2] = {{"office, medium foam", &office, {}}, {"dining, wood", &dining, {}}};
+  for (Row& r : rows) {
+    const auto seated = seatMeanMan(*r.chair);
+    SeatedBody b = seated->body();
+    r.fitFeet = b.feetOnFloor;
+    b.feetOnFloor = true;
+    const std::vector<int> mats = chairTriangleMaterials(*r.chair, "");
+    const Status s = deformSeat(seated->scene, mats, b, DeformationOptions{}, &r.d);
+    ASSERT_TRUE(s.ok()) << s.message;
+    r.ms = r.d.ms;
+    const SeatDeformation& d = r.d;
+    EXPECT_TRUE(d.converged) << r.name;
+    EXPECT_NEAR(d.summary.seatForce_N, 0.75f * 85.5f * 9.81f, 0.01f * 0.75f * 85.5f * 9.81f) << r.name;
+    // Outputs line up with their inputs.
+    EXPECT_EQ(d.chairVertexPressure_kPa.size(), seated->scene.mesh.vertexCount());
+    EXPECT_EQ(d.deformedChair.vertexCount(), seated->scene.mesh.vertexCount());
+    EXPECT_EQ(d.bodyVertexPressure_kPa.size(), seated->posed.vertexCount());
+    EXPECT_EQ(d.triangleMaterial, mats);
+    EXPECT_EQ(d.contactDisplacement_m.size(), d.contactVoxels);
+    EXPECT_EQ(d.contactGradient.size(), d.contactVoxels);
+    EXPECT_GT(d.contactVoxels, 100u);
+    for (float g : d.contactGradient) EXPECT_TRUE(std::isfinite(g) && g >= 0);
+    float bodyMax = 0, chairMax = 0;
+    size_t bodyLoaded = 0, bodyLoadedButtocksThighs = 0;
+    for (size_t v = 0; v < d.bodyVertexPressure_kPa.size(); ++v) {
+      const float p = d.bodyVertexPressure_kPa[v];
+      bodyMax = std::max(bodyMax, p);
+      if (p > 0.5f) {
+        ++bodyLoaded;
+        const BodyPart part = seated->avatar.vertexParts[v];
+        if (part == BodyPart::Buttocks || part == BodyPart::Thighs) ++bodyLoadedButtocksThighs;
+      }
+    }
+    for (float p : d.chairVertexPressure_kPa) chairMax = std::max(chairMax, p);
+    EXPECT_GT(bodyLoaded, 100u) << r.name;
+    EXPECT_GT(bodyLoadedButtocksThighs, bodyLoaded / 2) << r.name;
+    EXPECT_GT(bodyMax, 0.5f * d.summary.seatPeak_kPa) << r.name;
+    EXPECT_GT(chairMax, 1.0f) << r.name;
+    const PressureSummary& p = d.summary;
+    EXPECT_NEAR(p.buttocksShare + p.thighsShare + p.backShare, 1.0f, 0.15f) << r.name;
+    EXPECT_GT(p.buttocksShare, p.thighsShare) << r.name << ": upright sitting loads the buttocks most";
+    // The IT estimates lie 12 cm apart below the hip joints, on the buttocks' underside near the seat.
+    EXPECT_NEAR(glm::distance(p.ischialTuberosities[0], p.ischialTuberosities[1]), 0.12f, 0.01f) << r.name;
+    EXPECT_NEAR(p.ischialTuberosities[0].y, seated->scene.srpHeight_m, 0.05f) << r.name;
+  }
+  const PressureSummary& foam = rows[0].d.summary;
+  const PressureSummary& wood = rows[1].d.summary;
+  std::printf("\nmean man (1.756 m, 85.5 kg), feet on the floor (the fit: office %s, dining %s), seat load 75%% of weight\n",
+              rows[0].fitFeet ? "on" : "off", rows[1].fitFeet ? "on" : "off");
+  std::printf("%-22s %10s %10s %10s %8s %8s %8s %8s %10s %10s %8s %9s\n", "seat", "area_cm2", "mean_kPa", "peak_kPa", "IT<5cm",
+              "buttock", "thigh", "back", "back_cm2", "back_kPa", "nodes", "ms");
+  for (const Row& r : rows) {
+    const PressureSummary& p = r.d.summary;
+    std::printf("%-22s %10.0f %10.2f %10.1f %8.2f %8.2f %8.2f %8.2f %10.0f %10.2f %8zu %9.1f\n", r.name, p.seatContact_m2 * 1e4,
+                p.seatMean_kPa, p.seatPeak_kPa, p.ischialShare, p.buttocksShare, p.thighsShare, p.backShare, p.backContact_m2 * 1e4,
+                p.backMean_kPa, r.d.nodes, r.ms);
+  }
+  std::printf("%-22s %10s %10s %10s\n", "literature (office)", "630-1100", "4-8", "20-45");
+  std::printf("(BMC Biomed Eng 2018: rear 496-527 + front 342-350 cm2, mean 7.1-8.1 / 3.5-4.9 kPa, peak 36-41 / 6.5-10.7 kPa;\n"
+              " PMC7334977: seat pan 394 +- 99 cm2, backrest 81 +- 45 cm2)\n");
+  EXPECT_GE(foam.seatContact_m2 * 1e4f, 630.0f);
+  EXPECT_LE(foam.seatContact_m2 * 1e4f, 1100.0f);
+  EXPECT_GE(foam.seatMean_kPa, 4.0f);
+  EXPECT_LE(foam.seatMean_kPa, 8.0f);
+  EXPECT_GE(foam.seatPeak_kPa, 20.0f);
+  EXPECT_LE(foam.seatPeak_kPa, 45.0f);
+  EXPECT_LT(wood.seatContact_m2, foam.seatContact_m2);
+  EXPECT_GT(wood.seatPeak_kPa, foam.seatPeak_kPa);
+  EXPECT_GT(wood.ischialShare, foam.ischialShare) << "a hard seat puts more of the load under the tuberosities";
+  // The office chair's cushion is pressed in under the body; the wooden seat does not move.
+  float officeMin = 0, diningMin = 0;
+  for (const auto& u : rows[0].d.nodeDisplacements) officeMin = std::min(officeMin, u.y);
+  for (const auto& u : rows[1].d.nodeDisplacements) diningMin = std::min(diningMin, u.y);
+  EXPECT_LT(officeMin, -0.02f);
+  EXPECT_EQ(diningMin, 0.0f);
+}
+
+TEST(SeatDeformation, BadInputGivesAClearStatus) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const std::vector<int> mats = chairTriangleMaterials(chair, "");
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  Blob blob = ellipsoid({0, 0, 0}, top, {0.13f, 0.09f, 0.11f}, 0.003f, 12, 24);
+  SeatedBody body;
+  body.mesh = &blob.mesh;
+  body.parts = &blob.parts;
+  body.mass_kg = 30;
+  SeatDeformation d;
+  ASSERT_TRUE(deformSeat(scene, mats, body, DeformationOptions{}, &d).ok());
+  auto expectError = [&](const FitScene& sc, const std::vector<int>& m, const SeatedBody& b, const DeformationOptions& o,
+                         StatusCode code, const char* what) {
+    SeatDeformation out;
+    const Status s = deformSeat(sc, m, b, o, &out);
+    EXPECT_EQ(s.code, code) << what << ": " << s.message;
+    EXPECT_FALSE(s.message.empty()) << what;
+    std::printf("%-26s -> %s: %s\n", what, statusCodeName(s.code), s.message.c_str());
+  };
+  const DeformationOptions o;
+  SeatedBody none = body;
+  none.mesh = nullptr;
+  expectError(scene, mats, none, o, StatusCode::InvalidInput, "no body");
+  TriangleMesh empty;
+  none.mesh = &empty;
+  expectError(scene, mats, none, o, StatusCode::InvalidInput, "empty body mesh");
+  SeatedBody massless = body;
+  massless.mass_kg = 0;
+  expectError(scene, mats, massless, o, StatusCode::InvalidInput, "zero mass");
+  massless.mass_kg = std::numeric_limits<float>::quiet_NaN();
+  expectError(scene, mats, massless, o, StatusCode::InvalidInput, "NaN mass");
+  Blob bad = blob;
+  bad.mesh.positions[5].y = std::numeric_limits<float>::quiet_NaN();
+  SeatedBody nan = body;
+  nan.mesh = &bad.mesh;
+  expectError(scene, mats, nan, o, StatusCode::InvalidInput, "NaN body vertex");
+  std::vector<BodyPart> fewParts(3, BodyPart::Buttocks);
+  SeatedBody parts = body;
+  parts.parts = &fewParts;
+  expectError(scene, mats, parts, o, StatusCode::InvalidInput, "part labels mismatch");
+  expectError(FitScene(), {}, body, o, StatusCode::InvalidInput, "empty scene");
+  expectError(scene, std::vector<int>(3, 0), body, o, StatusCode::InvalidInput, "material count mismatch");
+  expectError(scene, std::vector<int>(mats.size(), 99), body, o, StatusCode::InvalidInput, "material index unknown");
+  DeformationOptions unknown;
+  unknown.material = "unobtainium";
+  expectError(scene, mats, body, unknown, StatusCode::InvalidInput, "unknown material name");
+  DeformationOptions badVoxel;
+  badVoxel.voxel_m = std::numeric_limits<float>::quiet_NaN();
+  expectError(scene, mats, body, badVoxel, StatusCode::InvalidInput, "NaN voxel size");
+  DeformationOptions badShare;
+  badShare.seatLoadShare = 1.5f;
+  expectError(scene, mats, body, badShare, StatusCode::InvalidInput, "seat share > 1");
+  Blob high = ellipsoid({0, 0, 0}, top + 0.2f, {0.13f, 0.09f, 0.11f}, 0, 12, 24);
+  SeatedBody floating = body;
+  floating.mesh = &high.mesh;
+  floating.parts = &high.parts;
+  expectError(scene, mats, floating, o, StatusCode::InvalidInput, "body 20 cm above the seat");
+  Blob away = ellipsoid({2.0f, 0, 0}, top, {0.13f, 0.09f, 0.11f}, 0, 12, 24);
+  SeatedBody beside = body;
+  beside.mesh = &away.mesh;
+  beside.parts = &away.parts;
+  expectError(scene, mats, beside, o, StatusCode::InvalidInput, "body beside the chair");
+  // A wooden seat deforms nothing but still gets pressures (from the body's tissue).
+  DeformationOptions wood;
+  wood.material = "wood";
+  SeatDeformation w;
+  ASSERT_TRUE(deformSeat(scene, mats, body, wood, &w).ok());
+  EXPECT_GT(w.summary.seatPeak_kPa, 1.0f);
+  for (const auto& u : w.nodeDisplacements) EXPECT_EQ(glm::length(u), 0.0f);
+}

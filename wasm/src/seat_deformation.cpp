@@ -17,19 +17,23 @@
 // - Fixed nodes: rigid materials; arms, footrests and frames; the underside of each seat-voxel column
 //   (the seat shell or frame a cushion rests on) and the rear of each back column; foam deeper than
 //   options.maxCushionDepth_m below the surface; domain faces cutting through the seat or back.
-// - LoadModel::Contact: the body's skinned mesh, rigid, is moved into the seat by delta_s along -Y and
-//   into the back by delta_b along -Z. Every chair column (seat: over x, z; back: over x, y) has one
-//   contact node, its top (front) voxel, and the body's surface above it (the lowest body point in the
-//   column above the seat's underside; for the back the rearmost body point in front of its rear face).
-//   With the body rigid (tissueStiffness 0) a node under the skin is moved to the skin (prescribed
-//   displacement, no slip), nodes the cushion pulls away from the skin (negative reaction) are released;
-//   the reaction of the prescribed nodes is the contact force. With the default tissue stiffness the
-//   node is joined to the skin by a one-sided spring k_t h^2 instead (the body's soft tissue, a Winkler
-//   layer in series with the seat); rigid voxels under a rigid body have no defined pressure, so they
-//   always use the tissue spring. delta_s is found (secant on sqrt(force), safeguarded by bisection) so
-//   that the seat pan carries seatLoadShare x G; delta_b so the back carries
-//   k_e |cos theta_b| x the seat load (the paper's backrest rule applied to the totals) when the body's
-//   back is within 2 cm of the backrest after the fit, else nothing.
+// - LoadModel::Contact: the body's skinned mesh is its rigid core, moved into the seat by delta_s along
+//   -Y (and pitched by phi about a lateral axis, below) and into the back by delta_b along -Z. Every
+//   chair column (seat: over x, z; back: over x, y) has one contact node, its top (front) voxel, and the
+//   body's surface over it: the lowest body point in the column at most 3 cm inside the chair in the
+//   fitted pose (the back: the rearmost). Default: between the core and the node lies the body's soft
+//   tissue, a one-sided strain-stiffening spring (below), and delta_s, delta_b and phi are unknowns of
+//   the same convex energy as the node displacements, loaded by the target forces: one Newton solve
+//   gives the deformation and the body's equilibrium together. Targets: the seat pan carries
+//   seatLoadShare x G; the back k_e |cos theta_b| x the seat load (the paper's backrest rule applied to
+//   the totals) when the fitted body's back is within 2 cm of the backrest, else nothing; the pitch
+//   moment is zero about the estimated centre of mass of what the seat carries (the seat's centre of
+//   pressure lies under it). options.rigidBody: the brief's literal model instead: the body is rigid,
+//   a node under the skin is moved onto it (prescribed displacement along -Y / -Z, no slip), nodes the
+//   cushion pulls away from the skin (negative reaction) are released, the reaction of the prescribed
+//   nodes is the contact force, and delta is searched (secant on sqrt(force), safeguarded by
+//   bisection) for the target; no pitch. Rigid voxels under a rigid body have no defined pressure, so
+//   they keep the tissue spring in both modes.
 // - LoadModel::Paper: nodes within receptorDistance of the skin (measured from the voxel's face, i.e.
 //   the node centre within receptorDistance + h / 2) are receptors; the seat pan's share G / A_touch each
 //   (A_touch = their number; G the whole body weight, as the paper writes it), along -Y; back receptors
@@ -41,8 +45,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <unordered_map>
@@ -171,21 +173,18 @@ struct Problem {
   SystemState x;
   int iterations = 0;
   bool converged = true;
-  bool debug = false;
 };
 
 Status solveSystem(Problem& p) {
   SolveSettings st;
-  st.maxIterations = p.options.maxIterations;
+  // Newton converges in ~5-15 iterations on the convex energy; 100 bounds a pathological case.
+  st.maxIterations = p.options.solver == DeformationSolver::MidpointDynamic ? p.options.maxIterations
+                                                                            : std::min(p.options.maxIterations, 100);
   st.tolerance = p.options.tolerance;
   const SolveResult r = p.options.solver == DeformationSolver::MidpointDynamic ? solveDynamic(p.sys, st, &p.x)
                                                                               : solveStatic(p.sys, st, &p.x);
   p.iterations += r.iterations;
   if (!r.converged) p.converged = false;
-  if (p.debug)
-    std::fprintf(stderr, "  solve: it %d cg %d conv %d rel %.2e delta %.4f %.4f\n", r.iterations, r.innerIterations,
-                 int(r.converged), r.relativeResidual, p.x.delta.size() > 0 ? p.x.delta[0] : 0.0,
-                 p.x.delta.size() > 1 ? p.x.delta[1] : 0.0);
   for (const auto& v : p.x.u)
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z))
       return Status::error(StatusCode::InvalidInput, "the seat deformation diverged (non-finite displacements)");
@@ -267,8 +266,6 @@ Status searchRigidBody(Problem& p, const double target[2], const double start[2]
   for (int it = 0; it < 40; ++it) {
     Status s = evaluateRigidBody(p, delta, force);
     if (!s.ok()) return s;
-    if (p.debug)
-      std::fprintf(stderr, "delta %.4f %.4f force %.1f %.1f target %.1f %.1f\n", delta[0], delta[1], force[0], force[1], target[0], target[1]);
     bool allDone = true;
     double next[2] = {delta[0], delta[1]};
     for (int k = 0; k < 2; ++k) {
@@ -510,8 +507,6 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
   }
   const VoxelModel& V = problem.vm;
   const size_t n = V.nodeCount();
-  const bool debug = std::getenv("CF_DEFORM_DEBUG") != nullptr;
-  if (debug) std::fprintf(stderr, "voxelise %.1f ms, grid %d x %d x %d, h %.1f mm\n", nowMs() - t0, V.nx, V.ny, V.nz, h * 1000);
   out->voxel_m = h;
   out->nodes = n;
 
@@ -622,7 +617,6 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
   rasteriseBody(bodyMesh, 0, V, &problem.columns, seatColumnOfCell, V.nx, V.nz);
   rasteriseBody(bodyMesh, 1, V, &problem.columns, backColumnOfCell, V.nx, V.ny);
 
-  if (debug) std::fprintf(stderr, "system + columns %.1f ms\n", nowMs() - t0);
   // --- Loads and the steady state.
   problem.rigidBody = options.rigidBody;
   {
@@ -646,7 +640,6 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
   std::vector<int> contactTriangle(n, -1);
   std::vector<double> nodeForce(n, 0.0);
   PressureSummary& sum = out->summary;
-  problem.debug = debug;
   double pitchPivot = 0;
 
   if (options.load == LoadModel::Contact) {
@@ -728,7 +721,6 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
       // Only the neighbourhood of the contact moves; if the contact grows past it, solve again with all.
       const bool loaded[2] = {target[0] > 0, target[1] > 0};
       const std::vector<int> restricted = restrictToContact(problem, delta, loaded, 0.005f, 3);
-      if (debug) std::fprintf(stderr, "guess %.4f %.4f, %zu nodes fixed away from the contact\n", delta[0], delta[1], restricted.size());
       winklerStart(problem, delta);
       Status s = solveSystem(problem);
       if (!s.ok()) return s;
@@ -790,7 +782,6 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
   }
   out->iterations = problem.iterations;
   out->converged = problem.converged;
-  if (debug) std::fprintf(stderr, "solved %.1f ms\n", nowMs() - t0);
 
   // --- Per node results.
   const float area = h * h;
@@ -805,19 +796,6 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
     out->nodePressure_kPa[a] = float(nodeForce[a] / area / 1000.0);
   }
 
-  if (debug) {
-    std::vector<size_t> order(n);
-    for (size_t a = 0; a < n; ++a) order[a] = a;
-    std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return nodeForce[x] > nodeForce[y]; });
-    for (size_t r = 0; r < std::min<size_t>(8, n); ++r) {
-      const size_t a = order[r];
-      const int ci = problem.nodeColumn[a];
-      std::fprintf(stderr, "peak %.1f kPa at (%.3f %.3f %.3f) comp %d fixed %d state %d u %.1f mm gap %.1f mm maxDepth %.1f mm tissue %.0f mm\n",
-                   nodeForce[a] / (h * h) / 1000, sys.rest[a].x, sys.rest[a].y, sys.rest[a].z, int(V.compartment[a]), int(V.fixed[a]),
-                   int(sys.state[a]), glm::length(problem.x.u[a]) * 1000, ci >= 0 ? problem.columns[ci].gap() * 1000 : 0.0,
-                   ci >= 0 ? problem.columns[ci].maxDepth * 1000 : 0.0, sys.contactThickness[a] * 1000);
-    }
-  }
   // --- Summary.
   const float thr = options.contactThreshold_kPa;
   double seatSum = 0, backSum = 0, seatF = 0, backF = 0;
@@ -861,8 +839,9 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
       sum.backShare = float(back / total);
     }
   }
-  // Ischial tuberosities: the lowest buttock point near each of two points 6 cm either side of the
-  // pelvis midline at the hip joints' depth (with joints), or of the buttocks' midline and lowest point.
+  // Ischial tuberosities (estimate): 6 cm either side of the pelvis midline (bi-ischial breadth ~12 cm)
+  // below the hip joints (their mean x and z; without joints the buttocks' centroid x and the z of their
+  // lowest point), on the lowest buttock skin within 2 cm.
   {
     glm::vec2 mid(0), lowest(0);
     float lowY = 1e30f;
@@ -884,18 +863,18 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
         const glm::vec3 l = (*body.joints)[jointIndex(Joint::LHip)], r = (*body.joints)[jointIndex(Joint::RHip)];
         if (finite(l) && finite(r)) centre = {0.5f * (l.x + r.x), 0.5f * (l.z + r.z)};
       }
-      for (int sideIdx = 0; sideIdx < 2; ++sideIdx) {
+      for (int sideIdx = 0; sideIdx < 2; ++sideIdx) {  // 0: the sitter's left (+X)
         const glm::vec2 c(centre.x + (sideIdx == 0 ? kIschialHalfSpacing_m : -kIschialHalfSpacing_m), centre.y);
-        glm::vec3 best(c.x, lowY, c.y);
-        float by = 1e30f;
+        float by = lowY;
+        bool found = false;
         for (size_t v = 0; v < bodyMesh.positions.size(); ++v) {
           if (body.parts && (*body.parts)[v] != BodyPart::Buttocks) continue;
           const glm::vec3& p = bodyMesh.positions[v];
-          if (glm::length(glm::vec2(p.x, p.z) - c) > 0.03f || p.y >= by) continue;
+          if (glm::length(glm::vec2(p.x, p.z) - c) > 0.02f || (found && p.y >= by)) continue;
           by = p.y;
-          best = p;
+          found = true;
         }
-        sum.ischialTuberosities[sideIdx] = best;
+        sum.ischialTuberosities[sideIdx] = glm::vec3(c.x, by, c.y);
       }
       double near = 0, all = 0;
       for (size_t a = 0; a < n; ++a) {

@@ -3,8 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 namespace chairfit::detail {
 
@@ -427,9 +425,6 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
       }
     }
     if (!accepted) break;  // no descent left at rounding level: reported by the residual
-    if (std::getenv("CF_DEFORM_DEBUG"))
-      std::fprintf(stderr, "    newton %d: rel %.2e step %.4f cg %d delta %.4f\n", it, f.residual / std::max(f.scale, 1e-300), step,
-                   res.innerIterations, trial.delta.empty() ? 0.0 : trial.delta[0]);
     std::swap(x, trial);
     engageBodies(ctx, &x);
     evalForces(ctx, x, &f);
@@ -512,8 +507,6 @@ SolveResult solveDynamic(const SpringSystem& s, const SolveSettings& settings, S
     // Critical for wr, and at least what keeps the midpoint method stable for the barely damped high
     // modes at dt * wmax = 0.3 (|1 + z + z^2 / 2| <= 1 needs a decay rate >= ~0.0034 wmax).
     gamma = std::max(2 * wr, 0.02 * wmax);
-    if (std::getenv("CF_DEFORM_DEBUG"))
-      std::fprintf(stderr, "    dynamic: wmax %.3g wr %.3g gamma %.3g dt %.3g rel %.2e\n", wmax, wr, gamma, dt, f.scale > 0 ? f.residual / f.scale : 0);
   };
   auto accel = [&](const SystemState& xs, const std::vector<glm::dvec3>& vv, const std::vector<double>& vvb,
                    std::vector<glm::dvec3>* a, std::vector<double>* ab) {
