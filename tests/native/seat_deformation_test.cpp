@@ -481,6 +481,12 @@ TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
   for (const auto& u : rows[1].d.nodeDisplacements) diningMin = std::min(diningMin, u.y);
   EXPECT_LT(officeMin, -0.02f);
   EXPECT_EQ(diningMin, 0.0f);
+  // ... and so is the office chair's mesh (a vertex by the mean of its triangles, a triangle by the
+  // mean of its voxels: the seat top under the buttocks sinks by more than a centimetre).
+  float meshMin = 0;
+  for (size_t v = 0; v < rows[0].d.deformedChair.vertexCount(); ++v)
+    meshMin = std::min(meshMin, rows[0].d.deformedChair.positions[v].y - office.scene.mesh.positions[v].y);
+  EXPECT_LT(meshMin, -0.01f);
 }
 
 TEST(SeatDeformation, BadInputGivesAClearStatus) {

@@ -501,9 +501,12 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
     vo.clampMaxY = reach.max.y < chairBox.max.y;
     vo.clampMinZ = reach.min.z > chairBox.min.z;
     vo.clampMaxZ = reach.max.z < chairBox.max.z;
-    if (voxelise(scene, triMat, vo, &problem.vm) && problem.vm.nodeCount() > 0) break;
+    if (voxelise(scene, triMat, vo, &problem.vm)) {
+      if (problem.vm.nodeCount() == 0) return Status::error(StatusCode::InvalidInput, "no part of the seat lies under the body");
+      break;
+    }
     if (attempt > 12) return Status::error(StatusCode::TooLarge, "the seat cannot be voxelised within the node limit");
-    h *= 1.25f;
+    h *= 1.25f;  // over the node or cell limit: coarser voxels
   }
   const VoxelModel& V = problem.vm;
   const size_t n = V.nodeCount();
@@ -676,18 +679,44 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
     winklerGuess(problem, target, delta);
     // The pitch: the body may rotate about a lateral axis so that the seat's centre of pressure lies
     // under the centre of mass of what the seat carries (moment balance; the feet take the shanks and
-    // feet when they are on the floor). The centre of mass is estimated as the area-weighted centroid
-    // of those parts' skin. Only when that point lies inside the seat's contact region.
+    // feet when they are on the floor). That centre of mass: each body part's skin centroid weighted by
+    // its segment mass fraction (de Leva 1996, adult male, from memory: head and neck 6.9%, trunk 43.5%,
+    // upper arms 2 x 2.7%, forearms 2 x 1.6%, hands 2 x 0.6%, thighs 2 x 14.2%, shanks 2 x 4.3%, feet
+    // 2 x 1.4%; the trunk's share split over chest, back, waist and buttocks by skin area). Only when
+    // that point lies inside the seat's contact region.
     {
-      double wz = 0, w = 0;
+      std::array<double, kBodyPartCount> area{}, areaZ{};
       for (size_t t = 0; t < bodyMesh.triangleCount(); ++t) {
-        if (body.parts && body.feetOnFloor) {
-          const BodyPart part = (*body.parts)[bodyMesh.indices[3 * t]];
-          if (part == BodyPart::Legs || part == BodyPart::Feet) continue;
-        }
+        const int part = body.parts ? int((*body.parts)[bodyMesh.indices[3 * t]]) : int(BodyPart::Buttocks);
         const double a = bodyMesh.triangleArea(t);
-        wz += a * (bodyMesh.vertex(t, 0).z + bodyMesh.vertex(t, 1).z + bodyMesh.vertex(t, 2).z) / 3.0;
-        w += a;
+        area[part] += a;
+        areaZ[part] += a * (bodyMesh.vertex(t, 0).z + bodyMesh.vertex(t, 1).z + bodyMesh.vertex(t, 2).z) / 3.0;
+      }
+      auto fraction = [&](BodyPart p) {
+        switch (p) {
+          case BodyPart::Head: case BodyPart::Neck: return 0.069;
+          case BodyPart::Chest: case BodyPart::Back: case BodyPart::Waist: case BodyPart::Buttocks: return 0.435;
+          case BodyPart::UpperArms: return 0.054;
+          case BodyPart::Forearms: return 0.032;
+          case BodyPart::Hands: return 0.012;
+          case BodyPart::Thighs: return 0.284;
+          case BodyPart::Legs: return 0.087;
+          case BodyPart::Feet: return 0.027;
+        }
+        return 0.0;
+      };
+      const double trunkArea = area[int(BodyPart::Chest)] + area[int(BodyPart::Back)] + area[int(BodyPart::Waist)] + area[int(BodyPart::Buttocks)];
+      const double headArea = area[int(BodyPart::Head)] + area[int(BodyPart::Neck)];
+      double wz = 0, w = 0;
+      for (int k = 0; k < kBodyPartCount; ++k) {
+        const BodyPart part = BodyPart(k);
+        if (area[k] <= 0) continue;
+        if (body.feetOnFloor && (part == BodyPart::Legs || part == BodyPart::Feet)) continue;
+        const bool trunk = part == BodyPart::Chest || part == BodyPart::Back || part == BodyPart::Waist || part == BodyPart::Buttocks;
+        const bool head = part == BodyPart::Head || part == BodyPart::Neck;
+        const double m = !body.parts ? 1.0 : fraction(part) * (trunk ? area[k] / trunkArea : head ? area[k] / headArea : 1.0);
+        wz += m * areaZ[k] / area[k];
+        w += m;
       }
       float zMin = 1e30f, zMax = -1e30f;
       for (const Column& c : problem.columns)
