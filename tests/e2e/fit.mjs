@@ -133,6 +133,34 @@ export async function fitChecks({ page, check, OUT, timings }) {
   const hasPressure = await page.evaluate(() => !!window.__app.fit.report?.pressure);
   check(hasPressure ? 'the pressure legend is shown' : 'no pressure legend without pressure in the report', (await page.locator('[data-testid="pressure-legend"]').count()) === (hasPressure ? 1 : 0));
   await page.screenshot({ path: join(OUT, 'desktop-fit.png') });
+  if (hasPressure) {
+    // The pressure overlay: the toggle shows the deformed seat and the body in the legend's colours.
+    const rampPixels = () => page.evaluate(() => {
+      const c = document.querySelector('#viewer canvas');
+      const copy = document.createElement('canvas');
+      copy.width = c.width; copy.height = c.height;
+      const ctx = copy.getContext('2d');
+      ctx.drawImage(c, 0, 0);
+      const d = ctx.getImageData(0, 0, c.width, c.height).data;
+      let ramp = 0;
+      for (let i = 0; i < d.length; i += 4) {
+        const r = d[i], g = d[i + 1], b = d[i + 2];
+        // the ramp's navy low end (#00204c..#31446b; the part colours' blue is far brighter) and its
+        // yellow high end (#cbba69..#ffe945)
+        if ((r < 70 && g < 85 && b > 35 && b < 140 && b > r + 20 && b > g + 10) || (r > 180 && g > 160 && b < 120)) ramp++;
+      }
+      return ramp / (c.width * c.height);
+    });
+    const before = await rampPixels();
+    await page.locator('#pressure-toggle').click();
+    await page.waitForTimeout(400);
+    const after = await rampPixels();
+    const shown = await page.evaluate(() => window.__app.fit.pressureShown === true);
+    check('the pressure overlay is drawn on the seat and the body (legend colours appear)', shown && after > before + 0.003,
+      `ramp-coloured pixels ${(before * 100).toFixed(2)}% -> ${(after * 100).toFixed(2)}%`);
+    await page.screenshot({ path: join(OUT, 'desktop-pressure.png') });
+    await page.locator('#pressure-toggle').click();
+  }
 
   // --- the body changes: the result is stale; back to the same numbers: shown again from memory ---------
   const shownBefore = first.results;
@@ -185,8 +213,12 @@ export async function fitChecks({ page, check, OUT, timings }) {
     `${frames.frames} frames over ${Math.round(phase)} ms of fitting, longest gap ${Math.round(frames.maxGap)} ms`);
   const rows = await page.locator('.compare-row').allInnerTexts();
   const hasRowScores = await page.locator('.compare-score').count();
-  check('the chairs tried are compared (newest first without scores, no score made up)', rows.length === 2 && rows[0].includes(stool) && rows[1].includes(dining) &&
-    (hasScores || hasRowScores === 0) && rows.every((r) => /knees \d+°/.test(r)), rows.map(clean).join(' | '));
+  // With the core's scores the comparison ranks by E (best first); without, newest first and no score shown.
+  const order = hasScores ? rows.length === 2 && rows.some((r) => r.includes(stool)) && rows.some((r) => r.includes(dining)) &&
+    hasRowScores === 2 && Number((rows[0].match(/(\d+) ·/) ?? [])[1]) >= Number((rows[1].match(/(\d+) ·/) ?? [])[1])
+    : rows.length === 2 && rows[0].includes(stool) && rows[1].includes(dining) && hasRowScores === 0;
+  check(hasScores ? 'the chairs tried are compared, ranked by their score E' : 'the chairs tried are compared (newest first without scores, no score made up)',
+    order && rows.every((r) => /knees \d+°/.test(r)), rows.map(clean).join(' | '));
   await page.locator(`.compare-row:has-text("${dining}")`).click();
   await page.waitForFunction((n) => window.__app.chair === n && !window.__app.busy && window.__app.fit.shown?.chair === n && !window.__app.fit.stale, dining, { timeout: 30_000 }).catch(() => {});
   const again = await fitState(page);

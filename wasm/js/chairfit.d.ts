@@ -112,13 +112,25 @@ export interface FitReport {
   chair: ChairReport;
   avatar: AvatarReport;
   pose: PoseReport;
+  /** the seat's deformation (issue #5): peaks and means in kPa, contact areas in m2, load shares */
+  pressure?: unknown;
+  /** the ergonomic rating (issue #5): position, pressure, support, total 0-100, verdict, paper, checklist */
+  scores?: unknown;
   timings_ms: Record<string, number>;
 }
 
 export type FitBody = { params: BodyParams } | { bytes: Uint8Array | ArrayBuffer; fileName: string; externals?: Record<string, Uint8Array>; stature_m?: number };
 
 export interface Chairfit {
-  fitChair(chairBytes: Uint8Array | ArrayBuffer, chairFile: string, chairExternals: Record<string, Uint8Array>, body: FitBody, options?: { seat?: number }): { report: FitReport; glb: Uint8Array; chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array } };
+  fitChair(chairBytes: Uint8Array | ArrayBuffer, chairFile: string, chairExternals: Record<string, Uint8Array>, body: FitBody,
+    options?: { seat?: number; material?: string; deform?: boolean; solver?: 'static' | 'midpoint'; load?: 'contact' | 'paper'; pressureMap?: boolean }): {
+    report: FitReport; glb: Uint8Array;
+    /** the chair as the body leaves it (deformed), with kPa per vertex when the seat was deformed */
+    chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array; pressure_kPa: Float32Array | null };
+    /** kPa per body vertex (the GLB's order), null without a deformation */
+    bodyPressure_kPa: Float32Array | null;
+    pressureMap: unknown | null;
+  };
   mpjpe(jointsA: Record<string, [number, number, number]>, jointsB: Record<string, [number, number, number]>): number;
   loadBodyData(packBytes: Uint8Array | ArrayBuffer, calibrationJson: string | object): void;
   buildBody(params: BodyParams): { report: AvatarReport; glb: Uint8Array };

@@ -2,6 +2,7 @@
 // and a colour legend; after a fit, the seated body on it (the posed, skinned GLB from the core, in the
 // chair's coordinates). Renders on demand (after a change, a resize or a camera move), not every frame.
 import * as THREE from 'three';
+import { pressureColourAttribute } from './pressureColours';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import type { ChairReport } from '../../wasm/js/chairfit.js';
@@ -140,6 +141,12 @@ export class ChairViewer {
   private readonly loader = new GLTFLoader();
   private readonly bodyMaterial = new THREE.MeshStandardMaterial({ color: BODY_COLOUR, roughness: 0.72, metalness: 0, transparent: false });
   private body: THREE.Object3D | null = null;
+  private pressureChair: THREE.Mesh | null = null;
+  private bodyPressure: { values: Float32Array; top: number } | null = null;
+  private pressureShown = false;
+  private readonly pressureMaterial = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.85, metalness: 0 });
+  // See-through, so the seat's map shows under the body; the body's own loaded skin is coloured too.
+  private readonly bodyPressureMaterial = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.72, metalness: 0, transparent: true, opacity: 0.45, depthWrite: false });
   /** positions of the chair and a sample of the seated body's skinned vertices, for framing */
   private framePositions: Float32Array | null = null;
   /** increases with every body shown or cleared: a slow parse of an older GLB must not come back */
@@ -293,6 +300,60 @@ export class ChairViewer {
     this.resetView();
   }
 
+  /**
+   * The pressure overlay (a fit's seat deformation): the deformed chair coloured by its pressure per vertex
+   * in place of the part colours, and the seated body coloured by its own. `null` removes it. `top` is the
+   * colour map's highest value (kPa). Shown only while `visible`.
+   */
+  setPressureOverlay(overlay: { positions: Float32Array; indices: Uint32Array; chairKpa: Float32Array; bodyKpa: Float32Array; top: number } | null,
+    visible: boolean): void {
+    if (this.pressureChair) {
+      this.scene.remove(this.pressureChair);
+      this.pressureChair.geometry.dispose();
+      this.pressureChair = null;
+    }
+    this.bodyPressure = null;
+    if (overlay && overlay.chairKpa.length * 3 === overlay.positions.length) {
+      const g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(overlay.positions, 3));
+      g.setIndex(new THREE.BufferAttribute(overlay.indices, 1));
+      g.setAttribute('color', pressureColourAttribute(overlay.chairKpa, overlay.top));
+      g.computeVertexNormals();
+      this.pressureChair = new THREE.Mesh(g, this.pressureMaterial);
+      this.pressureChair.receiveShadow = true;
+      this.scene.add(this.pressureChair);
+      this.bodyPressure = { values: overlay.bodyKpa, top: overlay.top };
+    }
+    this.showPressure(visible);
+  }
+
+  /** Shows or hides the pressure overlay set by setPressureOverlay (no-op without one). */
+  showPressure(visible: boolean): void {
+    const on = visible && this.pressureChair !== null;
+    this.pressureShown = on;
+    if (this.pressureChair) this.pressureChair.visible = on;
+    if (this.chair) this.chair.visible = !on;
+    if (this.body) {
+      this.body.traverse((o) => {
+        const mesh = o as THREE.Mesh;
+        if (!mesh.isMesh) return;
+        const count = mesh.geometry.attributes.position?.count ?? 0;
+        if (on && this.bodyPressure && this.bodyPressure.values.length === count) {
+          mesh.geometry.setAttribute('color', pressureColourAttribute(this.bodyPressure.values, this.bodyPressure.top));
+          mesh.material = this.bodyPressureMaterial;
+        } else {
+          mesh.material = this.bodyMaterial;
+        }
+      });
+    }
+    this.requestRender();
+  }
+
+  /** True while the pressure overlay is drawn. */
+  get pressureVisible(): boolean {
+    return this.pressureShown;
+  }
+
   /** True when a seated body is shown. */
   get hasBody(): boolean {
     return this.body !== null;
@@ -395,6 +456,7 @@ export class ChairViewer {
   }
 
   private clearChair(): void {
+    this.setPressureOverlay(null, false);
     if (!this.chair) return;
     this.scene.remove(this.chair);
     this.chair.traverse((o) => {

@@ -49,6 +49,8 @@ export interface FitResult {
   glb: Uint8Array;
   /** the chair as the fit saw it, in the same coordinates */
   chairMesh: ChairMeshData;
+  /** kPa per chair vertex and per body vertex, when the seat was deformed */
+  pressure: { chair: Float32Array; body: Float32Array } | null;
   elapsed_ms: number;
 }
 
@@ -174,7 +176,7 @@ export class CoreClient {
       ...(seat !== undefined ? { seat } : {}) }), transfer, options)
       .then((r) => {
         if (r.request !== 'fitChair') throw mismatch(r);
-        return { report: r.report, glb: r.glb, chairMesh: r.chairMesh, elapsed_ms: r.elapsed_ms };
+        return { report: r.report, glb: r.glb, chairMesh: r.chairMesh, pressure: r.pressure ?? null, elapsed_ms: r.elapsed_ms };
       });
   }
 

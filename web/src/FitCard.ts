@@ -3,6 +3,7 @@
 // them, the score card (E, its three terms, the verdict, the checklist with each item's sentence) and the
 // pressure legend. Without them nothing stands in their place. Also the fit's error box (the result shown
 // before stays below it) and the note that the result is for another body or chair than those chosen now.
+import { PRESSURE_RAMP, pressureScaleTop } from './pressureColours';
 import {
   checklistGrade,
   describeFit,
@@ -37,7 +38,7 @@ export interface FitAction {
 }
 
 /** The pressure legend's colours, low to high (a perceptually even blue-to-yellow ramp, cividis-like). */
-export const PRESSURE_COLOURS = ['#00204c', '#31446b', '#666970', '#958f78', '#cbba69', '#ffe945'];
+export const PRESSURE_COLOURS = PRESSURE_RAMP;
 
 export class FitCard {
   private readonly root: HTMLElement;
@@ -260,7 +261,8 @@ export class FitCard {
     ramp.setAttribute('aria-label', `Colour scale from 0 kPa (dark blue) to ${p.seatPeak_kPa.toFixed(1)} kPa (yellow)`);
     const ticks = el('div', 'pressure-ticks');
     ticks.setAttribute('aria-hidden', 'true');
-    for (const f of [0, 0.5, 1]) ticks.appendChild(el('span', undefined, `${(p.seatPeak_kPa * f).toFixed(1)} kPa`));
+    const top = pressureScaleTop(p);
+    for (const f of [0, 0.5, 1]) ticks.appendChild(el('span', undefined, `${(top * f).toFixed(1)} kPa`));
     const facts: string[] = [`peak ${p.seatPeak_kPa.toFixed(1)} kPa`];
     if (typeof p.seatMean_kPa === 'number' && Number.isFinite(p.seatMean_kPa)) facts.push(`mean ${p.seatMean_kPa.toFixed(1)} kPa`);
     if (typeof p.seatContact_m2 === 'number' && Number.isFinite(p.seatContact_m2)) facts.push(`over ${Math.round(p.seatContact_m2 * 1e4)} cm²`);

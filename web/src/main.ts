@@ -21,7 +21,8 @@ import { Debounce } from './Debounce';
 import { FitBar } from './FitBar';
 import { FitCard } from './FitCard';
 import { FitComparison, type ComparisonEntry } from './FitComparison';
-import type { FitResultReport } from './fitReport';
+import { pressureOf, type FitResultReport } from './fitReport';
+import { pressureScaleTop } from './pressureColours';
 import { LatestOnly } from './LatestOnly';
 import { MEASUREMENTS, bodyParamsOf, sameBody, type BodyProfile, type BodyValues } from './bodyProfile';
 import { avatarProblem, fitProblem, readableMessage, sentence } from './messages';
@@ -88,6 +89,8 @@ export interface FitState {
   roundTrip_ms: number | null;
   /** chairs in the comparison list */
   compared: number;
+  /** true while the pressure overlay is drawn */
+  pressureShown?: boolean;
 }
 
 declare global {
@@ -444,6 +447,8 @@ interface TriedFit extends ComparisonEntry {
   bodyKey: string;
   bodyName: string;
   glb: Uint8Array;
+  /** the deformed chair and the pressure on it and on the body, when the fit deformed the seat */
+  overlay: { positions: Float32Array; indices: Uint32Array; chairKpa: Float32Array; bodyKpa: Float32Array; top: number } | null;
 }
 /** body key -> the fits for that body, by "<chair key>#<seat>" */
 const tried = new Map<string, Map<string, TriedFit>>();
@@ -502,6 +507,7 @@ async function runFit(seat: number): Promise<void> {
     const entry: TriedFit = {
       chairKey: `${chair.key}#${result.report.pose.seat ?? seat}`, chairTitle: seatTitle(chair.title, result.report.pose.seat ?? seat, chair.report.seats.length),
       report: result.report, order: ++triedCounter, chair, seat: result.report.pose.seat ?? seat, bodyKey: body.key, bodyName: body.name, glb: result.glb,
+      overlay: overlayOf(result),
     };
     remember(entry);
     await showFit(entry, t0);
@@ -533,6 +539,31 @@ async function runFit(seat: number): Promise<void> {
   }
 }
 
+// ---- Pressure overlay: the deformed seat and the body coloured by pressure (legend on the fit card) ----
+const pressureToggle = byId('pressure-toggle') as HTMLButtonElement;
+let pressureWanted = false;
+
+function overlayOf(result: { report: FitResultReport; chairMesh: { positions: Float32Array; indices: Uint32Array }; pressure?: { chair: Float32Array; body: Float32Array } | null }): TriedFit['overlay'] {
+  const p = pressureOf(result.report);
+  if (!result.pressure || !p) return null;
+  // The colour map's top: the highest peak, rounded up to 5 kPa (the legend shows the same scale).
+  const top = pressureScaleTop(p);
+  return { positions: result.chairMesh.positions, indices: result.chairMesh.indices, chairKpa: result.pressure.chair, bodyKpa: result.pressure.body, top };
+}
+
+function updatePressureToggle(available: boolean): void {
+  pressureToggle.hidden = !available;
+  pressureToggle.setAttribute('aria-pressed', String(available && pressureWanted));
+  pressureToggle.textContent = available && pressureWanted ? 'Hide pressure' : 'Show pressure';
+  app.fit.pressureShown = Boolean(viewer?.pressureVisible);
+}
+
+pressureToggle.addEventListener('click', () => {
+  pressureWanted = !pressureWanted;
+  viewer?.showPressure(pressureWanted);
+  updatePressureToggle(true);
+});
+
 function cancelFit(): void {
   if (!fitting) return;
   client.cancel();  // the worker is restarted; the chair, avatar or body it was also working on are sent again
@@ -558,7 +589,9 @@ async function showFit(entry: TriedFit, t0: number | null): Promise<void> {
   let drawError: unknown = null;
   if (viewer && currentChair?.key === entry.chair.key) {
     await viewer.showSeatedBody(entry.glb, entry.bodyName).catch((err: unknown) => { drawError = err; });
+    viewer.setPressureOverlay(entry.overlay, pressureWanted && entry.overlay !== null);
   }
+  updatePressureToggle(entry.overlay !== null);
   const roundTrip_ms = t0 !== null ? performance.now() - t0 : null;
   if (roundTrip_ms !== null) app.fit.roundTrip_ms = roundTrip_ms;
   fitCard.show({ report: entry.report, bodyName: entry.bodyName, chairTitle: entry.chairTitle, roundTrip_ms });

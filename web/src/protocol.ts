@@ -114,7 +114,10 @@ export interface FitResultResponse extends ResultBase {
   request: 'fitChair';
   report: FitResultReport;
   glb: Uint8Array;
+  /** the chair as the body leaves it: deformed by the seat's give when the fit deformed it */
   chairMesh: ChairMeshData;
+  /** kPa per chair vertex (chairMesh order) and per body vertex (the GLB's order); null without a deformation */
+  pressure?: { chair: Float32Array; body: Float32Array } | null;
 }
 
 export type ResultResponse = ChairResultResponse | BodyDataResultResponse | AvatarResultResponse | FitResultResponse;

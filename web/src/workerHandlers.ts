@@ -109,17 +109,19 @@ export function handleFitChair(core: Chairfit, request: FitChairRequest, started
     const b = request.body;
     const body = 'params' in b ? { params: b.params } : { bytes: b.bytes, fileName: b.fileName, externals: b.externals, stature_m: b.stature_m };
     const options = request.seat !== undefined ? { seat: request.seat } : {};
-    const { report, glb, chairMesh } = core.fitChair(request.bytes, request.fileName, request.externals, body, options);
+    const { report, glb, chairMesh, bodyPressure_kPa } = core.fitChair(request.bytes, request.fileName, request.externals, body, options);
     const own = ownBuffer(glb);
     const positions = ownBuffer(chairMesh.positions);
     const indices = ownBuffer(chairMesh.indices);
     const parts = ownBuffer(chairMesh.parts);
+    const pressure = chairMesh.pressure_kPa && bodyPressure_kPa
+      ? { chair: ownBuffer(chairMesh.pressure_kPa), body: ownBuffer(bodyPressure_kPa) } : null;
     return {
       message: {
         type: 'result', request: 'fitChair', id: request.id, report, glb: own,
-        chairMesh: { positions, indices, parts }, elapsed_ms: now() - startedAt,
+        chairMesh: { positions, indices, parts }, pressure, elapsed_ms: now() - startedAt,
       },
-      transfer: [own.buffer, positions.buffer, indices.buffer, parts.buffer],
+      transfer: [own.buffer, positions.buffer, indices.buffer, parts.buffer, ...(pressure ? [pressure.chair.buffer, pressure.body.buffer] : [])],
     };
   } catch (err) {
     return { message: errorResponse(request.id, err), transfer: [] };

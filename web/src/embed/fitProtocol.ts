@@ -13,7 +13,7 @@ import {
 } from '../protocol';
 
 /** The fit report; `scores` is there once the core rates the fit (Sec 5.4), and absent before. */
-export type FitResultReport = FitReport & { scores?: Record<string, unknown> };
+export type FitResultReport = FitReport;
 
 /** Seat a body made from numbers (the worker must have the body data) on seat `seat` (default 0) of a chair. */
 export interface FitChairRequest {

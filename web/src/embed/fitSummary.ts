@@ -84,7 +84,7 @@ export function scoreDetail(report: FitResultReport, url: string, params: BodyPa
   const seat = report.chair.seats[pose.seat] ?? null;
   const a = report.avatar.anthropometry;
   const measured = (k: string, given: number): number => num(a[k]) ?? given;
-  const scores = typeof report.scores === 'object' && report.scores !== null ? report.scores : null;
+  const scores = typeof report.scores === 'object' && report.scores !== null ? (report.scores as Record<string, unknown>) : null;
   return {
     chair: { url, file: report.chair.file, seat: pose.seat, seatCount: report.chair.seatCount, designParameters: seat?.designParameters ?? null },
     body: { sex: params.sex, stature_m: measured('stature_m', params.stature_m), mass_kg: measured('mass_kg', params.mass_kg) },
