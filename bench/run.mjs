@@ -82,6 +82,21 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
 }
 
+// Seat deformation (paper Sec 5.3): deformSeat alone (chair, body, fit and scene made once) for the mean
+// man on the generator's office chair (12 mm voxels, feet on the floor), native only (no wasm binding
+// yet); goal under 300 ms.
+{
+  const native = ensureNative();
+  if (native) {
+    const r = spawnSync(native, ['deform', 'gen:office', join(ROOT, 'public/data/body-pack.bin'), join(ROOT, 'data/body-calibration.json'),
+      'male', '1.756', '85.5', String(Math.min(RUNS, 7)), '--feet-on-floor'], { encoding: 'utf8' });
+    if (r.status === 0) {
+      const { summary, ...line } = JSON.parse(r.stdout.trim());
+      emit({ ...line, seatContact_cm2: +summary.seatContact_cm2.toFixed(0), seatPeak_kPa: +summary.seatPeak_kPa.toFixed(1) });
+    }
+  }
+}
+
 // A body from four numbers (issue #3): the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).
 {

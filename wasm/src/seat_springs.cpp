@@ -285,20 +285,25 @@ void buildTangent(const Context& ctx, const SystemState& x, Tangent* t) {
 }
 
 // y = K p over free nodes and free bodies (p is zero elsewhere).
-void multiply(const Context& ctx, const Tangent& t, const std::vector<glm::dvec3>& p, const std::vector<double>& pb,
-              std::vector<glm::dvec3>* y, std::vector<double>* yb) {
+// (float vectors for the conjugate gradients: half the memory traffic; double for the dynamic solver's
+// Rayleigh quotients.)
+template <typename Vec, typename Real>
+void multiply(const Context& ctx, const Tangent& t, const std::vector<Vec>& p, const std::vector<double>& pb, std::vector<Vec>* y,
+              std::vector<double>* yb) {
   const SpringSystem& s = ctx.s;
-  std::fill(y->begin(), y->end(), glm::dvec3(0));
+  std::fill(y->begin(), y->end(), Vec(0));
   std::fill(yb->begin(), yb->end(), 0.0);
-  for (int32_t i : ctx.freeNodes) (*y)[i] = s.anchor * p[i];
+  for (int32_t i : ctx.freeNodes) (*y)[i] = Real(s.anchor) * p[i];
+  Vec* out = y->data();
+  const Vec* in = p.data();
   const size_t na = t.mv.size();
   for (size_t k = 0; k < na; ++k) {
     const Tangent::Mv& m = t.mv[k];
-    const glm::dvec3 d = p[m.j] - p[m.i];
-    const double v = double(m.a) * (m.nx * d.x + m.ny * d.y + m.nz * d.z);
-    const glm::dvec3 f(v * m.nx, v * m.ny, v * m.nz);
-    (*y)[m.i] -= f;
-    (*y)[m.j] += f;
+    const Vec d = in[m.j] - in[m.i];
+    const Real v = Real(m.a) * (Real(m.nx) * d.x + Real(m.ny) * d.y + Real(m.nz) * d.z);
+    const Vec f(v * Real(m.nx), v * Real(m.ny), v * Real(m.nz));
+    out[m.i] -= f;
+    out[m.j] += f;
   }
   for (size_t e = 0; e < t.engaged.size(); ++e) {
     const int32_t i = t.engaged[e];
@@ -306,9 +311,9 @@ void multiply(const Context& ctx, const Tangent& t, const std::vector<glm::dvec3
     const int b = s.contactBody[i], b2 = s.contactBody2[i];
     const bool nodeFree = s.state[i] == kFree, bodyFree = ctx.bodyFree(b), body2Free = ctx.bodyFree(b2);
     const double lever = s.contactLever[i];
-    const double v = t.engagedK[e] * ((nodeFree ? glm::dot(n, p[i]) : 0.0) + (bodyFree ? pb[b] : 0.0) +
+    const double v = t.engagedK[e] * ((nodeFree ? glm::dot(n, glm::dvec3(p[i])) : 0.0) + (bodyFree ? pb[b] : 0.0) +
                                       (body2Free ? lever * pb[b2] : 0.0));
-    if (nodeFree) (*y)[i] += v * n;
+    if (nodeFree) (*y)[i] += Vec(v * n);
     if (bodyFree) (*yb)[b] += v;
     if (body2Free) (*yb)[b2] += v * lever;
   }
@@ -344,11 +349,13 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
   Forces f;
   evalForces(ctx, x, &f);
   Tangent t;
-  std::vector<glm::dvec3> dx, r, z, p, ap;
-  for (auto* v : {&dx, &r, &z, &p, &ap}) v->assign(n, glm::dvec3(0));
+  std::vector<glm::dvec3> dx, r, z;
+  for (auto* v : {&dx, &r, &z}) v->assign(n, glm::dvec3(0));
+  std::vector<glm::vec3> p(n, glm::vec3(0)), ap(n, glm::vec3(0));
   std::vector<double> dxb, rb, zb, pb, apb;
   for (auto* v : {&dxb, &rb, &zb, &pb, &apb}) v->assign(nb, 0.0);
   SystemState trial;
+  Forces ft;
   for (int it = 0; it < settings.maxIterations; ++it) {
     res.relativeResidual = f.scale > 0 ? f.residual / f.scale : 0;
     if ((ctx.freeNodes.empty() && ctx.freeBodies.empty()) || f.residual <= settings.tolerance * f.scale || f.residual == 0) {
@@ -364,7 +371,7 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
       dx[i] = glm::dvec3(0);
       r[i] = f.total[i];
       z[i] = t.diagInv[i] * r[i];
-      p[i] = z[i];
+      p[i] = glm::vec3(z[i]);
       rz += glm::dot(r[i], z[i]);
       b2 += glm::dot(r[i], r[i]);
     }
@@ -379,16 +386,16 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
     const double stop2 = eta * eta * b2;
     const int maxCg = 4 * int(std::sqrt(double(ctx.freeNodes.size()))) + 200;
     for (int k = 0; k < maxCg && rz > 0; ++k) {
-      multiply(ctx, t, p, pb, &ap, &apb);
+      multiply<glm::vec3, float>(ctx, t, p, pb, &ap, &apb);
       double pap = 0;
-      for (int32_t i : ctx.freeNodes) pap += glm::dot(p[i], ap[i]);
+      for (int32_t i : ctx.freeNodes) pap += glm::dot(glm::dvec3(p[i]), glm::dvec3(ap[i]));
       for (int b : ctx.freeBodies) pap += pb[b] * apb[b];
       if (!(pap > 0)) break;
       const double alpha = rz / pap;
       double r2 = 0, rzNew = 0;
       for (int32_t i : ctx.freeNodes) {
-        dx[i] += alpha * p[i];
-        r[i] -= alpha * ap[i];
+        dx[i] += alpha * glm::dvec3(p[i]);
+        r[i] -= alpha * glm::dvec3(ap[i]);
         r2 += glm::dot(r[i], r[i]);
         z[i] = t.diagInv[i] * r[i];
         rzNew += glm::dot(r[i], z[i]);
@@ -404,30 +411,45 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
       if (r2 <= stop2) break;
       const double beta = rzNew / rz;
       rz = rzNew;
-      for (int32_t i : ctx.freeNodes) p[i] = z[i] + beta * p[i];
+      for (int32_t i : ctx.freeNodes) p[i] = glm::vec3(z[i] + beta * glm::dvec3(p[i]));
       for (int b : ctx.freeBodies) pb[b] = zb[b] + beta * pb[b];
     }
-    // Backtracking (Armijo) line search on the potential energy along the Newton direction.
+    // Line search on the energy's slope along dx: phi(a) = E(x + a dx) is convex, so its derivative
+    // phi'(a) = -f(x + a dx) . dx increases with a. Take a = 1 (Newton's step) when phi'(1) <= slope / 4
+    // (past the minimum by little or not at all: the energy fell), else regula falsi on phi' between the
+    // last a with phi' < 0 and the first with phi' > 0. Each trial's forces are the next iteration's.
     double slope = 0;
     for (int32_t i : ctx.freeNodes) slope += glm::dot(f.total[i], dx[i]);
     for (int b : ctx.freeBodies) slope += f.body[b] * dxb[b];
     if (!(slope > 0)) break;
-    const double e0 = energyOf(ctx, x);
-    double step = 1.0;
-    bool accepted = false;
-    for (int ls = 0; ls < 30; ++ls, step *= 0.5) {
+    auto derivativeAt = [&](double a, Forces* ft) {
       trial = x;
-      for (int32_t i : ctx.freeNodes) trial.u[i] += step * dx[i];
-      for (int b : ctx.freeBodies) trial.delta[b] += step * dxb[b];
-      if (energyOf(ctx, trial) <= e0 - 1e-4 * step * slope) {
-        accepted = true;
-        break;
-      }
+      for (int32_t i : ctx.freeNodes) trial.u[i] += a * dx[i];
+      for (int b : ctx.freeBodies) trial.delta[b] += a * dxb[b];
+      evalForces(ctx, trial, ft);
+      double d = 0;
+      for (int32_t i : ctx.freeNodes) d -= glm::dot(ft->total[i], dx[i]);
+      for (int b : ctx.freeBodies) d -= ft->body[b] * dxb[b];
+      return d;
+    };
+    double aLo = 0, dLo = -slope, aHi = 1;
+    double dHi = derivativeAt(1.0, &ft);
+    bool accepted = dHi <= 0.25 * slope;
+    for (int ls = 0; ls < 12 && !accepted; ++ls) {
+      const double a = aLo - dLo * (aHi - aLo) / (dHi - dLo);
+      const double d = derivativeAt(a, &ft);
+      if (d <= 0.25 * slope && d >= -0.25 * slope) accepted = true;
+      else if (d < 0) aLo = a, dLo = d;
+      else aHi = a, dHi = d;
     }
-    if (!accepted) break;  // no descent left at rounding level: reported by the residual
+    if (!accepted && !(ft.residual < f.residual)) break;  // no progress at rounding level: see the residual
     std::swap(x, trial);
-    engageBodies(ctx, &x);
-    evalForces(ctx, x, &f);
+    std::swap(f, ft);
+    if (!ctx.freeBodies.empty()) {
+      const std::vector<double> before = x.delta;
+      engageBodies(ctx, &x);
+      if (x.delta != before) evalForces(ctx, x, &f);
+    }
   }
   res.relativeResidual = f.scale > 0 ? f.residual / f.scale : 0;
   if (f.residual <= settings.tolerance * f.scale) res.converged = true;
@@ -486,7 +508,7 @@ SolveResult solveDynamic(const SpringSystem& s, const SolveSettings& settings, S
     }
     double wr = wmax / 30;
     if (m2 > 0) {
-      multiply(ctx, t, d, db, &kd, &kdb);
+      multiply<glm::dvec3, double>(ctx, t, d, db, &kd, &kdb);
       double k2 = 0;
       for (int32_t i : ctx.freeNodes) k2 += glm::dot(d[i], kd[i]);
       for (int b : ctx.freeBodies) k2 += db[b] * kdb[b];
@@ -498,7 +520,7 @@ SolveResult solveDynamic(const SpringSystem& s, const SolveSettings& settings, S
     for (int32_t i : ctx.freeNodes) mv += s.mass[i] * glm::dot(v[i], v[i]);
     for (int b : ctx.freeBodies) mv += s.bodies[b].mass * vb[b] * vb[b];
     if (mv > 0) {
-      multiply(ctx, t, v, vb, &kd, &kdb);
+      multiply<glm::dvec3, double>(ctx, t, v, vb, &kd, &kdb);
       double kv = 0;
       for (int32_t i : ctx.freeNodes) kv += glm::dot(v[i], kd[i]);
       for (int b : ctx.freeBodies) kv += vb[b] * kdb[b];

@@ -60,7 +60,6 @@ bool voxelise(const FitScene& scene, const std::vector<int>& triangleMaterial, c
   constexpr uint8_t kNone = 255;
   std::vector<int16_t> cellMat(cells, -1);
   std::vector<uint8_t> cellRigid(cells, 0), cellComp(cells, kNone);
-  std::vector<uint8_t> cellFill(cells, 0);  // 1: solid from the slab fill
 
   // 1 Surface voxels: every cell a triangle touches.
   const TriangleMesh& mesh = scene.mesh;
@@ -116,7 +115,6 @@ bool voxelise(const FitScene& scene, const std::vector<int>& triangleMaterial, c
             cellComp[c] = uint8_t(comp);
             cellMat[c] = mat;
             cellRigid[c] = rigid;
-            cellFill[c] = 1;
           }
         }
       }
