@@ -219,6 +219,11 @@ static int deformCommand(int argc, char** argv) {
     ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     if (!s.ok()) { std::fprintf(stderr, "deform: %s\n", s.message.c_str()); return 2; }
   }
+  if (std::getenv("CF_PEAKS"))
+    for (size_t a = 0; a < d.nodes; ++a)
+      if (d.nodePressure_kPa[a] > float(std::atof(std::getenv("CF_PEAKS"))))
+        std::fprintf(stderr, "peak %.1f kPa at (%.3f %.3f %.3f) comp %d u %.1f mm\n", d.nodePressure_kPa[a], d.nodePositions[a].x,
+                     d.nodePositions[a].y, d.nodePositions[a].z, int(d.nodeCompartment[a]), glm::length(d.nodeDisplacements[a]) * 1000);
   std::sort(ms.begin(), ms.end());
   std::sort(cpu.begin(), cpu.end());
   const PressureSummary& p = d.summary;

@@ -124,14 +124,23 @@ struct Column {
   glm::vec3 skinPoint() const { return side == 0 ? glm::vec3(uv.x, skin, uv.y) : glm::vec3(uv.x, uv.y, skin); }
 };
 
+// Body parts that do not rest on the seat pan (the shanks and feet hang in front of it or stand on the
+// floor; where the fitted pose has the calf against the seat's front face it would move with the knee,
+// not sink with the body) or press the backrest (the arms beside a wrap-around back).
+bool restsOn(BodyPart part, int side) {
+  if (side == 0) return part != BodyPart::Legs && part != BodyPart::Feet;
+  return part != BodyPart::UpperArms && part != BodyPart::Forearms && part != BodyPart::Hands;
+}
+
 // The body's surface over each column: the lowest body point above `low` along the column's axis.
-void rasteriseBody(const TriangleMesh& body, int side, const VoxelModel& vm, std::vector<Column>* columns,
-                   const std::vector<int>& columnOfCell, int nu, int nv) {
+void rasteriseBody(const TriangleMesh& body, const std::vector<BodyPart>* parts, int side, const VoxelModel& vm,
+                   std::vector<Column>* columns, const std::vector<int>& columnOfCell, int nu, int nv) {
   const float h = vm.h;
   const float u0 = vm.origin.x, v0 = side == 0 ? vm.origin.z : vm.origin.y;
   auto uvOf = [&](const glm::vec3& p) { return side == 0 ? glm::vec2(p.x, p.z) : glm::vec2(p.x, p.y); };
   auto hOf = [&](const glm::vec3& p) { return side == 0 ? p.y : p.z; };
   for (size_t t = 0; t < body.triangleCount(); ++t) {
+    if (parts && !restsOn((*parts)[body.indices[3 * t]], side)) continue;
     const glm::vec3 A = body.vertex(t, 0), B = body.vertex(t, 1), C = body.vertex(t, 2);
     const glm::vec2 a = uvOf(A), b = uvOf(B), c = uvOf(C);
     const float area = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
@@ -617,8 +626,8 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
         problem.columns.push_back(c);
         break;
       }
-  rasteriseBody(bodyMesh, 0, V, &problem.columns, seatColumnOfCell, V.nx, V.nz);
-  rasteriseBody(bodyMesh, 1, V, &problem.columns, backColumnOfCell, V.nx, V.ny);
+  rasteriseBody(bodyMesh, body.parts, 0, V, &problem.columns, seatColumnOfCell, V.nx, V.nz);
+  rasteriseBody(bodyMesh, body.parts, 1, V, &problem.columns, backColumnOfCell, V.nx, V.ny);
 
   // --- Loads and the steady state.
   problem.rigidBody = options.rigidBody;
