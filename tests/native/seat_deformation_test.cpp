@@ -157,7 +157,9 @@ std::unique_ptr<Seated> seatMeanMan(const ChairAnalysis& chair) {
   EXPECT_TRUE(fitSittingPose(chair, s->avatar, &skinner, FitOptions{}, &s->fit).ok());
   s->scene = sceneOf(chair);
   s->posed = s->fit.posedMesh;
-  for (auto& p : s->posed.positions) p = s->scene.frame.toSeat(p);
+  // The fit compresses the buttocks and thighs 2 cm as a rigid body; the deformation models that tissue
+  // itself, so it starts from the uncompressed body (as tryChair does, chair_trial.cpp).
+  for (auto& p : s->posed.positions) p = s->scene.frame.toSeat(p) + glm::vec3(0, 0.02f, 0);
   s->joints = s->fit.joints;
   for (auto& j : s->joints) j = s->scene.frame.toSeat(j);
   return s;

@@ -14,6 +14,9 @@ double nowMs() {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// The buttocks' and thighs' compression the fit assumes (sitting_pose.cpp kButtockCompression_m).
+constexpr float kFitTissueCompression_m = 0.02f;
+
 float maxDisplacement(const SeatDeformation& d) {
   float m = 0;
   for (const auto& v : d.nodeDisplacements) m = std::max(m, glm::length(v));
@@ -58,7 +61,10 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
       TriangleMesh body;
       body.indices = out->fit.posedMesh.indices;
       body.positions.reserve(out->fit.posedMesh.positions.size());
-      for (const auto& p : out->fit.posedMesh.positions) body.positions.push_back(out->scene.frame.toSeat(p));
+      // The fit compresses the sitter's tissue by 2 cm as a rigid body (sitting_pose.cpp); the deformation
+      // models that tissue itself (its soft layer) and finds the body's sink, so it starts from the
+      // uncompressed body resting on the seat.
+      for (const auto& p : out->fit.posedMesh.positions) body.positions.push_back(out->scene.frame.toSeat(p) + glm::vec3(0, kFitTissueCompression_m, 0));
       SeatedBody seated;
       seated.mesh = &body;
       seated.parts = &avatar.vertexParts;
@@ -66,7 +72,11 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
       seated.feetOnFloor = out->fit.feetOnFloor;
       SeatDeformation deformation;
       s = deformSeat(out->scene, materials, seated, options.deformation, &deformation);
-      if (!s.ok()) return s;
+      if (!s.ok()) {
+        // The fit left the body off the seat (a known fit gap on some chairs): rate the rigid fit, say why.
+        out->deformationNote = "the seat was not deformed: " + s.message;
+        break;
+      }
       out->deformation = std::move(deformation);
       out->deformed = true;
       out->alternations = round + 1;
@@ -93,7 +103,7 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
       lastPeak = peak;
     }
     const PressureInputs pressure = pressureInputs(out->deformation);
-    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, &pressure);
+    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, out->deformed ? &pressure : nullptr);
   } else {
     out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, nullptr);
   }
@@ -129,6 +139,7 @@ nlohmann::json trialReportJson(const ChairAnalysis& chair, const std::string& ch
                      {"poseChange_m", trial.poseChange_m}};
     j["timings_ms"]["deformation"] = r(trial.deformation.ms, 0.01);
   }
+  if (!trial.deformationNote.empty()) j["pressure"] = {{"note", trial.deformationNote}};
   j["scores"] = scoresJson(trial.scores);
   j["timings_ms"]["trial"] = r(trial.ms, 0.01);
   return j;

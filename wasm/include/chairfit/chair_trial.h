@@ -4,6 +4,8 @@
 // chair contact surface deformation and fine-level sitting pose generation ... two iterations are
 // usually enough."
 #pragma once
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "chairfit/avatar.h"
@@ -31,6 +33,7 @@ struct ChairTrial {
   SeatDeformation deformation;    // seat frame
   FitScene scene;                 // the rest chair's seat frame
   bool deformed = false;
+  std::string deformationNote;    // why the seat was not deformed, when it was not (the rating then has no pressure term)
   int alternations = 0;
   std::vector<float> poseChange_m;  // MPJPE between successive fits
   RatingScores scores;
