@@ -1,0 +1,113 @@
+// `chairfit fit` pressure and scores, `--material`, `--pressure-map`, `chairfit rank` (one body on many
+// chairs, a family on one chair) and `chairfit kendall` (issue #5): names fixed by the issue, bad input
+// exits 2 with one line.
+import { describe, it, expect, beforeAll } from 'vitest';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, writeFileSync, readFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { loadChairfitNode } from '../../wasm/js/node.js';
+
+const ROOT = fileURLToPath(new URL('../..', import.meta.url));
+const CLI = join(ROOT, 'cli', 'chairfit.mjs');
+const MAN = ['--sex', 'male', '--stature-cm', '175.6', '--mass-kg', '85.5'];
+
+function chairfit(...args) {
+  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 180000 });
+  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
+}
+
+let dir;
+beforeAll(async () => {
+  dir = mkdtempSync(join(tmpdir(), 'chairfit-rating-'));
+  const core = await loadChairfitNode();
+  for (const kind of ['office', 'dining', 'stool'])
+    writeFileSync(join(dir, `${kind}.glb`), core.generateChair(core.defaultChairDesign(kind)).glb);
+});
+
+describe('chairfit fit: pressure and scores', () => {
+  it('adds the fixed pressure and scores names, and writes the pressure maps', () => {
+    const map = join(dir, 'map.json');
+    const r = chairfit('fit', '--chair', join(dir, 'office.glb'), ...MAN, '--material', 'medium-foam', '--pressure-map', map, '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const j = JSON.parse(r.stdout);
+    for (const k of ['seatPeak_kPa', 'seatMean_kPa', 'backPeak_kPa', 'backMean_kPa', 'seatContact_m2', 'backContact_m2'])
+      expect(typeof j.pressure[k], k).toBe('number');
+    expect(j.pressure.material).toBe('medium-foam');
+    expect(j.pressure.seatPeak_kPa).toBeGreaterThan(j.pressure.seatMean_kPa);
+    const s = j.scores;
+    for (const k of ['position', 'pressure', 'support', 'total']) {
+      expect(s[k], k).toBeGreaterThanOrEqual(0);
+      expect(s[k], k).toBeLessThanOrEqual(100);
+    }
+    expect(['excellent', 'good', 'fair', 'poor', 'bad']).toContain(s.verdict);
+    expect(Object.keys(s.paper)).toEqual(expect.arrayContaining(['position', 'pressure', 'support']));
+    expect(s.checklist.length).toBe(10);
+    for (const item of s.checklist) {
+      expect(Object.keys(item)).toEqual(expect.arrayContaining(['id', 'score', 'body', 'chair', 'target', 'message']));
+      expect([20, 10, -10]).toContain(item.score);
+    }
+    const m = JSON.parse(readFileSync(map, 'utf8'));
+    expect(m.units).toBe('kPa');
+    expect(m.chair.positions.length).toBe(3 * m.chair.vertexPressure_kPa.length);
+    expect(m.body.vertexPressure_kPa.length).toBe(j.avatar.vertices);
+    expect(Math.max(...m.chair.vertexPressure_kPa)).toBeGreaterThan(1);
+  });
+
+  it('a wooden seat concentrates the pressure: higher peak than medium foam', () => {
+    const foam = JSON.parse(chairfit('fit', '--chair', join(dir, 'office.glb'), ...MAN, '--material', 'medium-foam', '--json').stdout);
+    const wood = JSON.parse(chairfit('fit', '--chair', join(dir, 'office.glb'), ...MAN, '--material', 'wood', '--json').stdout);
+    expect(wood.pressure.seatPeak_kPa).toBeGreaterThan(foam.pressure.seatPeak_kPa);
+    expect(wood.pressure.seatContact_m2).toBeLessThan(foam.pressure.seatContact_m2);
+  });
+
+  it('an unknown material: exit 2 and one line naming the presets', () => {
+    const r = chairfit('fit', '--chair', join(dir, 'office.glb'), ...MAN, '--material', 'marshmallow');
+    expect(r.code).toBe(2);
+    expect(r.stderr.trim().split('\n')).toHaveLength(1);
+    expect(r.stderr).toMatch(/medium-foam/);
+  });
+});
+
+describe('chairfit rank and kendall', () => {
+  it('ranks chairs for one body, best first, and compares two rankings', () => {
+    const chairs = ['office', 'dining', 'stool'].map((k) => join(dir, `${k}.glb`));
+    const a = chairfit('rank', ...MAN, ...chairs, '--json');
+    expect(a.code, a.stderr).toBe(0);
+    const ra = JSON.parse(a.stdout);
+    expect(ra.ranking).toHaveLength(3);
+    for (let i = 1; i < 3; i++) expect(ra.ranking[i - 1].total).toBeGreaterThanOrEqual(ra.ranking[i].total);
+    const text = chairfit('rank', ...MAN, ...chairs, '--top', '2');
+    expect(text.code).toBe(0);
+    expect(text.stdout.trim().split('\n')).toHaveLength(4);  // title, header, two rows
+    const b = chairfit('rank', '--sex', 'female', '--stature-cm', '152.5', '--mass-kg', '53', ...chairs, '--json');
+    writeFileSync(join(dir, 'a.json'), a.stdout);
+    writeFileSync(join(dir, 'b.json'), b.stdout);
+    const k = chairfit('kendall', join(dir, 'a.json'), join(dir, 'b.json'), '--json');
+    expect(k.code, k.stderr).toBe(0);
+    const tau = JSON.parse(k.stdout);
+    expect(tau.items).toBe(3);
+    expect(tau.tau).toBeGreaterThanOrEqual(-1);
+    expect(tau.tau).toBeLessThanOrEqual(1);
+    const self = JSON.parse(chairfit('kendall', join(dir, 'a.json'), join(dir, 'a.json'), '--json').stdout);
+    expect(self.tau).toBeCloseTo(1, 9);
+  });
+
+  it('ranks a family on one chair', () => {
+    const family = join(dir, 'family.json');
+    writeFileSync(family, JSON.stringify([
+      { name: 'Anna', sex: 'female', stature_cm: 158, mass_kg: 55 },
+      { name: 'Ben', sex: 'male', stature_cm: 188, mass_kg: 95 },
+    ]));
+    const r = chairfit('rank', '--chair', join(dir, 'dining.glb'), '--family', family, '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const j = JSON.parse(r.stdout);
+    expect(j.ranking.map((x) => x.name).sort()).toEqual(['Anna', 'Ben']);
+    const bad = join(dir, 'bad-family.json');
+    writeFileSync(bad, JSON.stringify([{ name: 'Cy', sex: 'other', stature_cm: 170, mass_kg: 70 }]));
+    const e = chairfit('rank', '--chair', join(dir, 'dining.glb'), '--family', bad);
+    expect(e.code).toBe(2);
+    expect(e.stderr).toMatch(/Cy.*sex/);
+  });
+});
