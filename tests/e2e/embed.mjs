@@ -4,7 +4,7 @@
 //   1. the example product page: <chair-fit> draws the chair (pixels), the shop's rude global styles do not
 //      reach inside it (a button's background is not red, fonts, inputs, canvas) and it does not change the
 //      shop's own; the body form shows the stored body; "Try it" gives a `score` event whose pose has 18
-//      joints (scores null while the core has none), the seated body is drawn and the fit said in words;
+//      joints (with the core's scores), the seated body is drawn and the fit said in words;
 //      a new height is saved; a new chair attribute reruns the fit; units="imperial"; a 404, a non-chair,
 //      a bad body attribute and another site's chair show readable messages inside the element.
 //   2. offline: the app loaded once (the service worker installs and precaches), the browser context set
@@ -188,11 +188,12 @@ try {
     check('Try it dispatches a score event whose pose has 18 joints', !!first && joints.length === 18 &&
       joints.every((j) => Array.isArray(j) && j.length === 3 && j.every(Number.isFinite)),
     first ? `${joints.length} joints, ${first.chair.file}, ${timings.tryToScore_s} s after the click` : `no event after ${timings.tryToScore_s} s`);
-    check('the score event names the chair and the body, and has scores: null (the core has none yet)',
+    check('the score event names the chair and the body, and carries the core\'s scores (E, verdict, checklist)',
       !!first && first.chair.file === 'office.glb' && first.chair.url === new URL('catalogue/office.glb', exampleUrl).href &&
-      first.body.sex === 'female' && Math.abs(first.body.stature_m - 1.65) < 0.005 && 'scores' in first && first.scores === null &&
+      first.body.sex === 'female' && Math.abs(first.body.stature_m - 1.65) < 0.005 && 'scores' in first && first.scores !== null &&
+      typeof first.scores.total === 'number' && typeof first.scores.verdict === 'string' && Array.isArray(first.scores.checklist) &&
       Array.isArray(first.summary) && first.summary.length >= 3,
-    first ? `${first.chair.url}, ${first.body.sex} ${first.body.stature_m} m, scores ${JSON.stringify(first.scores)}` : '');
+    first ? `${first.chair.url}, ${first.body.sex} ${first.body.stature_m} m, E ${first.scores?.total} (${first.scores?.verdict})` : '');
     const composed = await page.evaluate(() => new Promise((resolve) => {
       const el = document.querySelector('chair-fit');
       resolve(el.lastScore !== null);

@@ -135,29 +135,32 @@ export async function fitChecks({ page, check, OUT, timings }) {
   await page.screenshot({ path: join(OUT, 'desktop-fit.png') });
   if (hasPressure) {
     // The pressure overlay: the toggle shows the deformed seat and the body in the legend's colours.
-    const rampPixels = () => page.evaluate(() => {
+    // Pixels in the ramp's blue range (its navy low end, seen through the see-through body) that were not
+    // blue before the toggle: the part colours' blue backrest turns grey, the loaded seat turns navy.
+    const bluish = () => page.evaluate(() => {
       const c = document.querySelector('#viewer canvas');
       const copy = document.createElement('canvas');
       copy.width = c.width; copy.height = c.height;
       const ctx = copy.getContext('2d');
       ctx.drawImage(c, 0, 0);
       const d = ctx.getImageData(0, 0, c.width, c.height).data;
-      let ramp = 0;
+      const mask = new Uint8Array(c.width * c.height);
       for (let i = 0; i < d.length; i += 4) {
         const r = d[i], g = d[i + 1], b = d[i + 2];
-        // the ramp's navy low end (#00204c..#31446b; the part colours' blue is far brighter) and its
-        // yellow high end (#cbba69..#ffe945)
-        if ((r < 70 && g < 85 && b > 35 && b < 140 && b > r + 20 && b > g + 10) || (r > 180 && g > 160 && b < 120)) ramp++;
+        if (b > r + 15 && b >= g && r < 130) mask[i >> 2] = 1;
       }
-      return ramp / (c.width * c.height);
+      return Array.from(mask);
     });
-    const before = await rampPixels();
+    const before = await bluish();
     await page.locator('#pressure-toggle').click();
     await page.waitForTimeout(400);
-    const after = await rampPixels();
+    const afterMask = await bluish();
+    let fresh = 0;
+    for (let i = 0; i < afterMask.length; i++) if (afterMask[i] && !before[i]) fresh++;
+    const after = fresh / afterMask.length;
     const shown = await page.evaluate(() => window.__app.fit.pressureShown === true);
-    check('the pressure overlay is drawn on the seat and the body (legend colours appear)', shown && after > before + 0.003,
-      `ramp-coloured pixels ${(before * 100).toFixed(2)}% -> ${(after * 100).toFixed(2)}%`);
+    check('the pressure overlay is drawn on the seat and the body (the colour map appears)', shown && after > 0.003,
+      `pixels newly in the map's colours: ${(after * 100).toFixed(2)}% of the view`);
     await page.screenshot({ path: join(OUT, 'desktop-pressure.png') });
     await page.locator('#pressure-toggle').click();
   }

@@ -116,7 +116,8 @@ describe('the fit in words and the score event', () => {
   });
 
   it('the detail has the chair, the body, the 18-joint pose, and scores null without report.scores', () => {
-    const d = scoreDetail(fit, 'https://shop.test/catalogue/office.glb', params, ['x'], 12);
+    const { scores: _scores, ...unscored } = fit as typeof fit & { scores?: unknown };
+    const d = scoreDetail(unscored as typeof fit, 'https://shop.test/catalogue/office.glb', params, ['x'], 12);
     expect(d.chair).toMatchObject({ url: 'https://shop.test/catalogue/office.glb', file: 'office.glb', seat: 0, seatCount: 1 });
     expect(d.chair.designParameters?.seatHeight_m).toBeGreaterThan(0.3);
     expect(d.body).toEqual({ sex: 'female', stature_m: expect.closeTo(1.65, 2), mass_kg: expect.closeTo(62, 1) });

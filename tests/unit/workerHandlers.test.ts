@@ -335,7 +335,9 @@ describe('fit handler', () => {
     expect(report.chair.seats.length).toBe(1);
     expect(new TextDecoder().decode(glb.subarray(0, 4))).toBe('glTF');
     expect(chairMesh.parts.length).toBe(chairMesh.indices.length / 3);
-    expect(reply.transfer).toHaveLength(4);
+    // The GLB, the chair's three arrays, and the pressure per chair and per body vertex (the seat deforms).
+    expect(reply.message.type === 'result' && reply.message.request === 'fitChair' && reply.message.pressure).toBeTruthy();
+    expect(reply.transfer).toHaveLength(6);
     for (const a of [glb, chairMesh.positions, chairMesh.indices, chairMesh.parts]) {
       expect(reply.transfer).toContain(a.buffer);
       expect(a.byteLength).toBe(a.buffer.byteLength);
