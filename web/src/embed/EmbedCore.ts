@@ -91,7 +91,7 @@ export class EmbedCore {
     return this.request((id) => ({ type: 'fitChair', id, bytes: own, fileName, externals: ext, body: { params } }), transfer, onProgress)
       .then((r) => {
         if (r.request !== 'fitChair') throw mismatch(r.request);
-        return { report: r.report, glb: r.glb, chairMesh: r.chairMesh, elapsed_ms: r.elapsed_ms };
+        return { report: r.report as FitResult['report'], glb: r.glb, chairMesh: r.chairMesh, elapsed_ms: r.elapsed_ms };
       });
   }
 
