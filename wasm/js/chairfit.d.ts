@@ -54,18 +54,73 @@ export class ChairfitError extends Error {
   constructor(code: string, message: string);
 }
 
+/**
+ * A generated chair's design (chair_generator.h ChairDesign; chairDesignToJson writes every field). Metres
+ * and degrees; 0 (or less) for backrestTop_m, lumbarHeight_m or armrestHeight_m means "none".
+ */
+export interface ChairDesign {
+  kind: string;
+  seatHeight_m: number;
+  seatWidth_m: number;
+  seatDepth_m: number;
+  seatAngle_deg: number;
+  seatToBackAngle_deg: number;
+  backrestTop_m: number;
+  lumbarHeight_m: number;
+  lumbarDepth_m: number;
+  armrestHeight_m: number;
+  armSides: number;
+  cushionThickness_m: number;
+  cushionGap_m: number;
+  backWrap_m: number;
+  backStyle: string;
+  backSlats: number;
+  seatSlats: number;
+  seatCount: number;
+  roundSeat: boolean;
+  detail: number;
+  /** seat material: "medium-foam", "fabric", ... or hard "wood", "plastic", "metal" */
+  material: string;
+  backMaterial: string;
+  frameMaterial: string;
+  [key: string]: unknown;
+}
+
 export interface GeneratedChairResult {
   glb: Uint8Array;
-  design: Record<string, unknown>;
+  design: ChairDesign;
   expected: Record<string, unknown>;
   triangles: number;
+}
+
+/** A body for suggestDesign: numbers only (the body data must be loaded). */
+export type DesignBody = BodyParams;
+
+/** One design the search evaluated (design_search.h DesignCandidate). */
+export interface DesignCandidate {
+  design: ChairDesign;
+  /** the search's objective: mean over the bodies of (score - checklist deviation), one decimal */
+  meanScore: number;
+  /** per body, in the order given: E without the pressure term (position and support), 0-100 */
+  scores: number[];
+}
+
+/** suggestDesign's answer (design_search.h designSearchJson). */
+export interface DesignSuggestion {
+  start: DesignCandidate;
+  best: DesignCandidate;
+  evaluations: number;
+  /** the parameters that changed, e.g. "seatHeight_m 0.46 -> 0.43" */
+  changed: string[];
+  /** the best objective after each evaluation */
+  history: number[];
 }
 
 export class Chairfit {
   version(): string;
   externalBufferUris(bytes: Uint8Array | ArrayBuffer): string[];
   analyseChair(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>): { report: ChairReport; mesh: ChairMesh };
-  defaultChairDesign(kind: string): Record<string, unknown>;
+  defaultChairDesign(kind: string): ChairDesign;
   generateChair(design: Record<string, unknown>, options?: { labelled?: boolean; zUpRoot?: boolean; centimetres?: boolean; useMatrix?: boolean }): GeneratedChairResult;
 }
 
@@ -123,6 +178,14 @@ export interface Chairfit {
   loadBodyData(packBytes: Uint8Array | ArrayBuffer, calibrationJson: string | object): void;
   buildBody(params: BodyParams): { report: AvatarReport; glb: Uint8Array };
   importAvatar(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, stature_m?: number): { report: AvatarReport; glb: Uint8Array };
+  /**
+   * Searches a generated chair's parameters for a better score for 1 to 8 bodies (paper Sec 6.3): a
+   * pattern search of at most `maxEvaluations` designs (default 40, 1-200), each generated, analysed and
+   * fitted for every body. Needs loadBodyData. Throws ChairfitError ("chairfit design: ...").
+   */
+  suggestDesign(design: Record<string, unknown>, bodies: DesignBody[], options?: { maxEvaluations?: number }): DesignSuggestion;
+  /** Kendall's tau-b between two lists of scores for the same items (higher = better), in [-1, 1]. */
+  kendallTau(a: number[], b: number[]): number;
 }
 
 export function loadChairfit(moduleOptions?: { wasmBinary?: ArrayBuffer | Uint8Array; locateFile?: (path: string) => string }): Promise<Chairfit>;
