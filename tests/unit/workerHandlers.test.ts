@@ -2,14 +2,19 @@
 // mesh and a report; a malformed file gives an error reply (no throw); handleRequest posts progress and
 // exactly one final message per request. Bodies: the body data loads, buildBody gives a transferable GLB
 // and its report, importAvatar reads a rigged GLB and a normalised scan (with the stature), and refuses junk.
+// Designer: defaultChairDesign, generateChair (a labelled GLB that measures as designed, an invalid design
+// named) and suggestDesign (scores per body, the changes), also through CoreClient with a cancel.
 import { beforeAll, describe, expect, it } from 'vitest';
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { loadChairfitNode } from '../../wasm/js/node.js';
 import { readBodyData } from './support/bodyData.js';
 import type { Chairfit } from '../../wasm/js/chairfit.js';
-import { handleAnalyseChair, handleBuildBody, handleFitChair, handleImportAvatar, handleLoadBodyData, handleRequest } from '../../web/src/workerHandlers';
-import type { AnalyseChairRequest, FitChairRequest, WorkerResponse } from '../../web/src/protocol';
+import {
+  handleAnalyseChair, handleBuildBody, handleDefaultChairDesign, handleFitChair, handleGenerateChair, handleImportAvatar, handleLoadBodyData, handleRequest,
+  handleSuggestDesign,
+} from '../../web/src/workerHandlers';
+import type { AnalyseChairRequest, FitChairRequest, SuggestDesignRequest, WorkerResponse } from '../../web/src/protocol';
 import { CoreClient, CoreError } from '../../web/src/CoreClient';
 import { InProcessWorker } from './support/InProcessWorker';
 import { compressGlb, corruptDraco } from './support/compress.js';
@@ -436,6 +441,120 @@ describe('fit handler', () => {
     expect(Object.keys(again.report.pose.joints)).toHaveLength(18);
     expect(stages).toContain('fitting');
     expect(client.workersStarted).toBe(2);
+    client.dispose();
+  });
+});
+
+// ---- designer: defaultChairDesign, generateChair, suggestDesign ----
+
+describe('design handlers', () => {
+  let designCore: Chairfit;
+  const man = { sex: 'male' as const, stature_m: 1.756, mass_kg: 85.5 };
+  const woman = { sex: 'female' as const, stature_m: 1.62, mass_kg: 62 };
+  const suggest = (id: number, bodies: SuggestDesignRequest['bodies'], maxEvaluations?: number): SuggestDesignRequest =>
+    ({ type: 'suggestDesign', id, design: designCore.defaultChairDesign('office'), bodies, ...(maxEvaluations ? { maxEvaluations } : {}) });
+
+  beforeAll(async () => {
+    designCore = await loadChairfitNode();
+    const { pack, calibration } = readBodyData();
+    designCore.loadBodyData(pack, calibration);
+  });
+
+  it('defaultChairDesign: every field of a kind; an unknown kind is an error reply', () => {
+    const reply = handleDefaultChairDesign(designCore, { type: 'defaultChairDesign', id: 60, kind: 'office' });
+    if (reply.message.type !== 'result' || reply.message.request !== 'defaultChairDesign') throw new Error(JSON.stringify(reply.message));
+    const d = reply.message.design;
+    expect(d.kind).toBe('office');
+    for (const k of ['seatHeight_m', 'seatDepth_m', 'seatWidth_m', 'seatAngle_deg', 'seatToBackAngle_deg', 'backrestTop_m', 'lumbarHeight_m', 'armrestHeight_m'] as const) {
+      expect(Number.isFinite(d[k]), k).toBe(true);
+    }
+    expect(typeof d.material).toBe('string');
+    const bad = handleDefaultChairDesign(designCore, { type: 'defaultChairDesign', id: 61, kind: 'throne' });
+    expect(bad.message).toMatchObject({ type: 'error', id: 61, code: 'invalid-input', message: expect.stringMatching(/throne/) });
+  });
+
+  it('generateChair: a labelled GLB (transferred) that measures as designed; an invalid design says which value', () => {
+    const design = { ...designCore.defaultChairDesign('office'), seatHeight_m: 0.41 };
+    const reply = handleGenerateChair(designCore, { type: 'generateChair', id: 62, design });
+    if (reply.message.type !== 'result' || reply.message.request !== 'generateChair') throw new Error(JSON.stringify(reply.message));
+    const { glb, design: made, expected: want, triangles } = reply.message;
+    expect(new TextDecoder().decode(glb.subarray(0, 4))).toBe('glTF');
+    expect(reply.transfer).toEqual([glb.buffer]);
+    expect(glb.byteLength).toBe(glb.buffer.byteLength);
+    expect(made.seatHeight_m).toBeCloseTo(0.41, 5);
+    expect(want.seatHeight_m).toBeCloseTo(0.41, 5);
+    expect(triangles).toBeGreaterThan(100);
+    const analysed = handleAnalyseChair(designCore, request(63, glb.slice(), 'design.glb'));
+    if (analysed.message.type !== 'result' || analysed.message.request !== 'analyseChair') throw new Error('not analysed');
+    expect(analysed.message.report.labelsFrom).toBe('extras');
+    expect(analysed.message.report.seats[0].designParameters.seatHeight_m).toBeCloseTo(0.41, 2);
+
+    const low = handleGenerateChair(designCore, { type: 'generateChair', id: 64, design: { ...design, seatHeight_m: 0.05 } });
+    expect(low.transfer).toEqual([]);
+    expect(low.message).toMatchObject({ type: 'error', id: 64, code: 'invalid-input', message: expect.stringMatching(/^chairfit generator: .*seatHeight_m/) });
+  });
+
+  it('suggestDesign: start and best with a score per body, at most the evaluations asked, the changes as lines', () => {
+    const reply = handleSuggestDesign(designCore, suggest(65, [man, woman], 3));
+    if (reply.message.type !== 'result' || reply.message.request !== 'suggestDesign') throw new Error(JSON.stringify(reply.message));
+    const s = reply.message.suggestion;
+    expect(s.evaluations).toBeGreaterThanOrEqual(1);
+    expect(s.evaluations).toBeLessThanOrEqual(3);
+    expect(s.start.scores).toHaveLength(2);
+    expect(s.best.scores).toHaveLength(2);
+    for (const x of [...s.start.scores, ...s.best.scores]) expect(x >= 0 && x <= 100).toBe(true);
+    expect(s.best.meanScore).toBeGreaterThanOrEqual(s.start.meanScore);
+    expect(s.best.design.kind).toBe('office');
+    for (const line of s.changed) expect(line).toMatch(/^\w+ -?[\d.]+ -> -?[\d.]+$/);
+    expect(s.history).toHaveLength(s.evaluations);
+  });
+
+  it('suggestDesign without the body data, or with a bad body, is an error reply', async () => {
+    const bare = await loadChairfitNode();
+    const noData = handleSuggestDesign(bare, suggest(66, [man], 1));
+    expect(noData.message).toMatchObject({ type: 'error', id: 66, message: expect.stringMatching(/body data is not loaded/) });
+    const bad = handleSuggestDesign(designCore, suggest(67, [{ ...man, stature_m: 0.4 }], 1));
+    expect(bad.message).toMatchObject({ type: 'error', id: 67, message: expect.stringMatching(/stature/) });
+  });
+
+  it('handleRequest: a progress line then one result for each design request; malformed ones are invalid-request', async () => {
+    const stages = async (data: unknown): Promise<string[]> => {
+      const posted: WorkerResponse[] = [];
+      await handleRequest(designCore, data, (m) => { posted.push(m); });
+      return posted.map((m) => (m.type === 'progress' ? m.stage : m.type === 'result' ? `result:${m.request}` : `error:${m.code}`));
+    };
+    expect(await stages({ type: 'defaultChairDesign', id: 70, kind: 'stool' })).toEqual(['designing', 'result:defaultChairDesign']);
+    expect(await stages({ type: 'generateChair', id: 71, design: designCore.defaultChairDesign('stool') })).toEqual(['generating', 'result:generateChair']);
+    expect(await stages(suggest(72, [man], 1))).toEqual(['suggesting', 'result:suggestDesign']);
+    for (const bad of [
+      { type: 'defaultChairDesign', id: 73 },
+      { type: 'generateChair', id: 74, design: { seatHeight_m: 0.4 } },
+      { type: 'suggestDesign', id: 75, design: { kind: 'office' }, bodies: [] },
+      { type: 'suggestDesign', id: 76, design: { kind: 'office' }, bodies: [man], maxEvaluations: 0 },
+    ]) {
+      expect(await stages(bad), JSON.stringify(bad)).toEqual(['error:invalid-request']);
+    }
+  });
+
+  it('through CoreClient: generate, then fit on the made chair; a suggestion cancelled in flight rejects with "cancelled"', async () => {
+    const client = new CoreClient(() => new InProcessWorker(loadChairfitNode() as Promise<Chairfit>));
+    const { pack, calibration } = readBodyData();
+    await client.loadBodyData(pack, calibration);
+    const design = await client.defaultChairDesign('dining');
+    const made = await client.generateChair({ ...design, seatHeight_m: 0.5 });
+    expect(made.design.seatHeight_m).toBeCloseTo(0.5, 5);
+    const fitted = await client.fitChair({ bytes: made.glb, fileName: 'dining-design.glb' }, { params: man });
+    expect(fitted.report.chair.seats[0].designParameters.seatHeight_m).toBeCloseTo(0.5, 2);
+    expect(fitted.report.pose.converged).toBe(true);
+    const controller = new AbortController();
+    const inFlight = client.suggestDesign(design, [man], { maxEvaluations: 12, signal: controller.signal });
+    await new Promise((r) => setTimeout(r, 5));
+    controller.abort();
+    const err = await inFlight.catch((e: unknown) => e);
+    expect((err as CoreError).code).toBe('cancelled');
+    const after = await client.suggestDesign(design, [man], { maxEvaluations: 1 });
+    expect(after.evaluations).toBe(1);
+    expect(after.elapsed_ms).toBeGreaterThan(0);
     client.dispose();
   });
 });

@@ -1,6 +1,6 @@
 // Main-thread side of the core worker: numbered requests, a map of pending promises, buffers transferred,
 // and cancelling (the worker is terminated and a fresh one started: a wasm call cannot be interrupted).
-import type { AvatarReport, BodyParams, ChairReport } from '../../wasm/js/chairfit.js';
+import type { AvatarReport, BodyParams, ChairDesign, ChairReport, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import type { FitResultReport } from './fitReport';
 import {
   ownBuffer,
@@ -57,6 +57,18 @@ export interface FitChairFile {
   bytes: Uint8Array;
   fileName: string;
   externals?: Record<string, Uint8Array>;
+}
+
+/** A chair made from a design (CoreClient.generateChair). */
+export interface GeneratedChair {
+  /** a labelled GLB, to fit or analyse like any chair file */
+  glb: Uint8Array;
+  /** the design as the generator read it (every field) */
+  design: ChairDesign;
+  /** the parameters the chair should measure */
+  expected: Record<string, unknown>;
+  triangles: number;
+  elapsed_ms: number;
 }
 
 /** What CoreClient needs of a Worker (so tests can pass a fake). */
@@ -175,6 +187,36 @@ export class CoreClient {
       .then((r) => {
         if (r.request !== 'fitChair') throw mismatch(r);
         return { report: r.report, glb: r.glb, chairMesh: r.chairMesh, elapsed_ms: r.elapsed_ms };
+      });
+  }
+
+  /** The generator's default design of a chair kind ("office", "dining", ...). */
+  defaultChairDesign(kind: string, options: RequestOptions = {}): Promise<ChairDesign> {
+    return this.request((id) => ({ type: 'defaultChairDesign', id, kind }), [], options).then((r) => {
+      if (r.request !== 'defaultChairDesign') throw mismatch(r);
+      return r.design;
+    });
+  }
+
+  /** Makes a chair from a design (its GLB is labelled). An invalid design rejects with the value at fault. */
+  generateChair(design: Partial<ChairDesign> & { kind: string }, options: RequestOptions = {}): Promise<GeneratedChair> {
+    return this.request((id) => ({ type: 'generateChair', id, design }), [], options).then((r) => {
+      if (r.request !== 'generateChair') throw mismatch(r);
+      return { glb: r.glb, design: r.design, expected: r.expected, triangles: r.triangles, elapsed_ms: r.elapsed_ms };
+    });
+  }
+
+  /**
+   * Searches the design for a better score for 1 to 8 bodies from numbers (needs loadBodyData first). One
+   * long call in the worker (about 0.4 s per body and design tried): cancel (or the signal) stops it.
+   */
+  suggestDesign(design: Partial<ChairDesign> & { kind: string }, bodies: BodyParams[],
+    options: RequestOptions & { maxEvaluations?: number } = {}): Promise<DesignSuggestion & { elapsed_ms: number }> {
+    const n = options.maxEvaluations;
+    return this.request((id) => ({ type: 'suggestDesign', id, design, bodies, ...(n !== undefined ? { maxEvaluations: n } : {}) }), [], options)
+      .then((r) => {
+        if (r.request !== 'suggestDesign') throw mismatch(r);
+        return { ...r.suggestion, elapsed_ms: r.elapsed_ms };
       });
   }
 

@@ -2,7 +2,7 @@
 // Every request carries an id; the worker answers it with zero or more `progress` messages and then
 // exactly one `result` or `error` with the same id. A `result` names the request it answers in `request`.
 // Typed-array buffers travel in transfer lists. Requests are handled one at a time, in the order sent.
-import type { AvatarReport, BodyParams, ChairReport } from '../../wasm/js/chairfit.js';
+import type { AvatarReport, BodyParams, ChairDesign, ChairReport, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import type { FitResultReport } from './fitReport';
 
 /** Analyse a .glb or .gltf held in memory. `externals` maps a buffer URI, as written in the .gltf, to its bytes. */
@@ -68,7 +68,39 @@ export interface FitChairRequest {
   seat?: number;
 }
 
-export type WorkerRequest = AnalyseChairRequest | LoadBodyDataRequest | BuildBodyRequest | ImportAvatarRequest | FitChairRequest;
+/** The generator's default design of a chair kind ("office", "dining", "armchair", ..., "child"). */
+export interface DefaultChairDesignRequest {
+  type: 'defaultChairDesign';
+  id: number;
+  kind: string;
+}
+
+/**
+ * Make a chair from a design (the core's generateChair): a labelled GLB, the design as the generator read
+ * it (every field) and the parameters the chair should measure. An invalid design is an error reply whose
+ * message says which value is out of range.
+ */
+export interface GenerateChairRequest {
+  type: 'generateChair';
+  id: number;
+  design: Partial<ChairDesign> & { kind: string };
+}
+
+/**
+ * Search a generated chair's parameters for a better score for 1 to 8 bodies from numbers (the core's
+ * suggestDesign, paper Sec 6.3; the worker must have the body data). One blocking call: a few hundred ms
+ * per body and design, so `maxEvaluations` (default 12 here, 1-200) sets the time; cancel stops the worker.
+ */
+export interface SuggestDesignRequest {
+  type: 'suggestDesign';
+  id: number;
+  design: Partial<ChairDesign> & { kind: string };
+  bodies: BodyParams[];
+  maxEvaluations?: number;
+}
+
+export type WorkerRequest = AnalyseChairRequest | LoadBodyDataRequest | BuildBodyRequest | ImportAvatarRequest | FitChairRequest |
+  DefaultChairDesignRequest | GenerateChairRequest | SuggestDesignRequest;
 export type RequestType = WorkerRequest['type'];
 
 /** The analysed mesh: world space, metres, Y up; one part code per triangle (index into PART_NAMES). */
@@ -117,7 +149,28 @@ export interface FitResultResponse extends ResultBase {
   chairMesh: ChairMeshData;
 }
 
-export type ResultResponse = ChairResultResponse | BodyDataResultResponse | AvatarResultResponse | FitResultResponse;
+export interface ChairDesignResultResponse extends ResultBase {
+  request: 'defaultChairDesign';
+  design: ChairDesign;
+}
+
+/** A generated chair: its GLB (transferred), the design as generated, and what it should measure. */
+export interface GeneratedChairResultResponse extends ResultBase {
+  request: 'generateChair';
+  glb: Uint8Array;
+  design: ChairDesign;
+  expected: Record<string, unknown>;
+  triangles: number;
+}
+
+/** The design search's answer: the start and best designs with their scores, what changed, the history. */
+export interface SuggestDesignResultResponse extends ResultBase {
+  request: 'suggestDesign';
+  suggestion: DesignSuggestion;
+}
+
+export type ResultResponse = ChairResultResponse | BodyDataResultResponse | AvatarResultResponse | FitResultResponse |
+  ChairDesignResultResponse | GeneratedChairResultResponse | SuggestDesignResultResponse;
 
 export interface ErrorResponse {
   type: 'error';
@@ -128,7 +181,8 @@ export interface ErrorResponse {
   message: string;
 }
 
-export type ProgressStage = 'loading-core' | 'decompressing' | 'analysing' | 'loading-body-data' | 'building-body' | 'importing-avatar' | 'fitting';
+export type ProgressStage = 'loading-core' | 'decompressing' | 'analysing' | 'loading-body-data' | 'building-body' | 'importing-avatar' | 'fitting' |
+  'designing' | 'generating' | 'suggesting';
 
 export interface ProgressResponse {
   type: 'progress';
@@ -150,6 +204,8 @@ const isFitBody = (x: unknown): x is FitBodyInput =>
   isObject(x) && (isObject(x.params) ||
     (x.bytes instanceof Uint8Array && typeof x.fileName === 'string' && isExternals(x.externals) && typeof x.stature_m === 'number'));
 
+const isDesign = (x: unknown): boolean => isObject(x) && typeof x.kind === 'string';
+
 /** True when `data` looks like a request this protocol knows. */
 export function isWorkerRequest(data: unknown): data is WorkerRequest {
   if (!isObject(data) || typeof data.id !== 'number') return false;
@@ -166,6 +222,13 @@ export function isWorkerRequest(data: unknown): data is WorkerRequest {
     case 'fitChair':
       return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) &&
         isFitBody(data.body) && (data.seat === undefined || (Number.isInteger(data.seat) && (data.seat as number) >= 0));
+    case 'defaultChairDesign':
+      return typeof data.kind === 'string' && data.kind !== '';
+    case 'generateChair':
+      return isDesign(data.design);
+    case 'suggestDesign':
+      return isDesign(data.design) && Array.isArray(data.bodies) && data.bodies.length > 0 && data.bodies.every(isObject) &&
+        (data.maxEvaluations === undefined || (Number.isInteger(data.maxEvaluations) && (data.maxEvaluations as number) >= 1));
     default:
       return false;
   }

@@ -7,13 +7,16 @@ import {
   ownBuffer,
   type AnalyseChairRequest,
   type BuildBodyRequest,
+  type DefaultChairDesignRequest,
   type ErrorResponse,
   type FitChairRequest,
+  type GenerateChairRequest,
   type ImportAvatarRequest,
   type LoadBodyDataRequest,
   type PostResponse,
   type ProgressStage,
   type ResultResponse,
+  type SuggestDesignRequest,
   type WorkerRequest,
 } from './protocol';
 
@@ -126,6 +129,49 @@ export function handleFitChair(core: Chairfit, request: FitChairRequest, started
   }
 }
 
+/** The generator's default design of a kind. Never throws: an unknown kind becomes an `error` reply. */
+export function handleDefaultChairDesign(core: Chairfit, request: DefaultChairDesignRequest, startedAt = now()): Reply {
+  try {
+    const design = core.defaultChairDesign(request.kind);
+    return { message: { type: 'result', request: 'defaultChairDesign', id: request.id, design, elapsed_ms: now() - startedAt }, transfer: [] };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
+/**
+ * Makes a chair from a design: a labelled GLB (transferred) the fit and the viewer read like any chair file.
+ * Never throws: an invalid design becomes an `error` reply naming the value ("chairfit generator: ...").
+ */
+export function handleGenerateChair(core: Chairfit, request: GenerateChairRequest, startedAt = now()): Reply {
+  try {
+    const { glb, design, expected, triangles } = core.generateChair(request.design, { labelled: true });
+    const own = ownBuffer(glb);
+    return {
+      message: { type: 'result', request: 'generateChair', id: request.id, glb: own, design, expected, triangles, elapsed_ms: now() - startedAt },
+      transfer: [own.buffer],
+    };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
+/** How many designs a suggestion tries when the request does not say (about 5 s for one body in wasm). */
+export const SUGGEST_EVALUATIONS = 12;
+
+/**
+ * Searches the design for a better score for the bodies (one blocking call). Never throws: no body data,
+ * an invalid design or impossible numbers become an `error` reply.
+ */
+export function handleSuggestDesign(core: Chairfit, request: SuggestDesignRequest, startedAt = now()): Reply {
+  try {
+    const suggestion = core.suggestDesign(request.design, request.bodies, { maxEvaluations: request.maxEvaluations ?? SUGGEST_EVALUATIONS });
+    return { message: { type: 'result', request: 'suggestDesign', id: request.id, suggestion, elapsed_ms: now() - startedAt }, transfer: [] };
+  } catch (err) {
+    return { message: errorResponse(request.id, err), transfer: [] };
+  }
+}
+
 /** Runs one request on a loaded core. Never throws. */
 export function handle(core: Chairfit, request: WorkerRequest, startedAt = now()): Reply {
   switch (request.type) {
@@ -134,6 +180,9 @@ export function handle(core: Chairfit, request: WorkerRequest, startedAt = now()
     case 'buildBody': return handleBuildBody(core, request, startedAt);
     case 'importAvatar': return handleImportAvatar(core, request, startedAt);
     case 'fitChair': return handleFitChair(core, request, startedAt);
+    case 'defaultChairDesign': return handleDefaultChairDesign(core, request, startedAt);
+    case 'generateChair': return handleGenerateChair(core, request, startedAt);
+    case 'suggestDesign': return handleSuggestDesign(core, request, startedAt);
   }
 }
 
@@ -145,6 +194,13 @@ export function progressFor(request: WorkerRequest): { stage: ProgressStage; mes
     case 'buildBody': return { stage: 'building-body', message: 'Building the body…' };
     case 'importAvatar': return { stage: 'importing-avatar', message: `Reading ${request.fileName}…` };
     case 'fitChair': return { stage: 'fitting', message: `Seating the body on ${request.fileName}…` };
+    case 'defaultChairDesign': return { stage: 'designing', message: `Reading the ${request.kind} design…` };
+    case 'generateChair': return { stage: 'generating', message: `Making the ${request.design.kind} chair…` };
+    case 'suggestDesign': {
+      const n = request.bodies.length;
+      const evaluations = request.maxEvaluations ?? SUGGEST_EVALUATIONS;
+      return { stage: 'suggesting', message: `Trying up to ${evaluations} designs for ${n === 1 ? 'one body' : `${n} bodies`}…` };
+    }
   }
 }
 
