@@ -2,7 +2,7 @@
 // report has them whole (nothing made up); the comparison ranking.
 import { describe, expect, it } from 'vitest';
 import type { FitReport } from '../../wasm/js/chairfit.js';
-import { describeFit, fitSummary, pressureOf, rankTried, scoresOf, type FitResultReport } from '../../web/src/fitReport';
+import { describeFit, fitFacts, fitSummary, mainIssue, pressureOf, rankFits, rankTried, scoresOf, type FitResultReport } from '../../web/src/fitReport';
 
 function report(over: { support?: Partial<FitReport['pose']['support']>; pose?: Partial<FitReport['pose']>; back?: number | null; arms?: number | null } = {}): FitReport {
   const pose = {
@@ -79,5 +79,44 @@ describe('scores and pressure', () => {
     ];
     expect(rankTried(tried).map((t) => t.chairKey)).toEqual(['d', 'b', 'c', 'a']);
     expect(rankTried(tried.filter((t) => t.chairKey === 'a' || t.chairKey === 'c')).map((t) => t.chairKey)).toEqual(['c', 'a']);
+  });
+});
+
+describe('family and catalogue rows', () => {
+  const rated = (total: number, checklist: { id: string; score: number; message: string }[] = []): FitResultReport =>
+    ({ ...report(), scores: { position: 50, pressure: 50, support: 50, total, verdict: 'fair', checklist: checklist.map((c) => ({ ...c, target: '' })) } });
+
+  it('the main issue is the lowest checklist item below good, and only with scores', () => {
+    expect(mainIssue(report())).toBeNull();
+    expect(mainIssue(rated(60, [{ id: 'seatHeight', score: 20, message: 'Fine.' }, { id: 'seatDepth', score: -10, message: 'The seat is too deep for your thighs.' },
+      { id: 'armrestHeight', score: 10, message: 'The armrests are a little low.' }]))).toBe('The seat is too deep for your thighs.');
+    expect(mainIssue(rated(90, [{ id: 'seatHeight', score: 20, message: 'Fine.' }]))).toBeNull();
+  });
+
+  it('the facts of a fit without scores: feet, back, forearms, knees', () => {
+    expect(fitFacts(report())).toEqual({ feet: 'off', backSupported: true, forearmsSupported: true, knee_deg: 92.75, knees: '93°' });
+    expect(fitFacts(report({ support: { feetOnFloor: true, feetOnFootrest: true } })).feet).toBe('footrest');
+  });
+
+  it('ranks by E when every fit is rated', () => {
+    const fits = [{ n: 'a', report: rated(40) }, { n: 'b', report: rated(80) }, { n: 'c', report: rated(60) }];
+    const { ranked, by } = rankFits(fits);
+    expect(by).toBe('score');
+    expect(ranked.map((f) => f.n)).toEqual(['b', 'c', 'a']);
+  });
+
+  it('without scores: by the supports, then the knees nearest 90°, ties in the given order (no score made up)', () => {
+    const knees = (k: number) => ({ l_knee: k, r_knee: k, l_hipFlexion: 70, r_hipFlexion: 70, l_elbow: 80, r_elbow: 80, trunkRecline: 10, thighSpread: 10 });
+    const fits = [
+      { n: 'two supports', report: report() },
+      { n: 'three, knees 120', report: report({ support: { feetOnFloor: true }, pose: { angles_deg: knees(120) } }) },
+      { n: 'three, knees 95', report: report({ support: { feetOnFloor: true }, pose: { angles_deg: knees(95) } }) },
+      { n: 'none', report: report({ support: { backOnBackrest: false, forearmsOnArmrests: false } }) },
+      { n: 'two again', report: report() },
+    ];
+    const { ranked, by } = rankFits(fits);
+    expect(by).toBe('support');
+    expect(ranked.map((f) => f.n)).toEqual(['three, knees 95', 'three, knees 120', 'two supports', 'two again', 'none']);
+    expect(rankFits([]).by).toBe('support');
   });
 });

@@ -199,3 +199,70 @@ export function rankTried<T extends TriedChair>(tried: readonly T[]): T[] {
     return y.order - x.order;
   });
 }
+
+/**
+ * The main issue of a rated fit: the sentence of the checklist item that scored lowest, when it scored
+ * below "good" (as `chairfit rank` prints it); null without scores or when every item is good.
+ */
+export function mainIssue(report: FitResultReport): string | null {
+  const s = scoresOf(report);
+  if (!s || s.checklist.length === 0) return null;
+  const worst = [...s.checklist].sort((a, b) => a.score - b.score)[0];
+  return worst.score < 20 ? worst.message : null;
+}
+
+/** What a fit without scores says at a glance: the family table's columns. */
+export interface FitFacts {
+  feet: 'floor' | 'footrest' | 'off';
+  backSupported: boolean;
+  forearmsSupported: boolean;
+  /** the mean knee angle in degrees (bent from straight), NaN when absent */
+  knee_deg: number;
+  /** "93°", or "93° left, 96° right" */
+  knees: string;
+}
+
+export function fitFacts(report: FitReport): FitFacts {
+  const s = report.pose.support;
+  const a = report.pose.angles_deg;
+  const knees = [a.l_knee, a.r_knee].filter(finite);
+  return {
+    feet: s.feetOnFootrest ? 'footrest' : s.feetOnFloor ? 'floor' : 'off',
+    backSupported: !!s.backOnBackrest,
+    forearmsSupported: !!s.forearmsOnArmrests,
+    knee_deg: knees.length ? knees.reduce((x, y) => x + y, 0) / knees.length : NaN,
+    knees: pair(a.l_knee, a.r_knee),
+  };
+}
+
+/** How a list of fits was put in order. */
+export type FitOrder = 'score' | 'support';
+
+/** The order rankFits uses when the fits have no scores, in words for the page. */
+export const SUPPORT_ORDER_TEXT = 'The fits carry no scores yet, so the chairs are ordered by how you sit: first by how many of your feet, back and forearms are supported, then by knees nearest a right angle.';
+
+/**
+ * Fits best first. With scores (every fit rated): by E, highest first. Otherwise by what the pose says,
+ * no score made up: the number of supports (feet on the floor or a footrest, back on the backrest,
+ * forearms on the armrests), most first, then the knee angle nearest 90°. Fits with scores come before
+ * fits without. Ties keep the given order. Returns a new array and the order used.
+ */
+export function rankFits<T extends { report: FitResultReport }>(fits: readonly T[]): { ranked: T[]; by: FitOrder } {
+  const supports = (r: FitReport): number => {
+    const f = fitFacts(r);
+    return (f.feet !== 'off' ? 1 : 0) + (f.backSupported ? 1 : 0) + (f.forearmsSupported ? 1 : 0);
+  };
+  const kneeGap = (r: FitReport): number => {
+    const k = fitFacts(r).knee_deg;
+    return Number.isFinite(k) ? Math.abs(k - 90) : Infinity;
+  };
+  const indexed = fits.map((f, i) => ({ f, i, s: scoresOf(f.report) }));
+  indexed.sort((x, y) => {
+    if (x.s && y.s) return y.s.total - x.s.total || x.i - y.i;
+    if (x.s) return -1;
+    if (y.s) return 1;
+    return supports(y.f.report) - supports(x.f.report) || kneeGap(x.f.report) - kneeGap(y.f.report) || x.i - y.i;
+  });
+  const by: FitOrder = fits.length > 0 && indexed.every((x) => x.s) ? 'score' : 'support';
+  return { ranked: indexed.map((x) => x.f), by };
+}
