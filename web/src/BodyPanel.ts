@@ -298,6 +298,18 @@ export class BodyPanel {
     this.handlers.onValues(this.store.selected, this.store.selected, immediate);
   }
 
+  /** Selects a saved body as if it were chosen in the list (e.g. a row of the family table). */
+  selectBody(id: string): void {
+    if (!this.store.bodies.some((b) => b.id === id)) return;
+    this.renameBar.hidden = true;
+    this.deleteBar.hidden = true;
+    this.profileBar.hidden = false;
+    this.store.select(id);
+    this.refreshProfiles();
+    this.loadSelected();
+    this.emit(true);
+  }
+
   /** Reports the selected body to the page again (e.g. at start). */
   announce(): void {
     this.emit(true);

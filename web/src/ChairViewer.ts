@@ -209,8 +209,11 @@ export class ChairViewer {
     this.frame();
   }
 
-  /** Replaces the chair shown (and removes a seated body). The mesh's arrays are used directly (not copied). */
-  showChair(mesh: ChairMeshData, report: ChairReport, label = 'the chair'): void {
+  /**
+   * Replaces the chair shown (and removes a seated body). The mesh's arrays are used directly (not copied).
+   * `keepView` keeps a view the user moved (the designer's chair, made again as a slider moves).
+   */
+  showChair(mesh: ChairMeshData, report: ChairReport, label = 'the chair', { keepView = false } = {}): void {
     this.clearBody(false);
     this.clearChair();
     this.chairLabel = label;
@@ -238,7 +241,7 @@ export class ChairViewer {
     this.buildFloor();
     this.placeLight();
     this.renderLegend(triangles);
-    this.resetView();
+    this.frameOrKeep(keepView);
   }
 
   /**
@@ -246,7 +249,7 @@ export class ChairViewer {
    * (the pose is in its joint nodes). Replaces any body shown before and frames both. `description` names
    * the body for the canvas's accessible text. Resolves once drawn; rejects if the GLB does not load.
    */
-  async showSeatedBody(glb: Uint8Array, description: string): Promise<void> {
+  async showSeatedBody(glb: Uint8Array, description: string, { keepView = false } = {}): Promise<void> {
     const mine = ++this.bodyGeneration;
     const buffer = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
     const gltf = await this.loader.parseAsync(buffer, '');
@@ -290,7 +293,13 @@ export class ChairViewer {
     this.framePositions = new Float32Array(merged);
     this.describe(description);
     this.placeLight();
-    this.resetView();
+    this.frameOrKeep(keepView);
+  }
+
+  /** Frames the scene again, unless `keep` and the user moved the view (then it is drawn as they left it). */
+  private frameOrKeep(keep: boolean): void {
+    if (keep && this.userMoved) this.renderNow();
+    else this.resetView();
   }
 
   /** True when a seated body is shown. */
