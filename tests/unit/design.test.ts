@@ -4,7 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import type { ChairDesign, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import {
-  DESIGN_SLIDERS, designKey, formatDesignValue, materialOptions, parseChange, sameDesign, slidersFor, snap, summariseSuggestion,
+  DESIGN_SLIDERS, designKey, designProblem, formatDesignValue, materialOptions, parseChange, sameDesign, slidersFor, snap, summariseSuggestion,
 } from '../../web/src/design';
 
 // The generator's defaults as defaultChairDesign returns them (float32 noise and all).
@@ -92,5 +92,15 @@ describe('the design search in words', () => {
     expect(sum.changes.map((c) => c.text)).toEqual(['Seat height: 46.0 cm → 43.0 cm (3.0 cm lower)', 'Lumbar support: 20.0 cm → 22.0 cm (2.0 cm higher)']);
     expect(sum.unchanged).toBe(false);
     expect(summariseSuggestion({ ...s, changed: [] }).unchanged).toBe(true);
+  });
+});
+
+describe('designProblem', () => {
+  it('says the generator\'s refusals in words and centimetres', () => {
+    expect(designProblem("chairfit generator: chair design: office: the seat's rear underside is 0.156417 m above the floor, below the 0.25 m its base needs (raise seatHeight_m or reduce seatAngle_deg / cushionThickness_m)"))
+      .toBe("The seat's rear underside is 15.6 cm above the floor, below the 25.0 cm its base needs (raise the seat height or reduce the seat tilt / the cushion thickness).");
+    expect(designProblem('chairfit generator: chair design: seatHeight_m = 0.05 is outside [0.15, 1]')).toBe('The seat height of 5.0 cm is outside 15.0 cm to 100.0 cm.');
+    expect(designProblem('chairfit generator: chair design: back recline (seatToBackAngle_deg - 90 + seatAngle_deg) = 55 is outside [0, 50]'))
+      .toBe('The backrest would lean 55.0° back from upright (the seat-to-back angle less 90°, plus the seat tilt); chairs are made from 0° to 50°.');
   });
 });

@@ -56,6 +56,13 @@ export const VIEW_ELEVATION_DEG = 22;
 
 /** The live body preview waits this long after the last keystroke before building. */
 export const BODY_DEBOUNCE_MS = 150;
+/** Designer mode: the chair is made again and the fit rerun this long after the last slider move. */
+export const DESIGN_DEBOUNCE_MS = 300;
+/** How many designs "Suggest" tries (the design search's budget): about 5 s for one body in wasm. */
+export const SUGGEST_EVALUATIONS = 12;
+/** The most bodies the design search takes at once (the core's limit). */
+export const SUGGEST_MAX_BODIES = 8;
+
 /** The MakeHuman body pack (made at setup by tools/build_body_pack.py), relative to the page. */
 export const BODY_PACK_URL = 'data/body-pack.bin';
 

@@ -172,6 +172,9 @@ export interface SuggestionSummary {
   after: number | null;
   /** per body, in the order given: [before, after] */
   perBody: [number, number][];
+  /** the search's own measure (the score less the distance of measurements outside their target ranges), before and after */
+  objectiveBefore: number | null;
+  objectiveAfter: number | null;
   changes: { text: string; change: DesignChange | null }[];
   evaluations: number;
   /** true when the search found nothing better than the start */
@@ -186,6 +189,8 @@ export function summariseSuggestion(s: DesignSuggestion): SuggestionSummary {
     before: mean(startScores),
     after: mean(bestScores),
     perBody: startScores.map((b, i) => [b, bestScores[i] ?? NaN] as [number, number]),
+    objectiveBefore: Number.isFinite(s.start?.meanScore) ? s.start.meanScore : null,
+    objectiveAfter: Number.isFinite(s.best?.meanScore) ? s.best.meanScore : null,
     changes: changed.map((text) => {
       const change = parseChange(text);
       return { text: change ? change.text : text, change };
@@ -193,4 +198,32 @@ export function summariseSuggestion(s: DesignSuggestion): SuggestionSummary {
     evaluations: Number.isFinite(s.evaluations) ? s.evaluations : 0,
     unchanged: changed.length === 0,
   };
+}
+
+/** Plain names of the design fields the generator's messages name. */
+const FIELD_WORDS: Record<string, string> = {
+  seatHeight_m: 'the seat height', seatDepth_m: 'the seat depth', seatWidth_m: 'the seat width', seatAngle_deg: 'the seat tilt',
+  seatToBackAngle_deg: 'the seat-to-back angle', backrestTop_m: 'the backrest top', lumbarHeight_m: 'the lumbar height',
+  armrestHeight_m: 'the armrest height', cushionThickness_m: 'the cushion thickness', lumbarDepth_m: 'the lumbar depth',
+};
+
+/**
+ * The generator's refusal in a shopper's words: the "chairfit generator: chair design: <kind>: " prefix
+ * dropped, field names as words, metres as cm ("the seat's rear underside is 15.6 cm above the floor,
+ * below the 25.0 cm its base needs (raise the seat height or reduce the seat tilt / the cushion thickness)").
+ */
+export function designProblem(message: string): string {
+  let m = message.replace(/^chairfit generator:\s*/, '').replace(/^chair design:\s*/, '').replace(/^[a-z0-9]+:\s+(?=[a-z])/, '');
+  const cm = (x: string): string => `${(Number(x) * 100).toFixed(1)} cm`;
+  m = m.replace(/^back recline \([^)]*\) = (-?[\d.]+) is outside \[(-?[\d.]+), (-?[\d.]+)\]/,
+    (_all, v: string, lo: string, hi: string) => `the backrest would lean ${Number(v).toFixed(1)}° back from upright (the seat-to-back angle less 90°, plus the seat tilt); chairs are made from ${lo}° to ${hi}°`);
+  m = m.replace(/\b(\w+_(m|deg)) = (-?[\d.]+) is outside \[(-?[\d.]+), (-?[\d.]+)\]/g, (_all, key: string, unit: string, v: string, lo: string, hi: string) => {
+    const name = FIELD_WORDS[key] ?? key;
+    return unit === 'm' ? `${name} of ${cm(v)} is outside ${cm(lo)} to ${cm(hi)}` : `${name} of ${Number(v).toFixed(1)}° is outside ${lo}° to ${hi}°`;
+  });
+  m = m.replace(/(-?\d*\.?\d+) m\b/g, (_all, x: string) => cm(x));
+  m = m.replace(/\b\w+_(m|deg)\b/g, (key) => FIELD_WORDS[key] ?? key);
+  m = m.trim();
+  m = m.charAt(0).toUpperCase() + m.slice(1);
+  return /[.!?]$/.test(m) ? m : `${m}.`;
 }

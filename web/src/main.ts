@@ -2,32 +2,40 @@
 // read from the user's own avatar file, shown in a small preview with its measurements. "The chair": the
 // first demo chair straight away, another from the catalogue or a file of the user's own, its measured
 // design parameters listed. "Try it": the body seated on the chair in the worker (cancellable), drawn in
-// the 3D view and told in words on the result card; the chairs tried for a body are compared.
+// the 3D view and told in words on the result card; the chairs tried for a body are compared. Beside it:
+// every saved body on the chair shown, the catalogue ranked for the body, and designer mode (the
+// generator's parameters as sliders, the fit rerun as they move, "Suggest" searching for a better design).
 import './styles.css';
 import './registerServiceWorker';  // offline use (dist/sw.js)
 import calibration from '../../data/body-calibration.json';
-import type { AvatarReport, ChairReport } from '../../wasm/js/chairfit.js';
+import type { AvatarReport, ChairDesign, ChairReport } from '../../wasm/js/chairfit.js';
 import { AnthropometryTable } from './AnthropometryTable';
 import { AvatarDrop } from './AvatarDrop';
+import { runBatch } from './batch';
+import { BodyComparison, type BodyRow } from './BodyComparison';
 import { BodyPanel } from './BodyPanel';
 import { BodyPreview } from './BodyPreview';
 import { BodyStore } from './BodyStore';
 import { CatalogueList, loadCatalogue, type CatalogueEntry } from './CatalogueList';
+import { CatalogueRanking, type RankedChair } from './CatalogueRanking';
 import { ChairDrop, type ChairFile } from './ChairDrop';
 import { ChairViewer } from './ChairViewer';
-import { BODY_DEBOUNCE_MS, BODY_PACK_URL, CLEAR_COLOUR } from './constants';
-import { CoreClient, isCancelled, type BodyResult } from './CoreClient';
+import { BODY_DEBOUNCE_MS, BODY_PACK_URL, CLEAR_COLOUR, DESIGN_DEBOUNCE_MS, SUGGEST_EVALUATIONS, SUGGEST_MAX_BODIES } from './constants';
+import { CoreClient, isCancelled, type BodyResult, type FitResult, type GeneratedChair } from './CoreClient';
 import { Debounce } from './Debounce';
+import { designKey, designProblem, summariseSuggestion } from './design';
+import { DesignerPanel } from './DesignerPanel';
 import { FitBar } from './FitBar';
 import { FitCard } from './FitCard';
 import { FitComparison, type ComparisonEntry } from './FitComparison';
-import type { FitResultReport } from './fitReport';
+import { fitFacts, mainIssue, rankFits, scoresOf, type FitResultReport } from './fitReport';
 import { LatestOnly } from './LatestOnly';
 import { MEASUREMENTS, bodyParamsOf, sameBody, type BodyProfile, type BodyValues } from './bodyProfile';
 import { avatarProblem, fitProblem, readableMessage, sentence } from './messages';
 import type { ModelFile } from './modelFiles';
 import type { FitBodyInput, ProgressResponse } from './protocol';
 import { ParameterPanel } from './ParameterPanel';
+import { Tabs } from './Tabs';
 import { formatLength, formatMass, type UnitSystem } from './units';
 
 /** The body shown, for the e2e tests. */
@@ -67,6 +75,47 @@ export interface AppState {
   /** error of the latest body action, null when it succeeded */
   bodyError: string | null;
   fit: FitState;
+  family: FamilyState;
+  ranking: RankingState;
+  designer: DesignerState;
+}
+
+/** "Compare my saved bodies", for the e2e tests. */
+export interface FamilyState {
+  state: 'idle' | 'running' | 'done' | 'cancelled' | 'failed';
+  chair: string | null;
+  rows: { name: string; feetOnFloor: boolean | null; backSupported: boolean | null; knees: string | null; score: number | null; issue: string | null; error: string | null }[];
+  seconds: number | null;
+}
+
+/** "Rank the catalogue for me", for the e2e tests. */
+export interface RankingState {
+  state: 'idle' | 'running' | 'done' | 'cancelled' | 'failed';
+  body: string | null;
+  /** best first, as listed */
+  rows: { id: string; name: string; score: number | null; error: string | null }[];
+  by: 'score' | 'support' | null;
+  seconds: number | null;
+}
+
+/** Designer mode, for the e2e tests. */
+export interface DesignerState {
+  active: boolean;
+  kind: string | null;
+  /** the design the sliders show */
+  design: ChairDesign | null;
+  /** idle; waiting (the debounce); running (made and fitted in the worker); done; failed */
+  state: 'idle' | 'waiting' | 'running' | 'done' | 'failed';
+  /** designs made and fitted so far */
+  refits: number;
+  /** from the end of the debounce to the seated body drawn, ms (the latest refit) */
+  lastRefit_ms: number | null;
+  /** the seat height the core measured on the design shown, m */
+  measuredSeatHeight_m: number | null;
+  error: string | null;
+  suggestion: { state: 'running' | 'done' | 'cancelled' | 'failed'; bodies: string[]; changed: string[]; before: number | null; after: number | null; seconds: number | null; error: string | null } | null;
+  /** suggestions applied to the sliders */
+  applied: number;
 }
 
 /** "Try it", for the e2e tests. */
@@ -98,6 +147,9 @@ const app: AppState = {
   ready: false, busy: false, report: null, chair: null, error: null, lastError: null, clearColour: CLEAR_COLOUR, gpu: '',
   body: null, bodyBusy: false, bodyUpdates: 0, bodyError: null,
   fit: { state: 'idle', stage: '', error: null, shown: null, report: null, stale: false, results: 0, roundTrip_ms: null, compared: 0 },
+  family: { state: 'idle', chair: null, rows: [], seconds: null },
+  ranking: { state: 'idle', body: null, rows: [], by: null, seconds: null },
+  designer: { active: false, kind: null, design: null, state: 'idle', refits: 0, lastRefit_ms: null, measuredSeatHeight_m: null, error: null, suggestion: null, applied: 0 },
 };
 window.__app = app;
 
@@ -196,13 +248,27 @@ async function analyse(bytes: Uint8Array, fileName: string, externals: Record<st
   }
 }
 
+/** The demo catalogue (index.json), once read. */
+let catalogueEntries: CatalogueEntry[] = [];
+/** Catalogue files fetched so far (the ranking and the picks share them; the worker gets copies). */
+const catalogueFiles = new Map<string, Uint8Array>();
+const catalogueFileName = (entry: CatalogueEntry): string => entry.file.split('/').pop() || `${entry.id}.glb`;
+
+async function catalogueBytes(entry: CatalogueEntry): Promise<Uint8Array> {
+  const kept = catalogueFiles.get(entry.id);
+  if (kept) return kept.slice();
+  const res = await fetch(entry.file);
+  if (!res.ok) throw new Error(`HTTP ${res.status}`);
+  const bytes = new Uint8Array(await res.arrayBuffer());
+  catalogueFiles.set(entry.id, bytes.slice());
+  return bytes;
+}
+
 async function pickCatalogueChair(entry: CatalogueEntry): Promise<void> {
-  const fileName = entry.file.split('/').pop() || `${entry.id}.glb`;
+  const fileName = catalogueFileName(entry);
   let bytes: Uint8Array;
   try {
-    const res = await fetch(entry.file);
-    if (!res.ok) throw new Error(`HTTP ${res.status}`);
-    bytes = new Uint8Array(await res.arrayBuffer());
+    bytes = await catalogueBytes(entry);
   } catch (err) {
     fail(`Could not load ${entry.name}`, `The demo file ${entry.file} did not load (${err instanceof Error ? err.message : String(err)}).`);
     return;
@@ -456,15 +522,25 @@ let fitSequence = 0;
 /** the seat to prefer when a chair is shown again from the comparison list */
 let preferredSeat: number | null = null;
 
+/** The long job running (one at a time), with the controller that cancels it. */
+type JobKind = 'family' | 'ranking' | 'suggest';
+let job: { kind: JobKind; controller: AbortController } | null = null;
+const JOB_WAIT: Record<JobKind, string> = {
+  family: 'Wait for the comparison of your bodies to finish.',
+  ranking: 'Wait for the catalogue ranking to finish.',
+  suggest: 'Wait for the design suggestion to finish.',
+};
+
 const fitBar = new FitBar(byId('fit-bar'), { onTry: (seat) => { void runFit(seat); }, onCancel: () => cancelFit() });
 const fitCard = new FitCard(byId('fit'), () => { void runFit(fitBar.seat); });
 const comparison = new FitComparison(fitCard.comparisonHost, (key) => pickTried(key));
 
 function updateFitTarget(): void {
   const body = currentBody();
-  const blocked = !currentChair ? (app.busy ? 'Reading the chair…' : 'Choose a chair first.')
+  const blocked = job ? JOB_WAIT[job.kind] : !currentChair ? (app.busy ? 'Reading the chair…' : 'Choose a chair first.')
     : app.busy ? 'Reading the chair…' : importing ? 'Reading your avatar…' : null;
   fitBar.setTarget(body.name, currentChair?.title ?? null, currentChair?.report.seats.length ?? 0, blocked);
+  updateTools();
 }
 
 const STAGES: Partial<Record<ProgressResponse['stage'], string>> = {
@@ -476,7 +552,7 @@ const STAGES: Partial<Record<ProgressResponse['stage'], string>> = {
 
 async function runFit(seat: number): Promise<void> {
   const chair = currentChair;
-  if (!chair || fitting) return;
+  if (!chair || fitting || job) return;
   const body = currentBody();
   const mine = ++fitSequence;
   const t0 = performance.now();
@@ -499,11 +575,7 @@ async function runFit(seat: number): Promise<void> {
     });
     if (mine !== fitSequence) return;
     stage('Drawing the result…');
-    const entry: TriedFit = {
-      chairKey: `${chair.key}#${result.report.pose.seat ?? seat}`, chairTitle: seatTitle(chair.title, result.report.pose.seat ?? seat, chair.report.seats.length),
-      report: result.report, order: ++triedCounter, chair, seat: result.report.pose.seat ?? seat, bodyKey: body.key, bodyName: body.name, glb: result.glb,
-    };
-    remember(entry);
+    const entry = rememberFit(chair, body.key, body.name, result, seat);
     await showFit(entry, t0);
     if (mine !== fitSequence) return;
     app.fit.state = 'done';
@@ -542,6 +614,17 @@ function seatTitle(title: string, seat: number, seats: number): string {
   return seats > 1 ? `${title}, seat ${seat + 1}` : title;
 }
 
+/** Keeps a fit made for a body on a chair (Try it, the family table, the ranking, the designer). */
+function rememberFit(chair: ChairSource, bodyKey: string, bodyName: string, result: FitResult, seat: number): TriedFit {
+  const s = result.report.pose.seat ?? seat;
+  const entry: TriedFit = {
+    chairKey: `${chair.key}#${s}`, chairTitle: seatTitle(chair.title, s, chair.report.seats.length), report: result.report, order: ++triedCounter,
+    chair, seat: s, bodyKey, bodyName, glb: result.glb,
+  };
+  remember(entry);
+  return entry;
+}
+
 function remember(entry: TriedFit): void {
   let forBody = tried.get(entry.bodyKey);
   if (!forBody) { forBody = new Map(); tried.set(entry.bodyKey, forBody); }
@@ -554,10 +637,10 @@ function remember(entry: TriedFit): void {
  * Draws a fit on the chair shown (when it is that chair) and shows it on the card; `t0` is when Try it
  * was pressed (null for a fit shown again).
  */
-async function showFit(entry: TriedFit, t0: number | null): Promise<void> {
+async function showFit(entry: TriedFit, t0: number | null, keepView = false): Promise<void> {
   let drawError: unknown = null;
   if (viewer && currentChair?.key === entry.chair.key) {
-    await viewer.showSeatedBody(entry.glb, entry.bodyName).catch((err: unknown) => { drawError = err; });
+    await viewer.showSeatedBody(entry.glb, entry.bodyName, { keepView }).catch((err: unknown) => { drawError = err; });
   }
   const roundTrip_ms = t0 !== null ? performance.now() - t0 : null;
   if (roundTrip_ms !== null) app.fit.roundTrip_ms = roundTrip_ms;
@@ -620,12 +703,317 @@ function pickTried(key: string): void {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// Long jobs beside Try it: the saved bodies on this chair, the catalogue ranked, a design suggested.
+// One at a time (each is many fits, or one long search, in the same worker); Cancel restarts the worker,
+// and whatever else it was doing (a body, a chair, a designer refit) is sent again by its owner.
+// ---------------------------------------------------------------------------------------------------
+
+function updateTools(): void {
+  const blocked = (mine: JobKind): string | null => (job && job.kind !== mine ? JOB_WAIT[job.kind] : fitting ? 'Wait for the fit to finish.' : null);
+  family.setTarget(currentChair?.title ?? null, store.bodies.length, blocked('family') ?? (app.busy ? 'Reading the chair…' : null));
+  ranking.setTarget(currentBody().name, catalogueEntries.length, blocked('ranking') ?? (importing ? 'Reading your avatar…' : null));
+  // The design search takes bodies from numbers: the saved body's, also while an avatar file is in use.
+  designer.setSuggestTarget(store.selected.name, store.bodies.length, blocked('suggest'));
+}
+
+function startJob(kind: JobKind): AbortController {
+  const controller = new AbortController();
+  job = { kind, controller };
+  updateFitTarget();
+  return controller;
+}
+
+function endJob(controller: AbortController): void {
+  if (job?.controller === controller) job = null;
+  updateFitTarget();
+}
+
+function cancelJob(kind: JobKind): void {
+  if (job?.kind === kind) job.controller.abort();  // the request's signal cancels it: the worker restarts
+}
+
+/** A list of names: "Me", "Me and Partner", "Me, Partner and Kid". */
+function names(list: readonly string[]): string {
+  return list.length <= 1 ? (list[0] ?? '') : `${list.slice(0, -1).join(', ')} and ${list[list.length - 1]}`;
+}
+
+const bodyKeyOf = (b: BodyProfile): string => `numbers:${JSON.stringify(bodyParamsOf(b))}`;
+
+const family = new BodyComparison(byId('family'), {
+  onCompare: () => { void compareBodies(); },
+  onCancel: () => cancelJob('family'),
+  onShow: (id) => bodyPanel.selectBody(id),
+});
+
+/** Seats every saved body on the chair shown, one after the other; a table of what each fit found. */
+async function compareBodies(): Promise<void> {
+  const chair = currentChair;
+  if (!chair || job || fitting) return;
+  const bodies = store.bodies.map((b) => ({ id: b.id, name: b.name, key: bodyKeyOf(b), params: bodyParamsOf(b) }));
+  const controller = startJob('family');
+  const seat = Math.min(fitBar.seat, Math.max(0, chair.report.seats.length - 1));
+  const t0 = performance.now();
+  app.family = { state: 'running', chair: chair.title, rows: [], seconds: null };
+  family.setProgress(0, bodies.length, bodies[0]?.name ?? '');
+  try {
+    await bodyDataSent;
+    const { outcomes, cancelled } = await runBatch(bodies, async (b) => {
+      const result = await client.fitChair({ bytes: chair.bytes.slice(), fileName: chair.fileName, externals: copyExternals(chair.externals) },
+        { params: b.params }, { seat, signal: controller.signal });
+      rememberFit(chair, b.key, b.name, result, seat);
+      return result;
+    }, { signal: controller.signal, onStart: (i, n, b) => family.setProgress(i, n, b.name) });
+    const rows: BodyRow[] = outcomes.map((o) => o.ok
+      ? { bodyId: o.item.id, name: o.item.name, report: o.value.report, error: null }
+      : { bodyId: o.item.id, name: o.item.name, report: null, error: problemText(o.error, chair) });
+    family.show(chair.title, rows, cancelled, store.selected.id);
+    app.family = {
+      state: cancelled ? 'cancelled' : 'done', chair: chair.title, seconds: (performance.now() - t0) / 1000,
+      rows: rows.map((r) => {
+        const f = r.report ? fitFacts(r.report) : null;
+        const s = r.report ? scoresOf(r.report) : null;
+        return { name: r.name, feetOnFloor: f ? f.feet !== 'off' : null, backSupported: f ? f.backSupported : null, knees: f ? f.knees : null,
+          score: s ? s.total : null, issue: r.report ? mainIssue(r.report) : null, error: r.error };
+      }),
+    };
+  } catch (err) {
+    family.showMessage(`The bodies could not be compared: ${readableMessage(err, '')}`);
+    app.family.state = 'failed';
+  } finally {
+    endJob(controller);
+    void chairOrBodyChanged();  // the selected body's fit on this chair is among them: show it
+  }
+}
+
+function problemText(err: unknown, chair: { fileName: string; title: string }): string {
+  const p = fitProblem(err, chair.fileName, chair.title, null);
+  return `${p.title}. ${p.detail}`;
+}
+
+const ranking = new CatalogueRanking(byId('ranking'), {
+  onRank: () => { void rankCatalogue(); },
+  onCancel: () => cancelJob('ranking'),
+  onPick: (id) => pickRanked(id),
+});
+
+/** Seats the current body on every catalogue chair (seat 1 of each), one after the other; the best first. */
+async function rankCatalogue(): Promise<void> {
+  const entries = catalogueEntries.slice();
+  if (entries.length === 0 || job || fitting) return;
+  const body = currentBody();
+  const controller = startJob('ranking');
+  const t0 = performance.now();
+  app.ranking = { state: 'running', body: body.name, rows: [], by: null, seconds: null };
+  ranking.setProgress(0, entries.length, entries[0].name);
+  try {
+    const input = body.input();
+    if ('params' in input) await bodyDataSent;
+    const { outcomes, cancelled } = await runBatch(entries, async (entry) => {
+      const fileName = catalogueFileName(entry);
+      const bytes = await catalogueBytes(entry);
+      const result = await client.fitChair({ bytes: bytes.slice(), fileName }, body.input(), { seat: 0, signal: controller.signal });
+      const source: ChairSource = { key: `catalogue:${entry.id}`, title: entry.name, fileName, bytes, externals: {}, catalogueId: entry.id, report: result.report.chair };
+      rememberFit(source, body.key, body.name, result, 0);
+      return result;
+    }, { signal: controller.signal, onStart: (i, n, e) => ranking.setProgress(i, n, e.name) });
+    const rows: RankedChair[] = outcomes.map((o) => o.ok
+      ? { id: o.item.id, name: o.item.name, report: o.value.report, error: null }
+      : { id: o.item.id, name: o.item.name, report: null, error: problemText(o.error, { fileName: catalogueFileName(o.item), title: o.item.name }) });
+    ranking.show(body.name, rows, cancelled, entries.length, currentChair?.catalogueId ?? null);
+    const { ranked, by } = rankFits(rows.filter((r) => r.report !== null) as (RankedChair & { report: FitResultReport })[]);
+    app.ranking = {
+      state: cancelled ? 'cancelled' : 'done', body: body.name, by, seconds: (performance.now() - t0) / 1000,
+      rows: [...ranked, ...rows.filter((r) => r.report === null)].map((r) => ({ id: r.id, name: r.name, score: r.report ? scoresOf(r.report)?.total ?? null : null, error: r.error })),
+    };
+  } catch (err) {
+    ranking.showMessage(`The catalogue could not be ranked: ${readableMessage(err, '')}`);
+    app.ranking.state = 'failed';
+  } finally {
+    endJob(controller);
+    refreshStale();
+  }
+}
+
+/** A row of the ranking: that chair, with the body's fit on it (from memory once the chair is read). */
+function pickRanked(id: string): void {
+  const entry = catalogueEntries.find((e) => e.id === id);
+  if (!entry) return;
+  preferredSeat = 0;
+  ranking.setCurrent(id);
+  if (currentChair?.key === `catalogue:${id}`) { void chairOrBodyChanged(); return; }
+  void pickCatalogueChair(entry);
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Designer mode: the generator's parameters as sliders; each pause remakes the chair and refits.
+// ---------------------------------------------------------------------------------------------------
+
+const designer = new DesignerPanel(byId('designer'), {
+  onKind: (kind) => { void startDesign(kind, true); },
+  onChange: (design, immediate) => designChanged(design, immediate),
+  onSuggest: (forAll) => { void suggestDesign(forAll); },
+  onCancelSuggest: () => cancelJob('suggest'),
+});
+
+const tabs = new Tabs(byId('picker-tabs'), (id) => { void designerToggled(id === 'tab-designer'); });
+void tabs;
+
+/** The catalogue chairs' kinds, each once ([kind, name]). */
+function designKinds(): [string, string][] {
+  const seen = new Map<string, string>();
+  for (const e of catalogueEntries) if (e.kind && !seen.has(e.kind)) seen.set(e.kind, e.name);
+  return [...seen];
+}
+
+async function designerToggled(on: boolean): Promise<void> {
+  app.designer.active = on;
+  document.querySelector('.chair-picker')?.classList.toggle('designing', on);
+  if (!on) return;
+  const chairKind = catalogueEntries.find((e) => e.id === currentChair?.catalogueId)?.kind ?? null;
+  const showingDesign = currentChair?.key.startsWith('design:') ?? false;
+  if (designer.design && (showingDesign || !chairKind)) return;  // go on with the design shown
+  await startDesign(chairKind ?? 'office', false);
+}
+
+/** Loads a kind's design into the sliders (the catalogue's, else the generator's default); `show` picks its demo chair. */
+async function startDesign(kind: string, show: boolean): Promise<void> {
+  designer.setKinds(designKinds(), kind);
+  const entry = catalogueEntries.find((e) => e.kind === kind);
+  let design = entry?.design && typeof entry.design.kind === 'string' ? entry.design as ChairDesign : null;
+  designDebounce.cancel();
+  latestDesign = null;
+  designer.clearError();
+  try {
+    design ??= await client.defaultChairDesign(kind);
+  } catch (err) {
+    designer.showError(`The ${kind} design did not load`, readableMessage(err, ''));
+    return;
+  }
+  designer.setDesign(design);
+  app.designer = { ...app.designer, kind, design, state: 'idle', error: null };
+  designer.setStatus(`Move a slider to make this ${entry?.name.toLowerCase() ?? kind} again and seat ${currentBody().name} on it.`);
+  if (show && entry && currentChair?.key !== `catalogue:${entry.id}`) await pickCatalogueChair(entry);
+}
+
+const designDebounce = new Debounce<ChairDesign>(DESIGN_DEBOUNCE_MS, (d) => { void refitDesign(d); });
+/** the design asked for last: only its run may change what is shown */
+let latestDesign: ChairDesign | null = null;
+
+function designChanged(design: ChairDesign, immediate: boolean): void {
+  app.designer.design = design;
+  app.designer.state = 'waiting';
+  latestDesign = design;
+  if (immediate) { designDebounce.cancel(); void refitDesign(design); } else designDebounce.push(design);
+}
+
+interface DesignRun { made: GeneratedChair; fit: FitResult; bodyKey: string; bodyName: string; started: number }
+
+// At most one design is made and fitted at a time; a newer one waits and replaces any waiting before it.
+const designRuns = new LatestOnly<ChairDesign, DesignRun>(async (design) => {
+  const started = performance.now();
+  const body = currentBody();
+  const made = await client.generateChair(design);
+  const glb = made.glb.slice();  // the fit transfers its copy
+  const input = body.input();
+  if ('params' in input) await bodyDataSent;
+  const fit = await client.fitChair({ bytes: made.glb, fileName: `${design.kind}-design.glb` }, input, { seat: 0 });
+  return { made: { ...made, glb }, fit, bodyKey: body.key, bodyName: body.name, started };
+});
+
+async function refitDesign(design: ChairDesign): Promise<void> {
+  latestDesign = design;
+  app.designer.state = 'running';
+  designer.setStatus(job ? `${JOB_WAIT[job.kind].replace(/\.$/, '')}: then the chair is made and fitted…` : `Making the chair and seating ${currentBody().name} on it…`, true);
+  try {
+    const outcome = await designRuns.run(design);
+    // A newer design waits (or is still being moved): this one is dropped, not drawn.
+    if (outcome.status === 'superseded' || design !== latestDesign || designDebounce.pending) return;
+    await showDesign(design, outcome.result);
+  } catch (err) {
+    if (design !== latestDesign) return;
+    if (isCancelled(err)) { void refitDesign(design); return; }  // the worker was restarted for something else
+    const generator = err instanceof Error && /^chairfit generator: /.test(err.message);
+    const title = generator ? 'This design cannot be made' : 'The designed chair could not be fitted';
+    const detail = generator ? `${designProblem((err as Error).message)} Move the slider back a little; the chair shown is the last one made.` : problemText(err, { fileName: `${design.kind}-design.glb`, title: 'this design' });
+    designer.showError(title, detail);
+    designer.setStatus('');
+    app.designer.state = 'failed';
+    app.designer.error = `${title}: ${detail}`;
+    app.lastError = app.designer.error;
+  }
+}
+
+async function showDesign(design: ChairDesign, run: DesignRun): Promise<void> {
+  const { made, fit } = run;
+  const kindName = catalogueEntries.find((e) => e.kind === design.kind)?.name ?? design.kind;
+  const title = `Your design (${kindName.toLowerCase()})`;
+  const chair: ChairSource = {
+    key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair,
+  };
+  ++sequence;  // a chair still being read from the catalogue must not replace the design
+  viewer?.showChair(fit.chairMesh, fit.report.chair, title, { keepView: true });
+  panel.clearError();
+  panel.showReport(fit.report.chair, title);
+  catalogue.setSelected(null);
+  ranking.setCurrent(null);
+  app.report = fit.report.chair;
+  app.chair = title;
+  app.error = null;
+  currentChair = chair;
+  const entry = rememberFit(chair, run.bodyKey, run.bodyName, fit, 0);
+  await showFit(entry, null, true);
+  designer.clearError();
+  const ms = performance.now() - run.started;
+  const measured = fit.report.chair.seats[0]?.designParameters.seatHeight_m ?? null;
+  designer.setStatus(`Made and fitted in ${(ms / 1000).toFixed(1)} s: ${run.bodyName} on a seat measured ${measured !== null ? `${(measured * 100).toFixed(1)} cm` : '–'} high.`);
+  app.designer = { ...app.designer, state: 'done', refits: app.designer.refits + 1, lastRefit_ms: ms, measuredSeatHeight_m: measured, error: null };
+  updateFitTarget();
+}
+
+/** "Suggest": the design search for the selected body, or every saved body (at most 8). */
+async function suggestDesign(forAll: boolean): Promise<void> {
+  const design = designer.design;
+  if (!design || job || fitting) return;
+  const bodies = (forAll ? store.bodies.slice(0, SUGGEST_MAX_BODIES) : [store.selected]).map((b) => ({ name: b.name, params: bodyParamsOf(b) }));
+  const who = forAll && bodies.length > 1 ? `your ${bodies.length} bodies (${names(bodies.map((b) => b.name))})` : bodies[0].name;
+  const controller = startJob('suggest');
+  app.designer.suggestion = { state: 'running', bodies: bodies.map((b) => b.name), changed: [], before: null, after: null, seconds: null, error: null };
+  designer.setSuggesting(`Trying up to ${SUGGEST_EVALUATIONS} designs for ${who}, each made and fitted…`);
+  const t0 = performance.now();
+  try {
+    await bodyDataSent;
+    const s = await client.suggestDesign(design, bodies.map((b) => b.params), { maxEvaluations: SUGGEST_EVALUATIONS, signal: controller.signal });
+    const seconds = (performance.now() - t0) / 1000;
+    const summary = summariseSuggestion(s);
+    designer.showSuggestion(summary, who, seconds, () => applyDesign(s.best.design));
+    app.designer.suggestion = { state: 'done', bodies: bodies.map((b) => b.name), changed: s.changed, before: summary.before, after: summary.after, seconds, error: null };
+  } catch (err) {
+    const cancelled = isCancelled(err) || controller.signal.aborted;
+    const text = cancelled ? 'Suggestion cancelled: the sliders are as they were.' : `The search did not work: ${readableMessage(err, '')}`;
+    designer.suggestStopped(text);
+    if (app.designer.suggestion) Object.assign(app.designer.suggestion, { state: cancelled ? 'cancelled' : 'failed', error: cancelled ? null : text });
+  } finally {
+    endJob(controller);
+  }
+}
+
+/** Puts a suggested design on the sliders and makes and fits it straight away. */
+function applyDesign(design: ChairDesign): void {
+  designer.setDesign(design);
+  app.designer.applied++;
+  designChanged(design, true);
+}
+
+// ---------------------------------------------------------------------------------------------------
 
 async function start(): Promise<void> {
   bodyPanel.announce();  // the saved body: built once the worker has the body data
   try {
     const entries = await loadCatalogue();
+    catalogueEntries = entries;
     catalogue.setEntries(entries);
+    designer.setKinds(designKinds(), 'office');
+    updateFitTarget();
     const first = entries.find((e) => e.id === 'office') ?? entries[0];
     if (first) await pickCatalogueChair(first);
     else fail('No demo chairs', 'The demo catalogue is empty.');

@@ -1,6 +1,7 @@
 // The core worker's request handlers, as plain functions of a Chairfit instance: no `self`, no DOM, so
 // the unit tests call them in node with the real wasm (tests/unit/workerHandlers.test.ts).
 import type { Chairfit } from '../../wasm/js/chairfit.js';
+import { SUGGEST_EVALUATIONS } from './constants';
 import { decompressGltf, needsDecompression, type DecompressOptions } from '../../wasm/js/decompress.js';
 import {
   isWorkerRequest,
@@ -156,8 +157,6 @@ export function handleGenerateChair(core: Chairfit, request: GenerateChairReques
   }
 }
 
-/** How many designs a suggestion tries when the request does not say (about 5 s for one body in wasm). */
-export const SUGGEST_EVALUATIONS = 12;
 
 /**
  * Searches the design for a better score for the bodies (one blocking call). Never throws: no body data,

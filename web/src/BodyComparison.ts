@@ -1,0 +1,142 @@
+// "Compare my saved bodies": every saved body seated on the chair shown, one after the other in the
+// worker (with progress and Cancel), then a small table, one row per body: the score, verdict and main
+// issue when the fit is rated, otherwise what the fit found (feet on the floor, back supported, the knee
+// angle); nothing is made up. A body's name opens its fit.
+import { fitFacts, mainIssue, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
+import { ProgressRow } from './ProgressRow';
+
+function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
+  const e = document.createElement(tag);
+  if (className) e.className = className;
+  if (text !== undefined) e.textContent = text;
+  return e;
+}
+
+/** One saved body's fit on the chair, or why it failed. */
+export interface BodyRow {
+  bodyId: string;
+  name: string;
+  report: FitResultReport | null;
+  /** a readable sentence when the fit failed */
+  error: string | null;
+}
+
+export interface BodyComparisonHandlers {
+  onCompare(): void;
+  onCancel(): void;
+  /** show this body's fit (select the body) */
+  onShow(bodyId: string): void;
+}
+
+export class BodyComparison {
+  readonly button: HTMLButtonElement;
+  private readonly intro: HTMLElement;
+  private readonly progress: ProgressRow;
+  private readonly note: HTMLElement;
+  private readonly result: HTMLElement;
+
+  constructor(root: HTMLElement, private readonly handlers: BodyComparisonHandlers) {
+    root.classList.add('tool');
+    const heading = el('h2', 'section-heading', 'Your saved bodies on this chair');
+    heading.id = 'family-heading';
+    root.setAttribute('aria-labelledby', heading.id);
+    this.intro = el('p', 'muted small');
+    this.intro.id = 'family-intro';
+    this.button = el('button', 'button', 'Compare my saved bodies');
+    this.button.type = 'button';
+    this.button.id = 'family-compare';
+    this.button.setAttribute('aria-describedby', this.intro.id);
+    this.button.addEventListener('click', () => this.handlers.onCompare());
+    this.progress = new ProgressRow('family', 'comparing your bodies', () => this.handlers.onCancel());
+    this.note = el('p', 'fit-note');
+    this.note.setAttribute('role', 'status');
+    this.note.dataset.testid = 'family-note';
+    this.result = el('div', 'tool-result');
+    this.result.dataset.testid = 'family-result';
+    root.append(heading, this.intro, this.button, this.progress.root, this.note, this.result);
+  }
+
+  /** What the button would do: the chair's name and the number of saved bodies, or why it cannot run now. */
+  setTarget(chair: string | null, bodies: number, blocked: string | null): void {
+    const running = this.progress.running;
+    this.button.disabled = running || blocked !== null || !chair;
+    this.intro.textContent = blocked ?? (chair
+      ? `Seats each of your ${bodies} saved ${bodies === 1 ? 'body' : 'bodies'} on ${chair}, one after the other.`
+      : 'Choose a chair first.');
+  }
+
+  /** Shows body `index` (0-based) of `total` being seated. */
+  setProgress(index: number, total: number, name: string): void {
+    this.note.textContent = '';
+    this.button.disabled = true;
+    this.progress.step(index, total, `Seating ${name} (${index + 1} of ${total})…`);
+  }
+
+  /** The table, one row per body; `cancelled` notes the bodies that did not run. */
+  show(chair: string, rows: readonly BodyRow[], cancelled: boolean, selectedId: string | null): void {
+    this.progress.stop(this.button);
+    this.note.textContent = cancelled ? (rows.length ? `Cancelled: ${rows.length} ${rows.length === 1 ? 'body' : 'bodies'} seated before.` : 'Cancelled.') : '';
+    if (rows.length === 0) { this.result.replaceChildren(); return; }
+    const rated = rows.some((r) => r.report && scoresOf(r.report));
+    const table = el('table', 'fit-table family-table');
+    table.dataset.testid = 'family-table';
+    table.appendChild(el('caption', 'table-caption', `${chair}: ${rows.length} ${rows.length === 1 ? 'body' : 'bodies'}`));
+    const head = el('tr');
+    const cols = rated ? ['Body', 'Score', 'Main issue'] : ['Body', 'Feet on the floor', 'Back supported', 'Knees'];
+    for (const c of cols) {
+      const th = el('th', undefined, c);
+      th.scope = 'col';
+      head.appendChild(th);
+    }
+    const thead = el('thead');
+    thead.appendChild(head);
+    const tbody = el('tbody');
+    for (const r of rows) {
+      const tr = el('tr');
+      tr.dataset.body = r.bodyId;
+      const th = el('th');
+      th.scope = 'row';
+      const b = el('button', 'link-button', r.name);
+      b.type = 'button';
+      b.setAttribute('aria-label', `Show the fit of ${r.name}`);
+      if (r.bodyId === selectedId) b.setAttribute('aria-current', 'true');
+      b.disabled = r.report === null;
+      b.addEventListener('click', () => this.handlers.onShow(r.bodyId));
+      th.appendChild(b);
+      tr.appendChild(th);
+      if (!r.report) {
+        const td = el('td', 'value none', r.error ?? 'The fit failed.');
+        td.colSpan = cols.length - 1;
+        tr.appendChild(td);
+      } else if (rated) {
+        const s = scoresOf(r.report);
+        tr.append(el('td', 'value', s ? `${Math.round(s.total)} · ${verdictLabel(s.verdict)}` : 'not rated'),
+          el('td', undefined, mainIssue(r.report) ?? (s ? 'None: every checklist item is good.' : '')));
+      } else {
+        const f = fitFacts(r.report);
+        const yesNo = (ok: boolean, yes: string, no: string): HTMLElement => {
+          const td = el('td', ok ? 'yes' : 'no');
+          const mark = el('span', 'mark', ok ? '✓' : '✗');
+          mark.setAttribute('aria-hidden', 'true');
+          td.append(mark, ` ${ok ? yes : no}`);
+          return td;
+        };
+        tr.append(yesNo(f.feet !== 'off', f.feet === 'footrest' ? 'on the footrest' : 'yes', 'no'), yesNo(f.backSupported, 'yes', 'no'),
+          el('td', 'value', f.knees));
+      }
+      tbody.appendChild(tr);
+    }
+    table.append(thead, tbody);
+    const foot = el('p', 'muted small', rated ? 'Score E out of 100; the main issue is the checklist item that scored lowest.'
+      : 'The fits carry no scores yet: this is what each fit found. Knees: bent from straight, 90° is a right angle. Pick a name to see that fit.');
+    const scroll = el('div', 'table-scroll');
+    scroll.appendChild(table);
+    this.result.replaceChildren(scroll, foot);
+  }
+
+  /** A message instead of the table (e.g. the body model did not load). */
+  showMessage(text: string): void {
+    this.progress.stop(this.button);
+    this.note.textContent = text;
+  }
+}
