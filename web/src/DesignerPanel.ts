@@ -4,6 +4,7 @@
 // (paper Sec 6.3) for the current body or all saved bodies, whose change can be applied to the sliders.
 import type { ChairDesign } from '../../wasm/js/chairfit.js';
 import { MISSING_TEXT, formatDesignValue, materialOptions, slidersFor, type DesignKey, type SuggestionSummary } from './design';
+import { SUGGEST_EVALUATIONS } from './constants';
 import { ProgressRow } from './ProgressRow';
 
 function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
@@ -218,7 +219,7 @@ export class DesignerPanel {
     if (saved < 2) this.forAll.checked = false;
     this.forAllLabel.textContent = `For all my saved bodies (${saved})`;
     this.suggestIntro.textContent = blocked ?? (body
-      ? `Searches the sliders for a better score for ${this.forAll.checked && saved > 1 ? `your ${saved} saved bodies` : body}: 12 designs, each made and fitted (about ${5 * (this.forAll.checked ? saved : 1)} s).`
+      ? `Searches the sliders for a better score for ${this.forAll.checked && saved > 1 ? `your ${saved} saved bodies` : body}: ${SUGGEST_EVALUATIONS} designs, each made and fitted (several seconds for each body).`
       : 'Waiting for your body…');
   }
 

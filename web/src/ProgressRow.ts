@@ -21,7 +21,7 @@ export class ProgressRow {
 
   /** `id` prefixes the element ids; `what` names the job for the bar and the Cancel button ("comparing your bodies"). */
   constructor(id: string, what: string, onCancel: () => void) {
-    this.root = el('div', 'fit-progress job-progress');
+    this.root = el('div', 'job-progress');
     this.root.hidden = true;
     this.bar = el('div', 'progress-track');
     this.bar.setAttribute('role', 'progressbar');
