@@ -282,6 +282,7 @@ try {
   await page.locator('#fit').scrollIntoViewIfNeeded().catch(() => {});
   await page.screenshot({ path: join(OUT, 'mobile-375-fit.png') });
 
+  await (await import('./designer.mjs')).designerChecks({ page, check, OUT, timings });  // family, catalogue ranking, designer
   // --- 5b. a fit on each corpus chair, at the desktop size ---------------------------------------------
   await page.setViewportSize({ width: 1280, height: 800 });
   const corpus = await corpusFits({ page, check, OUT, timings });
