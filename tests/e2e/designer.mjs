@@ -281,6 +281,24 @@ export async function designerChecks({ page, check, OUT, timings }) {
   check('Cancel stops Suggest; the sliders stay', dC1.suggestion?.state === 'cancelled' && /cancelled/i.test(cNote) && JSON.stringify(dC1.design) === JSON.stringify(dC.design) &&
     (await page.locator('#design-suggest').isEnabled()), `"${cNote}"`);
 
+  // A chair picked while a design is being made: the pick stands, the design is not drawn over it.
+  const dP = await state(page, 'designer');
+  await page.locator('#design-seatHeight_m').fill('0.45');
+  await page.locator('#tab-catalogue').click();
+  await page.locator('.catalogue-button[data-chair="dining"]').click();
+  await page.waitForFunction(() => window.__app.chair === 'Dining chair' && !window.__app.busy, null, { timeout: 30_000 }).catch(() => {});
+  await page.waitForFunction(() => !['waiting', 'running'].includes(window.__app.designer.state), null, { timeout: 30_000 }).catch(() => {});
+  await page.waitForTimeout(300);
+  const dP1 = await state(page, 'designer');
+  check('a chair picked while a design is being made stays shown', (await page.evaluate(() => window.__app.chair)) === 'Dining chair' &&
+    dP1.refits === dP.refits && dP1.state === 'idle', `${await page.evaluate(() => window.__app.chair)}, designer ${dP1.state}`);
+  await page.locator('#tab-designer').click();
+  await page.waitForFunction(() => window.__app.designer.kind === 'dining', null, { timeout: 10_000 }).catch(() => {});
+  const dining = await page.locator('#designer input[type="range"]').count();
+  const missingText = clean(await page.locator('#designer .muted.small').allInnerTexts().then((t) => t.join(' ')));
+  check('back in the designer, the sliders follow the chair shown (a dining chair has no armrests or lumbar pad: fewer sliders, said; the old suggestion gone)',
+    dining === 6 && /no lumbar pad and no armrests/.test(missingText) && (await page.locator('[data-testid="suggestion"]').isHidden()), `${dining} sliders; "${missingText}"`);
+
   const contrast = await lowestContrast(page, '#designer, #family, #ranking');
   check('text contrast in the designer, family and ranking is at least 4.5:1', contrast.ratio >= 4.5, `lowest ${contrast.ratio.toFixed(2)}: ${contrast.text}`);
 

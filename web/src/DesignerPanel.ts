@@ -273,6 +273,13 @@ export class DesignerPanel {
     this.suggestion.scrollIntoView({ block: 'nearest' });
   }
 
+  /** Removes a suggestion shown (it was for another design). */
+  clearSuggestion(): void {
+    this.suggestion.hidden = true;
+    this.suggestion.replaceChildren();
+    this.suggestNote.textContent = '';
+  }
+
   /** Suggest ended without an answer (cancelled or failed): `text` says so. */
   suggestStopped(text: string): void {
     this.suggestProgress.stop(this.suggestButton);

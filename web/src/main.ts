@@ -890,12 +890,13 @@ async function startDesign(kind: string, show: boolean): Promise<void> {
     return;
   }
   designer.setDesign(design);
-  app.designer = { ...app.designer, kind, design, state: 'idle', error: null };
+  designer.clearSuggestion();
+  app.designer = { ...app.designer, kind, design, state: 'idle', error: null, suggestion: null };
   designer.setStatus(`Move a slider to make this ${entry?.name.toLowerCase() ?? kind} again and seat ${currentBody().name} on it.`);
   if (show && entry && currentChair?.key !== `catalogue:${entry.id}`) await pickCatalogueChair(entry);
 }
 
-const designDebounce = new Debounce<ChairDesign>(DESIGN_DEBOUNCE_MS, (d) => { void refitDesign(d); });
+const designDebounce = new Debounce<{ design: ChairDesign; chairSequence: number }>(DESIGN_DEBOUNCE_MS, (d) => { void refitDesign(d.design, d.chairSequence); });
 /** the design asked for last: only its run may change what is shown */
 let latestDesign: ChairDesign | null = null;
 
@@ -903,7 +904,7 @@ function designChanged(design: ChairDesign, immediate: boolean): void {
   app.designer.design = design;
   app.designer.state = 'waiting';
   latestDesign = design;
-  if (immediate) { designDebounce.cancel(); void refitDesign(design); } else designDebounce.push(design);
+  if (immediate) { designDebounce.cancel(); void refitDesign(design); } else designDebounce.push({ design, chairSequence: sequence });
 }
 
 interface DesignRun { made: GeneratedChair; fit: FitResult; bodyKey: string; bodyName: string; started: number }
@@ -920,7 +921,8 @@ const designRuns = new LatestOnly<ChairDesign, DesignRun>(async (design) => {
   return { made: { ...made, glb }, fit, bodyKey: body.key, bodyName: body.name, started };
 });
 
-async function refitDesign(design: ChairDesign): Promise<void> {
+/** `chairSequence`: the chair's sequence number when the design was asked for (a chair picked since wins). */
+async function refitDesign(design: ChairDesign, chairSequence = sequence): Promise<void> {
   latestDesign = design;
   app.designer.state = 'running';
   designer.setStatus(job ? `${JOB_WAIT[job.kind].replace(/\.$/, '')}: then the chair is made and fitted…` : `Making the chair and seating ${currentBody().name} on it…`, true);
@@ -928,10 +930,16 @@ async function refitDesign(design: ChairDesign): Promise<void> {
     const outcome = await designRuns.run(design);
     // A newer design waits (or is still being moved): this one is dropped, not drawn.
     if (outcome.status === 'superseded' || design !== latestDesign || designDebounce.pending) return;
+    if (sequence !== chairSequence) {
+      // Another chair was chosen while this design was being made: that choice stands.
+      designer.setStatus('Not shown: another chair was chosen meanwhile. Move a slider to show your design again.');
+      app.designer.state = 'idle';
+      return;
+    }
     await showDesign(design, outcome.result);
   } catch (err) {
     if (design !== latestDesign) return;
-    if (isCancelled(err)) { void refitDesign(design); return; }  // the worker was restarted for something else
+    if (isCancelled(err)) { void refitDesign(design, chairSequence); return; }  // the worker was restarted for something else
     const generator = err instanceof Error && /^chairfit generator: /.test(err.message);
     const title = generator ? 'This design cannot be made' : 'The designed chair could not be fitted';
     const detail = generator ? `${designProblem((err as Error).message)} Move the slider back a little; the chair shown is the last one made.` : problemText(err, { fileName: `${design.kind}-design.glb`, title: 'this design' });
