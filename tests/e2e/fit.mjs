@@ -23,7 +23,9 @@ const fitState = (page) => page.evaluate(() => ({ ...window.__app.fit, report: u
  * Shares of the main viewer's pixels: drawn (differ from the clear colour) and skin (the clay of the
  * bodies: hue 8-36°, saturation 0.15-0.5; the seat's orange is far more saturated), and a hash.
  */
-export function viewerPixels(page) {
+export async function viewerPixels(page) {
+  // Two animation frames first: the view draws on the next frame after a change.
+  await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve()))));
   return page.evaluate(() => {
     const c = document.querySelector('canvas.viewer-canvas');
     if (!c) return null;
@@ -163,6 +165,8 @@ export async function fitChecks({ page, check, OUT, timings }) {
       `pixels newly in the map's colours: ${(after * 100).toFixed(2)}% of the view`);
     await page.screenshot({ path: join(OUT, 'desktop-pressure.png') });
     await page.locator('#pressure-toggle').click();
+    await page.waitForFunction(() => window.__app.fit.pressureShown === false, null, { timeout: 5_000 }).catch(() => {});
+    await page.waitForTimeout(400);  // the next frame, with the body in its own colour again
   }
 
   // --- the body changes: the result is stale; back to the same numbers: shown again from memory ---------
