@@ -13,51 +13,15 @@
 #include "chairfit/glb_writer.h"
 #include "chairfit/sitting_pose.h"
 #include "support/files.h"
+#include "support/generated.h"
 
 using namespace chairfit;
 using namespace chairfit::testing;
 
 namespace {
 
-struct Data {
-  BodyPack pack;
-  BodyCalibration cal;
-  bool ok = false;
-};
-Data& data() {
-  static Data d = [] {
-    Data x;
-    std::vector<uint8_t> bytes;
-    if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
-    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
-    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
-    const auto j = nlohmann::json::parse(jf, nullptr, false);
-    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
-    return x;
-  }();
-  return d;
-}
-
-Avatar bodyOf(Sex sex, float stature, float mass) {
-  BodyParams p;
-  p.sex = sex;
-  p.stature_m = stature;
-  p.mass_kg = mass;
-  Avatar a;
-  EXPECT_TRUE(buildCalibratedBody(data().pack, data().cal, p, &a).ok());
-  return a;
-}
-
-ChairAnalysis chairOf(const ChairDesign& design) {
-  GeneratedChair chair;
-  const Status g = generateChair(design, &chair);
-  EXPECT_TRUE(g.ok()) << g.message;
-  std::vector<uint8_t> glb;
-  EXPECT_TRUE(writeChairGlb(chair, GlbWriteOptions{}, &glb).ok());
-  ChairAnalysis a;
-  EXPECT_TRUE(analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a).ok());
-  return a;
-}
+Avatar bodyOf(Sex sex, float stature, float mass) { return calibratedBody(sex, stature, mass); }
+ChairAnalysis chairOf(const ChairDesign& design) { return generatedChair(design); }
 
 RatingScores rate(const ChairAnalysis& chair, const Avatar& body) {
   FitResult fit;
@@ -74,8 +38,7 @@ void printScores(const char* title, const RatingScores& r) {
                 i.message.c_str());
 }
 
-#define REQUIRE_BODIES() \
-  if (!data().ok) GTEST_SKIP() << "public/data/body-pack.bin is absent: run npm run setup"
+#define REQUIRE_BODIES() REQUIRE_BODY_DATA()
 
 }  // namespace
 
