@@ -8,18 +8,15 @@
 #include "chairfit/body_calibration.h"
 #include "chairfit/design_search.h"
 #include "support/files.h"
+#include "support/generated.h"
 
 using namespace chairfit;
 using namespace chairfit::testing;
 
 TEST(DesignSearch, ImprovesAPoorlySizedChairForABody) {
-  std::vector<uint8_t> bytes;
-  if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) GTEST_SKIP() << "public/data/body-pack.bin is absent: run npm run setup";
-  BodyPack pack;
-  BodyCalibration cal;
-  ASSERT_TRUE(parseBodyPack(bytes.data(), bytes.size(), &pack).ok());
-  std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
-  ASSERT_TRUE(parseBodyCalibration(nlohmann::json::parse(jf, nullptr, false), &cal).ok());
+  REQUIRE_BODY_DATA();
+  BodyPack& pack = bodyData().pack;
+  BodyCalibration& cal = bodyData().cal;
   BodyParams p;
   p.sex = Sex::Female;
   p.stature_m = 1.55f;

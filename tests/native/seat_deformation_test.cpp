@@ -17,6 +17,7 @@
 #include "chairfit/seat_deformation.h"
 #include "chairfit/sitting_pose.h"
 #include "support/files.h"
+#include "support/generated.h"
 
 using namespace chairfit;
 using namespace chairfit::testing;
@@ -105,27 +106,7 @@ Stats statsOf(const SeatDeformation& d) {
 
 float relDiff(float a, float b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-12f); }
 
-// --- Calibrated bodies, as in sitting_pose_test.
-struct BodyData {
-  BodyPack pack;
-  BodyCalibration cal;
-  bool ok = false;
-};
-BodyData& bodyData() {
-  static BodyData d = [] {
-    BodyData x;
-    std::vector<uint8_t> bytes;
-    if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
-    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
-    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
-    const auto j = nlohmann::json::parse(jf, nullptr, false);
-    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
-    return x;
-  }();
-  return d;
-}
-#define REQUIRE_BODIES() \
-  if (!bodyData().ok) GTEST_SKIP() << "public/data/body-pack.bin is absent: run npm run setup"
+#define REQUIRE_BODIES() REQUIRE_BODY_DATA()
 
 struct Seated {
   Avatar avatar;

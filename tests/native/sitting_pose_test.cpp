@@ -14,6 +14,7 @@
 #include "chairfit/glb_writer.h"
 #include "chairfit/sitting_pose.h"
 #include "support/files.h"
+#include "support/generated.h"
 
 using namespace chairfit;
 using namespace chairfit::testing;
@@ -36,25 +37,6 @@ struct Body {
   Skinner skinner;
 };
 
-struct BodyData {
-  BodyPack pack;
-  BodyCalibration cal;
-  bool ok = false;
-};
-
-BodyData& bodyData() {
-  static BodyData d = [] {
-    BodyData x;
-    std::vector<uint8_t> bytes;
-    if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
-    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
-    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
-    const auto j = nlohmann::json::parse(jf, nullptr, false);
-    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
-    return x;
-  }();
-  return d;
-}
 
 const Body& body(const Person& p, float bplOverride = 0) {
   static std::map<std::string, std::unique_ptr<Body>> cache;
@@ -98,8 +80,7 @@ float lowestFootY(const FitResult& r, const Avatar& a) {
   return y;
 }
 
-#define REQUIRE_BODIES() \
-  if (!bodyData().ok) GTEST_SKIP() << "public/data/body-pack.bin is absent: run npm run setup"
+#define REQUIRE_BODIES() REQUIRE_BODY_DATA()
 
 }  // namespace
 
