@@ -129,6 +129,14 @@ constexpr float kContactArea_m = 0.010f;
 // How far beyond the backrest's own recline a sitter leans back to reach it (ours: a slouch of ~10
 // degrees is common in lounge seating; it brings the shoulder blades ~8 cm back).
 constexpr float kExtraRecline_deg = 12.0f;
+// With the legs along a chaise longue's seat the hips open further: up to 20 degrees beyond the back's
+// recline (ours; the lying sitter's trunk line, pelvis to neck, runs ~10-15 degrees flatter than a
+// reclined back because the rigid trunk keeps its lumbar curve).
+constexpr float kExtraReclineLegsOnSeat_deg = 20.0f;
+// The ankle's relaxed angle, plantarflexed from the neutral 90 degrees to the shank: 21 degrees (the
+// neutral body posture's ankle of 111 +- 7 degrees between foot and shank, NASA-STD-3000 Vol. I Fig.
+// 3.3.4.3-1, the posture muscles take when nothing holds the foot).
+constexpr float kRelaxedPlantarflexion_deg = 21.0f;
 // Contact distance charged to a candidate off its compartment's surface map (the contact threshold of 2
 // cm plus the 3 cm a thigh's curve lifts its side off a flat pan).
 constexpr float kOffSurface_m = 0.05f;
@@ -234,11 +242,17 @@ Pose SittingFit::buildPose(const Params& x) const {
         hingeLocalRotation(rest_, sided(Joint::LElbow, side), x[sideDof(LElbow, side)]);
   }
   forwardKinematics(rest_, pose, nullptr, &global);
-  // Feet flat as at rest, toes turned out with the thigh.
+  // Feet flat as at rest, toes turned out with the thigh; legs lying on a long seat rest on their heels
+  // with the ankle at its relaxed angle to the shank instead (a flat sole would stand the foot on its
+  // toes and hold the buttocks off the cushion).
   for (int side = 0; side < 2; ++side) {
     const float out = side == 0 ? 1.0f : -1.0f;
-    const glm::quat foot = glm::angleAxis(out * x[sideDof(LSpread, side)] * kDeg, Y);
     const Joint ankle = sided(Joint::LAnkle, side), knee = sided(Joint::LKnee, side);
+    if (legsOnSeat_) {
+      pose.local[jointIndex(ankle)] = glm::angleAxis(kRelaxedPlantarflexion_deg * kDeg, X);
+      continue;
+    }
+    const glm::quat foot = glm::angleAxis(out * x[sideDof(LSpread, side)] * kDeg, Y);
     pose.local[jointIndex(ankle)] = glm::inverse(global[jointIndex(knee)]) * foot;
   }
   return pose;
@@ -332,7 +346,11 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
     contact += double(d) * d;
   }
   for (uint32_t i : footCandidates_) {
-    const float d = posed_[i].y - groundAt(posed_[i]);
+    // Legs lying on a long seat: a heel past its front edge has left its support (as a seat candidate
+    // off the pan does), not come within reach of the floor below.
+    float d;
+    if (legsOnSeat_ && !seatMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
+    else d = posed_[i].y - groundAt(posed_[i]);
     contact += double(d) * d;
   }
   if (sitBack_ && !rearButtocks_.empty()) {
@@ -557,15 +575,27 @@ Status SittingFit::run(FitResult* out) {
     x[LKnee] = x[RKnee] = 90 + e;
     placeOnSeat(&x);
   }
-  // A seat that runs on more than a shank's length beyond the knees (a chaise longue, a daybed) carries
+  // A seat that runs on beyond the knees by more than a shank (knee to ankle: a chaise longue, a daybed) carries
   // the legs: knees nearly straight, shanks and heels on the seat (ours; the paper's chairs end at the knee).
   {
     poseSamples(x);
     const float kneeZ = 0.5f * (joints_[jointIndex(Joint::LKnee)].z + joints_[jointIndex(Joint::RKnee)].z);
     const float shank = glm::length(rest_[jointIndex(Joint::LAnkle)] - rest_[jointIndex(Joint::LKnee)]);
-    if (scene_.seatFrontZ_m - kneeZ > 0.8f * shank) {
+    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "legs on seat? front %.3f knee %.3f shank %.3f\n", scene_.seatFrontZ_m, kneeZ, shank);
+    if (scene_.seatFrontZ_m - kneeZ > shank) {
       legsOnSeat_ = true;
       x[LKnee] = x[RKnee] = 10;
+      placeOnSeat(&x);
+      // The thighs lifted until the calves and heels rest on the seat instead of sinking into it.
+      for (float e = dp.seatAngle_deg; e <= dp.seatAngle_deg + 15; e += 0.5f) {
+        x[LThighElev] = x[RThighElev] = e;
+        poseSamples(x);
+        float deepest = 0;
+        for (uint32_t i : active_)
+          if (isOneOf(samples_[i].part, {BodyPart::Legs, BodyPart::Feet}))
+            deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(samples_[i].part));
+        if (deepest < 0.003f) break;
+      }
       placeOnSeat(&x);
     }
   }
@@ -633,9 +663,25 @@ Status SittingFit::run(FitResult* out) {
       lower_[k] = std::max(lower_[k], x[k] - 20);
       upper_[k] = x[k];
     }
-    hillClimb(&x, {Ty, Tz, LKnee, RKnee}, &translation);
+    // Legs lying on the seat slide with the body: their heels lift over the seat as it moves back.
+    if (legsOnSeat_) hillClimb(&x, {Ty, Tz, LKnee, RKnee, LThighElev, RThighElev}, &translation);
+    else hillClimb(&x, {Ty, Tz, LKnee, RKnee}, &translation);
     lower_ = lowerBefore;
     upper_ = upperBefore;
+    if (std::getenv("CF_DEBUG")) {
+      for (float dz : {0.0f, -0.02f, -0.05f, -0.1f, -0.15f}) for (float dy : {0.0f, -0.02f, -0.04f}) {
+        Params t = x; t[Tz] += dz; t[Ty] += dy;
+        const FitEnergyTerms e = evaluate(t);
+        std::fprintf(stderr, "probe dz %.2f dy %.2f: contact %.5f collision %.5f joint %.5f\n", dz, dy, e.contact, e.collision, e.joint);
+        if (dy == 0 && dz < -0.09f) for (uint32_t i : active_) {
+          const glm::vec3 p = posed_[i];
+          float pen[5] = {std::max(0.0f, -p.y), 0, 0, 0, otherPenetration(p)};
+          for (int c = 0; c < 4; ++c) if (!scene_.parts[c].map.empty()) pen[c] = scene_.parts[c].map.penetration(p);
+          for (int c = 0; c < 5; ++c)
+            if (pen[c] > tissueAllowance(samples_[i].part) + 0.002f) std::fprintf(stderr, "  probe part %s comp %d pen %.3f at %.3f %.3f %.3f\n", bodyPartName(samples_[i].part), c, pen[c], p.x, p.y, p.z);
+        }
+      }
+    }
     sitBack_ = false;
     if (std::getenv("CF_DEBUG")) {
       poseSamples(x);
@@ -672,7 +718,10 @@ Status SittingFit::run(FitResult* out) {
     if (round == 0 && !warm && dp.seatToBackAngle_deg) {
       // Lean back to the backrest's angle, and on by up to kExtraRecline_deg until the back touches it.
       const float base = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
-      for (float extra = 0; extra <= kExtraRecline_deg; extra += 2) {
+      // Legs lying on a long seat (a chaise longue) leave the hips free to open: the trunk lies back
+      // further, onto the backrest, rather than sit in an L.
+      const float extraMax = legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : kExtraRecline_deg;
+      for (float extra = 0; extra <= extraMax; extra += 2) {
         x[PelvisPitch] = base + extra;
         nearest = nearestBack(nullptr);
         if (nearest < options_.contactThreshold_m) break;
