@@ -25,7 +25,7 @@ double nowMs() {
 // what the paper's step moves: the thighs and upper arms are aimed in the seat frame, so turning the
 // trunk (step 3) leaves the legs and arms where step 1 put them.
 enum Dof {
-  Tx, Ty, Tz,                  // root translation, metres
+  Tx, Ty, Tz,                  // root translation, metres: across, off and along the seat pan (panNormal_, panForward_)
   PelvisPitch, ChestPitch,     // trunk pieces pelvis->chest and chest->neck, degrees, + reclined
   LThighElev, RThighElev,      // thigh above the horizontal, degrees
   LSpread, RSpread,            // thigh away from the sagittal plane, degrees (30 between the thighs = 15 each)
@@ -164,6 +164,9 @@ class SittingFit {
     forearmRadius_ = meanRadius(BodyPart::Forearms, Joint::LElbow, Joint::LWrist);
     lower_.fill(-1e30f);
     upper_.fill(1e30f);
+    const float pan = glm::clamp(scene.parameters.seatAngle_deg, -30.0f, 30.0f) * kDeg;
+    panForward_ = glm::vec3(0, std::sin(pan), std::cos(pan));
+    panNormal_ = glm::vec3(0, std::cos(pan), -std::sin(pan));
   }
 
   Status run(FitResult* out);
@@ -184,6 +187,11 @@ class SittingFit {
   int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report);
 
   // Step 1 helpers.
+  void translateInSeatFrame(Params* x, const glm::vec3& d) const {
+    (*x)[Tx] += d.x;
+    (*x)[Ty] += glm::dot(d, panNormal_);
+    (*x)[Tz] += glm::dot(d, panForward_);
+  }
   void placeOnSeat(Params* x);
   float lowestFootY();
   float kneeWidth();
@@ -202,6 +210,9 @@ class SittingFit {
   JointPositions joints_{};
   JointRotations global_{};
   float thighRadius_ = 0.07f, forearmRadius_ = 0.035f;
+  // The body's translation runs along and off the seat pan (theta_s, front up), so that sliding on a
+  // tilted pan is one degree of freedom for the hill climber, not a diagonal it cannot take.
+  glm::vec3 panForward_{0, 0, 1}, panNormal_{0, 1, 0};
 
   // The active step's terms.
   std::vector<uint32_t> active_;          // samples posed and checked for collision
@@ -218,7 +229,7 @@ class SittingFit {
 // ------------------------------------------------------------------------------------------------
 Pose SittingFit::buildPose(const Params& x) const {
   Pose pose = restPose();
-  pose.rootTranslation = glm::vec3(x[Tx], x[Ty], x[Tz]);
+  pose.rootTranslation = glm::vec3(x[Tx], 0, 0) + x[Ty] * panNormal_ + x[Tz] * panForward_;
   const glm::vec3 X(1, 0, 0), Y(0, 1, 0);
   // Recline turns the trunk backwards: about +X a positive angle tilts +Y towards +Z (forwards).
   pose.local[jointIndex(Joint::Pelvis)] = glm::angleAxis(-x[PelvisPitch] * kDeg, X);
@@ -483,8 +494,8 @@ void SittingFit::placeOnSeat(Params* x) {
       if (seatMap.frontDistance(posed_[i], &d)) lift = std::max(lift, -d - kButtockCompression_m);
       if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
     }
-    if (lift > -1e29f) (*x)[Ty] += lift;
-    if (rear < 1e29f) (*x)[Tz] += sitBackTargetZ_ - rear;
+    if (lift > -1e29f) translateInSeatFrame(x, glm::vec3(0, lift, 0));
+    if (rear < 1e29f) translateInSeatFrame(x, glm::vec3(0, 0, sitBackTargetZ_ - rear));
   }
 }
 
@@ -602,13 +613,24 @@ Status SittingFit::run(FitResult* out) {
   // Knees stay flexed 70 degrees or more (the feet under or just ahead of the knees: sitting, not
   // lounging) unless the legs lie on the seat.
   if (!legsOnSeat_) lower_[LKnee] = lower_[RKnee] = 70;
-  // Thigh spread: reduced until the knees fit on the seat pan / between the armrests.
-  for (float s = 15; s >= 0; s -= 1) {
+  // Thigh spread: reduced until the knees fit on the seat pan / between the armrests, and (ours) the
+  // shanks and feet clear the chair's own legs and frame, which a wide stance would straddle.
+  auto legsInFrame = [&] {
+    if (scene_.parts[int(Compartment::Other)].bvh.empty()) return false;
+    for (uint32_t i : active_)
+      if (isOneOf(samples_[i].part, {BodyPart::Legs, BodyPart::Feet}) && otherPenetration(posed_[i]) > 0.003f) return true;
+    return false;
+  };
+  // A frame the legs meet at every spread (a front rail under a deep seat) is left to steps 2 and 4.
+  float kneesFit = -1, legsClear = -1;
+  for (float s = 15; s >= 0 && legsClear < 0; s -= 1) {
     x[LSpread] = x[RSpread] = s;
     poseSamples(x);
-    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "spread %.0f knee width %.3f seat %.3f\n", s, kneeWidth(), 2 * scene_.seatHalfWidth_m);
-    if (kneeWidth() <= 2 * scene_.seatHalfWidth_m) break;
+    if (kneeWidth() > 2 * scene_.seatHalfWidth_m) continue;
+    if (kneesFit < 0) kneesFit = s;
+    if (!legsInFrame()) legsClear = s;
   }
+  x[LSpread] = x[RSpread] = legsClear >= 0 ? legsClear : kneesFit >= 0 ? kneesFit : 0.0f;
   placeOnSeat(&x);
   // The fine level again from a previous fit (the paper's alternation with the seat's deformation):
   // its degrees of freedom replace the coarse initialisation.
@@ -620,7 +642,7 @@ Status SittingFit::run(FitResult* out) {
 
   // ---- Steps 2-3: body translation and torso, repeated (the trunk's turn moves the buttocks) -----
   FitStepReport translation{"translation"}, torso{"torso"};
-  bool backContact = false;
+  bool backContact = false, lostBack = false;
   for (int round = 0; round < std::max(1, options_.translationTorsoRounds); ++round) {
     // Step 2: buttocks (and the thighs' rear) onto the pan, back towards the seat's rear.
     active_ = noArms;
@@ -673,7 +695,7 @@ Status SittingFit::run(FitResult* out) {
         Params t = x; t[Tz] += dz; t[Ty] += dy;
         const FitEnergyTerms e = evaluate(t);
         std::fprintf(stderr, "probe dz %.2f dy %.2f: contact %.5f collision %.5f joint %.5f\n", dz, dy, e.contact, e.collision, e.joint);
-        if (dy == 0 && dz < -0.09f) for (uint32_t i : active_) {
+        if (dy == -0.04f && dz == 0) for (uint32_t i : active_) {
           const glm::vec3 p = posed_[i];
           float pen[5] = {std::max(0.0f, -p.y), 0, 0, 0, otherPenetration(p)};
           for (int c = 0; c < 4; ++c) if (!scene_.parts[c].map.empty()) pen[c] = scene_.parts[c].map.penetration(p);
@@ -733,6 +755,14 @@ Status SittingFit::run(FitResult* out) {
     if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "step3 nearest back %.3f over %zu samples\n", nearest, back.size());
     if (!(nearest < options_.backReach_m)) {
       x = upright;
+      if (backContact) {
+        // The back reached in an earlier round is out of reach now that the body has re-seated (the
+        // calves met the seat's front edge and pushed it forward): the trunk sits upright again.
+        x[PelvisPitch] = x[ChestPitch] = 0;
+        backContact = false;
+        backCandidates_.clear();
+        lostBack = true;
+      }
       break;
     }
     backContact = true;
@@ -741,7 +771,7 @@ Status SittingFit::run(FitResult* out) {
   }
   // The trunk's last turn rolled the pelvis: settle the buttocks once more with the back held on the
   // backrest (the translation of step 2 again, without sliding back).
-  if (backContact) {
+  if (backContact || lostBack) {
     active_ = noArms;
     sitBack_ = false;
     hillClimb(&x, {Ty, Tz}, &translation);
