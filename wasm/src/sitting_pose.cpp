@@ -575,17 +575,20 @@ Status SittingFit::run(FitResult* out) {
   placeOnSeat(&x);
   // Knees above the seat (h_knee > h_s): raise the thighs about the hips by the height the feet are
   // below the floor (the paper's |h_knee - h_s| lift of p_knee - J_hip), shanks still vertical.
-  for (int round = 0; round < 3; ++round) {
-    poseSamples(x);
-    const float below = -lowestFootY();
-    if (below <= 0.002f) break;
-    const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
-    const float s0 = std::sin(x[LThighElev] * kDeg);
-    const float e = std::asin(std::min(0.85f, s0 + below / std::max(0.2f, thigh))) / kDeg;
-    x[LThighElev] = x[RThighElev] = e;
-    x[LKnee] = x[RKnee] = 90 + e;
-    placeOnSeat(&x);
-  }
+  auto feetToFloor = [&] {
+    for (int round = 0; round < 5; ++round) {
+      poseSamples(x);
+      const float below = -lowestFootY();
+      if (below <= 0.002f) break;
+      const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+      const float s0 = std::sin(x[LThighElev] * kDeg);
+      const float e = std::asin(std::min(0.85f, s0 + below / std::max(0.2f, thigh))) / kDeg;
+      x[LThighElev] = x[RThighElev] = e;
+      x[LKnee] = x[RKnee] = 90 + e;
+      placeOnSeat(&x);
+    }
+  };
+  feetToFloor();
   // A seat that runs on beyond the knees by more than a shank (knee to ankle: a chaise longue, a daybed) carries
   // the legs: knees nearly straight, shanks and heels on the seat (ours; the paper's chairs end at the knee).
   {
@@ -632,6 +635,8 @@ Status SittingFit::run(FitResult* out) {
   }
   x[LSpread] = x[RSpread] = legsClear >= 0 ? legsClear : kneesFit >= 0 ? kneesFit : 0.0f;
   placeOnSeat(&x);
+  // Closing the thighs lowers the body onto the pan: the feet are brought back onto the floor.
+  if (!legsOnSeat_) feetToFloor();
   // The fine level again from a previous fit (the paper's alternation with the seat's deformation):
   // its degrees of freedom replace the coarse initialisation.
   const bool warm = options_.warmStart.size() == size_t(kDofCount);
@@ -815,7 +820,27 @@ Status SittingFit::run(FitResult* out) {
   }
   active_ = arms;
   selfCollision_ = true;
+  // Multi-start for the arms (ours): the trunk's lean may have put the hanging arms inside a winged
+  // backrest or an armrest, a collision the hill climber cannot leave; each arm starts from the
+  // lowest-energy pose of a coarse grid of shoulder flexion, abduction and elbow flexion.
+  for (int side = 0; side < 2; ++side) {
+    Params best = x;
+    double bestE = evaluate(x).total();
+    for (float f : {0.0f, 20.0f, 40.0f})
+      for (float a : {0.0f, 10.0f, 20.0f, 30.0f})
+        for (float el : {60.0f, 90.0f}) {
+          Params t = x;
+          t[sideDof(LShFlex, side)] = f;
+          t[sideDof(LShAbd, side)] = a;
+          t[sideDof(LElbow, side)] = el;
+          const double e = evaluate(t).total();
+          if (e < bestE) bestE = e, best = t;
+        }
+    x = best;
+  }
+  if (std::getenv("CF_DEBUG")) { const FitEnergyTerms e = evaluate(x); std::fprintf(stderr, "arms start: contact %.5f collision %.5f joint %.5f arm %d %d\n", e.contact, e.collision, e.joint, int(armContact_[0]), int(armContact_[1])); }
   hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
+  if (std::getenv("CF_DEBUG")) { const FitEnergyTerms e = evaluate(x); std::fprintf(stderr, "arms end: contact %.5f collision %.5f joint %.5f  L %.1f %.1f %.1f R %.1f %.1f %.1f\n", e.contact, e.collision, e.joint, x[LShFlex], x[LShAbd], x[LElbow], x[RShFlex], x[RShAbd], x[RElbow]); }
   out->steps.push_back(limbs);
 
   // ---- Result: skin the whole body, measure it -------------------------------------------------
