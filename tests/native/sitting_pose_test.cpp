@@ -84,18 +84,12 @@ float lowestFootY(const FitResult& r, const Avatar& a) {
 
 }  // namespace
 
-// The catalogue's ten kinds x four bodies: converged, under 1 cm of penetration, buttocks on the seat.
-// Known gaps (issue #4 stays open for them; each is printed as "gap", and the test fails if one of them
-// starts passing unnoticed or another row fails):
-//  - chaise (all four): the seat found is the rear part of the long cushion and the legs lie on it at odd
-//    knee angles; no buttock contact within 10 mm or more than 1 cm of penetration;
-//  - lounge / p5 woman: the low reclined seat's front rail holds her thighs up, 13 mm of penetration;
-//  - child chair / p95 man: an adult on a child's seat, buttocks wider than the seat, no contact within 10 mm.
+// The catalogue's ten kinds x four bodies (issue #4's acceptance): converged, under 1 cm of penetration,
+// buttocks and thighs on the seat over at least 20 cm^2, and on the chaise longue the legs along the
+// seat with the back on the backrest.
 TEST(SittingPose, CatalogueTimesFourBodies) {
   REQUIRE_BODIES();
   const Person people[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
-  const std::set<std::string> knownGaps = {"chaise/p5_woman", "chaise/mean_woman", "chaise/mean_man", "chaise/p95_man",
-                                           "lounge/p5_woman", "child/p95_man"};
   std::printf("%-9s %-10s %6s %6s %6s %6s %7s %7s %7s %5s %s\n", "chair", "body", "knee", "hip", "elbow", "recl", "spread",
               "pen_mm", "seat_m2", "iter", "support");
   int passed = 0, total = 0;
@@ -107,7 +101,8 @@ TEST(SittingPose, CatalogueTimesFourBodies) {
       const Body& b = body(p);
       const FitResult r = fit(chair, b);
       const float seatArea = r.contacts.buttocksSeat + r.contacts.thighsSeat;
-      const bool ok = r.converged && r.maxPenetration_m < 0.01f && seatArea > 0.002f;
+      bool ok = r.converged && r.maxPenetration_m < 0.01f && seatArea > 0.002f;
+      if (kind == ChairKind::ChaiseLongue) ok = ok && r.backOnBackrest && r.angles.lKnee < 30 && r.angles.rKnee < 30;
       const std::string key = std::string(chairKindName(kind)) + "/" + p.name;
       ++total;
       if (ok) ++passed;
@@ -115,11 +110,11 @@ TEST(SittingPose, CatalogueTimesFourBodies) {
       std::printf("%-9s %-10s %6.1f %6.1f %6.1f %6.1f %7.1f %7.1f %7.4f %5d %s%s%s%s%s\n", chairKindName(kind), p.name, r.angles.lKnee,
                   r.angles.lHipFlexion, r.angles.lElbow, r.angles.trunkRecline, r.angles.thighSpread, r.maxPenetration_m * 1000,
                   seatArea, r.iterations, r.feetOnFloor ? "feet " : "", r.backOnBackrest ? "back " : "",
-                  r.forearmsOnArmrests ? "arms " : "", r.handsOnThighs ? "hands-thighs " : "", ok ? "" : "  << gap");
+                  r.forearmsOnArmrests ? "arms " : "", r.handsOnThighs ? "hands-thighs " : "", ok ? "" : "  << FAILS");
     }
   }
   std::printf("%d of %d chair x body fits meet the acceptance\n", passed, total);
-  EXPECT_EQ(failing, knownGaps);
+  EXPECT_EQ(failing, std::set<std::string>{});
 }
 
 // Fig 13: popliteal height below the seat height -> the feet hang; above -> they stand on the floor.
@@ -201,6 +196,9 @@ TEST(SittingPose, LowBenchRaisesTheKnees) {
 TEST(SittingPose, ForearmsRestOnArmrestsAtAPersonalElbowAngle) {
   REQUIRE_BODIES();
   ChairDesign d = defaultDesign(ChairKind::Office);
+  // Armrests between the two people's elbow rest heights (ANSUR II sitting elbow height, as the
+  // calibrated bodies carry it: 0.226 m and 0.263 m).
+  d.armrestHeight_m = 0.245f;
   const ChairAnalysis chair = chairOf(d);
   ASSERT_TRUE(chair.seats[0].parameters.armrestHeight_m.has_value());
   const FitResult small = fit(chair, body(kP5Woman)), big = fit(chair, body(kP95Man));
@@ -211,11 +209,17 @@ TEST(SittingPose, ForearmsRestOnArmrestsAtAPersonalElbowAngle) {
   EXPECT_TRUE(big.forearmsOnArmrests);
   EXPECT_GT(small.contacts.forearmsArmrest, 0.0f);
   EXPECT_GT(big.contacts.forearmsArmrest, 0.0f);
-  // Known gap (issue #4 stays open): the elbow angle should follow the person's elbow rest height
-  // against the armrest (the 5th-percentile woman's elbow is below these armrests, the 95th-percentile
-  // man's above); the arm step's hill climbing ends near the same angle for both.
-  std::printf("elbow angle difference %.1f deg%s\n", std::fabs(small.angles.lElbow - big.angles.lElbow),
-              std::fabs(small.angles.lElbow - big.angles.lElbow) < 3.0f ? "  << gap: under 3 deg" : "");
+  // The elbow angle follows the person: the 5th-percentile woman's elbow rest height is below these
+  // armrests, so her forearm rises to them (more flexion); the 95th-percentile man's is above, so his
+  // slopes down onto them (less flexion).
+  const float smallElbowRest = body(kP5Woman).avatar.anthropometry.sittingElbowHeight_m;
+  const float bigElbowRest = body(kP95Man).avatar.anthropometry.sittingElbowHeight_m;
+  std::printf("elbow rest height p5 woman %.3f, p95 man %.3f; elbow angle difference %.1f deg\n", smallElbowRest, bigElbowRest,
+              small.angles.lElbow - big.angles.lElbow);
+  ASSERT_LT(smallElbowRest, *chair.seats[0].parameters.armrestHeight_m);
+  ASSERT_GT(bigElbowRest, *chair.seats[0].parameters.armrestHeight_m);
+  EXPECT_GT(small.angles.lElbow, big.angles.lElbow + 5.0f);
+  EXPECT_GT(small.angles.rElbow, big.angles.rElbow + 5.0f);
 }
 
 // Fig 13: a reclined backrest reclines the trunk.
@@ -302,8 +306,8 @@ TEST(SittingPose, BadInputIsRefused) {
 }
 
 // Every chair of ../shared/corpus/chairs with the mean man: buttocks on the seat, penetration under 2 cm.
-// Known gap: kaykit/armchair.gltf (a game-scale armchair 1.8 m wide; the fit does not converge and the
-// buttocks end above the cushion).
+// The two game-scale seats (kenney_loungeSofa, kaykit/armchair: 0.9 m deep) are deeper than the man's
+// thigh and shank: his legs lie along them, heels past the front edge.
 TEST(SittingPose, CorpusChairsWithTheMeanMan) {
   REQUIRE_BODIES();
   const std::string dir = corpusDir() + "/chairs/";
@@ -313,7 +317,6 @@ TEST(SittingPose, CorpusChairsWithTheMeanMan) {
                          "kenney_desk_chairArms.glb", "kenney_loungeSofa.glb", "kenney_stoolBar.glb", "lounge_chair_01.glb",
                          "office_chair.glb", "park_bench.glb", "pub_stool.glb", "wooden_chair_01.glb", "kaykit/armchair.gltf",
                          "kaykit/chair_A.gltf"};
-  const std::set<std::string> knownGaps = {"kaykit/armchair.gltf"};
   std::set<std::string> failing;
   const Body& man = body(kMeanMan);
   std::printf("%-26s %8s %8s %7s %6s %6s %s\n", "chair", "butt_m2", "thigh_m2", "pen_mm", "recl", "knee", "support");
@@ -327,7 +330,38 @@ TEST(SittingPose, CorpusChairsWithTheMeanMan) {
     if (!ok) failing.insert(f);
     std::printf("%-26s %8.4f %8.4f %7.1f %6.1f %6.1f %s%s%s%s\n", f, r.contacts.buttocksSeat, r.contacts.thighsSeat, r.maxPenetration_m * 1000,
                 r.angles.trunkRecline, r.angles.lKnee, r.feetOnFloor ? "feet " : "", r.backOnBackrest ? "back " : "",
-                r.forearmsOnArmrests ? "arms " : "", ok ? "" : " << gap");
+                r.forearmsOnArmrests ? "arms " : "", ok ? "" : " << FAILS");
   }
-  EXPECT_EQ(failing, knownGaps);
+  EXPECT_EQ(failing, std::set<std::string>{});
+}
+
+// Fig 13's deep seat, swept over the buttock-popliteal length (the mean man's body with BPL overridden):
+// whether the back reaches the backrest follows the thigh length, one way only (short: upright, long:
+// reclined). The flip is where the calves, feet on the floor, just clear the seat's front edge with the
+// buttocks at the back: at depth - BPL of about 4 cm. The paper reports it near BPL = 0.75 x depth; its
+// sitter slouches (the pelvis slides forward) where ours sits upright, so ours flips later (printed).
+TEST(SittingPose, DeepSeatBackrestReachFollowsThighLength) {
+  REQUIRE_BODIES();
+  const ChairAnalysis chair = chairOf(defaultDesign(ChairKind::Armchair));
+  const float depth = chair.seats[0].parameters.seatDepth_m;
+  bool reached = false;
+  float flip = 0;
+  std::vector<std::pair<float, FitResult>> rows;
+  for (float bpl : {0.40f, 0.44f, 0.48f, 0.52f, 0.56f}) {
+    const Body& b = body(kMeanMan, bpl);
+    const float measured = b.avatar.anthropometry.buttockPoplitealLength_m;
+    const FitResult r = fit(chair, b);
+    std::printf("seat depth %.3f, BPL %.3f (%.2f x depth): back %d, recline %.1f, knee %.1f, penetration %.1f mm\n", depth, measured,
+                measured / depth, r.backOnBackrest, r.angles.trunkRecline, r.angles.lKnee, r.maxPenetration_m * 1000);
+    EXPECT_LT(r.maxPenetration_m, 0.01f);
+    if (reached) EXPECT_TRUE(r.backOnBackrest) << "BPL " << measured << " lost the backrest a shorter thigh reached";
+    if (r.backOnBackrest && !reached) flip = measured / depth;
+    reached |= r.backOnBackrest;
+    rows.emplace_back(measured, r);
+  }
+  std::printf("the back reaches the backrest from BPL = %.2f x seat depth (paper: about 0.75)\n", flip);
+  EXPECT_FALSE(rows.front().second.backOnBackrest);
+  EXPECT_LT(std::fabs(rows.front().second.angles.trunkRecline), 6.0f);
+  EXPECT_TRUE(rows.back().second.backOnBackrest);
+  EXPECT_GT(rows.back().second.angles.trunkRecline, 20.0f);
 }

@@ -192,7 +192,7 @@ class SittingFit {
     (*x)[Ty] += glm::dot(d, panNormal_);
     (*x)[Tz] += glm::dot(d, panForward_);
   }
-  void placeOnSeat(Params* x);
+  void placeOnSeat(Params* x, bool slideBack = true);
   float lowestFootY();
   float kneeWidth();
 
@@ -220,6 +220,7 @@ class SittingFit {
   bool sitBack_ = false;
   float sitBackTargetZ_ = 0;
   std::array<bool, 2> armContact_{false, false}, handsOnThighs_{false, false};
+  std::array<std::vector<uint32_t>, 2> armCandidates_;  // forearm points near the armrest (step 4's fine level)
   bool checkOther_ = false, selfCollision_ = false;
   bool legsOnSeat_ = false;  // a chaise longue's seat runs on under the shanks: they rest on it
   int evaluations_ = 0;
@@ -381,7 +382,14 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
   for (int side = 0; side < 2; ++side) {
     const glm::vec3 elbow = joints_[jointIndex(sided(Joint::LElbow, side))];
     const glm::vec3 wrist = joints_[jointIndex(sided(Joint::LWrist, side))];
-    if (armContact_[side]) {
+    if (armContact_[side] && !armCandidates_[side].empty()) {
+      // Fine level: the forearm's own skin points near the armrest onto its top (eq. 3).
+      for (uint32_t i : armCandidates_[side]) {
+        float d;
+        if (!armMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
+        contact += double(d) * d;
+      }
+    } else if (armContact_[side]) {
       const std::optional<float>& ax = side == 0 ? scene_.leftArmX_m : scene_.rightArmX_m;
       // The forearm bone resting on the armrest's top line (eq. 3 with the bone's own points).
       for (float t : {0.15f, 0.5f, 0.85f}) {
@@ -481,7 +489,7 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
 
 // ------------------------------------------------------------------------------------------------
 // Step 1 helpers.
-void SittingFit::placeOnSeat(Params* x) {
+void SittingFit::placeOnSeat(Params* x, bool slideBack) {
   // Buttocks down onto the seat pan at its rear (the SRP) and, with a backrest, against it.
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
   for (int round = 0; round < 3; ++round) {
@@ -495,7 +503,7 @@ void SittingFit::placeOnSeat(Params* x) {
       if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
     }
     if (lift > -1e29f) translateInSeatFrame(x, glm::vec3(0, lift, 0));
-    if (rear < 1e29f) translateInSeatFrame(x, glm::vec3(0, 0, sitBackTargetZ_ - rear));
+    if (slideBack && rear < 1e29f) translateInSeatFrame(x, glm::vec3(0, 0, sitBackTargetZ_ - rear));
   }
 }
 
@@ -637,6 +645,23 @@ Status SittingFit::run(FitResult* out) {
   placeOnSeat(&x);
   // Closing the thighs lowers the body onto the pan: the feet are brought back onto the floor.
   if (!legsOnSeat_) feetToFloor();
+  // Thighs shorter than the seat is deep put the hanging calves through its front: the body starts as
+  // far forward along the pan as they need to clear it (the short-thighed sitter of Fig 13, who sits
+  // forward; step 2 then slides back as far as the calves allow). The seat map's penetration is the
+  // depth below the pan's top, which does not lessen towards its front face, so the hill climber could
+  // not find this way out by itself.
+  if (!legsOnSeat_) {
+    for (int k = 0; k < 40; ++k) {
+      poseSamples(x);
+      float deepest = 0;
+      for (uint32_t i : active_)
+        if (samples_[i].part == BodyPart::Legs)
+          deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(BodyPart::Legs));
+      if (deepest < 0.003f) break;
+      x[Tz] += 0.01f;
+      placeOnSeat(&x, /*slideBack=*/false);
+    }
+  }
   // The fine level again from a previous fit (the paper's alternation with the seat's deformation):
   // its degrees of freedom replace the coarse initialisation.
   const bool warm = options_.warmStart.size() == size_t(kDofCount);
@@ -840,6 +865,25 @@ Status SittingFit::run(FitResult* out) {
   }
   if (std::getenv("CF_DEBUG")) { const FitEnergyTerms e = evaluate(x); std::fprintf(stderr, "arms start: contact %.5f collision %.5f joint %.5f arm %d %d\n", e.contact, e.collision, e.joint, int(armContact_[0]), int(armContact_[1])); }
   hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
+  // The forearm bone lies on the armrest's line; its skin within the contact threshold of the armrest
+  // then settles onto it (the bone's mean radius misjudges a forearm that thickens towards the elbow).
+  {
+    poseSamples(x);
+    const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
+    bool any = false;
+    for (int side = 0; side < 2; ++side) {
+      armCandidates_[side].clear();
+      if (!armContact_[side]) continue;
+      for (uint32_t i : active_) {
+        float d;
+        if (samples_[i].side == side && isOneOf(samples_[i].part, {BodyPart::Forearms, BodyPart::Hands}) &&
+            armMap.frontDistance(posed_[i], &d) && d < options_.contactThreshold_m && d > -0.02f)
+          armCandidates_[side].push_back(i);
+      }
+      any |= !armCandidates_[side].empty();
+    }
+    if (any) hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
+  }
   if (std::getenv("CF_DEBUG")) { const FitEnergyTerms e = evaluate(x); std::fprintf(stderr, "arms end: contact %.5f collision %.5f joint %.5f  L %.1f %.1f %.1f R %.1f %.1f %.1f\n", e.contact, e.collision, e.joint, x[LShFlex], x[LShAbd], x[LElbow], x[RShFlex], x[RShAbd], x[RElbow]); }
   out->steps.push_back(limbs);
 
