@@ -90,12 +90,6 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
       s = fitSittingPose(deformedChair, avatar, skinner, fine, &refit);
       if (!s.ok()) return s;
       const float change = meanPerJointPositionError(refit.joints, out->fit.joints);
-      if (std::getenv("CF_DEBUG")) {
-        const glm::vec3 a = out->fit.joints[0], b = refit.joints[0];
-        std::fprintf(stderr, "round %d: max |u| %.1f mm, pelvis (%.3f %.3f %.3f) -> (%.3f %.3f %.3f), recline %.1f -> %.1f, back %d -> %d\n", round,
-                     maxDisplacement(out->deformation) * 1000, a.x, a.y, a.z, b.x, b.y, b.z, out->fit.angles.trunkRecline, refit.angles.trunkRecline,
-                     out->fit.backOnBackrest, refit.backOnBackrest);
-      }
       out->poseChange_m.push_back(change);
       out->fit = std::move(refit);
       const float peak = maxDisplacement(out->deformation);

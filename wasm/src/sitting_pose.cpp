@@ -603,7 +603,6 @@ Status SittingFit::run(FitResult* out) {
     poseSamples(x);
     const float kneeZ = 0.5f * (joints_[jointIndex(Joint::LKnee)].z + joints_[jointIndex(Joint::RKnee)].z);
     const float shank = glm::length(rest_[jointIndex(Joint::LAnkle)] - rest_[jointIndex(Joint::LKnee)]);
-    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "legs on seat? front %.3f knee %.3f shank %.3f\n", scene_.seatFrontZ_m, kneeZ, shank);
     if (scene_.seatFrontZ_m - kneeZ > shank) {
       legsOnSeat_ = true;
       x[LKnee] = x[RKnee] = 10;
@@ -694,7 +693,6 @@ Status SittingFit::run(FitResult* out) {
     for (uint32_t i : active_)
       if (samples_[i].part == BodyPart::Buttocks && posed_[i].z < rear + 0.01f) rearButtocks_.push_back(i);
     sitBack_ = true;
-    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "step2 start: knee %.1f elev %.1f foot %.3f\n", x[LKnee], x[LThighElev], lowestFootY());
     // A back already on the backrest (round 2) stays on it while the body re-seats.
     if (!backContact) backCandidates_.clear();
     // Feet already on the floor stay there while the body slides (ours: otherwise the shanks' swing that
@@ -720,34 +718,7 @@ Status SittingFit::run(FitResult* out) {
     else hillClimb(&x, {Ty, Tz, LKnee, RKnee}, &translation);
     lower_ = lowerBefore;
     upper_ = upperBefore;
-    if (std::getenv("CF_DEBUG")) {
-      for (float dz : {0.0f, -0.02f, -0.05f, -0.1f, -0.15f}) for (float dy : {0.0f, -0.02f, -0.04f}) {
-        Params t = x; t[Tz] += dz; t[Ty] += dy;
-        const FitEnergyTerms e = evaluate(t);
-        std::fprintf(stderr, "probe dz %.2f dy %.2f: contact %.5f collision %.5f joint %.5f\n", dz, dy, e.contact, e.collision, e.joint);
-        if (dy == -0.04f && dz == 0) for (uint32_t i : active_) {
-          const glm::vec3 p = posed_[i];
-          float pen[5] = {std::max(0.0f, -p.y), 0, 0, 0, otherPenetration(p)};
-          for (int c = 0; c < 4; ++c) if (!scene_.parts[c].map.empty()) pen[c] = scene_.parts[c].map.penetration(p);
-          for (int c = 0; c < 5; ++c)
-            if (pen[c] > tissueAllowance(samples_[i].part) + 0.002f) std::fprintf(stderr, "  probe part %s comp %d pen %.3f at %.3f %.3f %.3f\n", bodyPartName(samples_[i].part), c, pen[c], p.x, p.y, p.z);
-        }
-      }
-    }
     sitBack_ = false;
-    if (std::getenv("CF_DEBUG")) {
-      poseSamples(x);
-      double z = 0;
-      for (uint32_t i : rearButtocks_) z += posed_[i].z;
-      std::fprintf(stderr, "step2 t=(%.3f %.3f %.3f) rear=%.3f seatCand=%zu footCand=%zu knee %.1f foot %.3f\n", x[Tx], x[Ty], x[Tz], z / std::max<size_t>(1, rearButtocks_.size()), seatCandidates_.size(), footCandidates_.size(), x[LKnee], lowestFootY());
-      for (uint32_t i : active_) {
-        const glm::vec3 p = posed_[i];
-        float pen[5] = {std::max(0.0f, -p.y), 0, 0, 0, otherPenetration(p)};
-        for (int c = 0; c < 4; ++c) if (!scene_.parts[c].map.empty()) pen[c] = scene_.parts[c].map.penetration(p);
-        for (int c = 0; c < 5; ++c)
-          if (pen[c] > 0.002f) std::fprintf(stderr, "  part %s comp %d pen %.3f at %.3f %.3f %.3f\n", bodyPartName(samples_[i].part), c, pen[c], p.x, p.y, p.z);
-      }
-    }
 
     // Step 3: the back within reach of the backrest leans onto it, each trunk piece on its own part.
     // Reach is judged with the trunk turned to the backrest's own recline from the vertical
@@ -782,7 +753,6 @@ Status SittingFit::run(FitResult* out) {
     }
     std::vector<uint32_t> back;
     nearest = nearestBack(&back);
-    if (std::getenv("CF_DEBUG")) std::fprintf(stderr, "step3 nearest back %.3f over %zu samples\n", nearest, back.size());
     if (!(nearest < options_.backReach_m)) {
       x = upright;
       if (backContact) {
@@ -863,7 +833,6 @@ Status SittingFit::run(FitResult* out) {
         }
     x = best;
   }
-  if (std::getenv("CF_DEBUG")) { const FitEnergyTerms e = evaluate(x); std::fprintf(stderr, "arms start: contact %.5f collision %.5f joint %.5f arm %d %d\n", e.contact, e.collision, e.joint, int(armContact_[0]), int(armContact_[1])); }
   hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
   // The forearm bone lies on the armrest's line; its skin within the contact threshold of the armrest
   // then settles onto it (the bone's mean radius misjudges a forearm that thickens towards the elbow).
@@ -884,7 +853,6 @@ Status SittingFit::run(FitResult* out) {
     }
     if (any) hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
   }
-  if (std::getenv("CF_DEBUG")) { const FitEnergyTerms e = evaluate(x); std::fprintf(stderr, "arms end: contact %.5f collision %.5f joint %.5f  L %.1f %.1f %.1f R %.1f %.1f %.1f\n", e.contact, e.collision, e.joint, x[LShFlex], x[LShAbd], x[LElbow], x[RShFlex], x[RShAbd], x[RElbow]); }
   out->steps.push_back(limbs);
 
   // ---- Result: skin the whole body, measure it -------------------------------------------------
@@ -898,11 +866,6 @@ Status SittingFit::run(FitResult* out) {
   }
   out->energy = evaluate(x);
   out->dofs.assign(x.begin(), x.end());
-  if (std::getenv("CF_DEBUG")) {
-    float worst = 0; uint32_t wi = 0;
-    for (uint32_t i : active_) { const float d = chairPenetration(posed_[i], true); if (d > worst) { worst = d; wi = i; } }
-    std::fprintf(stderr, "samples: worst pen %.3f %s at %.3f %.3f %.3f\n", worst, bodyPartName(samples_[wi].part), posed_[wi].x, posed_[wi].y, posed_[wi].z);
-  }
   const Pose seatPose = buildPose(x);
   out->seatFramePose = seatPose;
   for (const auto& s : out->steps) {
@@ -1003,23 +966,10 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
       const float allowance = tissueAllowance(avatar.vertexParts[i]);
       maxTissue = std::max(maxTissue, std::min(pen, allowance));
       pen = std::max(0.0f, pen - allowance);
-      if (pen > maxPen && std::getenv("CF_DEBUG"))
-        std::fprintf(stderr, "pen %.3f %s at %.3f %.3f %.3f seat %.3f back %.3f arm %.3f\n", pen, bodyPartName(avatar.vertexParts[i]), p.x, p.y,
-                     p.z, seatMap.penetration(p), backMap.empty() ? 0 : backMap.penetration(p), armMap.empty() ? 0 : armMap.penetration(p));
       maxPen = std::max(maxPen, pen);
     }
     out->maxPenetration_m = maxPen;
     out->maxTissueCompression_m = maxTissue;
-    if (std::getenv("CF_DEBUG")) {
-      int nb = 0, ns = 0; float dmin = 1e30f;
-      for (size_t i = 0; i < n; ++i) {
-        if (avatar.vertexParts[i] != BodyPart::Buttocks) continue;
-        ++nb;
-        float d;
-        if (seatMap.frontDistance(posed.positions[i], &d)) { dmin = std::min(dmin, d); if (touch[i] & kSeat) ++ns; }
-      }
-      std::fprintf(stderr, "buttock vertices %d, touching seat %d, min seat distance %.4f\n", nb, ns, dmin);
-    }
     FitContacts& c = out->contacts;
     for (size_t t = 0; t < posed.triangleCount(); ++t) {
       const uint32_t i0 = posed.indices[3 * t], i1 = posed.indices[3 * t + 1], i2 = posed.indices[3 * t + 2];
