@@ -154,27 +154,6 @@ TEST(SittingPose, NarrowSeatReducesThighSpread) {
   EXPECT_LT(n.angles.thighSpread, w.angles.thighSpread - 5.0f);
 }
 
-// Fig 13: in a deep seat a person with short thighs does not reach the backrest and sits upright; a
-// longer-thighed person reclines onto it. (The paper puts the limit near buttock-popliteal length =
-// 0.75 x seat depth; here the short-thighed body's ratio is printed.)
-TEST(SittingPose, DeepSeatShortThighsSitUprightLongThighsRecline) {
-  REQUIRE_BODIES();
-  const ChairAnalysis chair = chairOf(defaultDesign(ChairKind::Armchair));
-  const Body& shortThighs = body(kP5Woman);
-  const Body& longThighs = body(kP95Man);
-  const float depth = chair.seats[0].parameters.seatDepth_m;
-  const FitResult s = fit(chair, shortThighs), l = fit(chair, longThighs);
-  std::printf("seat depth %.3f: BPL %.3f (%.2f x depth) -> back %d recline %.1f; BPL %.3f (%.2f x depth) -> back %d recline %.1f\n", depth,
-              shortThighs.avatar.anthropometry.buttockPoplitealLength_m, shortThighs.avatar.anthropometry.buttockPoplitealLength_m / depth,
-              s.backOnBackrest, s.angles.trunkRecline, longThighs.avatar.anthropometry.buttockPoplitealLength_m,
-              longThighs.avatar.anthropometry.buttockPoplitealLength_m / depth, l.backOnBackrest, l.angles.trunkRecline);
-  EXPECT_FALSE(s.backOnBackrest);
-  EXPECT_LT(std::fabs(s.angles.trunkRecline), 6.0f);
-  EXPECT_TRUE(l.backOnBackrest);
-  EXPECT_GT(l.angles.trunkRecline, s.angles.trunkRecline + 8.0f);
-  EXPECT_GT(l.contacts.backBackrest, 0.005f);
-}
-
 // Fig 13: on a low bench the knees rise above the hips with the feet on the floor.
 TEST(SittingPose, LowBenchRaisesTheKnees) {
   REQUIRE_BODIES();
@@ -335,19 +314,23 @@ TEST(SittingPose, CorpusChairsWithTheMeanMan) {
   EXPECT_EQ(failing, std::set<std::string>{});
 }
 
-// Fig 13's deep seat, swept over the buttock-popliteal length (the mean man's body with BPL overridden):
-// whether the back reaches the backrest follows the thigh length, one way only (short: upright, long:
-// reclined). The flip is where the calves, feet on the floor, just clear the seat's front edge with the
-// buttocks at the back: at depth - BPL of about 4 cm. The paper reports it near BPL = 0.75 x depth; its
-// sitter slouches (the pelvis slides forward) where ours sits upright, so ours flips later (printed).
+// Fig 13: in a deep seat a person with short thighs does not reach the backrest and sits upright; a
+// longer-thighed person reclines onto it. Swept over the buttock-popliteal length (the mean man's body
+// with BPL overridden) on a 0.56 m deep armchair: the reach follows the thigh length one way only. The
+// sitter slides back until the calves, feet on the floor, meet the seat's front edge, then leans back
+// until the trunk-thigh angle opens to Keegan's 135 degrees. So the flip depends on the gap between
+// the buttocks and the backrest (depth - BPL + the calves' depth behind the knee), and the ratio it
+// gives is printed beside the paper's "about 0.75" (its chair III, depth not given).
 TEST(SittingPose, DeepSeatBackrestReachFollowsThighLength) {
   REQUIRE_BODIES();
-  const ChairAnalysis chair = chairOf(defaultDesign(ChairKind::Armchair));
+  ChairDesign deep = defaultDesign(ChairKind::Armchair);
+  deep.seatDepth_m = 0.56f;
+  const ChairAnalysis chair = chairOf(deep);
   const float depth = chair.seats[0].parameters.seatDepth_m;
   bool reached = false;
   float flip = 0;
   std::vector<std::pair<float, FitResult>> rows;
-  for (float bpl : {0.40f, 0.44f, 0.48f, 0.52f, 0.56f}) {
+  for (float bpl : {0.34f, 0.37f, 0.40f, 0.44f, 0.48f, 0.52f}) {
     const Body& b = body(kMeanMan, bpl);
     const float measured = b.avatar.anthropometry.buttockPoplitealLength_m;
     const FitResult r = fit(chair, b);

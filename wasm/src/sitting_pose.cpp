@@ -126,9 +126,13 @@ float tissueAllowance(BodyPart p) {
 }
 // The paper's 10 mm receptor distance (Sec 5.3), for contact areas.
 constexpr float kContactArea_m = 0.010f;
-// How far beyond the backrest's own recline a sitter leans back to reach it (ours: a slouch of ~10
-// degrees is common in lounge seating; it brings the shoulder blades ~8 cm back).
-constexpr float kExtraRecline_deg = 12.0f;
+// How far a sitter leans back beyond the backrest's own recline to reach it: until the trunk-thigh
+// angle opens to 135 degrees (hip flexion 45), the relaxed angle at which the lumbar spine is neutral
+// (Keegan, J Bone Joint Surg 35-A (1953) 589-603). The paper's sitters "incline greatly" to reach the
+// backrest of a deep seat (Sec 3, seat-pan depth) and reach it from a buttock-popliteal length of 0.75
+// x the seat depth (Sec 6, Fig 13); further than that the lean would strain the lower back.
+constexpr float kRelaxedTrunkThighFlexion_deg = 45.0f;
+constexpr float kMaxExtraRecline_deg = 40.0f;
 // With the legs along a chaise longue's seat the hips open further: up to 20 degrees beyond the back's
 // recline (ours; the lying sitter's trunk line, pelvis to neck, runs ~10-15 degrees flatter than a
 // reclined back because the rigid trunk keeps its lumbar curve).
@@ -739,11 +743,27 @@ Status SittingFit::run(FitResult* out) {
     };
     float nearest = 1e30f;
     if (round == 0 && !warm && dp.seatToBackAngle_deg) {
-      // Lean back to the backrest's angle, and on by up to kExtraRecline_deg until the back touches it.
+      // Lean back to the backrest's angle, and on until the back touches it while the hips stay
+      // within their relaxed opening (kRelaxedTrunkThighFlexion_deg).
       const float base = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
       // Legs lying on a long seat (a chaise longue) leave the hips free to open: the trunk lies back
       // further, onto the backrest, rather than sit in an L.
-      const float extraMax = legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : kExtraRecline_deg;
+      float extraMax = kExtraReclineLegsOnSeat_deg;
+      if (!legsOnSeat_) {
+        // The pelvis pitch at which the hips reach their relaxed opening bounds the lean and step 3's
+        // climb onto the backrest (a backrest reclined further than that still carries the trunk).
+        Params probe = x;
+        float cap = base;
+        for (float p = base + 1; p <= base + kMaxExtraRecline_deg; p += 1) {
+          probe[PelvisPitch] = p;
+          const Pose pose = buildPose(probe);
+          const float hip = 0.5f * (jointAngleDeg(rest_, pose, JointAngle::LHipFlexion) + jointAngleDeg(rest_, pose, JointAngle::RHipFlexion));
+          if (hip < kRelaxedTrunkThighFlexion_deg) break;
+          cap = p;
+        }
+        upper_[PelvisPitch] = cap;
+        extraMax = cap - base;
+      }
       for (float extra = 0; extra <= extraMax; extra += 2) {
         x[PelvisPitch] = base + extra;
         nearest = nearestBack(nullptr);
