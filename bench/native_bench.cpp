@@ -110,6 +110,7 @@ static int fitCommand(int argc, char** argv) {
   skinner.build(avatar.mesh, avatar.joints, avatar.skin);
   FitOptions options;
   if (const char* seat = std::getenv("CF_SEAT")) options.seatIndex = size_t(std::atoi(seat));
+  if (const char* o = std::getenv("CF_OPTIMIZER"); o && !parseFitOptimizer(o, &options.optimizer)) { std::fprintf(stderr, "fit: CF_OPTIMIZER must be hill-climbing or pattern-search\n"); return 2; }
   const int runs = argc > 9 ? std::max(1, std::atoi(argv[9])) : 1;
   FitResult fit;
   std::vector<double> ms;

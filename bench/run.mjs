@@ -68,8 +68,13 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
   const params = JSON.stringify({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
   const runs = Math.min(RUNS, 7);
-  const wasmMs = bodies.core.fitTimed(chair.glb, params, runs);
+  const wasmMs = bodies.core.fitTimed(chair.glb, params, runs, 'hill-climbing');
   emit({ name: 'fit', runtime: 'wasm', vertices: 13380, triangles: chair.triangles, median_ms: +wasmMs.toFixed(3), runs });
+  // The Hooke-Jeeves pattern search beside the paper's hill climbing (FitOptions::optimizer).
+  const patternMs = bodies.core.fitTimed(chair.glb, params, runs, 'pattern-search');
+  emit({ name: 'fit', runtime: 'wasm', optimizer: 'pattern-search', vertices: 13380, triangles: chair.triangles,
+    median_ms: +patternMs.toFixed(3), runs });
+  emit({ name: 'fit', compare: 'pattern-search/hill-climbing', ratio: +(patternMs / wasmMs).toFixed(2) });
   const native = ensureNative();
   if (native) {
     const file = join(tmp, 'office-fit-40k.glb');

@@ -18,6 +18,7 @@ const USAGE = `usage:
                                                  your own avatar: rigged glTF, or a scan rigged from its shape
   chairfit fit --chair C.glb (--avatar A.glb | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]
                [--posed out.glb] [--json]        sit the body on the chair (paper Sec 5.2)
+               [--optimizer hill-climbing|pattern-search]   the paper's solver (default) or Hooke-Jeeves
   chairfit mpjpe A.json B.json                   mean per-joint position error (paper eq. 8) between two
                                                  poses: fit JSON files, or {joint: [x, y, z]} maps
   chairfit rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] chairs... [--json]
@@ -29,7 +30,8 @@ const USAGE = `usage:
 
 // Options that take a value.
 const VALUED = new Set(['sex', 'stature-cm', 'mass-kg', 'age', 'popliteal-cm', 'buttock-popliteal-cm', 'hip-breadth-cm',
-  'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed', 'material', 'pressure-map', 'family', 'top']);
+  'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed', 'material', 'pressure-map', 'family', 'top',
+  'optimizer']);
 
 const MAX_BYTES = 512 * 1024 * 1024;
 
@@ -231,6 +233,7 @@ function fitOptions(args) {
     if (!Number.isInteger(o.seat) || o.seat < 0) throw new InputError(`--seat must be a seat number from 0, not '${text}'`);
   }
   if (args.values.has('material')) o.material = args.values.get('material');
+  if (args.values.has('optimizer')) o.optimizer = args.values.get('optimizer');  // checked by the core
   return o;
 }
 

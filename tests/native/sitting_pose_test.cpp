@@ -348,3 +348,47 @@ TEST(SittingPose, DeepSeatBackrestReachFollowsThighLength) {
   EXPECT_TRUE(rows.back().second.backOnBackrest);
   EXPECT_GT(rows.back().second.angles.trunkRecline, 20.0f);
 }
+
+// The pattern search (Hooke-Jeeves) beside the paper's hill climbing: on the catalogue x four bodies it
+// meets the same acceptance, reaches a summed energy no higher, an energy as low (within 1%) on at
+// least as many fits as it loses, with fewer energy evaluations in the median. (The energies of two
+// fits are comparable only roughly: each step's contact candidates depend on where the step before
+// ended.)
+TEST(SittingPose, PatternSearchBesideHillClimbing) {
+  REQUIRE_BODIES();
+  const Person people[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
+  int lowerOrEqual = 0, higher = 0;
+  double sumHill = 0, sumPattern = 0;
+  std::vector<double> evalRatio;
+  std::set<std::string> failing;
+  for (ChairKind kind : {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool,
+                         ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3, ChairKind::ChaiseLongue, ChairKind::Child}) {
+    const ChairAnalysis chair = chairOf(defaultDesign(kind));
+    for (const Person& p : people) {
+      const Body& b = body(p);
+      FitOptions o;
+      FitResult hc, ps;
+      ASSERT_TRUE(fitSittingPose(chair, b.avatar, &b.skinner, o, &hc).ok());
+      o.optimizer = FitOptimizer::PatternSearch;
+      ASSERT_TRUE(fitSittingPose(chair, b.avatar, &b.skinner, o, &ps).ok());
+      const bool ok = ps.converged && ps.maxPenetration_m < 0.01f && ps.contacts.buttocksSeat + ps.contacts.thighsSeat > 0.002f;
+      if (!ok) failing.insert(std::string(chairKindName(kind)) + "/" + p.name);
+      const double eh = hc.energy.total(), ep = ps.energy.total();
+      sumHill += eh;
+      sumPattern += ep;
+      if (ep <= eh * 1.01 + 1e-9) ++lowerOrEqual;
+      else ++higher;
+      evalRatio.push_back(double(ps.evaluations) / std::max(1, hc.evaluations));
+      std::printf("%-9s %-10s energy hill %.5f pattern %.5f  evaluations hill %6d pattern %6d  %s\n", chairKindName(kind), p.name, eh, ep,
+                  hc.evaluations, ps.evaluations, ok ? "" : "<< FAILS");
+    }
+  }
+  std::sort(evalRatio.begin(), evalRatio.end());
+  const double medianRatio = evalRatio[evalRatio.size() / 2];
+  std::printf("pattern search: energy as low on %d fits, higher on %d; summed energy %.4f vs %.4f (hill climbing); median "
+              "evaluations %.2f x hill climbing\n", lowerOrEqual, higher, sumPattern, sumHill, medianRatio);
+  EXPECT_LE(sumPattern, sumHill);
+  EXPECT_EQ(failing, std::set<std::string>{});
+  EXPECT_GE(lowerOrEqual, higher);
+  EXPECT_LT(medianRatio, 1.0);
+}

@@ -225,7 +225,8 @@ double blendBodyOnlyJs(std::string paramsJson) {
 // fitChair(chairBytes, chairFile, chairExternals, body, optionsJson)
 //   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
 //   for the user's avatar file; options: {seat?, material?, deform? (default true), solver? "static" |
-//   "midpoint", load? "contact" | "paper", pressureMap? (default false)}
+//   "midpoint", load? "contact" | "paper", pressureMap? (default false), optimizer? "hill-climbing" (default)
+//   | "pattern-search"}
 //   -> {ok, report: string(JSON: chair, avatar, pose, pressure, scores, timings_ms), glb: Uint8Array (posed,
 //       skinned), positions/indices/parts of the (deformed) chair, chairPressure: Float32Array (kPa per
 //       chair vertex), bodyPressure: Float32Array (kPa per body vertex), pressureMap?: string(JSON)}
@@ -248,6 +249,9 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
     }
     options.deformation.material = oj["material"].get<std::string>();
   }
+  if (oj.contains("optimizer") &&
+      (!oj["optimizer"].is_string() || !parseFitOptimizer(oj["optimizer"].get<std::string>(), &options.fit.optimizer)))
+    return errorResult(Status::error(StatusCode::InvalidInput, "--optimizer must be hill-climbing or pattern-search"));
   options.deform = oj.value("deform", true);
   if (oj.value("solver", std::string("static")) == "midpoint") options.deformation.solver = DeformationSolver::MidpointDynamic;
   if (oj.value("load", std::string("contact")) == "paper") options.deformation.load = LoadModel::Paper;
@@ -347,9 +351,12 @@ double kendallTauJs(std::string a, std::string b) {
   return kendallTau(va, vb);
 }
 
-// fitTimed(chairBytes, paramsJson, runs) -> median milliseconds of fitSittingPose alone (chair analysed and
-// body built once), for `npm run bench`; -1 on failure.
-double fitTimedJs(val chairBytes, std::string paramsJson, int runs) {
+// fitTimed(chairBytes, paramsJson, runs, optimizer) -> median milliseconds of fitSittingPose alone (chair
+// analysed and body built once; optimizer "hill-climbing" or "pattern-search"), for `npm run bench`; -1 on
+// failure.
+double fitTimedJs(val chairBytes, std::string paramsJson, int runs, std::string optimizerName) {
+  FitOptions options;
+  if (!parseFitOptimizer(optimizerName, &options.optimizer)) return -1;
   const std::vector<uint8_t> data = bytesFrom(chairBytes);
   ChairAnalysis chair;
   BodyData& d = bodyData();
@@ -365,7 +372,7 @@ double fitTimedJs(val chairBytes, std::string paramsJson, int runs) {
   for (int i = 0; i < std::max(1, runs) + 1; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     FitResult fit;
-    if (!fitSittingPose(chair, avatar, &skinner, FitOptions{}, &fit).ok()) return -1;
+    if (!fitSittingPose(chair, avatar, &skinner, options, &fit).ok()) return -1;
     if (i > 0) ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(ms.begin(), ms.end());

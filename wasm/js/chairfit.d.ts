@@ -158,7 +158,10 @@ export interface PoseReport {
   resolvedIterations: number;
   converged: boolean;
   seat: number;
+  /** 'hill-climbing' (the paper's solver) or 'pattern-search' (Hooke-Jeeves) */
   optimizer: string;
+  /** energy evaluations over all steps */
+  evaluations: number;
   support: { feetOnFloor: boolean; feetOnFootrest: boolean; backOnBackrest: boolean; forearmsOnArmrests: boolean; handsOnThighs: boolean };
   steps: { name: string; iterations: number; resolvedIterations: number; converged: boolean; ms: number }[];
 }
@@ -178,7 +181,8 @@ export type FitBody = { params: BodyParams } | { bytes: Uint8Array | ArrayBuffer
 
 export interface Chairfit {
   fitChair(chairBytes: Uint8Array | ArrayBuffer, chairFile: string, chairExternals: Record<string, Uint8Array>, body: FitBody,
-    options?: { seat?: number; material?: string; deform?: boolean; solver?: 'static' | 'midpoint'; load?: 'contact' | 'paper'; pressureMap?: boolean }): {
+    options?: { seat?: number; material?: string; deform?: boolean; solver?: 'static' | 'midpoint'; load?: 'contact' | 'paper'; pressureMap?: boolean;
+      optimizer?: 'hill-climbing' | 'pattern-search' }): {
     report: FitReport; glb: Uint8Array;
     /** the chair as the body leaves it (deformed), with kPa per vertex when the seat was deformed */
     chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array; pressure_kPa: Float32Array | null };

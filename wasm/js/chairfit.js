@@ -106,7 +106,8 @@ export const PART_NAMES = ['unknown', 'seat', 'back', 'arm', 'headrest', 'footre
  * Sits a body on a chair (paper Sec 5.2): {report: {chair, avatar, pose, timings_ms}, glb (posed body), chairMesh}.
  * body: {params: {sex, stature_m, mass_kg, ...}} (needs loadBodyData) or {bytes, fileName, externals?, stature_m?}.
  * options: {seat?: number, material?: string (seat material preset), deform?: boolean (default true),
- *           solver?: 'static'|'midpoint', load?: 'contact'|'paper', pressureMap?: boolean}
+ *           solver?: 'static'|'midpoint', load?: 'contact'|'paper', pressureMap?: boolean,
+ *           optimizer?: 'hill-climbing' (the paper's, default) | 'pattern-search' (Hooke-Jeeves)}
  */
 Chairfit.prototype.fitChair = function fitChair(chairBytes, chairFile = 'chair.glb', chairExternals = {}, body = {}, options = {}) {
   const ext = {};

@@ -456,6 +456,7 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
   bool converged = false;
   for (; it < options_.maxIterationsPerStep; ++it) {
     bool moved = false;
+    const Params sweepStart = *x;
     for (size_t k = 0; k < dofs.size(); ++k) {
       if (step[k] < minStep[k]) continue;
       for (float dir : {1.0f, -1.0f}) {
@@ -470,6 +471,19 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
           moved = true;
           break;
         }
+      }
+    }
+    if (moved && options_.optimizer == FitOptimizer::PatternSearch) {
+      // Hooke-Jeeves pattern move: on along the sweep's displacement (doubling) while it lowers E.
+      Params dir{};
+      for (int k = 0; k < kDofCount; ++k) dir[k] = (*x)[k] - sweepStart[k];
+      for (float scale = 1; scale <= 8; scale *= 2) {
+        Params trial = *x;
+        for (int d : dofs) trial[d] = glm::clamp(trial[d] + scale * dir[d], lower_[d], upper_[d]);
+        const FitEnergyTerms e = evaluate(trial);
+        if (!(e.total() < cur.total() - 1e-12)) break;
+        *x = trial;
+        cur = e;
       }
     }
     if (!moved) {
@@ -885,6 +899,7 @@ Status SittingFit::run(FitResult* out) {
       seatCandidates_.push_back(i);
   }
   out->energy = evaluate(x);
+  out->evaluations = evaluations_;
   out->dofs.assign(x.begin(), x.end());
   const Pose seatPose = buildPose(x);
   out->seatFramePose = seatPose;
@@ -1025,6 +1040,17 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
   for (size_t i = 0; i < posed.positions.size(); ++i) out->posedMesh.positions[i] = scene.frame.toWorld(posed.positions[i]);
   out->totalMs = nowMs() - t0;
   return Status::success();
+}
+
+const char* fitOptimizerName(FitOptimizer o) {
+  return o == FitOptimizer::PatternSearch ? "pattern-search" : "hill-climbing";
+}
+
+bool parseFitOptimizer(const std::string& name, FitOptimizer* out) {
+  if (name == "hill-climbing") *out = FitOptimizer::HillClimbing;
+  else if (name == "pattern-search") *out = FitOptimizer::PatternSearch;
+  else return false;
+  return true;
 }
 
 float meanPerJointPositionError(const JointPositions& a, const JointPositions& b) {

@@ -31,6 +31,9 @@
 //   converged when every step is below its resolution (0.05 degrees, 0.25 mm). The paper's rule is
 //   kept: a move is first judged on E_contact alone; when it creates a collision or a limit violation
 //   the iteration is re-solved with the whole energy (counted in `resolvedIterations`).
+//   FitOptimizer::PatternSearch (Hooke-Jeeves) adds, after each sweep that moved, a move along the
+//   sweep's whole displacement: a valley that runs across the degrees of freedom (translation and knee
+//   together) is followed in one move instead of a zig-zag of coordinate steps.
 #pragma once
 #include <array>
 #include <string>
@@ -49,8 +52,12 @@
 namespace chairfit {
 
 enum class FitOptimizer {
-  HillClimbing,  // the paper's solver (Sec 5.2, [49])
+  HillClimbing,   // the paper's solver (Sec 5.2, [49]): coordinate moves only
+  PatternSearch,  // Hooke & Jeeves (J ACM 8 (1961) 212-229): the same coordinate sweeps, each successful
+                  // sweep followed by a move along the sweep's whole displacement, repeated while it pays
 };
+const char* fitOptimizerName(FitOptimizer o);  // "hill-climbing", "pattern-search"
+bool parseFitOptimizer(const std::string& name, FitOptimizer* out);
 
 struct FitOptions {
   size_t seatIndex = 0;
@@ -110,6 +117,7 @@ struct FitResult {
   float maxTissueCompression_m = 0;  // deepest compression of the sitter's soft tissue (buttocks up to 2.5 cm)
   FitEnergyTerms energy;
   int iterations = 0, resolvedIterations = 0;
+  int evaluations = 0;       // energy evaluations over all steps (the optimisers' cost)
   bool converged = false;
   bool feetOnFloor = false, feetOnFootrest = false, backOnBackrest = false, forearmsOnArmrests = false,
        handsOnThighs = false;
