@@ -75,6 +75,18 @@ describe('chairfit fit', () => {
     for (const { pelvis, centre } of xs) expect(Math.abs(pelvis - centre)).toBeLessThan(0.05);
   });
 
+  it('fits with the pattern search when asked, the paper hill climbing by default', () => {
+    const hill = JSON.parse(chairfit('fit', '--chair', join(dir, 'stool.glb'), ...MAN, '--json').stdout);
+    const r = chairfit('fit', '--chair', join(dir, 'stool.glb'), ...MAN, '--optimizer', 'pattern-search', '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const pattern = JSON.parse(r.stdout);
+    expect(hill.pose.optimizer).toBe('hill-climbing');
+    expect(pattern.pose.optimizer).toBe('pattern-search');
+    expect(pattern.pose.evaluations).toBeGreaterThan(0);
+    expect(pattern.pose.converged).toBe(true);
+    expect(pattern.pose.maxPenetration_m).toBeLessThan(0.01);
+  });
+
   it('fits an avatar file', () => {
     if (!existsSync(CORPUS_AVATAR)) {
       console.log(`skipped: ${CORPUS_AVATAR} is absent (../shared/corpus)`);
@@ -91,6 +103,7 @@ describe('chairfit fit', () => {
     [['--sex', 'male', '--stature-cm', '175', '--mass-kg', '80'], /--chair/],
     [['--chair', 'CHAIR', '--seat', '5', ...MAN], /seat 5 does not exist/],
     [['--chair', 'CHAIR', '--seat', '-1', ...MAN], /--seat must be a seat number/],
+    [['--chair', 'CHAIR', '--optimizer', 'newton', ...MAN], /--optimizer must be hill-climbing or pattern-search/],
     [['--chair', 'CHAIR'], /--sex/],
     [['--chair', 'CHAIR', '--sex', 'male', '--stature-cm', 'abc', '--mass-kg', '80'], /stature-cm/],
     [['--chair', 'nonexistent.glb', ...MAN], /nonexistent.glb: no such file/],
