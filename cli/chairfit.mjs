@@ -165,6 +165,17 @@ function bodyParamsFrom(args, command) {
   };
 }
 
+/** The body a `fit` or `rank` sits: the user's avatar file (--avatar) or one built from their numbers,
+ *  with the core loaded for it (the body pack only when it builds one). */
+async function bodyFrom(args, command) {
+  const avatarFile = args.values.get('avatar');
+  const core = avatarFile ? await loadChairfitNode() : await loadChairfitWithBodies();
+  if (!avatarFile) return { core, body: { params: bodyParamsFrom(args, command) }, avatarFile };
+  const a = await forCore(core, avatarFile, readInput(avatarFile), 'avatar');
+  const stature_m = numberOption(args, 'stature-cm', { scale: 0.01 }) || 0;
+  return { core, body: { bytes: a.bytes, fileName: basename(avatarFile), externals: a.externals, stature_m }, avatarFile };
+}
+
 async function fitCommand(args) {
   const chairFile = args.values.get('chair');
   if (!chairFile) throw new InputError('fit: give --chair C.glb (see chairfit --help)');
@@ -174,16 +185,8 @@ async function fitCommand(args) {
     seat = Number(text);
     if (!Number.isInteger(seat) || seat < 0) throw new InputError(`fit: --seat must be a seat number from 0, not '${text}'`);
   }
-  const avatarFile = args.values.get('avatar');
-  const core = avatarFile ? await loadChairfitNode() : await loadChairfitWithBodies();
+  const { core, body, avatarFile } = await bodyFrom(args, 'fit');
   const chair = await forCore(core, chairFile, readInput(chairFile), 'chair');
-  let body;
-  if (avatarFile) {
-    const a = await forCore(core, avatarFile, readInput(avatarFile), 'avatar');
-    body = { bytes: a.bytes, fileName: basename(avatarFile), externals: a.externals, stature_m: numberOption(args, 'stature-cm', { scale: 0.01 }) || 0 };
-  } else {
-    body = { params: bodyParamsFrom(args, 'fit') };
-  }
   const t0 = performance.now();
   const options = fitOptions(args);
   if (args.values.has('pressure-map')) options.pressureMap = true;
@@ -303,15 +306,7 @@ async function rankCommand(args) {
   }
   const chairs = args.positional.slice(1);
   if (chairs.length === 0) throw new InputError('rank: give the chairs to compare (or --chair C.glb --family family.json)');
-  const avatarFile = args.values.get('avatar');
-  const core = avatarFile ? await loadChairfitNode() : await loadChairfitWithBodies();
-  let body;
-  if (avatarFile) {
-    const a = await forCore(core, avatarFile, readInput(avatarFile), 'avatar');
-    body = { bytes: a.bytes, fileName: basename(avatarFile), externals: a.externals, stature_m: numberOption(args, 'stature-cm', { scale: 0.01 }) || 0 };
-  } else {
-    body = { params: bodyParamsFrom(args, 'rank') };
-  }
+  const { core, body, avatarFile } = await bodyFrom(args, 'rank');
   const rows = [];
   for (const file of chairs) {
     const chair = await forCore(core, file, readInput(file), 'chair');
