@@ -32,6 +32,17 @@ const Person kMeanWoman{"mean_woman", Sex::Female, 1.629f, 67.8f};
 const Person kMeanMan{"mean_man", Sex::Male, 1.756f, 85.5f};
 const Person kP95Man{"p95_man", Sex::Male, 1.870f, 110.0f};
 
+const Person kFourBodies[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
+const ChairKind kCatalogueKinds[] = {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge,
+                                     ChairKind::Stool, ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3,
+                                     ChairKind::ChaiseLongue, ChairKind::Child};
+
+// Issue #4's acceptance for a catalogue fit: converged, under 1 cm of penetration, buttocks and thighs on
+// the seat over at least 20 cm^2.
+bool meetsCatalogueAcceptance(const FitResult& r) {
+  return r.converged && r.maxPenetration_m < 0.01f && r.contacts.buttocksSeat + r.contacts.thighsSeat > 0.002f;
+}
+
 struct Body {
   Avatar avatar;
   Skinner skinner;
@@ -89,19 +100,17 @@ float lowestFootY(const FitResult& r, const Avatar& a) {
 // seat with the back on the backrest.
 TEST(SittingPose, CatalogueTimesFourBodies) {
   REQUIRE_BODIES();
-  const Person people[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
   std::printf("%-9s %-10s %6s %6s %6s %6s %7s %7s %7s %5s %s\n", "chair", "body", "knee", "hip", "elbow", "recl", "spread",
               "pen_mm", "seat_m2", "iter", "support");
   int passed = 0, total = 0;
   std::set<std::string> failing;
-  for (ChairKind kind : {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool,
-                         ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3, ChairKind::ChaiseLongue, ChairKind::Child}) {
+  for (ChairKind kind : kCatalogueKinds) {
     const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const Person& p : people) {
+    for (const Person& p : kFourBodies) {
       const Body& b = body(p);
       const FitResult r = fit(chair, b);
       const float seatArea = r.contacts.buttocksSeat + r.contacts.thighsSeat;
-      bool ok = r.converged && r.maxPenetration_m < 0.01f && seatArea > 0.002f;
+      bool ok = meetsCatalogueAcceptance(r);
       if (kind == ChairKind::ChaiseLongue) ok = ok && r.backOnBackrest && r.angles.lKnee < 30 && r.angles.rKnee < 30;
       const std::string key = std::string(chairKindName(kind)) + "/" + p.name;
       ++total;
@@ -356,22 +365,20 @@ TEST(SittingPose, DeepSeatBackrestReachFollowsThighLength) {
 // ended.)
 TEST(SittingPose, PatternSearchBesideHillClimbing) {
   REQUIRE_BODIES();
-  const Person people[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
   int lowerOrEqual = 0, higher = 0;
   double sumHill = 0, sumPattern = 0;
   std::vector<double> evalRatio;
   std::set<std::string> failing;
-  for (ChairKind kind : {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool,
-                         ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3, ChairKind::ChaiseLongue, ChairKind::Child}) {
+  for (ChairKind kind : kCatalogueKinds) {
     const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const Person& p : people) {
+    for (const Person& p : kFourBodies) {
       const Body& b = body(p);
       FitOptions o;
       FitResult hc, ps;
       ASSERT_TRUE(fitSittingPose(chair, b.avatar, &b.skinner, o, &hc).ok());
       o.optimizer = FitOptimizer::PatternSearch;
       ASSERT_TRUE(fitSittingPose(chair, b.avatar, &b.skinner, o, &ps).ok());
-      const bool ok = ps.converged && ps.maxPenetration_m < 0.01f && ps.contacts.buttocksSeat + ps.contacts.thighsSeat > 0.002f;
+      const bool ok = meetsCatalogueAcceptance(ps);
       if (!ok) failing.insert(std::string(chairKindName(kind)) + "/" + p.name);
       const double eh = hc.energy.total(), ep = ps.energy.total();
       sumHill += eh;
