@@ -111,6 +111,18 @@ TEST(ChairTrial, CatalogueRankedForTwoBodies) {
     const ChairTrial a = trial(chair, woman), b = trial(chair, man);
     std::printf("%-9s %8.1f %-10s %8.1f %-10s\n", chairKindName(kind), a.scores.total, a.scores.verdict.c_str(), b.scores.total,
                 b.scores.verdict.c_str());
+    // The alternation with the seat's deformation keeps every fit on the seat (issue #4's acceptance,
+    // on the sunk surface).
+    for (const ChairTrial* t : {&a, &b}) {
+      const float seat = t->fit.contacts.buttocksSeat + t->fit.contacts.thighsSeat;
+      std::printf("          sink %.1f cm, seat contact %.0f cm2, penetration %.1f mm, back %s, %d rounds\n",
+                  100 * t->deformation.summary.seatIndentation_m, 1e4 * seat, 1000 * t->fit.maxPenetration_m,
+                  t->fit.backOnBackrest ? "on the backrest" : "free", t->alternations);
+      EXPECT_TRUE(t->deformed) << chairKindName(kind) << ": " << t->deformationNote;
+      EXPECT_TRUE(t->fit.converged) << chairKindName(kind);
+      EXPECT_GT(seat, 0.002f) << chairKindName(kind);
+      EXPECT_LT(t->fit.maxPenetration_m, 0.01f) << chairKindName(kind);
+    }
     for (float v : {a.scores.total, b.scores.total}) {
       EXPECT_GE(v, 0.0f);
       EXPECT_LE(v, 100.0f);

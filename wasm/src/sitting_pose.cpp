@@ -682,8 +682,12 @@ Status SittingFit::run(FitResult* out) {
   // The fine level again from a previous fit (the paper's alternation with the seat's deformation):
   // its degrees of freedom replace the coarse initialisation.
   const bool warm = options_.warmStart.size() == size_t(kDofCount);
-  if (warm)
+  if (warm) {
     for (int k = 0; k < kDofCount; ++k) x[k] = glm::clamp(options_.warmStart[k], lower_[k], upper_[k]);
+    // On a seat that has since given way (the deformation alternation) the body is set down onto it
+    // again, straight down: it is otherwise left above the sunk cushion, beyond the contact threshold.
+    placeOnSeat(&x, /*slideBack=*/false);
+  }
   init.ms = nowMs() - t1;
   out->steps.push_back(init);
 
@@ -756,10 +760,12 @@ Status SittingFit::run(FitResult* out) {
       return nearest;
     };
     float nearest = 1e30f;
-    if (round == 0 && !warm && dp.seatToBackAngle_deg) {
+    if (round == 0 && dp.seatToBackAngle_deg) {
       // Lean back to the backrest's angle, and on until the back touches it while the hips stay
-      // within their relaxed opening (kRelaxedTrunkThighFlexion_deg).
-      const float base = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
+      // within their relaxed opening (kRelaxedTrunkThighFlexion_deg). A warm start leans on from its
+      // own recline (the body set down into a seat that gave way has left a reclined backrest's face).
+      const float backrestRecline = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
+      const float base = warm ? x[PelvisPitch] : backrestRecline;
       // Legs lying on a long seat (a chaise longue) leave the hips free to open: the trunk lies back
       // further, onto the backrest, rather than sit in an L.
       float extraMax = kExtraReclineLegsOnSeat_deg;
@@ -768,14 +774,14 @@ Status SittingFit::run(FitResult* out) {
         // climb onto the backrest (a backrest reclined further than that still carries the trunk).
         Params probe = x;
         float cap = base;
-        for (float p = base + 1; p <= base + kMaxExtraRecline_deg; p += 1) {
+        for (float p = base + 1; p <= backrestRecline + kMaxExtraRecline_deg; p += 1) {
           probe[PelvisPitch] = p;
           const Pose pose = buildPose(probe);
           const float hip = 0.5f * (jointAngleDeg(rest_, pose, JointAngle::LHipFlexion) + jointAngleDeg(rest_, pose, JointAngle::RHipFlexion));
           if (hip < kRelaxedTrunkThighFlexion_deg) break;
           cap = p;
         }
-        upper_[PelvisPitch] = cap;
+        upper_[PelvisPitch] = std::max(cap, base);
         extraMax = cap - base;
       }
       for (float extra = 0; extra <= extraMax; extra += 2) {
