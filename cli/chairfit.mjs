@@ -343,43 +343,22 @@ async function kendallCommand(args) {
   else process.stdout.write(`Kendall's tau ${tau.toFixed(3)} over ${names.length} items\n`);
 }
 
+const COMMANDS = {
+  chair: chairCommand, avatar: avatarCommand, fit: fitCommand, mpjpe: mpjpeCommand, rank: rankCommand,
+  kendall: kendallCommand,
+};
+
 async function main() {
-  let args;
-  try {
-    args = parseArgs(process.argv.slice(2));
-  } catch (e) {
-    throw e;
-  }
+  const args = parseArgs(process.argv.slice(2));
   const command = args.positional[0];
   if (!command || args.flags.has('help')) {
     process.stdout.write(USAGE + '\n');
     return command || args.flags.has('help') ? 0 : 2;
   }
-  if (command === 'chair') {
-    await chairCommand(args);
-    return 0;
-  }
-  if (command === 'avatar') {
-    await avatarCommand(args);
-    return 0;
-  }
-  if (command === 'fit') {
-    await fitCommand(args);
-    return 0;
-  }
-  if (command === 'mpjpe') {
-    await mpjpeCommand(args);
-    return 0;
-  }
-  if (command === 'rank') {
-    await rankCommand(args);
-    return 0;
-  }
-  if (command === 'kendall') {
-    await kendallCommand(args);
-    return 0;
-  }
-  throw new InputError(`unknown command '${command}'\n${USAGE}`);
+  const run = Object.hasOwn(COMMANDS, command) ? COMMANDS[command] : null;
+  if (!run) throw new InputError(`unknown command '${command}'\n${USAGE}`);
+  await run(args);
+  return 0;
 }
 
 main().then(

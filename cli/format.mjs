@@ -1,6 +1,7 @@
 // Human-readable text for `chairfit chair` (the --json output is the report itself).
 const cm = (m) => (m == null ? 'none' : `${(m * 100).toFixed(1)} cm`);
-const deg = (d) => `${d.toFixed(1)} deg`;
+const deg = (d) => (d == null ? 'none (no backrest)' : `${(Math.abs(d) < 0.05 ? 0 : d).toFixed(1)} deg`);
+const above = (m) => (m == null ? 'none' : `${cm(m)} above the seat`);
 
 function facing(f) {
   const names = [['+X', [1, 0, 0]], ['-X', [-1, 0, 0]], ['+Z', [0, 0, 1]], ['-Z', [0, 0, -1]]];
@@ -21,9 +22,9 @@ export function formatChairReport(r) {
     lines.push(`    seat depth        ${cm(p.seatDepth_m)}`);
     lines.push(`    seat-pan angle    ${deg(p.seatAngle_deg)}`);
     lines.push(`    seat-to-back      ${deg(p.seatToBackAngle_deg)}`);
-    lines.push(`    backrest top      ${cm(p.backrestTop_m)} above the seat`);
-    lines.push(`    lumbar point      ${cm(p.lumbarHeight_m)} above the seat`);
-    lines.push(`    armrest height    ${cm(p.armrestHeight_m)} above the seat`);
+    lines.push(`    backrest top      ${above(p.backrestTop_m)}`);
+    lines.push(`    lumbar point      ${above(p.lumbarHeight_m)}`);
+    lines.push(`    armrest height    ${above(p.armrestHeight_m)}`);
   });
   lines.push(`  triangles: seat ${r.parts.seat}, back ${r.parts.back}, arm ${r.parts.arm}, other ${r.parts.other}`);
   for (const w of r.warnings) lines.push(`  warning (${w.code}): ${w.message}${w.suggestedFactor ? `; suggested scale factor ${w.suggestedFactor}` : ''}`);

@@ -25,6 +25,7 @@ beforeAll(async () => {
   const core = await loadChairfitNode();
   goodGlb = core.generateChair(core.defaultChairDesign('dining')).glb;
   writeFileSync(join(dir, 'dining.glb'), goodGlb);
+  writeFileSync(join(dir, 'stool.glb'), core.generateChair(core.defaultChairDesign('stool')).glb);
 });
 
 function write(name, bytes) {
@@ -59,6 +60,14 @@ describe('chairfit chair', () => {
     expect(r.code, r.stderr).toBe(0);
     expect(r.stdout).toMatch(/seat height\s+\d+\.\d cm/);
     expect(r.stdout).toMatch(/armrest height\s+none/);
+  });
+
+  it('prints readable text for a chair without a back (no angle to print)', () => {
+    const r = chairfit('chair', join(dir, 'stool.glb'));
+    expect(r.code, r.stderr).toBe(0);
+    expect(r.stdout).toMatch(/seat-to-back\s+none \(no backrest\)/);
+    expect(r.stdout).toMatch(/backrest top\s+none\n/);
+    expect(r.stdout).not.toMatch(/-0\.0 deg/);
   });
 
   it('reads a .gltf with its external buffer', () => {
