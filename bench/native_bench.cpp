@@ -85,29 +85,44 @@ static int bodyCommand(const std::string& packPath, const std::string& sex, floa
   return 0;
 }
 
-static int fitCommand(int argc, char** argv) {
-  std::vector<uint8_t> chairBytes, packBytes, calBytes;
-  if (!readFile(argv[2], &chairBytes) || !readFile(argv[3], &packBytes) || !readFile(argv[4], &calBytes)) {
-    std::fprintf(stderr, "fit: cannot read an input file\n");
-    return 2;
+// The chair (already read into chairBytes) analysed and the calibrated body of argv[5..7] (sex, stature
+// in metres, mass in kg) built from the body pack argv[3] and calibration argv[4]; false (with the
+// reason printed) when any of them fails.
+static bool loadChairAndBody(const std::string& chairPath, const std::vector<uint8_t>& chairBytes, char** argv, ChairAnalysis* chair,
+                             Avatar* avatar, Skinner* skinner) {
+  std::vector<uint8_t> packBytes, calBytes;
+  if (!readFile(argv[3], &packBytes) || !readFile(argv[4], &calBytes)) {
+    std::fprintf(stderr, "cannot read the body data (%s, %s)\n", argv[3], argv[4]);
+    return false;
   }
-  ChairAnalysis chair;
-  Status s = analyseChair(chairBytes.data(), chairBytes.size(), externalsFor(argv[2], chairBytes), ChairAnalysisOptions{}, &chair);
-  if (!s.ok()) { std::fprintf(stderr, "%s: %s\n", argv[2], s.message.c_str()); return 2; }
+  Status s = analyseChair(chairBytes.data(), chairBytes.size(), externalsFor(chairPath, chairBytes), ChairAnalysisOptions{}, chair);
+  if (!s.ok()) { std::fprintf(stderr, "%s: %s\n", chairPath.c_str(), s.message.c_str()); return false; }
   BodyPack pack;
   BodyCalibration cal;
   s = parseBodyPack(packBytes.data(), packBytes.size(), &pack);
   if (s.ok()) s = parseBodyCalibration(nlohmann::json::parse(calBytes.begin(), calBytes.end(), nullptr, false), &cal);
-  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return false; }
   BodyParams params;
   params.sex = std::string(argv[5]) == "male" ? Sex::Male : Sex::Female;
   params.stature_m = float(std::atof(argv[6]));
   params.mass_kg = float(std::atof(argv[7]));
+  s = buildCalibratedBody(pack, cal, params, avatar);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return false; }
+  skinner->build(avatar->mesh, avatar->joints, avatar->skin);
+  return true;
+}
+
+static int fitCommand(int argc, char** argv) {
+  std::vector<uint8_t> chairBytes;
+  if (!readFile(argv[2], &chairBytes)) {
+    std::fprintf(stderr, "fit: cannot read %s\n", argv[2]);
+    return 2;
+  }
+  ChairAnalysis chair;
   Avatar avatar;
-  s = buildCalibratedBody(pack, cal, params, &avatar);
-  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
   Skinner skinner;
-  skinner.build(avatar.mesh, avatar.joints, avatar.skin);
+  if (!loadChairAndBody(argv[2], chairBytes, argv, &chair, &avatar, &skinner)) return 2;
+  Status s;
   FitOptions options;
   if (const char* seat = std::getenv("CF_SEAT")) options.seatIndex = size_t(std::atoi(seat));
   if (const char* o = std::getenv("CF_OPTIMIZER"); o && !parseFitOptimizer(o, &options.optimizer)) { std::fprintf(stderr, "fit: CF_OPTIMIZER must be hill-climbing or pattern-search\n"); return 2; }
@@ -232,7 +247,7 @@ static int bvhCommand(int runs) {
 }
 
 static int deformCommand(int argc, char** argv) {
-  std::vector<uint8_t> chairBytes, packBytes, calBytes;
+  std::vector<uint8_t> chairBytes;
   const std::string chairPath = argv[2];
   if (chairPath.rfind("gen:", 0) == 0) {
     // gen:KIND or gen:KIND@SEAT_HEIGHT_M
@@ -251,7 +266,6 @@ static int deformCommand(int argc, char** argv) {
     std::fprintf(stderr, "deform: cannot read %s\n", chairPath.c_str());
     return 2;
   }
-  if (!readFile(argv[3], &packBytes) || !readFile(argv[4], &calBytes)) { std::fprintf(stderr, "deform: cannot read the body data\n"); return 2; }
   int runs = 1, feetOverride = -1;
   DeformationOptions dopt;
   for (int i = 8; i < argc; ++i) {
@@ -269,22 +283,10 @@ static int deformCommand(int argc, char** argv) {
     else { std::fprintf(stderr, "deform: unknown option %s\n", a.c_str()); return 2; }
   }
   ChairAnalysis chair;
-  Status s = analyseChair(chairBytes.data(), chairBytes.size(), externalsFor(chairPath, chairBytes), ChairAnalysisOptions{}, &chair);
-  if (!s.ok()) { std::fprintf(stderr, "%s: %s\n", chairPath.c_str(), s.message.c_str()); return 2; }
-  BodyPack pack;
-  BodyCalibration cal;
-  s = parseBodyPack(packBytes.data(), packBytes.size(), &pack);
-  if (s.ok()) s = parseBodyCalibration(nlohmann::json::parse(calBytes.begin(), calBytes.end(), nullptr, false), &cal);
-  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
-  BodyParams params;
-  params.sex = std::string(argv[5]) == "male" ? Sex::Male : Sex::Female;
-  params.stature_m = float(std::atof(argv[6]));
-  params.mass_kg = float(std::atof(argv[7]));
   Avatar avatar;
-  s = buildCalibratedBody(pack, cal, params, &avatar);
-  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
   Skinner skinner;
-  skinner.build(avatar.mesh, avatar.joints, avatar.skin);
+  if (!loadChairAndBody(chairPath, chairBytes, argv, &chair, &avatar, &skinner)) return 2;
+  Status s;
   FitResult fit;
   s = fitSittingPose(chair, avatar, &skinner, FitOptions{}, &fit);
   if (!s.ok()) { std::fprintf(stderr, "fit: %s\n", s.message.c_str()); return 2; }
@@ -298,7 +300,7 @@ static int deformCommand(int argc, char** argv) {
   SeatedBody sb;
   sb.mesh = &posed;
   sb.parts = &avatar.vertexParts;
-  sb.mass_kg = params.mass_kg;
+  sb.mass_kg = float(std::atof(argv[7]));
   sb.feetOnFloor = feetOverride >= 0 ? feetOverride == 1 : fit.feetOnFloor || fit.feetOnFootrest;
   sb.joints = &joints;
   const std::vector<int> materials = chairTriangleMaterials(chair, "");
