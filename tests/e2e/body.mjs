@@ -5,6 +5,7 @@
 // the height), keyboard reachability with labels, text contrast; and the 375 px view of the panel.
 import { join } from 'node:path';
 import { randomBytes } from 'node:crypto';
+import { canvasPixels, lowestContrast } from './support/page.mjs';
 
 const anthro = (page, key) => page.locator(`[data-anthro="${key}"] td`).textContent().then((t) => (t ?? '').trim()).catch(() => '');
 const bodyState = (page) => page.evaluate(() => ({ ...window.__app.body, updates: window.__app.bodyUpdates, busy: window.__app.bodyBusy, error: window.__app.bodyError }));
@@ -15,25 +16,10 @@ async function waitBody(page, after, timeout = 30_000) {
   return bodyState(page);
 }
 
-/** Share of the body preview's pixels that differ from the clear colour. */
-function previewDrawn(page) {
-  return page.evaluate(() => {
-    const c = document.querySelector('canvas.body-preview-canvas');
-    if (!c) return null;
-    const copy = document.createElement('canvas');
-    copy.width = c.width; copy.height = c.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    const hex = window.__app.clearColour;
-    const clear = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-    let n = 0, skin = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - clear[0]) > 6 || Math.abs(d[i + 1] - clear[1]) > 6 || Math.abs(d[i + 2] - clear[2]) > 6) n++;
-      if (d[i] > d[i + 2] + 25 && d[i] > 90) skin++;  // the clay body: red well above blue
-    }
-    return { drawn: n / (c.width * c.height), body: skin / (c.width * c.height) };
-  });
+/** Shares of the body preview's pixels: drawn (not the clear colour) and body (warm: the clay body). */
+async function previewDrawn(page) {
+  const p = await canvasPixels(page, 'canvas.body-preview-canvas');
+  return p && { drawn: p.drawn, body: p.warm };
 }
 
 /** An OBJ of a body built by the core in node, scaled to height 1 (as some scanners write it). */
@@ -251,35 +237,7 @@ export async function bodyChecks({ page, check, OUT, url, timings }) {
   check('the controls are reachable with the Tab key', missing.length === 0, missing.length ? `not reached: ${missing.join(', ')}` : `${reached.size} stops`);
 
   // --- contrast -------------------------------------------------------------------------------------
-  const contrast = await page.evaluate(() => {
-    const lum = ([r, g, b]) => {
-      const f = (c) => { c /= 255; return c <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4; };
-      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
-    };
-    const rgb = (s) => (s.match(/[\d.]+/g) || []).map(Number);
-    const bgOf = (e) => {
-      for (let x = e; x; x = x.parentElement) {
-        const c = rgb(getComputedStyle(x).backgroundColor);
-        if (c.length === 3 || (c.length === 4 && c[3] > 0.9)) return c.slice(0, 3);
-      }
-      return [255, 255, 255];
-    };
-    let worst = { ratio: 99, text: '' };
-    const walker = document.createTreeWalker(document.body, NodeFilter.SHOW_TEXT);
-    for (let n = walker.nextNode(); n; n = walker.nextNode()) {
-      const e = n.parentElement;
-      if (!e || !n.textContent.trim() || e.closest('[hidden], .visually-hidden, .skip-link, script, style, option')) continue;
-      const r = e.getBoundingClientRect();
-      if (r.width === 0 || r.height === 0) continue;
-      const s = getComputedStyle(e);
-      if (s.visibility === 'hidden' || Number(s.opacity) < 0.5) continue;
-      const fg = rgb(s.color), bg = bgOf(e);
-      const [hi, lo] = [lum(fg), lum(bg)].sort((a, b) => b - a);
-      const ratio = (hi + 0.05) / (lo + 0.05);
-      if (ratio < worst.ratio) worst = { ratio, text: `${n.textContent.trim().slice(0, 30)} (${s.color} on rgb(${bg.join(',')}))` };
-    }
-    return worst;
-  });
+  const contrast = await lowestContrast(page, 'body');
   check('text contrast is at least 4.5:1 (WCAG AA)', contrast.ratio >= 4.5, `lowest ${contrast.ratio.toFixed(2)}: ${contrast.text}`);
   void url;
 }

@@ -10,6 +10,7 @@
 import { join } from 'node:path';
 import { dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { lowestContrast } from './support/page.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const clean = (t) => (t ?? '').replace(/\s+/g, ' ').trim();
@@ -37,40 +38,6 @@ function unlabelled(page, root) {
       if (!name) bad.push(e.id || e.className || e.tagName);
     }
     return bad;
-  }, root);
-}
-
-/** The lowest text contrast inside `root` (WCAG), with the text it is for. */
-function lowestContrast(page, root) {
-  return page.evaluate((sel) => {
-    const lum = ([r, g, b]) => {
-      const f = (c) => { c /= 255; return c <= 0.03928 ? c / 12.92 : ((c + 0.055) / 1.055) ** 2.4; };
-      return 0.2126 * f(r) + 0.7152 * f(g) + 0.0722 * f(b);
-    };
-    const rgb = (s) => (s.match(/[\d.]+/g) || []).map(Number);
-    const bgOf = (e) => {
-      for (let x = e; x; x = x.parentElement) {
-        const c = rgb(getComputedStyle(x).backgroundColor);
-        if (c.length === 3 || (c.length === 4 && c[3] > 0.9)) return c.slice(0, 3);
-      }
-      return [255, 255, 255];
-    };
-    let worst = { ratio: 99, text: '' };
-    for (const host of document.querySelectorAll(sel)) {
-      const walker = document.createTreeWalker(host, NodeFilter.SHOW_TEXT);
-      for (let n = walker.nextNode(); n; n = walker.nextNode()) {
-        const e = n.parentElement;
-        if (!e || !n.textContent.trim() || e.closest('[hidden], .visually-hidden, option')) continue;
-        const r = e.getBoundingClientRect();
-        if (r.width === 0 || r.height === 0) continue;
-        const s = getComputedStyle(e);
-        if (s.visibility === 'hidden' || Number(s.opacity) < 0.5) continue;
-        const [hi, lo] = [lum(rgb(s.color)), lum(bgOf(e))].sort((a, b) => b - a);
-        const ratio = (hi + 0.05) / (lo + 0.05);
-        if (ratio < worst.ratio) worst = { ratio, text: `${n.textContent.trim().slice(0, 30)} (${s.color})` };
-      }
-    }
-    return worst;
   }, root);
 }
 

@@ -11,6 +11,7 @@
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { basename, dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { canvasPixels } from './support/page.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const CORPUS_CHAIRS = join(ROOT, '..', 'shared', 'corpus', 'chairs');
@@ -19,38 +20,8 @@ export const MEAN_MAN = { sex: 'male', stature_cm: '175.6', mass_kg: '85.5' };
 
 const fitState = (page) => page.evaluate(() => ({ ...window.__app.fit, report: undefined }));
 
-/**
- * Shares of the main viewer's pixels: drawn (differ from the clear colour) and skin (the clay of the
- * bodies: hue 8-36°, saturation 0.15-0.5; the seat's orange is far more saturated), and a hash.
- */
-export async function viewerPixels(page) {
-  // Two animation frames first: the view draws on the next frame after a change.
-  await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve()))));
-  return page.evaluate(() => {
-    const c = document.querySelector('canvas.viewer-canvas');
-    if (!c) return null;
-    const copy = document.createElement('canvas');
-    copy.width = c.width; copy.height = c.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    const hex = window.__app.clearColour;
-    const clear = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-    let drawn = 0, skin = 0, hash = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      const r = d[i], g = d[i + 1], b = d[i + 2];
-      if (Math.abs(r - clear[0]) > 6 || Math.abs(g - clear[1]) > 6 || Math.abs(b - clear[2]) > 6) drawn++;
-      if ((i & 63) === 0) hash = (hash * 31 + r + 7 * g + 13 * b) >>> 0;
-      const max = Math.max(r, g, b), min = Math.min(r, g, b);
-      if (max < 60 || max === min || max !== r) continue;
-      const sat = (max - min) / max;
-      const hue = 60 * (((g - b) / (max - min) + 6) % 6);
-      if (sat >= 0.15 && sat <= 0.5 && hue >= 8 && hue <= 36) skin++;
-    }
-    const n = c.width * c.height;
-    return { drawn: drawn / n, skin: skin / n, hash };
-  });
-}
+/** Shares of the main viewer's pixels (support/page.mjs canvasPixels: drawn, skin, hash). */
+export const viewerPixels = (page) => canvasPixels(page, 'canvas.viewer-canvas');
 
 /** Sets the body's numbers (metric) and waits for the preview to show it. */
 async function setBody(page, { sex, stature_cm, mass_kg }) {
