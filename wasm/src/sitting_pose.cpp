@@ -129,9 +129,11 @@ constexpr float kContactArea_m = 0.010f;
 // How far a sitter leans back beyond the backrest's own recline to reach it: until the trunk-thigh
 // angle opens to 135 degrees (hip flexion 45), the relaxed angle at which the lumbar spine is neutral
 // (Keegan, J Bone Joint Surg 35-A (1953) 589-603). The paper's sitters "incline greatly" to reach the
-// backrest of a deep seat (Sec 3, seat-pan depth) and reach it from a buttock-popliteal length of 0.75
-// x the seat depth (Sec 6, Fig 13); further than that the lean would strain the lower back.
+// backrest of a deep seat (Sec 5.1, seat-pan depth) and reach it from a buttock-popliteal length of
+// 0.75 x the seat depth (Sec 6.3, Fig 13); further than that the lean would strain the lower back.
 constexpr float kRelaxedTrunkThighFlexion_deg = 45.0f;
+// The lean's search range beyond the backrest's recline: only a bound for the loop (the hips reach 45
+// degrees of flexion well within it).
 constexpr float kMaxExtraRecline_deg = 40.0f;
 // With the legs along a chaise longue's seat the hips open further: up to 20 degrees beyond the back's
 // recline (ours; the lying sitter's trunk line, pelvis to neck, runs ~10-15 degrees flatter than a
