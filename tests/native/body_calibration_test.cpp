@@ -19,6 +19,7 @@
 #include "chairfit/anthropometry.h"
 #include "chairfit/body_calibration.h"
 #include "support/files.h"
+#include "support/generated.h"
 
 using namespace chairfit;
 using namespace chairfit::testing;
@@ -67,30 +68,11 @@ std::vector<AnsurRow> readAnsur(const std::string& path) {
 
 bool isHeldOut(const AnsurRow& r) { return (r.id / 2) % 5 == 0; }
 
-struct Fixture {
-  BodyPack pack;
-  BodyCalibration cal;
-  bool ok = false;
-};
-
-Fixture& fixture() {
-  static Fixture f = [] {
-    Fixture x;
-    std::vector<uint8_t> bytes;
-    if (!readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
-    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
-    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
-    const auto j = nlohmann::json::parse(jf, nullptr, false);
-    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
-    return x;
-  }();
-  return f;
-}
 
 }  // namespace
 
 TEST(BodyCalibration, HeldOutErrorAgainstTheRegressionFloor) {
-  Fixture& fx = fixture();
+  BodyData& fx = bodyData();
   ASSERT_TRUE(fx.ok) << "the body pack (npm run setup) and data/body-calibration.json are needed";
   const std::string dir = CHAIRFIT_ANSUR_DIR;
   std::vector<AnsurRow> probe = readAnsur(dir + "/ansur2_female_even.csv");
@@ -138,7 +120,7 @@ TEST(BodyCalibration, HeldOutErrorAgainstTheRegressionFloor) {
 // prediction for their stature and mass (1.6-2.3 residual SDs: PH 13, BPL 19, HB 18, ERH 25 mm), and
 // four together with alternating signs; plus three sets a user might bring (within about two residual SDs).
 TEST(BodyCalibration, OverridesAreMetWithin5mm) {
-  Fixture& fx = fixture();
+  BodyData& fx = bodyData();
   ASSERT_TRUE(fx.ok);
   constexpr float kOverrideTolerance_m = 0.005f;  // issue #3 part 1 (above)
   const CalibratedDimension dims[4] = {CalibratedDimension::PoplitealHeight, CalibratedDimension::ButtockPoplitealLength,

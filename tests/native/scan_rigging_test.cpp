@@ -18,6 +18,7 @@
 #include "chairfit/mesh_io.h"
 #include "chairfit/scan_rigging.h"
 #include "support/files.h"
+#include "support/generated.h"
 #include "support/mannequin.h"
 
 using namespace chairfit;
@@ -388,25 +389,6 @@ TEST(ScanRigging, Timing50kTriangles) {
 
 namespace {
 
-struct RoundTripFixture {
-  BodyPack pack;
-  BodyCalibration cal;
-  bool ok = false;
-};
-
-RoundTripFixture& roundTripFixture() {
-  static RoundTripFixture f = [] {
-    RoundTripFixture x;
-    std::vector<uint8_t> bytes;
-    if (!chairfit::testing::readFileBytes(std::string(CHAIRFIT_DATA_DIR) + "/body-pack.bin", &bytes)) return x;
-    if (!parseBodyPack(bytes.data(), bytes.size(), &x.pack).ok()) return x;
-    std::ifstream jf(std::string(CHAIRFIT_SOURCE_DIR) + "/data/body-calibration.json");
-    const auto j = nlohmann::json::parse(jf, nullptr, false);
-    x.ok = !j.is_discarded() && parseBodyCalibration(j, &x.cal).ok();
-    return x;
-  }();
-  return f;
-}
 
 struct RoundTripBody {
   const char* name;
@@ -492,7 +474,7 @@ RoundTripResult roundTrip(const Avatar& body, ScanFileKind kind) {
 }  // namespace
 
 TEST(ScanRigging, ParametricBodyRoundTrip) {
-  RoundTripFixture& fx = roundTripFixture();
+  chairfit::testing::BodyData& fx = chairfit::testing::bodyData();
   ASSERT_TRUE(fx.ok) << "the body pack (npm run setup) and data/body-calibration.json are needed";
   std::string jointTable, dimTable;
   for (const RoundTripBody& rb : kRoundTripBodies) {
