@@ -8,11 +8,9 @@
 // family.png, catalogue-rank.png, designer.png, designer-375.png. Times go to `timings` (reported).
 //   Alone, against a running server:  E2E_URL=http://127.0.0.1:5182/ node tests/e2e/designer.mjs
 import { join } from 'node:path';
-import { dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { lowestContrast } from './support/page.mjs';
 
-const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const clean = (t) => (t ?? '').replace(/\s+/g, ' ').trim();
 const state = (page, key) => page.evaluate((k) => JSON.parse(JSON.stringify(window.__app[k])), key);
 const frames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
@@ -293,45 +291,6 @@ const DEBOUNCE_SLACK_MS = 900;
 
 // Alone: E2E_URL=http://127.0.0.1:5182/ node tests/e2e/designer.mjs
 if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
-  const { chromium } = await import('playwright-core');
-  const { mkdirSync, mkdtempSync, rmSync } = await import('node:fs');
-  const { tmpdir } = await import('node:os');
-  const url = process.env.E2E_URL ?? 'http://127.0.0.1:5182/';
-  const OUT = join(ROOT, 'tests', 'e2e', 'out');
-  mkdirSync(OUT, { recursive: true });
-  const profile = mkdtempSync(join(tmpdir(), 'chairfit-e2e-designer-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1,
-    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
-  let passed = 0, failed = 0;
-  const t0 = Date.now();
-  const check = (name, ok, detail = '') => {
-    if (ok) passed++; else failed++;
-    console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''} [${((Date.now() - t0) / 1000).toFixed(1)} s]`);
-    return ok;
-  };
-  const timings = {};
-  const errors = [];
-  const foreign = [];
-  try {
-    const page = context.pages()[0] ?? (await context.newPage());
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(e.message));
-    page.on('worker', (w) => w.on('console', (m) => { if (m.type() === 'error') errors.push(`worker: ${m.text()}`); }));
-    context.on('request', (r) => { const u = r.url(); if (!u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).origin !== new URL(url).origin) foreign.push(u); });
-    await page.goto(url, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.__app && window.__app.ready && window.__app.body, null, { timeout: 60_000 });
-    await designerChecks({ page, check, OUT, timings });
-    check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
-    check('no request outside the page origin', foreign.length === 0, foreign.slice(0, 3).join(' | '));
-  } catch (err) {
-    check('designer checks completed', false, err instanceof Error ? err.stack ?? err.message : String(err));
-  } finally {
-    await context.close();
-    rmSync(profile, { recursive: true, force: true });
-  }
-  console.log(`timings: ${JSON.stringify(timings)}`);
-  console.log(`${passed} passed, ${failed} failed`);
-  process.exit(failed > 0 ? 1 : 0);
+  const { runAlone } = await import('./support/alone.mjs');
+  await runAlone('designer', process.env.E2E_URL ?? 'http://127.0.0.1:5182/', designerChecks);
 }

@@ -428,44 +428,11 @@ export async function corpusFits({ page, check, OUT, timings }) {
 
 // Alone: E2E_URL=http://127.0.0.1:5181/ node tests/e2e/fit.mjs [--corpus]
 if (process.argv[1] && fileURLToPath(import.meta.url) === process.argv[1]) {
-  const { chromium } = await import('playwright-core');
-  const { mkdirSync, mkdtempSync, rmSync, writeFileSync } = await import('node:fs');
-  const { tmpdir } = await import('node:os');
-  const url = process.env.E2E_URL ?? 'http://127.0.0.1:5181/';
-  const OUT = join(ROOT, 'tests', 'e2e', 'out');
-  mkdirSync(OUT, { recursive: true });
-  const profile = mkdtempSync(join(tmpdir(), 'chairfit-e2e-fit-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1,
-    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  const { runAlone } = await import('./support/alone.mjs');
+  const { writeFileSync } = await import('node:fs');
+  await runAlone('fit', process.env.E2E_URL ?? 'http://127.0.0.1:5181/', async (ctx) => {
+    if (!process.argv.includes('--corpus')) return fitChecks(ctx);
+    const rows = await corpusFits(ctx);
+    writeFileSync(join(ctx.OUT, 'corpus-fits.json'), JSON.stringify(rows, null, 2));
   });
-  let passed = 0, failed = 0;
-  const check = (name, ok, detail = '') => { if (ok) passed++; else failed++; console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''}`); return ok; };
-  const timings = {};
-  const errors = [];
-  const foreign = [];
-  try {
-    const page = context.pages()[0] ?? (await context.newPage());
-    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
-    page.on('pageerror', (e) => errors.push(e.message));
-    context.on('request', (r) => { const u = r.url(); if (!u.startsWith('data:') && !u.startsWith('blob:') && new URL(u).origin !== new URL(url).origin) foreign.push(u); });
-    await page.goto(url, { waitUntil: 'load' });
-    await page.waitForFunction(() => window.__app && window.__app.ready && window.__app.body, null, { timeout: 60_000 });
-    if (process.argv.includes('--corpus')) {
-      const rows = await corpusFits({ page, check, OUT, timings });
-      writeFileSync(join(OUT, 'corpus-fits.json'), JSON.stringify(rows, null, 2));
-    } else {
-      await fitChecks({ page, check, OUT, timings });
-    }
-    check('no console errors', errors.length === 0, errors.slice(0, 3).join(' | '));
-    check('no request outside the page origin', foreign.length === 0, foreign.slice(0, 3).join(' | '));
-  } catch (err) {
-    check('fit checks completed', false, err instanceof Error ? err.stack ?? err.message : String(err));
-  } finally {
-    await context.close();
-    rmSync(profile, { recursive: true, force: true });
-  }
-  console.log(`timings: ${JSON.stringify(timings)}`);
-  console.log(`${passed} passed, ${failed} failed`);
-  process.exit(failed > 0 ? 1 : 0);
 }
