@@ -12,34 +12,20 @@
 //      page still fits.
 // No console errors, no request outside the origin. Screenshots: tests/e2e/out/embed-*.png, offline.png.
 // Prints one line per check and "N passed, N failed"; exit 1 on failure.
-import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { checkRun, serveApp } from './support/checks.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
-const CONFIG = join(ROOT, 'vite.config.js');
 const HARD_TIMEOUT_MS = 240_000;
 /** the embed view's clear colour (web/src/embed/EmbedViewer.ts EMBED_CLEAR_COLOUR) */
 const EMBED_CLEAR = '#f1f3f6';
 process.chdir(ROOT);
 
-const t0 = Date.now();
-const secs = (from = t0) => ((Date.now() - from) / 1000).toFixed(1);
-let passed = 0;
-let failed = 0;
-function check(name, ok, detail = '') {
-  if (ok) passed++; else failed++;
-  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''} [${secs()} s]`);
-  return ok;
-}
-const guard = setTimeout(() => {
-  console.log(`FAIL the whole run took over ${HARD_TIMEOUT_MS / 1000} s`);
-  console.log(`${passed} passed, ${failed + 1} failed`);
-  process.exit(1);
-}, HARD_TIMEOUT_MS);
+const { check, secs, finish } = checkRun(HARD_TIMEOUT_MS);
 
-const { build, preview } = await import('vite');
 const { chromium } = await import('playwright-core');
 
 const LAUNCH = {
@@ -103,21 +89,14 @@ function watch(context, origin, expectedFailures = () => false) {
   return log;
 }
 
-let server = null;
+let server = null;  // serveApp's: the app under test
 let browser = null;
 const timings = {};
 const logs = {};
 
 try {
-  let url = process.env.E2E_URL;
-  if (!url) {
-    if (!existsSync(join(ROOT, 'dist', 'example-product.html')) || !existsSync(join(ROOT, 'dist', 'sw.js'))) {
-      console.log('dist/ missing or old: building it with vite');
-      await build({ configFile: CONFIG, logLevel: 'warn' });
-    }
-    server = await preview({ configFile: CONFIG, logLevel: 'warn', preview: { host: '127.0.0.1', port: 4174, strictPort: true } });
-    url = 'http://127.0.0.1:4174/';
-  }
+  server = await serveApp(4174, ['example-product.html', 'sw.js']);
+  const url = server.url;
   const origin = new URL(url).origin;
   const exampleUrl = new URL('example-product.html', url).href;
   mkdirSync(OUT, { recursive: true });
@@ -368,10 +347,7 @@ try {
   check('embed e2e run completed', false, err instanceof Error ? err.stack ?? err.message : String(err));
 } finally {
   await browser?.close().catch(() => {});
-  if (server) await new Promise((r) => server.httpServer.close(r)).catch(() => {});
-  clearTimeout(guard);
+  await server?.close();
 }
 
-console.log(`total ${secs()} s`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed > 0 ? 1 : 0);
+finish();

@@ -18,35 +18,20 @@ import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { randomBytes } from 'node:crypto';
+import { checkRun, serveApp } from './support/checks.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
-const CONFIG = join(ROOT, 'vite.config.js');
 const HARD_TIMEOUT_MS = 600_000;
 process.chdir(ROOT);  // vite.config.js uses paths relative to the repository root
 
-const t0 = Date.now();
-const secs = (from = t0) => ((Date.now() - from) / 1000).toFixed(1);
-let passed = 0;
-let failed = 0;
-function check(name, ok, detail = '') {
-  if (ok) passed++; else failed++;
-  console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''} [${secs()} s]`);
-  return ok;
-}
+const { check, secs, finish } = checkRun(HARD_TIMEOUT_MS);
 
-const guard = setTimeout(() => {
-  console.log(`FAIL the whole run took over ${HARD_TIMEOUT_MS / 1000} s`);
-  console.log(`${passed} passed, ${failed + 1} failed`);
-  process.exit(1);
-}, HARD_TIMEOUT_MS);
-
-const { build, preview } = await import('vite');
 const { bodyChecks, narrowBodyChecks } = await import('./body.mjs');
 const { fitChecks, corpusFits } = await import('./fit.mjs');
 const { chromium } = await import('playwright-core');
 
-let server = null;
+let server = null;  // serveApp's: the app under test
 /** seconds, reported (not asserted): page load to the first chair drawn, typing to the body updated, Try it to the result */
 const timings = {};
 let context = null;
@@ -105,15 +90,8 @@ const seatHeightText = (page) => page.locator('[data-param="seatHeight_m"] td[da
 
 try {
   // --- the site -------------------------------------------------------------------------------------
-  let url = process.env.E2E_URL;
-  if (!url) {
-    if (!existsSync(join(ROOT, 'dist', 'index.html'))) {
-      console.log('dist/ missing: building it with vite');
-      await build({ configFile: CONFIG, logLevel: 'warn' });
-    }
-    server = await preview({ configFile: CONFIG, logLevel: 'warn', preview: { host: '127.0.0.1', port: 4173, strictPort: true } });
-    url = 'http://127.0.0.1:4173/';
-  }
+  server = await serveApp(4173, ['index.html']);
+  const url = server.url;
   mkdirSync(OUT, { recursive: true });
 
   // --- the browser ----------------------------------------------------------------------------------
@@ -298,11 +276,8 @@ try {
   check('e2e run completed', false, err instanceof Error ? err.stack ?? err.message : String(err));
 } finally {
   await context?.close().catch(() => {});
-  if (server) await new Promise((r) => server.httpServer.close(r)).catch(() => {});
+  await server?.close();
   rmSync(profile, { recursive: true, force: true });
-  clearTimeout(guard);
 }
 
-console.log(`total ${secs()} s`);
-console.log(`${passed} passed, ${failed} failed`);
-process.exit(failed > 0 ? 1 : 0);
+finish();

@@ -6,6 +6,8 @@ import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
+import { checkRun } from './checks.mjs';
+
 const OUT = join(dirname(fileURLToPath(import.meta.url)), '..', 'out');
 
 /** Runs `checks({page, check, OUT, timings})` on `url` once the app is ready, then exits. */
@@ -17,13 +19,7 @@ export async function runAlone(name, url, checks) {
     executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1,
     args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
   });
-  let passed = 0, failed = 0;
-  const t0 = Date.now();
-  const check = (label, ok, detail = '') => {
-    if (ok) passed++; else failed++;
-    console.log(`${ok ? 'PASS' : 'FAIL'} ${label}${detail ? ` (${detail})` : ''} [${((Date.now() - t0) / 1000).toFixed(1)} s]`);
-    return ok;
-  };
+  const { check, finish } = checkRun();
   const timings = {};
   const errors = [];
   const foreign = [];
@@ -48,6 +44,5 @@ export async function runAlone(name, url, checks) {
     rmSync(profile, { recursive: true, force: true });
   }
   console.log(`timings: ${JSON.stringify(timings)}`);
-  console.log(`${passed} passed, ${failed} failed`);
-  process.exit(failed > 0 ? 1 : 0);
+  finish();
 }

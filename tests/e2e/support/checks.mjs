@@ -1,0 +1,54 @@
+// The bookkeeping every e2e run shares: PASS/FAIL lines with the run's elapsed time, a hard time limit,
+// the closing "N passed, N failed" and exit code; and the app served from dist/ for the run.
+import { existsSync } from 'node:fs';
+import { dirname, join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..', '..');
+const CONFIG = join(ROOT, 'vite.config.js');
+
+/**
+ * A run of checks: `check(name, ok, detail)` prints one line and counts it; `secs(from)` is the time
+ * since `from` (default: the run's start); `finish()` prints the totals and exits (1 on any failure).
+ * With hardTimeoutMs, a run still going after it fails and exits.
+ */
+export function checkRun(hardTimeoutMs = 0) {
+  const t0 = Date.now();
+  let passed = 0, failed = 0;
+  const secs = (from = t0) => ((Date.now() - from) / 1000).toFixed(1);
+  const check = (name, ok, detail = '') => {
+    if (ok) passed++; else failed++;
+    console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''} [${secs()} s]`);
+    return ok;
+  };
+  const guard = hardTimeoutMs > 0 ? setTimeout(() => {
+    console.log(`FAIL the whole run took over ${hardTimeoutMs / 1000} s`);
+    console.log(`${passed} passed, ${failed + 1} failed`);
+    process.exit(1);
+  }, hardTimeoutMs) : null;
+  const finish = () => {
+    if (guard) clearTimeout(guard);
+    console.log(`total ${secs()} s`);
+    console.log(`${passed} passed, ${failed} failed`);
+    process.exit(failed > 0 ? 1 : 0);
+  };
+  return { check, secs, finish };
+}
+
+/**
+ * The app to test: E2E_URL when set (a server already running), else dist/ served by vite's preview on
+ * 127.0.0.1:port, built first when one of `needs` (paths in dist/) is missing. close() stops the server.
+ */
+export async function serveApp(port, needs = ['index.html']) {
+  if (process.env.E2E_URL) return { url: process.env.E2E_URL, close: async () => {} };
+  const { build, preview } = await import('vite');
+  if (needs.some((f) => !existsSync(join(ROOT, 'dist', f)))) {
+    console.log('dist/ missing or old: building it with vite');
+    await build({ configFile: CONFIG, logLevel: 'warn' });
+  }
+  const server = await preview({ configFile: CONFIG, logLevel: 'warn', preview: { host: '127.0.0.1', port, strictPort: true } });
+  return {
+    url: `http://127.0.0.1:${port}/`,
+    close: () => new Promise((r) => server.httpServer.close(r)).catch(() => {}),
+  };
+}
