@@ -16,6 +16,7 @@ import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { checkRun, serveApp } from './support/checks.mjs';
+import { canvasPixels } from './support/page.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
@@ -309,19 +310,7 @@ try {
       `${off.chair}, ${off.seats} seat(s), ${timings.offlineReload_s} s${off.error ? `, error: ${off.error}` : ''}`);
     check('offline: the body is built from the cached body pack, thumbnails show', !!off.body && off.bodyError === null && off.thumbs >= 2,
       `${off.body?.name} ${off.body?.stature_m} m, ${off.thumbs} thumbnails${off.bodyError ? `, ${off.bodyError}` : ''}`);
-    const drawn = await page.evaluate(() => {
-      const c = document.querySelector('canvas.viewer-canvas');
-      const copy = document.createElement('canvas');
-      copy.width = c.width; copy.height = c.height;
-      const ctx = copy.getContext('2d');
-      ctx.drawImage(c, 0, 0);
-      const d = ctx.getImageData(0, 0, c.width, c.height).data;
-      const hex = window.__app.clearColour;
-      const clear = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-      let n = 0;
-      for (let i = 0; i < d.length; i += 4) if (Math.abs(d[i] - clear[0]) > 6 || Math.abs(d[i + 1] - clear[1]) > 6 || Math.abs(d[i + 2] - clear[2]) > 6) n++;
-      return n / (c.width * c.height);
-    });
+    const drawn = (await canvasPixels(page, 'canvas.viewer-canvas'))?.drawn ?? 0;
     check('offline: the chair is drawn', drawn > 0.02, pct(drawn));
     await page.screenshot({ path: join(OUT, 'offline.png') });
 
