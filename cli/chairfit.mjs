@@ -80,19 +80,7 @@ async function avatarCommand(args) {
     else process.stdout.write(formatAvatarReport(report, args.values.get('o')));
     return;
   }
-  const sex = args.values.get('sex');
-  if (!sex) throw new InputError('avatar: give --sex female or --sex male');
-  if (!['female', 'male'].includes(sex)) throw new InputError(`avatar: --sex must be female or male, not '${sex}'`);
-  const params = {
-    sex,
-    stature_m: numberOption(args, 'stature-cm', { required: true, scale: 0.01 }),
-    mass_kg: numberOption(args, 'mass-kg', { required: true }),
-    age_years: numberOption(args, 'age'),
-    poplitealHeight_m: numberOption(args, 'popliteal-cm', { scale: 0.01 }),
-    buttockPoplitealLength_m: numberOption(args, 'buttock-popliteal-cm', { scale: 0.01 }),
-    hipBreadthSitting_m: numberOption(args, 'hip-breadth-cm', { scale: 0.01 }),
-    elbowRestHeight_m: numberOption(args, 'elbow-rest-cm', { scale: 0.01 }),
-  };
+  const params = bodyParamsFrom(args, 'avatar', 'a model file');
   const core = await loadChairfitWithBodies();
   const { report, glb } = core.buildBody(params);
   if (args.values.has('o')) writeFileSync(args.values.get('o'), glb);
@@ -149,9 +137,10 @@ async function chairCommand(args) {
   else process.stdout.write(formatChairReport(report));
 }
 
-function bodyParamsFrom(args, command) {
+/** The body's numbers from --sex, --stature-cm, --mass-kg and the optional measurements (metres, kg). */
+function bodyParamsFrom(args, command, alternative = '--avatar A.glb') {
   const sex = args.values.get('sex');
-  if (!sex) throw new InputError(`${command}: give --sex female or --sex male (or --avatar A.glb)`);
+  if (!sex) throw new InputError(`${command}: give --sex female or --sex male (or ${alternative})`);
   if (!['female', 'male'].includes(sex)) throw new InputError(`${command}: --sex must be female or male, not '${sex}'`);
   return {
     sex,
