@@ -2,6 +2,7 @@
 // a floor, beside a height ruler with a tick every 10 cm. The camera stays put for bodies up to 2 m so a
 // taller or heavier body looks taller or wider; drag or the arrow keys turn the body. Renders on demand.
 import * as THREE from 'three';
+import { disposeTree } from './disposeTree';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { BODY_COLOUR, CLEAR_COLOUR } from './constants';
 
@@ -208,15 +209,4 @@ export class BodyPreview {
     this.frame();
     this.renderNow();
   }
-}
-
-function disposeTree(root: THREE.Object3D, keep: THREE.Material): void {
-  root.traverse((o) => {
-    const mesh = o as THREE.Mesh;
-    if (mesh.geometry) mesh.geometry.dispose();
-    const mats = mesh.material ? (Array.isArray(mesh.material) ? mesh.material : [mesh.material]) : [];
-    for (const m of mats) if (m !== keep) m.dispose();
-    const skinned = o as THREE.SkinnedMesh;
-    if (skinned.isSkinnedMesh) skinned.skeleton.dispose();
-  });
 }

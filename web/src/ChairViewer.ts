@@ -2,6 +2,7 @@
 // and a colour legend; after a fit, the seated body on it (the posed, skinned GLB from the core, in the
 // chair's coordinates). Renders on demand (after a change, a resize or a camera move), not every frame.
 import * as THREE from 'three';
+import { disposeTree } from './disposeTree';
 import { pressureColourAttribute } from './pressureColours';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
@@ -545,15 +546,4 @@ export class ChairViewer {
     }
     this.legend.append(title, list);
   }
-}
-
-function disposeTree(root: THREE.Object3D, keep: THREE.Material): void {
-  root.traverse((o) => {
-    const mesh = o as THREE.Mesh;
-    if (mesh.geometry) mesh.geometry.dispose();
-    const mats = mesh.material ? (Array.isArray(mesh.material) ? mesh.material : [mesh.material]) : [];
-    for (const m of mats) if (m !== keep) m.dispose();
-    const skinned = o as THREE.SkinnedMesh;
-    if (skinned.isSkinnedMesh) skinned.skeleton.dispose();
-  });
 }

@@ -2,6 +2,7 @@
 // after a fit, the seated body in clay, on a floor disc; drag to turn, scroll to zoom. Renders on demand.
 // The drawing buffer is kept so that tests can read the pixels.
 import * as THREE from 'three';
+import { disposeTree } from '../disposeTree';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { frameView } from '../ChairViewer';
@@ -106,7 +107,7 @@ export class EmbedViewer {
     const buffer = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
     const mine = ++this.generation;
     const gltf = await this.loader.parseAsync(buffer, '');
-    if (mine !== this.generation) { disposeTree(gltf.scene); return; }
+    if (mine !== this.generation) { disposeTree(gltf.scene, this.bodyMaterial); return; }
     this.placeChair(chair, forward, description);
     const root = gltf.scene;
     root.traverse((o) => {
@@ -208,16 +209,7 @@ export class EmbedViewer {
   private clearBody(): void {
     if (!this.body) return;
     this.scene.remove(this.body);
-    disposeTree(this.body);
+    disposeTree(this.body, this.bodyMaterial);
     this.body = null;
   }
-}
-
-/** Frees the geometry (and any own materials) of a loaded glTF scene; the shared materials stay. */
-function disposeTree(root: THREE.Object3D): void {
-  root.traverse((o) => {
-    const mesh = o as THREE.Mesh;
-    if (!mesh.isMesh) return;
-    mesh.geometry.dispose();
-  });
 }
