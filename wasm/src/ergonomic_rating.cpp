@@ -24,6 +24,13 @@ std::string range(float lo, float hi, const char* unit, const char* source) {
   return b;
 }
 
+// The item's target range [lo, hi] in its unit, in words (with its source) and in numbers.
+void setTarget(ChecklistItem* it, float lo, float hi, const char* source) {
+  it->target = range(lo, hi, it->unit.c_str(), source);
+  it->targetMin = lo;
+  it->targetMax = hi;
+}
+
 // Score of a value against a target range and a tolerance band around it.
 int bandScore(float v, float lo, float hi, float tolerance) {
   if (v >= lo && v <= hi) return kGood;
@@ -87,9 +94,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.body = a.poplitealHeight_m;
     it.chair = dp.seatHeight_m;
     it.unit = "m";
-    it.target = range(lo, hi, "m", "Parcells et al. 1999: (popliteal height + 2.5 cm shoe) x cos 30..cos 5");
-    it.targetMin = lo;
-    it.targetMax = hi;
+    setTarget(&it, lo, hi, "Parcells et al. 1999: (popliteal height + 2.5 cm shoe) x cos 30..cos 5");
     it.score = bandScore(dp.seatHeight_m, lo, hi, 0.02f);
     if (dp.seatHeight_m > hi)
       it.message = "The seat is " + cm(dp.seatHeight_m - hi) + " higher than your knees allow: your feet will not rest flat on the floor.";
@@ -107,9 +112,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.body = a.buttockPoplitealLength_m;
     it.chair = dp.seatDepth_m;
     it.unit = "m";
-    it.target = range(lo, hi, "m", "Parcells et al. 1999: 0.80-0.95 x buttock-popliteal length");
-    it.targetMin = lo;
-    it.targetMax = hi;
+    setTarget(&it, lo, hi, "Parcells et al. 1999: 0.80-0.95 x buttock-popliteal length");
     it.score = bandScore(dp.seatDepth_m, lo, hi, 0.03f);
     if (dp.seatDepth_m > hi)
       it.message = "The seat is " + cm(dp.seatDepth_m - hi) + " too deep for your thighs: the front edge will press behind your knees, or you cannot lean back.";
@@ -166,9 +169,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.id = "lumbarSupport";
     it.body = a.lumbarHeight_m;
     it.unit = "m";
-    it.target = range(a.lumbarHeight_m - 0.03f, a.lumbarHeight_m + 0.03f, "m", "your lumbar curve; BIFMA G1-2013: 15-25 cm above the seat");
-    it.targetMin = a.lumbarHeight_m - 0.03f;
-    it.targetMax = a.lumbarHeight_m + 0.03f;
+    setTarget(&it, a.lumbarHeight_m - 0.03f, a.lumbarHeight_m + 0.03f, "your lumbar curve; BIFMA G1-2013: 15-25 cm above the seat");
     if (!dp.backrestTop_m) {
       it.score = kBad;
       it.message = "Without a backrest nothing supports your lower back.";
@@ -192,9 +193,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.id = "armrestHeight";
     it.body = seh;
     it.unit = "m";
-    it.target = range(seh - 0.01f, seh + 0.04f, "m", "elbow rest height + 2.5 cm, wheelchair fitting rule");
-    it.targetMin = seh - 0.01f;
-    it.targetMax = seh + 0.04f;
+    setTarget(&it, seh - 0.01f, seh + 0.04f, "elbow rest height + 2.5 cm, wheelchair fitting rule");
     if (!dp.armrestHeight_m) {
       it.score = kFair;
       it.message = "There are no armrests: your forearms rest on your thighs.";
@@ -215,9 +214,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     it.id = "seatAngle";
     it.chair = dp.seatAngle_deg;
     it.unit = "deg";
-    it.target = range(0, 7, "deg", "ANSI/HFES 100-2007: a pan reclined a few degrees");
-    it.targetMin = 0.0f;
-    it.targetMax = 7.0f;
+    setTarget(&it, 0, 7, "ANSI/HFES 100-2007: a pan reclined a few degrees");
     it.score = bandScore(dp.seatAngle_deg, 0, 7, 4);
     it.message = it.score == kGood ? "The seat tilts back slightly, which keeps you from sliding forward."
                  : dp.seatAngle_deg < 0 ? "The seat tips forward: you will tend to slide off it."
@@ -230,9 +227,7 @@ RatingScores rateChair(const ChairAnalysis& chair, size_t seatIndex, const Avata
     ChecklistItem it;
     it.id = "seatToBackAngle";
     it.unit = "deg";
-    it.target = range(100, 120, "deg", "SS 514; ANSI/HFES 100-2007");
-    it.targetMin = 100.0f;
-    it.targetMax = 120.0f;
+    setTarget(&it, 100, 120, "SS 514; ANSI/HFES 100-2007");
     if (!dp.seatToBackAngle_deg) {
       it.score = kBad;
       it.message = "There is no backrest.";
