@@ -4,7 +4,7 @@
 // a malformed avatar file dropped (readable message, previous body kept), a height-normalised scan (asks for
 // the height), keyboard reachability with labels, text contrast; and the 375 px view of the panel.
 import { join } from 'node:path';
-import { randomBytes } from 'node:crypto';
+import { junkBytes } from './support/junk.mjs';
 import { canvasPixels, lowestContrast } from './support/page.mjs';
 
 const anthro = (page, key) => page.locator(`[data-anthro="${key}"] td`).textContent().then((t) => (t ?? '').trim()).catch(() => '');
@@ -177,7 +177,7 @@ export async function bodyChecks({ page, check, OUT, url, timings }) {
   const chairBefore = await page.evaluate(() => window.__app.chair);
   const bodyBefore = await bodyState(page);
   const pPrev = await previewDrawn(page);
-  await dropFiles(page, '.avatar-drop .drop-zone', [{ name: 'broken.glb', buffer: randomBytes(300) }]);
+  await dropFiles(page, '.avatar-drop .drop-zone', [{ name: 'broken.glb', buffer: junkBytes(300) }]);
   const box = page.locator('[data-testid="avatar-error"]');
   await box.waitFor({ state: 'visible', timeout: 20_000 }).catch(() => {});
   const boxText = (await box.isVisible()) ? (await box.innerText()).replace(/\s+/g, ' ').trim() : '';

@@ -17,7 +17,7 @@ import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync
 import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { randomBytes } from 'node:crypto';
+import { junkBytes } from './support/junk.mjs';
 import { checkRun, serveApp } from './support/checks.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -182,7 +182,7 @@ try {
 
   // --- 3. a malformed file --------------------------------------------------------------------------
   const chairBefore = await page.evaluate(() => window.__app.chair);
-  await page.setInputFiles('#chair-file', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: randomBytes(100) });
+  await page.setInputFiles('#chair-file', { name: 'broken.glb', mimeType: 'model/gltf-binary', buffer: junkBytes(100) });
   const errorBox = page.locator('#panel .error-box');
   await errorBox.waitFor({ state: 'visible', timeout: 15_000 }).catch(() => {});
   const errText = (await errorBox.isVisible()) ? (await errorBox.innerText()).trim() : '';

@@ -28,6 +28,10 @@ describe('avatarProblem', () => {
       expect(p.detail).not.toMatch(/OBJ:/);
       expect(p.needsStature).toBe(false);
     }
+    // Junk that happens to start with "{" is read as glTF text and fails as JSON: the same plain words.
+    const json = avatarProblem(err('broken.glb', 'bad JSON: the glTF text does not parse'), 'broken.glb');
+    expect(json.title).toBe('broken.glb is not a file chairfit can read');
+    expect(json.detail).toMatch(/does not parse/);
     // Named .obj, the OBJ reader's words are the right ones.
     expect(avatarProblem(err('b.obj', 'OBJ: binary data, not an OBJ text file'), 'b.obj').detail).toMatch(/not an OBJ text file/);
   });
