@@ -15,7 +15,7 @@
 import { mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { checkRun, serveApp } from './support/checks.mjs';
+import { CHROMIUM, DESKTOP, checkRun, serveApp } from './support/checks.mjs';
 import { canvasPixels } from './support/page.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
@@ -29,33 +29,10 @@ const { check, secs, finish } = checkRun(HARD_TIMEOUT_MS);
 
 const { chromium } = await import('playwright-core');
 
-const LAUNCH = {
-  executablePath: '/usr/bin/chromium',
-  headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-    '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-};
-
-/** Shares of the element's canvas pixels: differing from the clear colour, and clay-coloured (the body). */
-function embedPixels(page, selector = 'chair-fit') {
-  return page.evaluate(([sel, hex]) => {
-    const el = document.querySelector(sel);
-    const c = el?.shadowRoot?.querySelector('canvas');
-    if (!c) return null;
-    const copy = document.createElement('canvas');
-    copy.width = c.width; copy.height = c.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    const clear = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
-    let drawn = 0, body = 0;
-    for (let i = 0; i < d.length; i += 4) {
-      if (Math.abs(d[i] - clear[0]) > 6 || Math.abs(d[i + 1] - clear[1]) > 6 || Math.abs(d[i + 2] - clear[2]) > 6) drawn++;
-      if (d[i] > d[i + 2] + 25 && d[i] > 90) body++;  // the clay body: red well above blue (the chair is blue-grey)
-    }
-    const n = c.width * c.height;
-    return { w: c.width, h: c.height, drawn: drawn / n, body: body / n, visible: getComputedStyle(c).display !== 'none' };
-  }, [selector, EMBED_CLEAR]);
+/** The element's canvas pixels (support/page.mjs canvasPixels); `body` is the clay body (red well above blue). */
+async function embedPixels(page, selector = 'chair-fit') {
+  const p = await canvasPixels(page, 'canvas', { shadowHost: selector, clear: EMBED_CLEAR });
+  return p && { ...p, body: p.warm };
 }
 const pct = (x) => `${(x * 100).toFixed(1)}%`;
 const elState = (page, sel = 'chair-fit') => page.evaluate((s) => { const e = document.querySelector(s); return e ? { state: e.state, error: e.error } : null; }, sel);
@@ -101,7 +78,7 @@ try {
   const origin = new URL(url).origin;
   const exampleUrl = new URL('example-product.html', url).href;
   mkdirSync(OUT, { recursive: true });
-  browser = await chromium.launch(LAUNCH);
+  browser = await chromium.launch(CHROMIUM);
 
   // --- 1. the example product page ------------------------------------------------------------------
   {
@@ -268,7 +245,7 @@ try {
 
   // --- 2. offline -----------------------------------------------------------------------------------
   {
-    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1, locale: 'en-GB' });
+    const context = await browser.newContext({ ...DESKTOP, locale: 'en-GB' });
     const log = watch(context, origin, (u, text) => /ERR_INTERNET_DISCONNECTED/.test(text));
     logs.offline = log;
     const page = await context.newPage();

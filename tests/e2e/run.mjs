@@ -18,7 +18,7 @@ import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { junkBytes } from './support/junk.mjs';
-import { checkRun, serveApp } from './support/checks.mjs';
+import { CHROMIUM, DESKTOP, checkRun, serveApp } from './support/checks.mjs';
 
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
@@ -95,14 +95,7 @@ try {
   mkdirSync(OUT, { recursive: true });
 
   // --- the browser ----------------------------------------------------------------------------------
-  context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    viewport: { width: 1280, height: 800 },
-    deviceScaleFactor: 1,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
-      '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
+  context = await chromium.launchPersistentContext(profile, { ...CHROMIUM, ...DESKTOP });
   const page = context.pages()[0] ?? (await context.newPage());
   const origin = new URL(url).origin;
   const consoleErrors = [];

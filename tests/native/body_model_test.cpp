@@ -16,6 +16,7 @@
 #include "chairfit/body_model.h"
 #include "chairfit/body_pack.h"
 #include "support/files.h"
+#include "support/generated.h"
 
 using namespace chairfit;
 
@@ -78,19 +79,10 @@ Status parse(const std::vector<uint8_t>& b) {
   return parseBodyPack(b.data(), b.size(), &p);
 }
 
-struct Person {
-  const char* name;
-  Sex sex;
-  float stature_m, mass_kg;
-};
-
-// ANSUR II (2012) percentiles and means, as in the issue.
-const Person kPeople[] = {
-    {"p5_woman", Sex::Female, 1.525f, 53.0f},
-    {"mean_woman", Sex::Female, 1.629f, 67.8f},
-    {"mean_man", Sex::Male, 1.756f, 85.5f},
-    {"p95_man", Sex::Male, 1.870f, 110.0f},
-};
+using chairfit::testing::ReferenceBody;
+using chairfit::testing::kReferenceBodies;
+using Person = ReferenceBody;  // the four reference bodies of support/generated.h
+constexpr const ReferenceBody (&kPeople)[4] = kReferenceBodies;
 
 BodyParams paramsOf(const Person& p) {
   BodyParams b;

@@ -46,7 +46,7 @@ ChairTrial trial(const ChairAnalysis& chair, const Avatar& body, const std::stri
 // and more of the load under the ischial tuberosities.
 TEST(ChairTrial, PressureAgainstTheLiterature) {
   REQUIRE_BODIES();
-  const Avatar man = bodyOf(Sex::Male, 1.756f, 85.5f);
+  const Avatar man = calibratedBody(kMeanMan);
   ChairDesign office = defaultDesign(ChairKind::Office);
   office.material = "medium-foam";
   const ChairTrial foam = trial(chairOf(office), man, "medium-foam");
@@ -101,8 +101,8 @@ TEST(ChairTrial, SizedChairRatesGoodForItsBodyAndLowerForAShorterOne) {
 // The catalogue ranked for a 5th-percentile woman and a 95th-percentile man; Kendall's tau between them.
 TEST(ChairTrial, CatalogueRankedForTwoBodies) {
   REQUIRE_BODIES();
-  const Avatar woman = bodyOf(Sex::Female, 1.525f, 53.0f);
-  const Avatar man = bodyOf(Sex::Male, 1.870f, 110.0f);
+  const Avatar woman = calibratedBody(kP5Woman);
+  const Avatar man = calibratedBody(kP95Man);
   std::vector<double> sw, sm;
   std::printf("%-9s %8s %-10s %8s %-10s\n", "chair", "p5 woman", "", "p95 man", "");
   for (ChairKind kind : {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool,

@@ -65,7 +65,7 @@ TEST(ErgonomicRating, KendallTau) {
 // Every item carries its numbers, a target with its source and a sentence; the terms lie in 0-100.
 TEST(ErgonomicRating, ChecklistItemsAreComplete) {
   REQUIRE_BODIES();
-  const Avatar man = bodyOf(Sex::Male, 1.756f, 85.5f);
+  const Avatar man = calibratedBody(kMeanMan);
   const RatingScores r = rate(chairOf(defaultDesign(ChairKind::Office)), man);
   printScores("mean man on the office chair", r);
   ASSERT_EQ(r.checklist.size(), 10u);
@@ -84,7 +84,7 @@ TEST(ErgonomicRating, ChecklistItemsAreComplete) {
 // A seat 6 cm above the range says so in centimetres and that the feet will not rest flat.
 TEST(ErgonomicRating, SeatTooHighMessage) {
   REQUIRE_BODIES();
-  const Avatar woman = bodyOf(Sex::Female, 1.525f, 53.0f);
+  const Avatar woman = calibratedBody(kP5Woman);
   ChairDesign d = defaultDesign(ChairKind::Dining);
   d.seatHeight_m = woman.anthropometry.poplitealHeight_m + 0.025f + 0.06f;
   const RatingScores r = rate(chairOf(d), woman);

@@ -21,18 +21,7 @@ using namespace chairfit::testing;
 
 namespace {
 
-struct Person {
-  const char* name;
-  Sex sex;
-  float stature_m, mass_kg;
-};
-// ANSUR II (2012) 5th-percentile woman, mean woman, mean man, 95th-percentile man (as in body_model_test).
-const Person kP5Woman{"p5_woman", Sex::Female, 1.525f, 53.0f};
-const Person kMeanWoman{"mean_woman", Sex::Female, 1.629f, 67.8f};
-const Person kMeanMan{"mean_man", Sex::Male, 1.756f, 85.5f};
-const Person kP95Man{"p95_man", Sex::Male, 1.870f, 110.0f};
-
-const Person kFourBodies[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
+using Person = ReferenceBody;  // support/generated.h
 const ChairKind kCatalogueKinds[] = {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge,
                                      ChairKind::Stool, ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3,
                                      ChairKind::ChaiseLongue, ChairKind::Child};
@@ -106,7 +95,7 @@ TEST(SittingPose, CatalogueTimesFourBodies) {
   std::set<std::string> failing;
   for (ChairKind kind : kCatalogueKinds) {
     const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const Person& p : kFourBodies) {
+    for (const Person& p : kReferenceBodies) {
       const Body& b = body(p);
       const FitResult r = fit(chair, b);
       const float seatArea = r.contacts.buttocksSeat + r.contacts.thighsSeat;
@@ -371,7 +360,7 @@ TEST(SittingPose, PatternSearchBesideHillClimbing) {
   std::set<std::string> failing;
   for (ChairKind kind : kCatalogueKinds) {
     const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const Person& p : kFourBodies) {
+    for (const Person& p : kReferenceBodies) {
       const Body& b = body(p);
       FitOptions o;
       FitResult hc, ps;

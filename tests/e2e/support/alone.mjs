@@ -6,7 +6,7 @@ import { tmpdir } from 'node:os';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
-import { checkRun } from './checks.mjs';
+import { CHROMIUM, DESKTOP, checkRun } from './checks.mjs';
 
 const OUT = join(dirname(fileURLToPath(import.meta.url)), '..', 'out');
 
@@ -15,10 +15,7 @@ export async function runAlone(name, url, checks) {
   const { chromium } = await import('playwright-core');
   mkdirSync(OUT, { recursive: true });
   const profile = mkdtempSync(join(tmpdir(), `chairfit-e2e-${name}-`));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: '/usr/bin/chromium', headless: true, viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1,
-    args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
+  const context = await chromium.launchPersistentContext(profile, { ...CHROMIUM, ...DESKTOP });
   const { check, finish } = checkRun();
   const timings = {};
   const errors = [];

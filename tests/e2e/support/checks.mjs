@@ -8,6 +8,20 @@ export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..', '.
 const CONFIG = join(ROOT, 'vite.config.js');
 
 /**
+ * How every e2e run starts Debian's chromium (../shared/TOOLCHAIN.md): headless, software WebGL through
+ * SwiftShader, and none of chromium's own background requests (the runs count requests off the origin).
+ */
+export const CHROMIUM = {
+  executablePath: '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking',
+    '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+};
+
+/** The desktop page every app run uses. */
+export const DESKTOP = { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 };
+
+/**
  * A run of checks: `check(name, ok, detail)` prints one line and counts it; `secs(from)` is the time
  * since `from` (default: the run's start); `finish()` prints the totals and exits (1 on any failure).
  * With hardTimeoutMs, a run still going after it fails and exits.

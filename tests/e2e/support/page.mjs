@@ -5,19 +5,23 @@
  * Shares of a canvas's pixels, read two animation frames after the call (a view draws on the next frame
  * after a change): `drawn`, those that differ from the app's clear colour; `skin`, the clay of the bodies
  * (hue 8-36°, saturation 0.15-0.5: the seat's orange is far more saturated); `warm`, red well above blue
- * (the body preview's plain test); and a `hash` of a pixel sample. null when there is no such canvas.
+ * (the body preview's plain test); a `hash` of a pixel sample; the canvas's size `w`, `h` and whether it is
+ * `visible`. null when there is no such canvas. Options: `shadowHost`, the selector of an element whose
+ * shadow root holds the canvas (the <chair-fit> embed); `clear`, the view's clear colour as "#rrggbb"
+ * (default the app's, window.__app.clearColour).
  */
-export async function canvasPixels(page, selector) {
+export async function canvasPixels(page, selector, { shadowHost = null, clear = null } = {}) {
   await page.evaluate(() => new Promise((resolve) => requestAnimationFrame(() => requestAnimationFrame(() => resolve()))));
-  return page.evaluate((sel) => {
-    const c = document.querySelector(sel);
+  return page.evaluate(([sel, host, clearHex]) => {
+    const root = host ? document.querySelector(host)?.shadowRoot : document;
+    const c = root?.querySelector(sel);
     if (!c) return null;
     const copy = document.createElement('canvas');
     copy.width = c.width; copy.height = c.height;
     const ctx = copy.getContext('2d');
     ctx.drawImage(c, 0, 0);
     const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    const hex = window.__app.clearColour;
+    const hex = clearHex ?? window.__app.clearColour;
     const clear = [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
     let drawn = 0, skin = 0, warm = 0, hash = 0;
     for (let i = 0; i < d.length; i += 4) {
@@ -32,8 +36,8 @@ export async function canvasPixels(page, selector) {
       if (sat >= 0.15 && sat <= 0.5 && hue >= 8 && hue <= 36) skin++;
     }
     const n = c.width * c.height;
-    return { drawn: drawn / n, skin: skin / n, warm: warm / n, hash };
-  }, selector);
+    return { drawn: drawn / n, skin: skin / n, warm: warm / n, hash, w: c.width, h: c.height, visible: getComputedStyle(c).display !== 'none' };
+  }, [selector, shadowHost, clear]);
 }
 
 /** The lowest text contrast (WCAG 2 ratio) inside the elements `root` selects, with the text it is for. */

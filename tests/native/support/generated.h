@@ -36,6 +36,21 @@ inline BodyData& bodyData() {
   return d;
 }
 
+// The four reference bodies of issue #4's acceptance (ANSUR II 2012): statures are the survey's 5th
+// percentile of women, the means, and the 95th percentile of men (../shared/ERGONOMICS.md); the means'
+// masses are the survey's means, and the extremes carry a mass near the same percentile of weight (women
+// p5 50.8 kg, men p95 109.6 kg in ../shared/data/ansur), rounded up to 53 and 110 kg.
+struct ReferenceBody {
+  const char* name;
+  Sex sex;
+  float stature_m, mass_kg;
+};
+inline constexpr ReferenceBody kP5Woman{"p5_woman", Sex::Female, 1.525f, 53.0f};
+inline constexpr ReferenceBody kMeanWoman{"mean_woman", Sex::Female, 1.629f, 67.8f};
+inline constexpr ReferenceBody kMeanMan{"mean_man", Sex::Male, 1.756f, 85.5f};
+inline constexpr ReferenceBody kP95Man{"p95_man", Sex::Male, 1.870f, 110.0f};
+inline constexpr ReferenceBody kReferenceBodies[] = {kP5Woman, kMeanWoman, kMeanMan, kP95Man};
+
 inline Avatar calibratedBody(Sex sex, float stature_m, float mass_kg) {
   BodyParams p;
   p.sex = sex;
@@ -45,6 +60,8 @@ inline Avatar calibratedBody(Sex sex, float stature_m, float mass_kg) {
   EXPECT_TRUE(buildCalibratedBody(bodyData().pack, bodyData().cal, p, &a).ok());
   return a;
 }
+
+inline Avatar calibratedBody(const ReferenceBody& b) { return calibratedBody(b.sex, b.stature_m, b.mass_kg); }
 
 // A generated chair written as a labelled GLB and analysed.
 inline ChairAnalysis generatedChair(const ChairDesign& design) {
