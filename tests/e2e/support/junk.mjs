@@ -1,5 +1,5 @@
 // Reproducible junk files for the malformed-file checks. Random bytes from node:crypto made the checks
-// flaky: about one run in 200 the bytes began with "{" (or whitespace and "{"), so the core read them as
+// flaky: about one run in 250 the bytes began with "{" (or whitespace and "{"), so the core read them as
 // glTF text and gave a different (right) message. A seeded generator gives the same bytes every run.
 
 /** `size` bytes from a seeded xorshift32 stream; the first byte is 0x00, so no reader takes them for text. */
