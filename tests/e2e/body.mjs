@@ -54,17 +54,7 @@ export async function bodyChecks({ page, check, OUT, url, timings }) {
   check('a body is made and drawn on load', b.updates >= 1 && !!b.name && b.stature_m > 1, `${b.name}, ${b.source}, ${b.stature_m} m`);
   const p0 = await previewDrawn(page);
   check('body preview is drawn (the body covers > 3% of it)', !!p0 && p0.body > 0.03, p0 ? `drawn ${(p0.drawn * 100).toFixed(1)}%, body ${(p0.body * 100).toFixed(1)}%` : 'no canvas');
-  const hashOf = () => page.evaluate(() => {
-    const c = document.querySelector('canvas.body-preview-canvas');
-    const copy = document.createElement('canvas');
-    copy.width = c.width; copy.height = c.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(c, 0, 0);
-    const d = ctx.getImageData(0, 0, c.width, c.height).data;
-    let h = 0;
-    for (let i = 0; i < d.length; i += 16) h = (h * 31 + d[i]) >>> 0;
-    return h;
-  });
+  const hashOf = async () => (await canvasPixels(page, 'canvas.body-preview-canvas'))?.hash;
   const before = await hashOf();
   await page.locator('canvas.body-preview-canvas').focus();
   await page.keyboard.press('ArrowRight');

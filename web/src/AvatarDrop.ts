@@ -3,13 +3,7 @@
 // units the core cannot tell) asks for the person's height and is read again with it.
 import { AVATAR_FILES, findModel, readModelFiles, type ModelFile } from './modelFiles';
 import { feetInchesToMetres, metresToFeetInches, parseNumber, trimNumber, type UnitSystem } from './units';
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 export class AvatarDrop {
   readonly input: HTMLInputElement;

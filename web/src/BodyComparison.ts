@@ -4,13 +4,7 @@
 // angle); nothing is made up. A body's name opens its fit.
 import { fitFacts, mainIssue, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
 import { ProgressRow } from './ProgressRow';
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 /** One saved body's fit on the chair, or why it failed. */
 export interface BodyRow {

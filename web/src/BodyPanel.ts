@@ -15,6 +15,7 @@ import {
   type Sex,
 } from './bodyProfile';
 import type { UnitSystem } from './units';
+import { el } from './dom';
 
 export interface BodyPanelHandlers {
   /** valid numbers for the selected body; `immediate` for a click (select, sex, units), false while typing */
@@ -25,13 +26,6 @@ export interface BodyPanelHandlers {
   onUnits(units: UnitSystem): void;
   /** the user wants the body from the numbers again instead of their avatar file */
   onUseNumbers(): void;
-}
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
 }
 
 function button(text: string, className = 'button small-button'): HTMLButtonElement {

@@ -4,13 +4,7 @@
 // made up). Each row shows that chair with its fit.
 import { SUPPORT_ORDER_TEXT, fitSummary, mainIssue, rankFits, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
 import { ProgressRow } from './ProgressRow';
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 /** One catalogue chair's fit for the body, or why it failed. */
 export interface RankedChair {

@@ -6,13 +6,7 @@ import type { ChairDesign } from '../../wasm/js/chairfit.js';
 import { MISSING_TEXT, formatDesignValue, materialOptions, slidersFor, type DesignKey, type SuggestionSummary } from './design';
 import { SUGGEST_EVALUATIONS } from './constants';
 import { ProgressRow } from './ProgressRow';
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 export interface DesignerHandlers {
   /** start again from this catalogue kind's design */

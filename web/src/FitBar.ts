@@ -2,12 +2,7 @@
 // benches have several), and while the fit runs an indeterminate progress bar with the stage in words and
 // a Cancel button. Sits above the 3D view; the fit itself runs in the worker, so the page stays responsive.
 
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 export interface FitBarHandlers {
   onTry(seat: number): void;

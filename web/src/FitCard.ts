@@ -14,13 +14,7 @@ import {
   type FitResultReport,
   type FitScores,
 } from './fitReport';
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 /** A fit as the card shows it. */
 export interface FitView {

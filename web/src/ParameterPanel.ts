@@ -2,13 +2,7 @@
 // labels came from, the number of seats and any warnings; and one error box for a file that failed.
 import type { ChairReport, DesignParameters } from '../../wasm/js/chairfit.js';
 import { LABEL_SOURCES, PARAMETER_ROWS, formatCm, formatDeg } from './constants';
-
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 export class ParameterPanel {
   private readonly status: HTMLElement;

@@ -2,12 +2,7 @@
 // bodies compared, the catalogue ranked, a design suggested): determinate ("2 of 5") or indeterminate
 // (one long call in the worker, with the seconds counted), hidden when idle.
 
-function el<K extends keyof HTMLElementTagNameMap>(tag: K, className?: string, text?: string): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  if (className) e.className = className;
-  if (text !== undefined) e.textContent = text;
-  return e;
-}
+import { el } from './dom';
 
 export class ProgressRow {
   readonly root: HTMLElement;
