@@ -3,7 +3,8 @@
 // issue when the fit is rated, otherwise what the fit found (feet on the floor, back supported, the knee
 // angle); nothing is made up. A body's name opens its fit.
 import { fitFacts, mainIssue, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
-import { ProgressRow } from './ProgressRow';
+import type { ProgressRow } from './ProgressRow';
+import { buildToolSection } from './ToolSection';
 import { el } from './dom';
 
 /** One saved body's fit on the chair, or why it failed. */
@@ -30,24 +31,10 @@ export class BodyComparison {
   private readonly result: HTMLElement;
 
   constructor(root: HTMLElement, private readonly handlers: BodyComparisonHandlers) {
-    root.classList.add('tool');
-    const heading = el('h2', 'section-heading', 'Your saved bodies on this chair');
-    heading.id = 'family-heading';
-    root.setAttribute('aria-labelledby', heading.id);
-    this.intro = el('p', 'muted small');
-    this.intro.id = 'family-intro';
-    this.button = el('button', 'button', 'Compare my saved bodies');
-    this.button.type = 'button';
-    this.button.id = 'family-compare';
-    this.button.setAttribute('aria-describedby', this.intro.id);
-    this.button.addEventListener('click', () => this.handlers.onCompare());
-    this.progress = new ProgressRow('family', 'comparing your bodies', () => this.handlers.onCancel());
-    this.note = el('p', 'fit-note');
-    this.note.setAttribute('role', 'status');
-    this.note.dataset.testid = 'family-note';
-    this.result = el('div', 'tool-result');
-    this.result.dataset.testid = 'family-result';
-    root.append(heading, this.intro, this.button, this.progress.root, this.note, this.result);
+    ({ intro: this.intro, button: this.button, progress: this.progress, note: this.note, result: this.result } = buildToolSection(root, {
+      key: 'family', heading: 'Your saved bodies on this chair', buttonId: 'compare', buttonText: 'Compare my saved bodies', working: 'comparing your bodies',
+      onRun: () => this.handlers.onCompare(), onCancel: () => this.handlers.onCancel(),
+    }));
   }
 
   /** What the button would do: the chair's name and the number of saved bodies, or why it cannot run now. */

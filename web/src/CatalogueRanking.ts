@@ -3,7 +3,8 @@
 // the score where the fits are rated; otherwise by what the fits found, said so on the page (no score
 // made up). Each row shows that chair with its fit.
 import { SUPPORT_ORDER_TEXT, fitSummary, mainIssue, rankFits, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
-import { ProgressRow } from './ProgressRow';
+import type { ProgressRow } from './ProgressRow';
+import { buildToolSection } from './ToolSection';
 import { el } from './dom';
 
 /** One catalogue chair's fit for the body, or why it failed. */
@@ -34,24 +35,10 @@ export class CatalogueRanking {
   private last: { body: string; rows: RankedChair[]; cancelled: boolean; total: number; current: string | null } | null = null;
 
   constructor(root: HTMLElement, private readonly handlers: CatalogueRankingHandlers, private readonly k = RANK_TOP_K) {
-    root.classList.add('tool');
-    const heading = el('h2', 'section-heading', 'The catalogue, ranked for you');
-    heading.id = 'rank-heading';
-    root.setAttribute('aria-labelledby', heading.id);
-    this.intro = el('p', 'muted small');
-    this.intro.id = 'rank-intro';
-    this.button = el('button', 'button', 'Rank the catalogue for me');
-    this.button.type = 'button';
-    this.button.id = 'rank-catalogue';
-    this.button.setAttribute('aria-describedby', this.intro.id);
-    this.button.addEventListener('click', () => this.handlers.onRank());
-    this.progress = new ProgressRow('rank', 'ranking the catalogue', () => this.handlers.onCancel());
-    this.note = el('p', 'fit-note');
-    this.note.setAttribute('role', 'status');
-    this.note.dataset.testid = 'rank-note';
-    this.result = el('div', 'tool-result');
-    this.result.dataset.testid = 'rank-result';
-    root.append(heading, this.intro, this.button, this.progress.root, this.note, this.result);
+    ({ intro: this.intro, button: this.button, progress: this.progress, note: this.note, result: this.result } = buildToolSection(root, {
+      key: 'rank', heading: 'The catalogue, ranked for you', buttonId: 'catalogue', buttonText: 'Rank the catalogue for me', working: 'ranking the catalogue',
+      onRun: () => this.handlers.onRank(), onCancel: () => this.handlers.onCancel(),
+    }));
   }
 
   /** The body it would rank for and the number of chairs, or why it cannot run now. */
