@@ -97,6 +97,26 @@ TEST(ErgonomicRating, SeatTooHighMessage) {
   EXPECT_NE(h.message.find("feet"), std::string::npos);
 }
 
+// A seat a few millimetres above the range gives the miss with one decimal, never "0 cm higher".
+TEST(ErgonomicRating, SmallMissSaysMillimetres) {
+  REQUIRE_BODIES();
+  const Avatar woman = calibratedBody(kP5Woman);
+  const float hi = (woman.anthropometry.poplitealHeight_m + 0.025f) * std::cos(5.0f * 3.14159265f / 180);
+  ChairDesign d = defaultDesign(ChairKind::Dining);
+  d.seatHeight_m = hi + 0.004f;
+  const RatingScores r = rate(chairOf(d), woman);
+  const ChecklistItem& h = r.checklist[0];
+  std::printf("%s\n", h.message.c_str());
+  ASSERT_TRUE(h.chair.has_value());
+  const float miss = *h.chair - hi;
+  ASSERT_GT(miss, 0.0f) << "the measured seat must be above the range for this test";
+  ASSERT_LT(miss, 0.0095f) << "the measured seat must miss by under a centimetre for this test";
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "The seat is %.1f cm higher", miss * 100.0f);
+  EXPECT_EQ(h.message.rfind(expected, 0), 0u) << h.message;
+  EXPECT_EQ(h.message.find(" 0 cm"), std::string::npos) << h.message;
+}
+
 // A chair the generator sizes for a body has every parameter in range and rates better for that body
 // than for a body 30 cm shorter.
 TEST(ErgonomicRating, ChairSizedForABodyRatesThatBodyHigher) {

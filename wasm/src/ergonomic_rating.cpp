@@ -12,9 +12,11 @@ namespace {
 // The paper's three item scores (Sec 5.4: "mapped to one of the three scores (20, 10, and -10)").
 constexpr int kGood = 20, kFair = 10, kBad = -10;
 
+// A length in whole centimetres; below a centimetre with one decimal, so a small miss never reads "0 cm".
 std::string cm(float m) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.0f cm", std::fabs(m) * 100.0f);
+  const float c = std::fabs(m) * 100.0f;
+  std::snprintf(b, sizeof b, c < 0.95f ? "%.1f cm" : "%.0f cm", c);
   return b;
 }
 std::string range(float lo, float hi, const char* unit, const char* source) {
