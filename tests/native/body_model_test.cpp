@@ -79,18 +79,9 @@ Status parse(const std::vector<uint8_t>& b) {
   return parseBodyPack(b.data(), b.size(), &p);
 }
 
-using chairfit::testing::ReferenceBody;
 using chairfit::testing::kReferenceBodies;
-using Person = ReferenceBody;  // the four reference bodies of support/generated.h
-constexpr const ReferenceBody (&kPeople)[4] = kReferenceBodies;
-
-BodyParams paramsOf(const Person& p) {
-  BodyParams b;
-  b.sex = p.sex;
-  b.stature_m = p.stature_m;
-  b.mass_kg = p.mass_kg;
-  return b;
-}
+using chairfit::testing::paramsOf;
+using chairfit::testing::ReferenceBody;
 
 float statureOf(const TriangleMesh& m) { return boundsOf(m.positions).size().y; }
 
@@ -171,7 +162,7 @@ TEST(BodyPack, RejectsCorruption) {
 
 TEST(BodyModel, SolvesStatureAndMassForAnsurBodies) {
   REQUIRE_PACK();
-  for (const Person& person : kPeople) {
+  for (const ReferenceBody& person : kReferenceBodies) {
     SCOPED_TRACE(person.name);
     Avatar a;
     const auto t0 = std::chrono::steady_clock::now();
@@ -199,7 +190,7 @@ TEST(BodyModel, SolvesStatureAndMassForAnsurBodies) {
 
 TEST(BodyModel, SolverAgreesWithBlend) {
   REQUIRE_PACK();
-  const BodyParams p = paramsOf(kPeople[1]);
+  const BodyParams p = paramsOf(kReferenceBodies[1]);
   BodySliders s = initialBodySliders(p);
   s.modifiers = {{"legs/lowerlegs-height", -0.4f}, {"hip/hip-scale-horiz", -0.5f}};
   BodySolveReport rep;
@@ -214,7 +205,7 @@ TEST(BodyModel, SolverAgreesWithBlend) {
 
 TEST(BodyModel, JointsInAnatomicalOrder) {
   REQUIRE_PACK();
-  for (const Person& person : kPeople) {
+  for (const ReferenceBody& person : kReferenceBodies) {
     SCOPED_TRACE(person.name);
     Avatar a;
     ASSERT_TRUE(buildParametricBody(*pk, paramsOf(person), &a).ok());
@@ -260,7 +251,7 @@ TEST(BodyModel, JointsInAnatomicalOrder) {
 TEST(BodyModel, SkinWeightsAndPartLabels) {
   REQUIRE_PACK();
   Avatar a;
-  ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kPeople[2]), &a).ok());
+  ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kReferenceBodies[2]), &a).ok());
   ASSERT_EQ(a.skin.joints.size(), a.mesh.vertexCount());
   ASSERT_EQ(a.skin.weights.size(), a.mesh.vertexCount());
   ASSERT_EQ(a.vertexParts.size(), a.mesh.vertexCount());
@@ -311,7 +302,7 @@ TEST(BodyModel, SkinWeightsAndPartLabels) {
 TEST(BodyModel, MeshIsClosedAndOutward) {
   REQUIRE_PACK();
   Avatar a;
-  ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kPeople[0]), &a).ok());
+  ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kReferenceBodies[0]), &a).ok());
   const TriangleMesh& m = a.mesh;
   std::map<std::pair<uint32_t, uint32_t>, int> directed;
   for (size_t t = 0; t < m.triangleCount(); ++t)
@@ -333,7 +324,7 @@ TEST(BodyModel, MeshIsClosedAndOutward) {
 
 TEST(BodyModel, ModifiersMoveTheirDimensionAndTheSolveKeepsStature) {
   REQUIRE_PACK();
-  const BodyParams p = paramsOf(kPeople[2]);
+  const BodyParams p = paramsOf(kReferenceBodies[2]);
   Avatar plain, shortShank;
   ASSERT_TRUE(buildParametricBody(*pk, p, &plain).ok());
   BodyBuildOptions o;
@@ -422,7 +413,7 @@ TEST(BodyModel, AgeSliderFromYears) {
 // Times one blend (what the app does per slider change) and one full build; printed, not asserted.
 TEST(BodyModel, BlendTime) {
   REQUIRE_PACK();
-  BodySliders s = initialBodySliders(paramsOf(kPeople[2]));
+  BodySliders s = initialBodySliders(paramsOf(kReferenceBodies[2]));
   s.weight = 0.7f;
   s.height = 0.35f;
   s.modifiers = {{"legs/lowerlegs-height", -0.3f}, {"legs/upperlegs-height", 0.2f}, {"hip/hip-scale-horiz", -0.4f}};
@@ -435,7 +426,7 @@ TEST(BodyModel, BlendTime) {
     ASSERT_TRUE(blendBody(*pk, s, &m, &j).ok());
     auto t1 = std::chrono::steady_clock::now();
     Avatar a;
-    ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kPeople[2]), &a).ok());
+    ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kReferenceBodies[2]), &a).ok());
     auto t2 = std::chrono::steady_clock::now();
     blend.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
     build.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());

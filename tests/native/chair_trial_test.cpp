@@ -21,7 +21,6 @@ using namespace chairfit::testing;
 
 namespace {
 
-Avatar bodyOf(Sex sex, float stature, float mass) { return calibratedBody(sex, stature, mass); }
 ChairAnalysis chairOf(const ChairDesign& design) { return generatedChair(design); }
 
 ChairTrial trial(const ChairAnalysis& chair, const Avatar& body, const std::string& material = "") {
@@ -86,8 +85,8 @@ TEST(ChairTrial, PressureAgainstTheLiterature) {
 // good for that body and lower for a body 30 cm shorter.
 TEST(ChairTrial, SizedChairRatesGoodForItsBodyAndLowerForAShorterOne) {
   REQUIRE_BODIES();
-  const Avatar man = bodyOf(Sex::Male, 1.80f, 80.0f);
-  const Avatar shorter = bodyOf(Sex::Male, 1.50f, 55.0f);
+  const Avatar man = calibratedBody(Sex::Male, 1.80f, 80.0f);
+  const Avatar shorter = calibratedBody(Sex::Male, 1.50f, 55.0f);
   ChairDesign d = designFittingBody(man, ChairKind::Office);
   d.material = "medium-foam";
   const ChairAnalysis chair = chairOf(d);

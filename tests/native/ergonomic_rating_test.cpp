@@ -20,7 +20,6 @@ using namespace chairfit::testing;
 
 namespace {
 
-Avatar bodyOf(Sex sex, float stature, float mass) { return calibratedBody(sex, stature, mass); }
 ChairAnalysis chairOf(const ChairDesign& design) { return generatedChair(design); }
 
 RatingScores rate(const ChairAnalysis& chair, const Avatar& body) {
@@ -101,8 +100,10 @@ TEST(ErgonomicRating, SeatTooHighMessage) {
 TEST(ErgonomicRating, SmallMissSaysMillimetres) {
   REQUIRE_BODIES();
   const Avatar woman = calibratedBody(kP5Woman);
-  const float hi = (woman.anthropometry.poplitealHeight_m + 0.025f) * std::cos(5.0f * 3.14159265f / 180);
   ChairDesign d = defaultDesign(ChairKind::Dining);
+  const ChecklistItem first = rate(chairOf(d), woman).checklist[0];  // the body's range, whatever the seat
+  ASSERT_TRUE(first.targetMax.has_value());
+  const float hi = *first.targetMax;
   d.seatHeight_m = hi + 0.004f;
   const RatingScores r = rate(chairOf(d), woman);
   const ChecklistItem& h = r.checklist[0];
@@ -121,8 +122,8 @@ TEST(ErgonomicRating, SmallMissSaysMillimetres) {
 // than for a body 30 cm shorter.
 TEST(ErgonomicRating, ChairSizedForABodyRatesThatBodyHigher) {
   REQUIRE_BODIES();
-  const Avatar man = bodyOf(Sex::Male, 1.80f, 80.0f);
-  const Avatar shorter = bodyOf(Sex::Male, 1.50f, 55.0f);
+  const Avatar man = calibratedBody(Sex::Male, 1.80f, 80.0f);
+  const Avatar shorter = calibratedBody(Sex::Male, 1.50f, 55.0f);
   const ChairAnalysis chair = chairOf(designFittingBody(man, ChairKind::Office));
   const RatingScores forMan = rate(chair, man), forShorter = rate(chair, shorter);
   printScores("sized for 1.80 m", forMan);

@@ -21,7 +21,6 @@ using namespace chairfit::testing;
 
 namespace {
 
-using Person = ReferenceBody;  // support/generated.h
 const ChairKind kCatalogueKinds[] = {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge,
                                      ChairKind::Stool, ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3,
                                      ChairKind::ChaiseLongue, ChairKind::Child};
@@ -38,7 +37,7 @@ struct Body {
 };
 
 
-const Body& body(const Person& p, float bplOverride = 0) {
+const Body& body(const ReferenceBody& p, float bplOverride = 0) {
   static std::map<std::string, std::unique_ptr<Body>> cache;
   const std::string key = std::string(p.name) + std::to_string(bplOverride);
   auto it = cache.find(key);
@@ -95,7 +94,7 @@ TEST(SittingPose, CatalogueTimesFourBodies) {
   std::set<std::string> failing;
   for (ChairKind kind : kCatalogueKinds) {
     const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const Person& p : kReferenceBodies) {
+    for (const ReferenceBody& p : kReferenceBodies) {
       const Body& b = body(p);
       const FitResult r = fit(chair, b);
       const float seatArea = r.contacts.buttocksSeat + r.contacts.thighsSeat;
@@ -360,7 +359,7 @@ TEST(SittingPose, PatternSearchBesideHillClimbing) {
   std::set<std::string> failing;
   for (ChairKind kind : kCatalogueKinds) {
     const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const Person& p : kReferenceBodies) {
+    for (const ReferenceBody& p : kReferenceBodies) {
       const Body& b = body(p);
       FitOptions o;
       FitResult hc, ps;

@@ -1,6 +1,7 @@
 // The body's seated anthropometry as the core measured it (the avatar report), in the chosen units.
 import type { AvatarReport } from '../../wasm/js/chairfit.js';
 import { formatLength, formatMass, type UnitSystem } from './units';
+import { headerCell } from './dom';
 
 /** The rows, in display order: the report's anthropometry key, a plain label and what it measures. */
 export const ANTHROPOMETRY_ROWS: readonly { key: string; label: string; hint: string; kind: 'length' | 'mass' }[] = [
@@ -67,8 +68,7 @@ export class AnthropometryTable {
       if (typeof raw !== 'number') continue;
       const tr = document.createElement('tr');
       tr.dataset.anthro = row.key;
-      const th = document.createElement('th');
-      th.scope = 'row';
+      const th = headerCell('row');
       const label = document.createElement('span');
       label.className = 'param-label';
       label.textContent = row.label;

@@ -5,7 +5,7 @@
 import { fitFacts, mainIssue, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
 import type { ProgressRow } from './ProgressRow';
 import { buildToolSection } from './ToolSection';
-import { el } from './dom';
+import { el, headerCell } from './dom';
 
 /** One saved body's fit on the chair, or why it failed. */
 export interface BodyRow {
@@ -65,9 +65,7 @@ export class BodyComparison {
     const head = el('tr');
     const cols = rated ? ['Body', 'Score', 'Main issue'] : ['Body', 'Feet on the floor', 'Back supported', 'Knees'];
     for (const c of cols) {
-      const th = el('th', undefined, c);
-      th.scope = 'col';
-      head.appendChild(th);
+      head.appendChild(headerCell('col', undefined, c));
     }
     const thead = el('thead');
     thead.appendChild(head);
@@ -75,8 +73,7 @@ export class BodyComparison {
     for (const r of rows) {
       const tr = el('tr');
       tr.dataset.body = r.bodyId;
-      const th = el('th');
-      th.scope = 'row';
+      const th = headerCell('row');
       const b = el('button', 'link-button', r.name);
       b.type = 'button';
       b.setAttribute('aria-label', `Show the fit of ${r.name}`);

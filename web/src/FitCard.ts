@@ -14,7 +14,7 @@ import {
   type FitResultReport,
   type FitScores,
 } from './fitReport';
-import { el } from './dom';
+import { el, headerCell } from './dom';
 
 /** A fit as the card shows it. */
 export interface FitView {
@@ -107,8 +107,7 @@ export class FitCard {
     for (const a of d.angles) {
       const tr = el('tr');
       tr.dataset.angle = a.key;
-      const th = el('th');
-      th.scope = 'row';
+      const th = headerCell('row');
       th.append(el('span', 'param-label', a.label), el('span', 'param-hint', a.hint));
       tr.append(th, el('td', 'value', a.value));
       angles.appendChild(tr);
@@ -124,9 +123,7 @@ export class FitCard {
     for (const c of d.contacts) {
       const tr = el('tr');
       tr.dataset.contact = c.key;
-      const th = el('th', undefined, c.label);
-      th.scope = 'row';
-      tr.append(th, el('td', c.cm2 > 0 ? 'value' : 'value none', c.cm2 > 0 ? `${Math.round(c.cm2)} cm²` : 'none'));
+      tr.append(headerCell('row', undefined, c.label), el('td', c.cm2 > 0 ? 'value' : 'value none', c.cm2 > 0 ? `${Math.round(c.cm2)} cm²` : 'none'));
       ct.appendChild(tr);
     }
     contact.appendChild(ct);

@@ -2,7 +2,7 @@
 // labels came from, the number of seats and any warnings; and one error box for a file that failed.
 import type { ChairReport, DesignParameters } from '../../wasm/js/chairfit.js';
 import { LABEL_SOURCES, PARAMETER_ROWS, formatCm, formatDeg } from './constants';
-import { el } from './dom';
+import { el, headerCell } from './dom';
 
 export class ParameterPanel {
   private readonly status: HTMLElement;
@@ -114,14 +114,11 @@ export class ParameterPanel {
     if (seats.length > 1) {
       const head = el('thead');
       const tr = el('tr');
-      const corner = el('th', undefined, '');
-      corner.scope = 'col';
+      const corner = headerCell('col', undefined, '');
       corner.appendChild(el('span', 'visually-hidden', 'Parameter'));
       tr.appendChild(corner);
       seats.forEach((_, i) => {
-        const th = el('th', 'seat-col', `Seat ${i + 1}`);
-        th.scope = 'col';
-        tr.appendChild(th);
+        tr.appendChild(headerCell('col', 'seat-col', `Seat ${i + 1}`));
       });
       head.appendChild(tr);
       table.appendChild(head);
@@ -130,8 +127,7 @@ export class ParameterPanel {
     for (const row of PARAMETER_ROWS) {
       const tr = el('tr');
       tr.dataset.param = row.key;
-      const th = el('th');
-      th.scope = 'row';
+      const th = headerCell('row');
       th.title = `${row.label}: ${row.hint}`;
       th.append(el('span', 'param-label', row.label), el('span', 'param-hint', row.hint));
       tr.appendChild(th);

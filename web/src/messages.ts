@@ -41,14 +41,11 @@ export function avatarProblem(err: unknown, fileName: string): AvatarProblem {
   }
   // A file that does not start like glTF or PLY is read as OBJ text, so junk named .glb or .ply gets the
   // OBJ reader's complaint: say what the file is not, rather than quote it.
-  if (/^obj: /.test(m) && ext !== 'obj') {
-    return make(`${fileName} is not a file chairfit can read`, `It does not start like a GLB, glTF, OBJ or PLY file: it may be damaged or have the wrong extension. Export the avatar again (GLB, OBJ or PLY) and try once more.`);
-  }
   // Bytes that start with "{" are read as glTF text; when that text does not parse, the file is damaged
   // (or is not glTF at all): say so in the same plain words.
-  if (/^bad json: /.test(m)) {
-    return make(`${fileName} is not a file chairfit can read`, `It starts like glTF text, but the text does not parse: the file may be damaged or cut short. Export the avatar again (GLB, OBJ or PLY) and try once more.`);
-  }
+  const unreadable = (why: string) => make(`${fileName} is not a file chairfit can read`, `${why} Export the avatar again (GLB, OBJ or PLY) and try once more.`);
+  if (/^obj: /.test(m) && ext !== 'obj') return unreadable('It does not start like a GLB, glTF, OBJ or PLY file: it may be damaged or have the wrong extension.');
+  if (/^bad json: /.test(m)) return unreadable('It starts like glTF text, but the text does not parse: the file may be damaged or cut short.');
   if (/two people/.test(m)) return make(`${fileName} holds more than one person`, 'Use a file with one person in it.');
   if (/lying down/.test(m)) return make(`The person in ${fileName} is lying down`, 'Use a file of a person standing (T, A or arms-down pose).');
   if (/standing person|humanoid|no two legs|legs/.test(m)) {

@@ -61,6 +61,14 @@ inline Avatar calibratedBody(Sex sex, float stature_m, float mass_kg) {
   return a;
 }
 
+inline BodyParams paramsOf(const ReferenceBody& b) {
+  BodyParams p;
+  p.sex = b.sex;
+  p.stature_m = b.stature_m;
+  p.mass_kg = b.mass_kg;
+  return p;
+}
+
 inline Avatar calibratedBody(const ReferenceBody& b) { return calibratedBody(b.sex, b.stature_m, b.mass_kg); }
 
 // A generated chair written as a labelled GLB and analysed.
