@@ -30,15 +30,15 @@ else()
 endif()
 target_compile_definitions(thirdparty INTERFACE GLM_FORCE_XYZW_ONLY GLM_ENABLE_EXPERIMENTAL)
 
-file(GLOB CHAIRFIT_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/wasm/src/*.cpp")
+file(GLOB_RECURSE CHAIRFIT_SOURCES CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/wasm/src/*.cpp")
 add_library(chairfit_core STATIC ${CHAIRFIT_SOURCES})
-target_include_directories(chairfit_core PUBLIC wasm/include)
+target_include_directories(chairfit_core PUBLIC wasm/include PRIVATE wasm/src)
 target_link_libraries(chairfit_core PUBLIC thirdparty)
 if(NOT MSVC)
   target_compile_options(chairfit_core PRIVATE -Wall -Wextra -Wno-unused-parameter)
 endif()
 
-file(GLOB CHAIRFIT_TESTS CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/native/*_test.cpp")
+file(GLOB_RECURSE CHAIRFIT_TESTS CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/tests/native/*_test.cpp")
 set(CHAIRFIT_TEST_DEFS
   CHAIRFIT_FIXTURES_DIR="${CMAKE_SOURCE_DIR}/tests/fixtures"
   CHAIRFIT_CORPUS_DIR="${CMAKE_SOURCE_DIR}/../shared/corpus"
@@ -69,6 +69,7 @@ if(EMSCRIPTEN)
     add_executable(chairfit_tests_wasm ${CHAIRFIT_TESTS})
     target_link_libraries(chairfit_tests_wasm PRIVATE chairfit_core gtest_wasm)
     target_compile_definitions(chairfit_tests_wasm PRIVATE ${CHAIRFIT_TEST_DEFS})
+    target_include_directories(chairfit_tests_wasm PRIVATE tests/native wasm/src)
     target_link_options(chairfit_tests_wasm PRIVATE ${CF_FLAGS} -O2 -sNODERAWFS=1 -sENVIRONMENT=node
       -sALLOW_MEMORY_GROWTH=1 -sMAXIMUM_MEMORY=2GB -sEXIT_RUNTIME=1)
     set_target_properties(chairfit_tests_wasm PROPERTIES SUFFIX ".cjs")
@@ -79,6 +80,7 @@ else()
   add_executable(chairfit_tests ${CHAIRFIT_TESTS})
   target_link_libraries(chairfit_tests PRIVATE chairfit_core GTest::gtest_main)
   target_compile_definitions(chairfit_tests PRIVATE ${CHAIRFIT_TEST_DEFS})
+  target_include_directories(chairfit_tests PRIVATE tests/native wasm/src)
   include(GoogleTest)
   gtest_discover_tests(chairfit_tests DISCOVERY_TIMEOUT 60)
   # Native driver for `npm run bench` (native column) and debugging.

@@ -25,17 +25,17 @@
 #include <string>
 #include <vector>
 
-#include "chairfit/anthropometry.h"
-#include "chairfit/body_model.h"
-#include "chairfit/body_calibration.h"
-#include "chairfit/chair_analysis.h"
-#include "chairfit/chair_generator.h"
-#include "chairfit/fit_report.h"
-#include "chairfit/glb_writer.h"
-#include "chairfit/seat_deformation.h"
-#include "chairfit/sitting_pose.h"
-#include "chairfit/bvh.h"
-#include "chairfit/chair_generator.h"
+#include "chairfit/body/anthropometry.h"
+#include "chairfit/body/body_model.h"
+#include "chairfit/body/body_calibration.h"
+#include "chairfit/chair/chair_analysis.h"
+#include "chairfit/chair/chair_generator.h"
+#include "chairfit/fit/fit_report.h"
+#include "chairfit/io/glb_writer.h"
+#include "chairfit/seat/seat_deformation.h"
+#include "chairfit/fit/sitting_pose.h"
+#include "chairfit/core/bvh.h"
+#include "chairfit/chair/chair_generator.h"
 
 using namespace chairfit;
 

@@ -34,7 +34,7 @@ function ensureNative() {
 const core = await loadChairfitNode();
 const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
 
-// Chair analysis (issue #2): load + segment + measure of a ~40k-triangle generated office chair,
+// Chair analysis: load + segment + measure of a ~40k-triangle generated office chair,
 // unlabelled (one merged mesh), so the automatic segmentation runs.
 {
   const design = { ...core.defaultChairDesign('office') };
@@ -56,7 +56,7 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
 }
 
-// Sitting pose fit (issue #4): a 13k-vertex calibrated mean man (175.6 cm, 85.5 kg) on a ~40k-triangle
+// Sitting pose fit: a 13k-vertex calibrated mean man (175.6 cm, 85.5 kg) on a ~40k-triangle
 // office chair: fitSittingPose alone (chair analysed and body built once), median in wasm; goal under 1 s.
 {
   const bodies = await loadChairfitWithBodies();
@@ -114,7 +114,7 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
 }
 
-// A body from four numbers (issue #3): the MakeHuman blend with the stature/mass solve (the 50 ms goal),
+// A body from four numbers: the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).
 {
   const bodies = await loadChairfitWithBodies();
@@ -125,7 +125,7 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   emit({ name: 'body-from-numbers-calibrated', runtime: 'wasm', median_ms: +full.toFixed(3), runs: Math.min(RUNS, 7) });
 }
 
-// Avatar import (issue #3): a rigged glTF (the parametric body written as a skinned GLB: 13,380
+// Avatar import: a rigged glTF (the parametric body written as a skinned GLB: 13,380
 // vertices) and an unrigged scan (the same body as OBJ, every triangle split in two at its longest edge:
 // 53,512 triangles). Both include the seated measurement.
 {

@@ -23,3 +23,8 @@ export function run(cmd, args, { env = process.env, cwd = ROOT, quiet = false, a
   }
   return r;
 }
+
+/** `-DCMAKE_CXX_COMPILER_LAUNCHER=ccache` when ccache is installed (a developer's speed-up; setup never
+ *  installs it and the build is the same without it). */
+export const CCACHE_ARGS = spawnSync('ccache', ['--version'], { stdio: 'ignore' }).status === 0
+  ? ['-DCMAKE_CXX_COMPILER_LAUNCHER=ccache'] : [];

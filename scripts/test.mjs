@@ -7,7 +7,7 @@
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { spawnSync } from 'node:child_process';
-import { ROOT, EM_ENV } from './lib.mjs';
+import { ROOT, EM_ENV, CCACHE_ARGS } from './lib.mjs';
 
 const results = [];
 function layer(name, cmd, args, opts = {}) {
@@ -25,7 +25,7 @@ const wasmDir = join(ROOT, 'build', 'wasm');
 const jobs = ['-j', '2'];
 
 if (!existsSync(join(native, 'build.ninja'))) {
-  layer('native configure', 'cmake', ['-S', ROOT, '-B', native, '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release']);
+  layer('native configure', 'cmake', ['-S', ROOT, '-B', native, '-G', 'Ninja', '-DCMAKE_BUILD_TYPE=Release', ...CCACHE_ARGS]);
 }
 if (layer('native build', 'cmake', ['--build', native, ...jobs])) {
   layer('native ctest', 'ctest', ['--test-dir', native, '--output-on-failure', ...jobs]);

@@ -1,9 +1,9 @@
-// Fits the per-sex calibration of the parametric body on ANSUR II (../shared/data/ansur, half of the
-// public rows: even subject ids) and writes data/body-calibration.json (committed: the app has no ANSUR).
+// Fits the per-sex calibration of the parametric body on ANSUR II (the 2012 public data, the half with even
+// subject ids; its folder is the first argument) and writes data/body-calibration.json (committed: the app has no ANSUR).
 // For each sex and each seated dimension, a least-squares line on stature and mass fitted on the
 // calibration rows; the held-out rows (every fifth subject: (id / 2) % 5 == 0) are never used here.
 // At run time the body is shaped (local MakeHuman targets) so that its measured dimensions equal these
-// predictions (or the user's own measurements); tests/native/body_calibration_test.cpp reports the
+// predictions (or the user's own measurements); tests/native/body/body_calibration_test.cpp reports the
 // held-out error against the same regression's own error (the "floor").
 //   node tools/calibrate_body.mjs [path/to/ansur]
 import { readFileSync, writeFileSync } from 'node:fs';

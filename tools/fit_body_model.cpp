@@ -1,4 +1,4 @@
-// Fits the "model" half of data/body-calibration.json (see wasm/include/chairfit/body_calibration.h):
+// Fits the "model" half of data/body-calibration.json (see wasm/include/chairfit/body/body_calibration.h):
 // how the unmodified parametric body measures as a function of stature and mass (least squares over a
 // grid of generated bodies spanning the ANSUR II range), and how each local modifier changes each
 // dimension (central differences of +-0.5 on the survey's mean body). The survey half must be there
@@ -13,10 +13,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "chairfit/anthropometry.h"
-#include "chairfit/body_calibration.h"
-#include "chairfit/body_model.h"
-#include "chairfit/body_pack.h"
+#include "chairfit/body/anthropometry.h"
+#include "chairfit/body/body_calibration.h"
+#include "chairfit/body/body_model.h"
+#include "chairfit/body/body_pack.h"
 
 using namespace chairfit;
 

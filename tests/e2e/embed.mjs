@@ -1,6 +1,6 @@
 // End-to-end test of the embed and of offline use, in Debian's chromium (scripts/test.mjs runs it after run.mjs):
 //   npx vite build --config vite.config.js && node tests/e2e/embed.mjs
-// Serves dist/ with vite's preview() on 127.0.0.1:4174 (or uses E2E_URL) and checks:
+// Serves dist/ with vite's preview() on 127.0.0.1 at a free port (or uses E2E_URL) and checks:
 //   1. the example product page: <chair-fit> draws the chair (pixels), the shop's rude global styles do not
 //      reach inside it (a button's background is not red, fonts, inputs, canvas) and it does not change the
 //      shop's own; the body form shows the stored body; "Try it" gives a `score` event whose pose has 18
@@ -73,7 +73,7 @@ const timings = {};
 const logs = {};
 
 try {
-  server = await serveApp(4174, ['example-product.html', 'sw.js']);
+  server = await serveApp(['example-product.html', 'sw.js']);
   const url = server.url;
   const origin = new URL(url).origin;
   const exampleUrl = new URL('example-product.html', url).href;

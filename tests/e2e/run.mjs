@@ -1,6 +1,6 @@
 // End-to-end test of the built site in Debian's chromium (TOOLCHAIN.md sec 7).
 //   npx vite build --config vite.config.js && node tests/e2e/run.mjs
-// Builds dist/ itself only when it is missing. Serves it with vite's preview() on 127.0.0.1:4173 (or uses
+// Builds dist/ itself only when it is missing. Serves it with vite's preview() on 127.0.0.1 at a free port (or uses
 // E2E_URL), loads the page, and checks: the demo chair is analysed and drawn with its parts coloured, the
 // parameters are listed, the catalogue shows its thumbnails, "Your body" (tests/e2e/body.mjs: a body made
 // and drawn, units, typing a height, validation, saved bodies, a reload, a malformed avatar dropped, a
@@ -90,7 +90,7 @@ const seatHeightText = (page) => page.locator('[data-param="seatHeight_m"] td[da
 
 try {
   // --- the site -------------------------------------------------------------------------------------
-  server = await serveApp(4173, ['index.html']);
+  server = await serveApp(['index.html']);
   const url = server.url;
   mkdirSync(OUT, { recursive: true });
 

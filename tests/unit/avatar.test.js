@@ -1,4 +1,4 @@
-// A body from four numbers through the wasm core (issue #3): the CLI, its JSON, its bad inputs, and the
+// A body from four numbers through the wasm core: the CLI, its JSON, its bad inputs, and the
 // written GLB, which three.js GLTFLoader must load as a SkinnedMesh over the 18 joints.
 import { describe, it, expect, beforeAll } from 'vitest';
 import { spawnSync } from 'node:child_process';

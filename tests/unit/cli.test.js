@@ -1,5 +1,5 @@
 // The chairfit CLI (cli/chairfit.mjs): `chairfit chair` on generated chairs, the corpus, and every
-// malformed input of issue #2 (exit code 2, one line on stderr naming the file and the problem).
+// malformed input (exit code 2, one line on stderr naming the file and the problem).
 import { describe, it, expect, beforeAll } from 'vitest';
 import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, existsSync } from 'node:fs';

@@ -1,4 +1,4 @@
-// `chairfit fit` and `chairfit mpjpe` (issue #4): the JSON names the issue fixes, the posed GLB, seats of
+// `chairfit fit` and `chairfit mpjpe`: the JSON names the README documents, the posed GLB, seats of
 // a sofa, avatars from files, and bad input (exit 2, one stderr line naming the problem).
 import { describe, it, expect, beforeAll } from 'vitest';
 import { spawnSync } from 'node:child_process';

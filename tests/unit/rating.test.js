@@ -1,5 +1,5 @@
 // `chairfit fit` pressure and scores, `--material`, `--pressure-map`, `chairfit rank` (one body on many
-// chairs, a family on one chair) and `chairfit kendall` (issue #5): names fixed by the issue, bad input
+// chairs, a family on one chair) and `chairfit kendall`: names fixed by the issue, bad input
 // exits 2 with one line.
 import { describe, it, expect, beforeAll } from 'vitest';
 import { spawnSync } from 'node:child_process';

@@ -10,17 +10,17 @@
 #include <string>
 #include <vector>
 
-#include "chairfit/avatar_import.h"
-#include "chairfit/avatar_report.h"
-#include "chairfit/body_calibration.h"
-#include "chairfit/chair_analysis.h"
-#include "chairfit/chair_generator.h"
-#include "chairfit/chair_trial.h"
-#include "chairfit/design_search.h"
-#include "chairfit/ergonomic_rating.h"
-#include "chairfit/fit_report.h"
-#include "chairfit/glb_writer.h"
-#include "chairfit/sitting_pose.h"
+#include "chairfit/avatar/avatar_import.h"
+#include "chairfit/avatar/avatar_report.h"
+#include "chairfit/body/body_calibration.h"
+#include "chairfit/chair/chair_analysis.h"
+#include "chairfit/chair/chair_generator.h"
+#include "chairfit/rating/chair_trial.h"
+#include "chairfit/rating/design_search.h"
+#include "chairfit/rating/ergonomic_rating.h"
+#include "chairfit/fit/fit_report.h"
+#include "chairfit/io/glb_writer.h"
+#include "chairfit/fit/sitting_pose.h"
 
 using emscripten::val;
 using namespace chairfit;

@@ -147,7 +147,7 @@ export interface AvatarReport {
   timings_ms?: Record<string, number>;
 }
 
-/** The fitted pose (`chairfit fit --json` "pose"; names fixed by issue #4). Positions in chair world metres. */
+/** The fitted pose (`chairfit fit --json` "pose"; names as documented in the README). Positions in chair world metres. */
 export interface PoseReport {
   joints: Record<string, [number, number, number]>;
   angles_deg: { l_knee: number; r_knee: number; l_hipFlexion: number; r_hipFlexion: number; l_elbow: number; r_elbow: number; trunkRecline: number; thighSpread: number };
@@ -170,9 +170,9 @@ export interface FitReport {
   chair: ChairReport;
   avatar: AvatarReport;
   pose: PoseReport;
-  /** the seat's deformation (issue #5): peaks and means in kPa, contact areas in m2, load shares */
+  /** the seat's deformation: peaks and means in kPa, contact areas in m2, load shares */
   pressure?: unknown;
-  /** the ergonomic rating (issue #5): position, pressure, support, total 0-100, verdict, paper, checklist */
+  /** the ergonomic rating: position, pressure, support, total 0-100, verdict, paper, checklist */
   scores?: unknown;
   timings_ms: Record<string, number>;
 }

@@ -99,7 +99,7 @@ Chairfit.prototype.importAvatar = function importAvatar(bytes, fileName = 'avata
   return { report: JSON.parse(r.report), glb: r.glb };
 };
 
-/** Part codes in `mesh.parts` (mirrors chairfit::Part in wasm/include/chairfit/mesh.h). */
+/** Part codes in `mesh.parts` (mirrors chairfit::Part in wasm/include/chairfit/core/mesh.h). */
 export const PART_NAMES = ['unknown', 'seat', 'back', 'arm', 'headrest', 'footrest', 'other'];
 
 /**

@@ -1,6 +1,7 @@
 // The bookkeeping every e2e run shares: PASS/FAIL lines with the run's elapsed time, a hard time limit,
 // the closing "N passed, N failed" and exit code; and the app served from dist/ for the run.
 import { existsSync } from 'node:fs';
+import { createServer } from 'node:net';
 import { dirname, join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
@@ -8,7 +9,7 @@ export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..', '.
 const CONFIG = join(ROOT, 'vite.config.js');
 
 /**
- * How every e2e run starts Debian's chromium (../shared/TOOLCHAIN.md): headless, software WebGL through
+ * How every e2e run starts Debian's chromium: headless, software WebGL through
  * SwiftShader, and none of chromium's own background requests (the runs count requests off the origin).
  */
 export const CHROMIUM = {
@@ -49,17 +50,27 @@ export function checkRun(hardTimeoutMs = 0) {
   return { check, secs, finish };
 }
 
+/** A TCP port free on 127.0.0.1 right now (several checkouts may run their browser tests at once). */
+export function freePort() {
+  return new Promise((resolve, reject) => {
+    const probe = createServer();
+    probe.once('error', reject);
+    probe.listen(0, '127.0.0.1', () => { const { port } = probe.address(); probe.close(() => resolve(port)); });
+  });
+}
+
 /**
  * The app to test: E2E_URL when set (a server already running), else dist/ served by vite's preview on
- * 127.0.0.1:port, built first when one of `needs` (paths in dist/) is missing. close() stops the server.
+ * 127.0.0.1 at a free port, built first when one of `needs` (paths in dist/) is missing. close() stops the server.
  */
-export async function serveApp(port, needs = ['index.html']) {
+export async function serveApp(needs = ['index.html']) {
   if (process.env.E2E_URL) return { url: process.env.E2E_URL, close: async () => {} };
   const { build, preview } = await import('vite');
   if (needs.some((f) => !existsSync(join(ROOT, 'dist', f)))) {
     console.log('dist/ missing or old: building it with vite');
     await build({ configFile: CONFIG, logLevel: 'warn' });
   }
+  const port = await freePort();
   const server = await preview({ configFile: CONFIG, logLevel: 'warn', preview: { host: '127.0.0.1', port, strictPort: true } });
   return {
     url: `http://127.0.0.1:${port}/`,

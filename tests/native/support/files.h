@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "chairfit/gltf_loader.h"
+#include "chairfit/io/gltf_loader.h"
 
 namespace chairfit::testing {
 

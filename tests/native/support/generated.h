@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include "chairfit/body_calibration.h"
-#include "chairfit/chair_analysis.h"
-#include "chairfit/chair_generator.h"
-#include "chairfit/glb_writer.h"
+#include "chairfit/body/body_calibration.h"
+#include "chairfit/chair/chair_analysis.h"
+#include "chairfit/chair/chair_generator.h"
+#include "chairfit/io/glb_writer.h"
 #include "files.h"
 
 namespace chairfit::testing {
@@ -36,10 +36,10 @@ inline BodyData& bodyData() {
   return d;
 }
 
-// The four reference bodies of issue #4's acceptance (ANSUR II 2012): statures are the survey's 5th
-// percentile of women, the means, and the 95th percentile of men (../shared/ERGONOMICS.md); the means'
+// The four reference bodies of the fit acceptance (ANSUR II 2012): statures are the survey's 5th
+// percentile of women, the means, and the 95th percentile of men; the means'
 // masses are the survey's means, and the extremes carry a mass near the same percentile of weight (women
-// p5 50.8 kg, men p95 109.6 kg in ../shared/data/ansur), rounded up to 53 and 110 kg.
+// p5 50.8 kg, men p95 109.6 kg in the even-id half of ANSUR II), rounded up to 53 and 110 kg.
 struct ReferenceBody {
   const char* name;
   Sex sex;

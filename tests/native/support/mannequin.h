@@ -10,8 +10,8 @@
 
 #include <glm/glm.hpp>
 
-#include "chairfit/mesh.h"
-#include "chairfit/skeleton.h"
+#include "chairfit/core/mesh.h"
+#include "chairfit/body/skeleton.h"
 
 namespace chairfit::testing {
 

@@ -1,0 +1,223 @@
+// Chair understanding on generated chairs with known answers: every kind, labelled,
+// with labels stripped and everything merged into one mesh, under a Z-up root rotation, and in
+// centimetres under a node scale: every design parameter within 1 cm and 2 degrees of the design, and
+// the right number of seats.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "chairfit/chair/chair_analysis.h"
+#include "chairfit/chair/chair_generator.h"
+#include "chairfit/io/glb_writer.h"
+#include "support/gltf_builder.h"
+
+using namespace chairfit;
+
+namespace {
+
+struct Variant {
+  const char* name;
+  GlbWriteOptions options;
+};
+
+std::vector<Variant> variants() {
+  GlbWriteOptions labelled;
+  GlbWriteOptions merged;
+  merged.labelled = false;
+  GlbWriteOptions zUp = merged;
+  zUp.zUpRoot = true;
+  GlbWriteOptions cm = merged;
+  cm.centimetres = true;
+  GlbWriteOptions cmMatrix = cm;
+  cmMatrix.zUpRoot = true;
+  cmMatrix.useMatrix = true;
+  return {{"labelled", labelled}, {"merged", merged}, {"zUpRoot", zUp}, {"centimetres", cm}, {"cmZupMatrix", cmMatrix}};
+}
+
+void expectOptionalNear(const std::optional<float>& got, bool has, float want, float tol, const char* what) {
+  EXPECT_EQ(got.has_value(), has) << what;
+  if (got && has) EXPECT_NEAR(*got, want, tol) << what;
+}
+
+void checkChair(const ChairDesign& design, const Variant& v) {
+  GeneratedChair chair;
+  ASSERT_TRUE(generateChair(design, &chair).ok());
+  std::vector<uint8_t> glb;
+  ASSERT_TRUE(writeChairGlb(chair, v.options, &glb).ok());
+  ChairAnalysis a;
+  const Status s = analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a);
+  ASSERT_TRUE(s.ok()) << s.message;
+  const ExpectedParameters e = expectedParameters(design);
+  EXPECT_EQ(a.labelsFrom, v.options.labelled ? LabelSource::Extras : LabelSource::Auto);
+  ASSERT_EQ(int(a.seats.size()), e.seatCount);
+  EXPECT_GT(a.forward.z, 0.999f);
+  for (size_t i = 0; i < a.seats.size(); ++i) {
+    SCOPED_TRACE("seat " + std::to_string(i));
+    const auto& p = a.seats[i].parameters;
+    const bool endSeat = i == 0 || i + 1 == a.seats.size();
+    EXPECT_NEAR(p.seatHeight_m, e.seatHeight_m, 0.01);
+    EXPECT_NEAR(p.seatWidth_m, e.seatWidth_m, 0.01);
+    EXPECT_NEAR(p.seatDepth_m, e.seatDepth_m, 0.01);
+    EXPECT_NEAR(p.seatAngle_deg, e.seatAngle_deg, 2.0);
+    expectOptionalNear(p.seatToBackAngle_deg, e.hasBack, e.seatToBackAngle_deg, 2.0f, "seat-to-back angle");
+    expectOptionalNear(p.backrestTop_m, e.hasBack, e.backrestTop_m, 0.01f, "backrest top");
+    expectOptionalNear(p.lumbarHeight_m, e.hasLumbar, e.lumbarHeight_m, 0.01f, "lumbar height");
+    // Armrests: beside the end seats of multi-seat furniture (a middle sofa seat has none).
+    const bool armHere = e.hasArms && (endSeat || e.seatCount == 1);
+    if (design.armSides == 1 && e.seatCount == 1) EXPECT_TRUE(p.armrestHeight_m.has_value());
+    else expectOptionalNear(p.armrestHeight_m, armHere, e.armrestHeight_m, 0.01f, "armrest height");
+    // Each measured seat centre lies within 2 cm (laterally) of one designed seat centre.
+    float nearest = 1e30f;
+    for (const auto& c : e.seatCentres) nearest = std::min(nearest, std::fabs(a.seats[i].centre.x - c.x));
+    EXPECT_LT(nearest, 0.02f);
+  }
+  size_t counted[7] = {0};
+  for (Part p : a.triangleParts) counted[size_t(p)]++;
+  EXPECT_GT(counted[size_t(Part::Seat)], 0u);
+  EXPECT_EQ(counted[size_t(Part::Back)] > 0, e.hasBack);
+  EXPECT_EQ(counted[size_t(Part::Arm)] > 0, e.hasArms);
+}
+
+}  // namespace
+
+class GeneratedChairs : public ::testing::TestWithParam<ChairKind> {};
+
+TEST_P(GeneratedChairs, ParametersWithin1cmAnd2Degrees) {
+  const ChairDesign design = defaultDesign(GetParam());
+  for (const auto& v : variants()) {
+    SCOPED_TRACE(std::string(chairKindName(GetParam())) + " " + v.name);
+    checkChair(design, v);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllKinds, GeneratedChairs, ::testing::ValuesIn(allChairKinds()),
+                         [](const ::testing::TestParamInfo<ChairKind>& info) { return std::string(chairKindName(info.param)); });
+
+// Designs away from the defaults: seeded random parameters within realistic ranges (seed in the name).
+TEST(GeneratedChairsRandom, Seed2026) {
+  uint32_t seed = 2026;
+  auto uniform = [&](float lo, float hi) {
+    seed = seed * 1664525u + 1013904223u;
+    return lo + (hi - lo) * float(seed >> 8) / float(1u << 24);
+  };
+  const ChairKind kinds[] = {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool};
+  GlbWriteOptions merged;
+  merged.labelled = false;
+  for (int i = 0; i < 15; ++i) {
+    ChairDesign d = defaultDesign(kinds[i % 5]);
+    d.seatHeight_m = uniform(0.38f, 0.52f) + (d.kind == ChairKind::Stool ? 0.15f : 0.0f);
+    d.seatWidth_m = uniform(0.42f, 0.56f);
+    d.seatDepth_m = uniform(0.38f, 0.52f);
+    d.seatAngle_deg = uniform(-2.0f, 6.0f);
+    if (d.backrestTop_m > 0) {
+      d.seatToBackAngle_deg = uniform(95.0f, 115.0f);
+      d.backrestTop_m = uniform(0.35f, 0.6f);
+    }
+    if (d.armrestHeight_m > 0) d.armrestHeight_m = uniform(0.17f, 0.26f);
+    if (!validateChairDesign(d).ok()) continue;
+    SCOPED_TRACE("random design " + std::to_string(i) + ": " + chairDesignToJson(d).dump());
+    checkChair(d, {"labelled", GlbWriteOptions{}});
+    checkChair(d, {"merged", merged});
+  }
+}
+
+// ---- label sources and facing direction ----
+
+namespace {
+
+std::vector<uint8_t> generatedGlb(ChairKind kind, bool labelled) {
+  GeneratedChair chair;
+  EXPECT_TRUE(generateChair(defaultDesign(kind), &chair).ok());
+  GlbWriteOptions o;
+  o.labelled = labelled;
+  std::vector<uint8_t> glb;
+  EXPECT_TRUE(writeChairGlb(chair, o, &glb).ok());
+  return glb;
+}
+
+ChairAnalysis analyse(const std::vector<uint8_t>& glb) {
+  ChairAnalysis a;
+  const Status s = analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a);
+  EXPECT_TRUE(s.ok()) << s.message;
+  return a;
+}
+
+// Wraps every scene root under one new root node with the given rotation about Y.
+std::vector<uint8_t> rotatedAboutY(const std::vector<uint8_t>& glb, float degrees) {
+  return chairfit::testing::editGlbJson(glb, [&](nlohmann::json& d) {
+    const float h = degrees * 3.14159265f / 360.0f;
+    const int root = int(d["nodes"].size());
+    d["nodes"].push_back({{"name", "turntable"}, {"rotation", {0.0f, std::sin(h), 0.0f, std::cos(h)}}, {"children", d["scenes"][0]["nodes"]}});
+    d["scenes"][0]["nodes"] = {root};
+  });
+}
+
+}  // namespace
+
+TEST(ChairLabels, NamesWhenThereAreNoExtras) {
+  // The labelled writer names each node after its component ("seat_cushion", "back_panel", "leg_...");
+  // without the extras, those names label the parts.
+  const auto glb = chairfit::testing::editGlbJson(generatedGlb(ChairKind::Office, true), [](nlohmann::json& d) {
+    for (auto& n : d["nodes"]) n.erase("extras");
+    for (auto& m : d["meshes"]) m.erase("extras");
+  });
+  const ChairAnalysis a = analyse(glb);
+  EXPECT_EQ(a.labelsFrom, LabelSource::Names);
+  const ExpectedParameters e = expectedParameters(defaultDesign(ChairKind::Office));
+  ASSERT_EQ(a.seats.size(), 1u);
+  EXPECT_NEAR(a.seats[0].parameters.seatHeight_m, e.seatHeight_m, 0.01);
+  EXPECT_NEAR(*a.seats[0].parameters.armrestHeight_m, e.armrestHeight_m, 0.01);
+}
+
+TEST(ChairLabels, OmiSeatGivesTheFrameAndSeat) {
+  // An unlabelled stool (no back: facing is ambiguous) with an OMI_seat whose back->knee line points
+  // along +X: the sitter faces +X, and the seat height is the knee point's.
+  const auto glb = chairfit::testing::editGlbJson(generatedGlb(ChairKind::Stool, false), [](nlohmann::json& d) {
+    d["nodes"][0]["extensions"] = {{"OMI_seat", {{"back", {-0.15, 0.65, 0.0}}, {"knee", {0.15, 0.65, 0.0}}, {"foot", {0.3, 0.0, 0.0}}}}};
+    d["extensionsUsed"] = {"OMI_seat"};
+  });
+  const ChairAnalysis a = analyse(glb);
+  EXPECT_EQ(a.labelsFrom, LabelSource::OmiSeat);
+  EXPECT_GT(a.forward.x, 0.999f);
+  EXPECT_NEAR(a.seats[0].parameters.seatHeight_m, 0.65f, 1e-4);
+  EXPECT_NEAR(a.seats[0].parameters.seatDepth_m, 0.30f, 1e-4);
+}
+
+TEST(ChairFacing, FollowsTheBackWhenTheChairIsTurned) {
+  for (float deg : {90.0f, 180.0f, -90.0f, 30.0f}) {
+    SCOPED_TRACE(deg);
+    const ChairAnalysis a = analyse(rotatedAboutY(generatedGlb(ChairKind::Dining, false), deg));
+    const float r = deg * 3.14159265f / 180.0f;
+    // glTF rotation about +Y by r takes +Z to (sin r, 0, cos r).
+    EXPECT_NEAR(a.forward.x, std::sin(r), 0.02f);
+    EXPECT_NEAR(a.forward.z, std::cos(r), 0.02f);
+    const ExpectedParameters e = expectedParameters(defaultDesign(ChairKind::Dining));
+    EXPECT_NEAR(a.seats[0].parameters.seatDepth_m, e.seatDepth_m, 0.01);
+    EXPECT_NEAR(a.seats[0].parameters.seatWidth_m, e.seatWidth_m, 0.01);
+  }
+}
+
+TEST(ChairFacing, PlusZWithoutABack) {
+  const ChairAnalysis a = analyse(generatedGlb(ChairKind::Stool, false));
+  EXPECT_GT(a.forward.z, 0.999f);
+  EXPECT_FALSE(a.seats[0].parameters.backrestTop_m.has_value());
+  EXPECT_FALSE(a.seats[0].parameters.seatToBackAngle_deg.has_value());
+}
+
+TEST(ChairWarnings, SuspectScaleWithAFactorButNoRescaling) {
+  // The dining chair drawn 1.5x too big (a game asset): a warning with a factor near 1/1.5.
+  const auto glb = chairfit::testing::editGlbJson(generatedGlb(ChairKind::Dining, false), [](nlohmann::json& d) {
+    const int root = int(d["nodes"].size());
+    d["nodes"].push_back({{"scale", {1.5, 1.5, 1.5}}, {"children", d["scenes"][0]["nodes"]}});
+    d["scenes"][0]["nodes"] = {root};
+  });
+  const ChairAnalysis a = analyse(glb);
+  ASSERT_FALSE(a.warnings.empty());
+  EXPECT_EQ(a.warnings[0].code, "suspectScale");
+  ASSERT_TRUE(a.warnings[0].suggestedFactor.has_value());
+  EXPECT_NEAR(*a.warnings[0].suggestedFactor, 1 / 1.5, 0.05);
+  EXPECT_NEAR(a.seats[0].parameters.seatHeight_m, 1.5f * 0.46f, 0.015f);  // measured as drawn
+  const ChairAnalysis real = analyse(generatedGlb(ChairKind::Dining, false));
+  EXPECT_TRUE(real.warnings.empty());
+}

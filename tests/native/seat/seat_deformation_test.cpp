@@ -1,0 +1,545 @@
+// Seat deformation and contact pressure (Mao et al. 2021, Sec 5.3): materials, the two solvers on a
+// generated cushion, plausibility against measured seat pressures, bad input.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include "chairfit/body/body_calibration.h"
+#include "chairfit/chair/chair_analysis.h"
+#include "chairfit/chair/chair_generator.h"
+#include "chairfit/fit/fit_scene.h"
+#include "chairfit/io/glb_writer.h"
+#include "chairfit/seat/seat_deformation.h"
+#include "chairfit/fit/sitting_pose.h"
+#include "support/files.h"
+#include "support/generated.h"
+
+using namespace chairfit;
+using namespace chairfit::testing;
+
+namespace {
+
+ChairAnalysis chairOf(const ChairDesign& design, bool labelled = true) {
+  GeneratedChair chair;
+  EXPECT_TRUE(generateChair(design, &chair).ok());
+  std::vector<uint8_t> glb;
+  GlbWriteOptions o;
+  o.labelled = labelled;
+  EXPECT_TRUE(writeChairGlb(chair, o, &glb).ok());
+  ChairAnalysis a;
+  EXPECT_TRUE(analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a).ok());
+  return a;
+}
+
+FitScene sceneOf(const ChairAnalysis& chair) {
+  FitScene s;
+  EXPECT_TRUE(buildFitScene(chair, 0, FitSceneOptions{}, &s).ok());
+  return s;
+}
+
+int materialIndex(const char* name) { return int(findSeatMaterial(name) - seatMaterials().data()); }
+
+// An ellipsoid "buttock" (semi-axes r) with its lowest point `sink` below y = bottom, all Buttocks.
+struct Blob {
+  TriangleMesh mesh;
+  std::vector<BodyPart> parts;
+};
+Blob ellipsoid(const glm::vec3& centreXZ, float bottom, const glm::vec3& r, float sink, int rings = 24, int segs = 48) {
+  Blob b;
+  const float pi = 3.14159265f;
+  const glm::vec3 c(centreXZ.x, bottom + r.y - sink, centreXZ.z);
+  for (int i = 0; i <= rings; ++i) {
+    const float th = pi * float(i) / rings;
+    for (int j = 0; j < segs; ++j) {
+      const float ph = 2 * pi * float(j) / segs;
+      b.mesh.positions.push_back(c + glm::vec3(r.x * std::sin(th) * std::cos(ph), -r.y * std::cos(th), r.z * std::sin(th) * std::sin(ph)));
+    }
+  }
+  for (int i = 0; i < rings; ++i)
+    for (int j = 0; j < segs; ++j) {
+      const uint32_t a = uint32_t(i * segs + j), bq = uint32_t(i * segs + (j + 1) % segs);
+      const uint32_t c0 = a + segs, d = bq + segs;
+      b.mesh.indices.insert(b.mesh.indices.end(), {a, c0, bq, bq, c0, d});
+    }
+  b.parts.assign(b.mesh.positions.size(), BodyPart::Buttocks);
+  return b;
+}
+
+// The generated cushion of the solver tests: a square stool seat of medium foam, 5 cm thick.
+const ChairAnalysis& cushionChair() {
+  static const ChairAnalysis chair = [] {
+    ChairDesign d = defaultDesign(ChairKind::Stool);
+    d.roundSeat = false;
+    d.seatWidth_m = 0.32f;
+    d.seatDepth_m = 0.32f;
+    d.cushionThickness_m = 0.05f;
+    d.material = "medium-foam";
+    return chairOf(d);
+  }();
+  return chair;
+}
+
+struct Stats {
+  float maxDisp = 0, meanDisp = 0, force = 0;
+};
+Stats statsOf(const SeatDeformation& d) {
+  Stats s;
+  double sum = 0;
+  size_t n = 0;
+  for (const auto& u : d.nodeDisplacements) {
+    const float m = glm::length(u);
+    s.maxDisp = std::max(s.maxDisp, m);
+    if (m > 1e-5f) {
+      sum += m;
+      ++n;
+    }
+  }
+  s.meanDisp = n ? float(sum / n) : 0.0f;
+  s.force = d.summary.seatForce_N + d.summary.backForce_N;
+  return s;
+}
+
+float relDiff(float a, float b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-12f); }
+
+#define REQUIRE_BODIES() REQUIRE_BODY_DATA()
+
+struct Seated {
+  Avatar avatar;
+  FitResult fit;
+  FitScene scene;
+  TriangleMesh posed;  // seat frame
+  JointPositions joints{};
+  SeatedBody body() const {
+    SeatedBody b;
+    b.mesh = &posed;
+    b.parts = &avatar.vertexParts;
+    b.mass_kg = avatar.anthropometry.mass_kg;
+    b.feetOnFloor = fit.feetOnFloor;
+    b.joints = &joints;
+    return b;
+  }
+};
+
+// The ANSUR II mean man (1.756 m, 85.5 kg) fitted onto seat 0 of `chair`, in the seat frame.
+std::unique_ptr<Seated> seatMeanMan(const ChairAnalysis& chair) {
+  auto s = std::make_unique<Seated>();
+  BodyParams params;
+  params.sex = Sex::Male;
+  params.stature_m = 1.756f;
+  params.mass_kg = 85.5f;
+  EXPECT_TRUE(buildCalibratedBody(bodyData().pack, bodyData().cal, params, &s->avatar).ok());
+  Skinner skinner;
+  EXPECT_TRUE(skinner.build(s->avatar.mesh, s->avatar.joints, s->avatar.skin).ok());
+  EXPECT_TRUE(fitSittingPose(chair, s->avatar, &skinner, FitOptions{}, &s->fit).ok());
+  s->scene = sceneOf(chair);
+  s->posed = s->fit.posedMesh;
+  // The fit compresses the buttocks and thighs 2 cm as a rigid body; the deformation models that tissue
+  // itself, so it starts from the uncompressed body (as tryChair does, chair_trial.cpp).
+  for (auto& p : s->posed.positions) p = s->scene.frame.toSeat(p) + glm::vec3(0, 0.02f, 0);
+  s->joints = s->fit.joints;
+  for (auto& j : s->joints) j = s->scene.frame.toSeat(j);
+  return s;
+}
+
+}  // namespace
+
+// --- Materials.
+
+TEST(SeatMaterials, PresetsCarryRealNumbers) {
+  std::printf("%-12s %9s %9s %9s %9s %9s %7s  %s\n", "material", "E_kPa", "s5_kPa", "s25_kPa", "sec25", "s65_kPa", "rho", "source");
+  for (const SeatMaterial& m : seatMaterials()) {
+    EXPECT_FALSE(m.source.empty()) << m.name;
+    EXPECT_GT(m.density_kg_m3, 0) << m.name;
+    const float s25 = seatMaterialStress_kPa(m, 0.25f);
+    std::printf("%-12s %9.4g %9.3g %9.3g %9.3g %9.3g %7.0f  %s\n", m.name.c_str(), m.youngsModulus_kPa, seatMaterialStress_kPa(m, 0.05f),
+                s25, s25 / 0.25f, seatMaterialStress_kPa(m, 0.65f), m.density_kg_m3, m.source.c_str());
+    if (m.rigid) {
+      EXPECT_TRUE(m.stressStrain.empty());
+      EXPECT_GE(m.youngsModulus_kPa, 1e6f) << m.name << ": rigid materials are GPa-stiff";
+      continue;
+    }
+    // Monotone, from (0, 0), small-strain modulus = first slope.
+    ASSERT_GE(m.stressStrain.size(), 3u);
+    EXPECT_EQ(m.stressStrain[0], glm::vec2(0, 0));
+    for (size_t i = 1; i < m.stressStrain.size(); ++i) {
+      EXPECT_GT(m.stressStrain[i].x, m.stressStrain[i - 1].x);
+      EXPECT_GT(m.stressStrain[i].y, m.stressStrain[i - 1].y);
+    }
+    EXPECT_NEAR(m.youngsModulus_kPa, m.stressStrain[1].y / m.stressStrain[1].x, 1e-3f);
+    EXPECT_LT(m.youngsModulus_kPa, 200.0f) << "foam is kPa-soft";
+  }
+  // ERGONOMICS.md: seat foam ILD 30-40 lbf = 4.1-5.5 kPa at 25% strain, secant 16-22 kPa.
+  const float s25 = seatMaterialStress_kPa(*findSeatMaterial("medium-foam"), 0.25f);
+  EXPECT_GE(s25, 4.1f);
+  EXPECT_LE(s25, 5.5f);
+  EXPECT_GE(s25 / 0.25f, 16.0f);
+  EXPECT_LE(s25 / 0.25f, 22.0f);
+  EXPECT_LT(seatMaterialStress_kPa(*findSeatMaterial("soft-foam"), 0.25f), s25);
+  EXPECT_GT(seatMaterialStress_kPa(*findSeatMaterial("firm-foam"), 0.25f), s25);
+  // Plateau then densification: the slope falls after 5% and rises steeply past 65%.
+  const SeatMaterial& m = *findSeatMaterial("medium-foam");
+  const float slopeLinear = seatMaterialStress_kPa(m, 0.04f) / 0.04f;
+  const float slopePlateau = (seatMaterialStress_kPa(m, 0.5f) - seatMaterialStress_kPa(m, 0.2f)) / 0.3f;
+  const float slopeDense = (seatMaterialStress_kPa(m, 0.85f) - seatMaterialStress_kPa(m, 0.75f)) / 0.1f;
+  EXPECT_LT(slopePlateau, 0.3f * slopeLinear);
+  EXPECT_GT(slopeDense, 10 * slopePlateau);
+  EXPECT_EQ(findSeatMaterial("nonsense"), nullptr);
+}
+
+TEST(SeatMaterials, FromNames) {
+  const std::map<std::string, std::string> expected = {
+      {"Fabric", "upholstery"},       {"cushion_foam", "medium-foam"}, {"Oak", "wood"},         {"leather", "upholstery"},
+      {"BlackLeather", "upholstery"}, {"memory foam", "soft-foam"},    {"FirmFoam", "firm-foam"}, {"chrome_steel", "metal"},
+      {"Aluminium", "metal"},         {"Plastic_PP", "plastic"},       {"walnut.001", "wood"},  {"mesh", "mesh"},
+      {"seat_mesh_fabric", "mesh"},   {"medium-foam", "medium-foam"},  {"wood", "wood"}};
+  for (const auto& [name, preset] : expected) {
+    const SeatMaterial* m = seatMaterialFromName(name);
+    ASSERT_NE(m, nullptr) << name;
+    EXPECT_EQ(m->name, preset) << name;
+  }
+  for (const char* nothing : {"Material", "Material.001", "Chair", "Default", "", "lambert2SG"})
+    EXPECT_EQ(seatMaterialFromName(nothing), nullptr) << nothing;
+}
+
+TEST(SeatMaterials, ChairTrianglesFromGltfNamesAndTheUpholsteryFlag) {
+  // Labelled office chair: material names medium-foam (seat), mesh (back), plastic (frame).
+  const ChairAnalysis office = chairOf(defaultDesign(ChairKind::Office));
+  const std::vector<int> m = chairTriangleMaterials(office, "");
+  ASSERT_EQ(m.size(), office.scene.mesh.triangleCount());
+  std::map<Part, std::map<int, int>> counts;
+  for (size_t t = 0; t < m.size(); ++t) ++counts[office.triangleParts[t]][m[t]];
+  auto only = [&](Part p, const char* name) {
+    ASSERT_EQ(counts[p].size(), 1u) << partName(p);
+    EXPECT_EQ(counts[p].begin()->first, materialIndex(name)) << partName(p);
+  };
+  only(Part::Seat, "medium-foam");
+  only(Part::Back, "mesh");
+  only(Part::Arm, "plastic");
+  only(Part::Other, "plastic");
+  // An override names every seat and back triangle.
+  const std::vector<int> firm = chairTriangleMaterials(office, "firm-foam");
+  for (size_t t = 0; t < firm.size(); ++t) {
+    const Part p = office.triangleParts[t];
+    if (p == Part::Seat || p == Part::Back) EXPECT_EQ(firm[t], materialIndex("firm-foam"));
+    else EXPECT_EQ(firm[t], materialIndex("plastic"));
+  }
+  // Unlabelled (one node "Chair", one material "Material"): names say nothing; the upholstered flag
+  // decides: a wooden dining chair is wood throughout, an armchair (thick seat) foam on seat and back.
+  const ChairAnalysis dining = chairOf(defaultDesign(ChairKind::Dining), false);
+  EXPECT_FALSE(dining.upholstered);
+  for (int v : chairTriangleMaterials(dining, "")) EXPECT_EQ(v, materialIndex("wood"));
+  const ChairAnalysis armchair = chairOf(defaultDesign(ChairKind::Armchair), false);
+  ASSERT_TRUE(armchair.upholstered);
+  const std::vector<int> am = chairTriangleMaterials(armchair, "");
+  for (size_t t = 0; t < am.size(); ++t) {
+    const Part p = armchair.triangleParts[t];
+    EXPECT_EQ(am[t], materialIndex(p == Part::Seat || p == Part::Back || p == Part::Headrest ? "medium-foam" : "wood")) << t;
+  }
+}
+
+// --- Solvers.
+
+// The midpoint-method dynamic solve (the paper's) and the static Newton-CG solve reach the same steady
+// state: max and mean displacement and the total reaction within 1%, for both load models.
+TEST(SeatDeformation, StaticAndDynamicReachTheSameSteadyState) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const std::vector<int> mats = chairTriangleMaterials(chair, "");
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  const Blob blob = ellipsoid({0, 0, -0.02f}, top, {0.13f, 0.09f, 0.11f}, 0.003f);
+  SeatedBody body;
+  body.mesh = &blob.mesh;
+  body.parts = &blob.parts;
+  body.mass_kg = 30;
+  for (LoadModel load : {LoadModel::Contact, LoadModel::Paper}) {
+    DeformationOptions o;
+    o.load = load;
+    o.voxel_m = 0.012f;
+    o.tolerance = 1e-5f;
+    o.maxIterations = 200000;
+    SeatDeformation st, dy;
+    ASSERT_TRUE(deformSeat(scene, mats, body, o, &st).ok());
+    o.solver = DeformationSolver::MidpointDynamic;
+    const auto t0 = std::chrono::steady_clock::now();
+    ASSERT_TRUE(deformSeat(scene, mats, body, o, &dy).ok());
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const Stats a = statsOf(st), b = statsOf(dy);
+    std::printf("%s load, %zu nodes (%zu fixed), h %.0f mm: static %d Newton iterations, %.1f ms; dynamic %d midpoint steps, %.0f ms\n",
+                load == LoadModel::Contact ? "contact" : "paper", st.nodes, st.fixedNodes, st.voxel_m * 1000, st.iterations, st.ms,
+                dy.iterations, ms);
+    std::printf("  max |u| %.4f / %.4f mm (%.3f%%), mean |u| %.4f / %.4f mm (%.3f%%), reaction %.3f / %.3f N (%.3f%%), peak %.2f / %.2f kPa\n",
+                a.maxDisp * 1e3, b.maxDisp * 1e3, 100 * relDiff(b.maxDisp, a.maxDisp), a.meanDisp * 1e3, b.meanDisp * 1e3,
+                100 * relDiff(b.meanDisp, a.meanDisp), a.force, b.force, 100 * relDiff(b.force, a.force), st.summary.seatPeak_kPa,
+                dy.summary.seatPeak_kPa);
+    EXPECT_TRUE(st.converged);
+    EXPECT_TRUE(dy.converged);
+    EXPECT_GT(a.maxDisp, 0.005f);
+    EXPECT_LT(relDiff(b.maxDisp, a.maxDisp), 0.01f);
+    EXPECT_LT(relDiff(b.meanDisp, a.meanDisp), 0.01f);
+    EXPECT_LT(relDiff(b.force, a.force), 0.01f);
+  }
+}
+
+
+// k = E L: a rigid plate pressed flat into the cushion (rigid-body contact, every top node moved by the
+// same amount) gives, away from the free edges, the material's stress at the column's strain (the
+// lattice's confined modulus is (1 + 2 kappa) / s = 1.05 times E, see seat_deformation.cpp).
+TEST(SeatDeformation, APlatePressedFlatFollowsTheFoamCurve) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  Blob plate;
+  const glm::vec3 lo(-0.4f, top + 0.001f, -0.4f), hi(0.4f, top + 0.05f, 0.4f);
+  for (int k = 0; k < 8; ++k) plate.mesh.positions.push_back({k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z});
+  plate.mesh.indices = {0, 1, 5, 0, 5, 4, 2, 6, 7, 2, 7, 3, 0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  plate.parts.assign(8, BodyPart::Buttocks);
+  SeatedBody body;
+  body.mesh = &plate.mesh;
+  body.parts = &plate.parts;
+  body.mass_kg = 60;
+  DeformationOptions o;
+  o.rigidBody = true;
+  o.seatLoadShare = 1.0f;
+  o.voxel_m = 0.01f;
+  SeatDeformation d;
+  const Status s = deformSeat(scene, chairTriangleMaterials(chair, ""), body, o, &d);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_NEAR(d.summary.seatForce_N, 60 * 9.81f, 0.01f * 60 * 9.81f);
+  // The centre column (the middle of the loaded nodes; the seat frame's origin is at the seat's rear):
+  // its top node's displacement over the distance to the fixed underside node.
+  glm::vec2 mid(0);
+  int loaded = 0;
+  for (size_t a = 0; a < d.nodes; ++a)
+    if (d.nodePressure_kPa[a] > 0) {
+      mid += glm::vec2(d.nodePositions[a].x, d.nodePositions[a].z);
+      ++loaded;
+    }
+  mid /= float(std::max(1, loaded));
+  size_t centre = 0;
+  float best = 1e30f;
+  for (size_t a = 0; a < d.nodes; ++a) {
+    if (d.nodePressure_kPa[a] <= 0) continue;
+    const float r = glm::length(glm::vec2(d.nodePositions[a].x, d.nodePositions[a].z) - mid);
+    if (r < best) {
+      best = r;
+      centre = a;
+    }
+  }
+  float bottom = d.nodePositions[centre].y;
+  for (size_t a = 0; a < d.nodes; ++a)
+    if (glm::length(glm::vec2(d.nodePositions[a].x - d.nodePositions[centre].x, d.nodePositions[a].z - d.nodePositions[centre].z)) < 1e-4f)
+      bottom = std::min(bottom, d.nodePositions[a].y);
+  const float strain = -d.nodeDisplacements[centre].y / (d.nodePositions[centre].y - bottom);
+  const float expected = seatMaterialStress_kPa(*findSeatMaterial("medium-foam"), strain);
+  std::printf("plate: strain %.3f at the centre, pressure %.2f kPa, medium-foam curve %.2f kPa (x %.3f)\n", strain,
+              d.nodePressure_kPa[centre], expected, d.nodePressure_kPa[centre] / expected);
+  EXPECT_GT(strain, 0.1f);
+  EXPECT_NEAR(d.nodePressure_kPa[centre] / expected, 1.05f, 0.1f);
+}
+
+// The paper's load model: the body weight shared by the receptor nodes within 10 mm of the skin.
+TEST(SeatDeformation, PaperLoadModelSharesTheWeightOverTheReceptors) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  const Blob blob = ellipsoid({0, 0, 0}, top, {0.13f, 0.09f, 0.11f}, 0.002f);
+  SeatedBody body;
+  body.mesh = &blob.mesh;
+  body.parts = &blob.parts;
+  body.mass_kg = 20;
+  DeformationOptions o;
+  o.load = LoadModel::Paper;
+  SeatDeformation d;
+  ASSERT_TRUE(deformSeat(scene, chairTriangleMaterials(chair, ""), body, o, &d).ok());
+  EXPECT_NEAR(d.summary.seatForce_N, 20 * 9.81f, 1e-3f * 20 * 9.81f);
+  float lo = 1e30f, hi = 0;
+  for (float p : d.nodePressure_kPa)
+    if (p > 0) {
+      lo = std::min(lo, p);
+      hi = std::max(hi, p);
+    }
+  EXPECT_NEAR(lo, hi, 1e-3f * hi) << "every receptor carries G / A_touch";
+  EXPECT_NEAR(hi * d.voxel_m * d.voxel_m * 1000 * float(d.contactVoxels), 20 * 9.81f, 0.01f * 20 * 9.81f);
+}
+
+// Plausibility against measured seat pressures. A mean man (ANSUR II: 1.756 m, 85.5 kg) fitted onto the
+// generator's office chair (7 cm medium-foam seat) and onto its wooden dining chair, with the feet on
+// the floor as in the measurements (the fit leaves the feet just off the floor on these 46 cm seats, so
+// the flag is set; the seat then carries 75% of the weight). Ranges used:
+//   contact area (pressure > 0.5 kPa): 630-1100 cm2 = the rear + front seat halves of BMC Biomed Eng
+//     2018 (s12938-018-0621-2, ERGONOMICS.md), 838-877 cm2, +-25% (the relative spread of PMC7334977's
+//     office-chair figure). PMC7334977's 394 +- 99 cm2 itself is not used: at the measured mean
+//     pressures of 4-8 kPa it carries 160-315 N, under half of the 629 N the seat pan must carry here
+//     (force = mean pressure x area), so that figure cannot describe this sitter's whole contact;
+//   mean pressure over the contact: 4-8 kPa (BMC 2018: rear 7.1-8.1, front 3.5-4.9 kPa);
+//   peak pressure: 20-45 kPa (BMC 2018: rear 36-41 kPa; the brief's range);
+//   and a hard seat concentrates the load: smaller area and a higher peak than the cushion.
+TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
+  REQUIRE_BODIES();
+  const ChairAnalysis office = chairOf(defaultDesign(ChairKind::Office));
+  const ChairAnalysis dining = chairOf(defaultDesign(ChairKind::Dining));
+  struct Row {
+    const char* name;
+    const ChairAnalysis* chair;
+    SeatDeformation d;
+    bool fitFeet = false;
+    double ms = 0;
+  } rows[2] = {{"office, medium foam", &office, {}}, {"dining, wood", &dining, {}}};
+  for (Row& r : rows) {
+    const auto seated = seatMeanMan(*r.chair);
+    SeatedBody b = seated->body();
+    r.fitFeet = b.feetOnFloor;
+    b.feetOnFloor = true;
+    const std::vector<int> mats = chairTriangleMaterials(*r.chair, "");
+    const Status s = deformSeat(seated->scene, mats, b, DeformationOptions{}, &r.d);
+    ASSERT_TRUE(s.ok()) << s.message;
+    r.ms = r.d.ms;
+    const SeatDeformation& d = r.d;
+    EXPECT_TRUE(d.converged) << r.name;
+    EXPECT_NEAR(d.summary.seatForce_N, 0.75f * 85.5f * 9.81f, 0.01f * 0.75f * 85.5f * 9.81f) << r.name;
+    // Outputs line up with their inputs.
+    EXPECT_EQ(d.chairVertexPressure_kPa.size(), seated->scene.mesh.vertexCount());
+    EXPECT_EQ(d.deformedChair.vertexCount(), seated->scene.mesh.vertexCount());
+    EXPECT_EQ(d.bodyVertexPressure_kPa.size(), seated->posed.vertexCount());
+    EXPECT_EQ(d.triangleMaterial, mats);
+    EXPECT_EQ(d.contactDisplacement_m.size(), d.contactVoxels);
+    EXPECT_EQ(d.contactGradient.size(), d.contactVoxels);
+    EXPECT_GT(d.contactVoxels, 100u);
+    for (float g : d.contactGradient) EXPECT_TRUE(std::isfinite(g) && g >= 0);
+    float bodyMax = 0, chairMax = 0;
+    size_t bodyLoaded = 0, bodyLoadedButtocksThighs = 0;
+    for (size_t v = 0; v < d.bodyVertexPressure_kPa.size(); ++v) {
+      const float p = d.bodyVertexPressure_kPa[v];
+      bodyMax = std::max(bodyMax, p);
+      if (p > 0.5f) {
+        ++bodyLoaded;
+        const BodyPart part = seated->avatar.vertexParts[v];
+        if (part == BodyPart::Buttocks || part == BodyPart::Thighs) ++bodyLoadedButtocksThighs;
+      }
+    }
+    for (float p : d.chairVertexPressure_kPa) chairMax = std::max(chairMax, p);
+    EXPECT_GT(bodyLoaded, 100u) << r.name;
+    EXPECT_GT(bodyLoadedButtocksThighs, bodyLoaded / 2) << r.name;
+    EXPECT_GT(bodyMax, 0.5f * d.summary.seatPeak_kPa) << r.name;
+    EXPECT_GT(chairMax, 1.0f) << r.name;
+    const PressureSummary& p = d.summary;
+    EXPECT_NEAR(p.buttocksShare + p.thighsShare + p.backShare, 1.0f, 0.15f) << r.name;
+    EXPECT_GT(p.buttocksShare, p.thighsShare) << r.name << ": upright sitting loads the buttocks most";
+    // The IT estimates lie 12 cm apart below the hip joints, on the buttocks' underside near the seat.
+    EXPECT_NEAR(glm::distance(p.ischialTuberosities[0], p.ischialTuberosities[1]), 0.12f, 0.01f) << r.name;
+    EXPECT_NEAR(p.ischialTuberosities[0].y, seated->scene.srpHeight_m, 0.05f) << r.name;
+  }
+  const PressureSummary& foam = rows[0].d.summary;
+  const PressureSummary& wood = rows[1].d.summary;
+  std::printf("\nmean man (1.756 m, 85.5 kg), feet on the floor (the fit: office %s, dining %s), seat load 75%% of weight\n",
+              rows[0].fitFeet ? "on" : "off", rows[1].fitFeet ? "on" : "off");
+  std::printf("%-22s %10s %10s %10s %8s %8s %8s %8s %10s %10s %8s %9s\n", "seat", "area_cm2", "mean_kPa", "peak_kPa", "IT<5cm",
+              "buttock", "thigh", "back", "back_cm2", "back_kPa", "nodes", "ms");
+  for (const Row& r : rows) {
+    const PressureSummary& p = r.d.summary;
+    std::printf("%-22s %10.0f %10.2f %10.1f %8.2f %8.2f %8.2f %8.2f %10.0f %10.2f %8zu %9.1f\n", r.name, p.seatContact_m2 * 1e4,
+                p.seatMean_kPa, p.seatPeak_kPa, p.ischialShare, p.buttocksShare, p.thighsShare, p.backShare, p.backContact_m2 * 1e4,
+                p.backMean_kPa, r.d.nodes, r.ms);
+  }
+  std::printf("%-22s %10s %10s %10s\n", "literature (office)", "630-1100", "4-8", "20-45");
+  std::printf("(BMC Biomed Eng 2018: rear 496-527 + front 342-350 cm2, mean 7.1-8.1 / 3.5-4.9 kPa, peak 36-41 / 6.5-10.7 kPa;\n"
+              " PMC7334977: seat pan 394 +- 99 cm2, backrest 81 +- 45 cm2)\n");
+  EXPECT_GE(foam.seatContact_m2 * 1e4f, 630.0f);
+  EXPECT_LE(foam.seatContact_m2 * 1e4f, 1100.0f);
+  EXPECT_GE(foam.seatMean_kPa, 4.0f);
+  EXPECT_LE(foam.seatMean_kPa, 8.0f);
+  EXPECT_GE(foam.seatPeak_kPa, 20.0f);
+  EXPECT_LE(foam.seatPeak_kPa, 45.0f);
+  EXPECT_LT(wood.seatContact_m2, foam.seatContact_m2);
+  EXPECT_GT(wood.seatPeak_kPa, foam.seatPeak_kPa);
+  EXPECT_GT(wood.ischialShare, foam.ischialShare) << "a hard seat puts more of the load under the tuberosities";
+  // The office chair's cushion is pressed in under the body; the wooden seat does not move.
+  float officeMin = 0, diningMin = 0;
+  for (const auto& u : rows[0].d.nodeDisplacements) officeMin = std::min(officeMin, u.y);
+  for (const auto& u : rows[1].d.nodeDisplacements) diningMin = std::min(diningMin, u.y);
+  EXPECT_LT(officeMin, -0.02f);
+  EXPECT_EQ(diningMin, 0.0f);
+  // ... and so is the office chair's mesh (a vertex by the mean of its triangles, a triangle by the
+  // mean of its voxels: the seat top under the buttocks sinks by more than a centimetre).
+  float meshMin = 0;
+  for (size_t v = 0; v < rows[0].d.deformedChair.vertexCount(); ++v)
+    meshMin = std::min(meshMin, rows[0].d.deformedChair.positions[v].y - office.scene.mesh.positions[v].y);
+  EXPECT_LT(meshMin, -0.01f);
+}
+
+TEST(SeatDeformation, BadInputGivesAClearStatus) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const std::vector<int> mats = chairTriangleMaterials(chair, "");
+  const float top = scene.parts[int(Compartment::Seat)].map.maxFront();
+  Blob blob = ellipsoid({0, 0, 0}, top, {0.13f, 0.09f, 0.11f}, 0.003f, 12, 24);
+  SeatedBody body;
+  body.mesh = &blob.mesh;
+  body.parts = &blob.parts;
+  body.mass_kg = 30;
+  SeatDeformation d;
+  ASSERT_TRUE(deformSeat(scene, mats, body, DeformationOptions{}, &d).ok());
+  auto expectError = [&](const FitScene& sc, const std::vector<int>& m, const SeatedBody& b, const DeformationOptions& o,
+                         StatusCode code, const char* what) {
+    SeatDeformation out;
+    const Status s = deformSeat(sc, m, b, o, &out);
+    EXPECT_EQ(s.code, code) << what << ": " << s.message;
+    EXPECT_FALSE(s.message.empty()) << what;
+    std::printf("%-26s -> %s: %s\n", what, statusCodeName(s.code), s.message.c_str());
+  };
+  const DeformationOptions o;
+  SeatedBody none = body;
+  none.mesh = nullptr;
+  expectError(scene, mats, none, o, StatusCode::InvalidInput, "no body");
+  TriangleMesh empty;
+  none.mesh = &empty;
+  expectError(scene, mats, none, o, StatusCode::InvalidInput, "empty body mesh");
+  SeatedBody massless = body;
+  massless.mass_kg = 0;
+  expectError(scene, mats, massless, o, StatusCode::InvalidInput, "zero mass");
+  massless.mass_kg = std::numeric_limits<float>::quiet_NaN();
+  expectError(scene, mats, massless, o, StatusCode::InvalidInput, "NaN mass");
+  Blob bad = blob;
+  bad.mesh.positions[5].y = std::numeric_limits<float>::quiet_NaN();
+  SeatedBody nan = body;
+  nan.mesh = &bad.mesh;
+  expectError(scene, mats, nan, o, StatusCode::InvalidInput, "NaN body vertex");
+  std::vector<BodyPart> fewParts(3, BodyPart::Buttocks);
+  SeatedBody parts = body;
+  parts.parts = &fewParts;
+  expectError(scene, mats, parts, o, StatusCode::InvalidInput, "part labels mismatch");
+  expectError(FitScene(), {}, body, o, StatusCode::InvalidInput, "empty scene");
+  expectError(scene, std::vector<int>(3, 0), body, o, StatusCode::InvalidInput, "material count mismatch");
+  expectError(scene, std::vector<int>(mats.size(), 99), body, o, StatusCode::InvalidInput, "material index unknown");
+  DeformationOptions unknown;
+  unknown.material = "unobtainium";
+  expectError(scene, mats, body, unknown, StatusCode::InvalidInput, "unknown material name");
+  DeformationOptions badVoxel;
+  badVoxel.voxel_m = std::numeric_limits<float>::quiet_NaN();
+  expectError(scene, mats, body, badVoxel, StatusCode::InvalidInput, "NaN voxel size");
+  DeformationOptions badShare;
+  badShare.seatLoadShare = 1.5f;
+  expectError(scene, mats, body, badShare, StatusCode::InvalidInput, "seat share > 1");
+  Blob high = ellipsoid({0, 0, 0}, top + 0.2f, {0.13f, 0.09f, 0.11f}, 0, 12, 24);
+  SeatedBody floating = body;
+  floating.mesh = &high.mesh;
+  floating.parts = &high.parts;
+  expectError(scene, mats, floating, o, StatusCode::InvalidInput, "body 20 cm above the seat");
+  Blob away = ellipsoid({2.0f, 0, 0}, top, {0.13f, 0.09f, 0.11f}, 0, 12, 24);
+  SeatedBody beside = body;
+  beside.mesh = &away.mesh;
+  beside.parts = &away.parts;
+  expectError(scene, mats, beside, o, StatusCode::InvalidInput, "body beside the chair");
+  // A wooden seat deforms nothing but still gets pressures (from the body's tissue).
+  DeformationOptions wood;
+  wood.material = "wood";
+  SeatDeformation w;
+  ASSERT_TRUE(deformSeat(scene, mats, body, wood, &w).ok());
+  EXPECT_GT(w.summary.seatPeak_kPa, 1.0f);
+  for (const auto& u : w.nodeDisplacements) EXPECT_EQ(glm::length(u), 0.0f);
+}

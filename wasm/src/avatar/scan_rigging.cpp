@@ -1,0 +1,1691 @@
+// Rigging a raw body scan (scan_rigging.h).
+//
+// Method. Mao et al. 2021, "Ergonomic Evaluation of Chairs ...", Sec 4.1: the body is cut into cross-section
+// slices along its curve skeleton and segmentation lines are put where slice properties change (centre,
+// radius, curvature). We do the same on a solid voxel model of the scan, with two kinds of slices:
+//   * horizontal slices (the body stands, so the legs, trunk, neck and head have a vertical skeleton): 2D
+//     connected components of each voxel layer, tracked layer to layer. The crotch is where the two leg
+//     components merge into one trunk component; the neck is the smallest trunk-top slice.
+//   * limb-axis slices for the arms, pose-free: level sets of the geodesic (chamfer) distance from the
+//     fingertip inside the voxel body are cross-sections perpendicular to the arm, whatever the arm's angle
+//     or elbow bend; their centroids are the arm's curve skeleton (the centre line a thinning algorithm
+//     would give, Mao et al. ref [43], without its spurs) and their voxel counts the cross-section areas.
+//     The armpit is where the level set stops being a ring around the arm and spills into the trunk
+//     (Xiao, Siebert & Werghi 2003, "A discrete Reeb graph approach for the segmentation of human body
+//     scans", 3DIM).
+// Joints then come from slice properties, segmentation lines and the centre lines, combined with
+// anthropometric priors (fractions of stature H) by least squares or weighted means. Priors and weights
+// are fitted on a training set of 24 bodies of the project's body model (buildCalibratedBody: 12 women
+// 1.51-1.77 m and 12 men 1.63-1.95 m, BMI 19.5-32.7; none of them the test bodies of
+// tests/native/avatar/scan_rigging_test.cpp) against the MakeHuman MPFB2 (CC0) game_engine rig joints they carry
+// (tools/build_body_pack.py), so that a scan gets the same anatomical joint centres as the body model;
+// the sd / leave-one-out RMS on those bodies is quoted with each rule below, and the procedural mannequin
+// (tests/native/support/mannequin.h) checks them on other shapes and poses. Drillis & Contini 1966 ("Body
+// segment parameters", NYU report 1166-03; in Winter, "Biomechanics and Motor Control of Human Movement",
+// 4th ed., Fig 4.1) for comparison:
+//   crotch: where the two leg slices merge, moved up while the merged slice is still two lobes (touching
+//         thighs: thinner between the thigh centres than half a thigh);
+//   hips: above the crotch by 0.316 x the hips' width less 0.139 x the waist's (a wide pelvis over a narrow
+//         waist has a deep crotch); 0.0655 H either side of the trunk's centre; in depth 0.564 of the way
+//         from the back of the hips to the front of the knee; pelvis 0.0088 H above, 0.0049 H in front;
+//   knees: 0.340 x the crotch height + 0.111 H, on the leg slice's centroid (+0.0024 H lateral);
+//   ankles: from the narrowest slice of the lower shank, on the shank's centre line; toe (ball of the
+//         foot): on the sole, 0.72 of the foot from the heel;
+//   neck (C7): 0.0177 H above the front-view silhouette top 0.09 H either side of the midline (the top of
+//         the shoulders); head (skull base): the mean of 0.091 H below the vertex and 0.059 H above the
+//         neck; chest (the body model's chest joint: game_engine spine_03's head, ~T12): 1.548 x the pelvis
+//         height - 0.167 H, 0.36-0.45 of the way from the pelvis to the neck;
+//   arms (centre line from the fingertip): wrist at the mean of 0.1055 H and the narrowest slice; elbow
+//         0.139 H further, averaged, when bent, with where the forearm and upper-arm axes meet, then off
+//         the centre line toward the outside of the bend; shoulder on the upper-arm axis by least squares on
+//         the upper-arm length prior, the arm's length to the armpit junction and the silhouette top; in
+//         the A pose refined on the trunk (height, depth, spacing).
+// Arms: the fingertip is the body voxel farthest from the shoulder region on each side (off the legs).
+// A trace whose shoulder lands more than 0.09 H from the shoulder region, or that reaches the trunk before
+// the elbow, is retried in the body eroded by 1 and 2 voxels (breaks thin arm-trunk contacts), then with
+// each slice cut at its front-view concavity between arm and trunk (arms pressed to the sides; warned).
+// Up axis: the signed axis (of X, Y, Z) along which the shape shows two similar legs in the bottom 10-30%
+// and one small head in the top 3-10%, and is slender (thickness < 0.45 of the height); X up means the
+// person is lying down (no file convention has X up). Four legs and two heads: two people.
+// Facing: the feet point forward: the foot slices (bottom 3.5%) reach further forward than back from the
+// shank slices (8-16%); with feet too small to tell, the file's +Z (Y up) or -Y (Z up) is kept. The lateral
+// axis is the major horizontal principal axis of the body (snapped to a file axis within 10 degrees).
+// Units: the first of m, dm, cm, mm, inch that puts the stature in 1.2-2.2 m (their ranges do not overlap);
+// a height of 0.9-1.1 in the file is taken as normalised to 1 and needs stature_m.
+// Skin weights: along each chain (pelvis - hip - knee - ankle - toe, chest - shoulder - elbow - wrist,
+// pelvis - chest - neck - head) the child bone's share across each joint is a smoothstep whose centre and
+// width vary around the bone, fitted on the same 24 bodies' MakeHuman skin weights (blendAcross below),
+// so a scan bends in the seated pose (hips, knees, shoulders, elbows) as the body model does; the trunk
+// near the shoulder has its own fit. The voxel parts (arm rings before the armpit, leg components below
+// the crotch, the trunk) choose the chain; a short surface diffusion (0.006 H) hides the seams between
+// chains; the 4 largest are kept and normalised.
+// Labels: the dominant weight, with the body model's own rules (tools/build_body_pack.py) for the
+// buttocks (behind the hip joints above the gluteal fold, and the trunk behind the spine below the top of
+// the buttocks), chest / back (in front of / behind the spine) and waist. On the training bodies 95% of
+// the vertices get the body model's label (the rest along the part borders); the seated measurements of
+// a body model's bare mesh rigged as a scan are within 1 cm of the body model's own on the test bodies.
+// Not handled: hands on the thighs or arms pressed to the trunk along their length (the arm is not
+// separable; arms pressed at the armpit only are cut apart, with shoulders off by up to ~5 cm), legs
+// touching from the knees down, sitting or crouching scans, a person lying along Z in a Y-up file (it
+// looks like a standing person in a Z-up file), cartoon proportions (CesiumMan: a head 0.2 H wide). Bodies
+// heavier than the training set (BMI above ~33) lose accuracy: thighs that touch lower the crotch, and
+// with it the hips and knees (up to ~4 cm at BMI 35-37; seated measurements up to ~4 cm off).
+#include "chairfit/avatar/scan_rigging.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <utility>
+#include <vector>
+
+namespace chairfit {
+namespace {
+
+Status invalid(std::string m) { return Status::error(StatusCode::InvalidInput, std::move(m)); }
+
+// Joint depth within the body's horizontal slice, 0 = back surface, 1 = front surface (MakeHuman joint
+// cubes; the spine lies behind the trunk's centre).
+constexpr float kNeckZ = 0.3f, kHeadZ = 0.36f, kChestZ = 0.25f;
+
+// ------------------------------------------------------------------------------------------ voxels
+
+struct Grid {
+  glm::vec3 origin{0};
+  float h = 1;
+  int nx = 0, ny = 0, nz = 0;
+  std::vector<uint8_t> v;
+  size_t idx(int x, int y, int z) const { return (size_t(z) * size_t(ny) + size_t(y)) * size_t(nx) + size_t(x); }
+  bool in(int x, int y, int z) const { return x >= 0 && y >= 0 && z >= 0 && x < nx && y < ny && z < nz; }
+  bool at(int x, int y, int z) const { return in(x, y, z) && v[idx(x, y, z)]; }
+  glm::vec3 centre(int x, int y, int z) const { return origin + h * (glm::vec3(float(x), float(y), float(z)) + 0.5f); }
+  glm::ivec3 cell(const glm::vec3& p) const {
+    const glm::vec3 q = (p - origin) / h;
+    return glm::ivec3(int(std::floor(q.x)), int(std::floor(q.y)), int(std::floor(q.z)));
+  }
+};
+
+// Solid voxels by the nonzero winding rule along rays through voxel centres in `axis` (0 = x, 2 = z). A ray
+// whose winding does not return to 0 (a hole in the mesh) is marked unknown in `known`.
+void castRays(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& I, const Grid& g, int axis,
+              std::vector<uint8_t>* inside, std::vector<uint8_t>* known) {
+  const int ua = axis == 2 ? 0 : 1, va = axis == 2 ? 1 : 2;  // ray-plane coordinates
+  const int nu = ua == 0 ? g.nx : g.ny, nv = va == 1 ? g.ny : g.nz, nw = axis == 2 ? g.nz : g.nx;
+  struct Hit { uint32_t ray; float w; int8_t d; };
+  std::vector<Hit> hits;
+  hits.reserve(I.size());
+  const float ju = 0.0123f, jv = 0.0371f;  // jitter off exact vertex/edge hits
+  for (size_t t = 0; t + 2 < I.size(); t += 3) {
+    const glm::vec3 a = P[I[t]], b = P[I[t + 1]], c = P[I[t + 2]];
+    const float au = (a[ua] - g.origin[ua]) / g.h - 0.5f - ju, av = (a[va] - g.origin[va]) / g.h - 0.5f - jv;
+    const float bu = (b[ua] - g.origin[ua]) / g.h - 0.5f - ju, bv = (b[va] - g.origin[va]) / g.h - 0.5f - jv;
+    const float cu = (c[ua] - g.origin[ua]) / g.h - 0.5f - ju, cv = (c[va] - g.origin[va]) / g.h - 0.5f - jv;
+    const float area = (bu - au) * (cv - av) - (bv - av) * (cu - au);
+    if (area == 0 || !std::isfinite(area)) continue;
+    const int i0 = std::max(0, int(std::ceil(std::min({au, bu, cu}))));
+    const int i1 = std::min(nu - 1, int(std::floor(std::max({au, bu, cu}))));
+    const int j0 = std::max(0, int(std::ceil(std::min({av, bv, cv}))));
+    const int j1 = std::min(nv - 1, int(std::floor(std::max({av, bv, cv}))));
+    const int8_t d = area < 0 ? 1 : -1;  // ray runs +w: entering through a face whose normal faces -w
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const float pu = float(i), pv = float(j);
+        float w0 = (bu - pu) * (cv - pv) - (bv - pv) * (cu - pu);
+        float w1 = (cu - pu) * (av - pv) - (cv - pv) * (au - pu);
+        float w2 = (au - pu) * (bv - pv) - (av - pv) * (bu - pu);
+        if (area < 0) { w0 = -w0; w1 = -w1; w2 = -w2; }
+        if (w0 < 0 || w1 < 0 || w2 < 0) continue;
+        const float s = std::fabs(area);
+        const float w = (w0 * a[axis] + w1 * b[axis] + w2 * c[axis]) / s;
+        hits.push_back({uint32_t(j * nu + i), (w - g.origin[axis]) / g.h - 0.5f, d});
+      }
+  }
+  std::sort(hits.begin(), hits.end(), [](const Hit& x, const Hit& y) { return x.ray != y.ray ? x.ray < y.ray : x.w < y.w; });
+  inside->assign(g.v.size(), 0);
+  known->assign(size_t(nu) * size_t(nv), 1);
+  size_t k = 0;
+  while (k < hits.size()) {
+    size_t e = k;
+    int wind = 0;
+    while (e < hits.size() && hits[e].ray == hits[k].ray) wind += hits[e++].d;
+    const uint32_t ray = hits[k].ray;
+    if (wind != 0) { (*known)[ray] = 0; k = e; continue; }
+    const int i = int(ray % uint32_t(nu)), j = int(ray / uint32_t(nu));
+    wind = 0;
+    for (size_t m = k; m + 1 < e; ++m) {
+      wind += hits[m].d;
+      if (wind <= 0) continue;
+      const int w0 = std::max(0, int(std::ceil(hits[m].w))), w1 = std::min(nw - 1, int(std::floor(hits[m + 1].w)));
+      for (int w = w0; w <= w1; ++w) {
+        int x, y, z;
+        if (axis == 2) { x = i; y = j; z = w; } else { y = i; z = j; x = w; }
+        (*inside)[g.idx(x, y, z)] = 1;
+      }
+    }
+    k = e;
+  }
+}
+
+Grid voxelise(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& I, const Aabb& box, float h) {
+  Grid g;
+  g.h = h;
+  g.origin = box.min - glm::vec3(2 * h);
+  const glm::vec3 n = (box.max - g.origin) / h + 3.0f;
+  g.nx = int(n.x); g.ny = int(n.y); g.nz = int(n.z);
+  g.v.assign(size_t(g.nx) * size_t(g.ny) * size_t(g.nz), 0);
+  std::vector<uint8_t> inZ, knownZ, inX, knownX;
+  castRays(P, I, g, 2, &inZ, &knownZ);
+  castRays(P, I, g, 0, &inX, &knownX);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t id = g.idx(x, y, z);
+        const bool kz = knownZ[size_t(y) * size_t(g.nx) + size_t(x)], kx = knownX[size_t(z) * size_t(g.ny) + size_t(y)];
+        g.v[id] = (kz && kx) ? (inZ[id] & inX[id]) : kz ? inZ[id] : kx ? inX[id] : 0;
+      }
+  return g;
+}
+
+// 6-connected components; returns labels (0 = empty, 1..n) and sizes (index = label).
+std::vector<int32_t> components3d(const Grid& g, std::vector<size_t>* sizes) {
+  std::vector<int32_t> lab(g.v.size(), 0);
+  sizes->assign(1, 0);
+  std::vector<size_t> stack;
+  const int64_t sx = 1, sy = g.nx, sz = int64_t(g.nx) * g.ny;
+  for (size_t s = 0; s < g.v.size(); ++s) {
+    if (!g.v[s] || lab[s]) continue;
+    const int32_t L = int32_t(sizes->size());
+    sizes->push_back(0);
+    stack.assign(1, s);
+    lab[s] = L;
+    while (!stack.empty()) {
+      const size_t c = stack.back();
+      stack.pop_back();
+      ++(*sizes)[size_t(L)];
+      const int x = int(c % size_t(g.nx)), y = int((c / size_t(g.nx)) % size_t(g.ny)), z = int(c / size_t(sz));
+      const int64_t nb[6] = {x > 0 ? -sx : 0, x + 1 < g.nx ? sx : 0, y > 0 ? -sy : 0, y + 1 < g.ny ? sy : 0,
+                             z > 0 ? -sz : 0, z + 1 < g.nz ? sz : 0};
+      for (int64_t o : nb) {
+        if (!o) continue;
+        const size_t q = size_t(int64_t(c) + o);
+        if (g.v[q] && !lab[q]) { lab[q] = L; stack.push_back(q); }
+      }
+    }
+  }
+  return lab;
+}
+
+// 2D components of a slice (8-connected) given as a w x h mask; returns per-pixel labels (0 = empty).
+struct Comp2 { int area = 0; double su = 0, sv = 0; int umin = 1 << 30, umax = -1, vmin = 1 << 30, vmax = -1; };
+std::vector<int32_t> components2d(const std::vector<uint8_t>& mask, int w, int hgt, std::vector<Comp2>* comps) {
+  std::vector<int32_t> lab(mask.size(), 0);
+  comps->assign(1, Comp2{});
+  std::vector<int> stack;
+  for (int s = 0; s < w * hgt; ++s) {
+    if (!mask[size_t(s)] || lab[size_t(s)]) continue;
+    const int32_t L = int32_t(comps->size());
+    comps->push_back(Comp2{});
+    stack.assign(1, s);
+    lab[size_t(s)] = L;
+    while (!stack.empty()) {
+      const int c = stack.back();
+      stack.pop_back();
+      const int u = c % w, v = c / w;
+      Comp2& k = (*comps)[size_t(L)];
+      ++k.area; k.su += u; k.sv += v;
+      k.umin = std::min(k.umin, u); k.umax = std::max(k.umax, u);
+      k.vmin = std::min(k.vmin, v); k.vmax = std::max(k.vmax, v);
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int du = -1; du <= 1; ++du) {
+          const int uu = u + du, vv = v + dv;
+          if ((du || dv) && uu >= 0 && vv >= 0 && uu < w && vv < hgt) {
+            const int q = vv * w + uu;
+            if (mask[size_t(q)] && !lab[size_t(q)]) { lab[size_t(q)] = L; stack.push_back(q); }
+          }
+        }
+    }
+  }
+  return lab;
+}
+
+// ------------------------------------------------------------------------------ orientation (coarse)
+
+// Slice of `g` restricted to component `L`, perpendicular to `axis` at index `k`, as a mask over the
+// other two axes (in increasing axis order).
+std::vector<uint8_t> sliceMask(const Grid& g, const std::vector<int32_t>& lab, int32_t L, int axis, int k, int* w,
+                               int* hgt) {
+  const int dims[3] = {g.nx, g.ny, g.nz};
+  const int a0 = axis == 0 ? 1 : 0, a1 = axis == 2 ? 1 : 2;
+  *w = dims[a0];
+  *hgt = dims[a1];
+  std::vector<uint8_t> m(size_t(*w) * size_t(*hgt), 0);
+  for (int j = 0; j < *hgt; ++j)
+    for (int i = 0; i < *w; ++i) {
+      int c[3];
+      c[axis] = k; c[a0] = i; c[a1] = j;
+      const size_t id = g.idx(c[0], c[1], c[2]);
+      m[size_t(j) * size_t(*w) + size_t(i)] = lab[id] == L;
+    }
+  return m;
+}
+
+struct AxisScore {
+  double legs = 0, head = 0, twoHeads = 0;
+  bool fourLegs = false;
+  double score() const { return legs + head; }
+};
+
+// How humanoid component `L` looks with signed `axis` up: two similar legs low, one small head on top.
+AxisScore humanoidScore(const Grid& g, const std::vector<int32_t>& lab, int32_t L, int axis, int sign, int kmin,
+                        int kmax) {
+  AxisScore s;
+  const int n = kmax - kmin + 1;
+  if (n < 10) return s;
+  auto sliceAt = [&](double f, std::vector<Comp2>* comps) {
+    int k = int(std::lround(f * (n - 1)));
+    k = sign > 0 ? kmin + k : kmax - k;
+    int w, hh;
+    const std::vector<uint8_t> m = sliceMask(g, lab, L, axis, k, &w, &hh);
+    components2d(m, w, hh, comps);
+  };
+  std::vector<Comp2> comps;
+  int legHits = 0, legN = 0, four = 0;
+  double legArea = 0;
+  for (double f = 0.10; f <= 0.301; f += 0.025) {
+    sliceAt(f, &comps);
+    std::vector<int> areas;
+    for (size_t c = 1; c < comps.size(); ++c) areas.push_back(comps[c].area);
+    std::sort(areas.rbegin(), areas.rend());
+    int big = 0;
+    for (int a : areas) big += areas.empty() ? 0 : (a >= 0.25 * areas[0]);
+    ++legN;
+    if (big == 2 && areas[1] >= 0.4 * areas[0]) { ++legHits; legArea += areas[0] + areas[1]; }
+    if (big == 4) ++four;
+  }
+  s.legs = double(legHits) / legN;
+  s.fourLegs = four * 2 > legN;
+  double trunkArea = 0;
+  for (double f = 0.45; f <= 0.701; f += 0.05) {
+    sliceAt(f, &comps);
+    int best = 0;
+    for (size_t c = 1; c < comps.size(); ++c) best = std::max(best, comps[c].area);
+    trunkArea = std::max(trunkArea, double(best));
+  }
+  int headHits = 0, headN = 0, twoHits = 0;
+  for (double f = 0.90; f <= 0.971; f += 0.01) {
+    sliceAt(f, &comps);
+    ++headN;
+    std::vector<int> areas;
+    for (size_t c = 1; c < comps.size(); ++c)
+      if (comps[c].area >= 2) areas.push_back(comps[c].area);
+    std::sort(areas.rbegin(), areas.rend());
+    if (areas.size() == 1 && areas[0] < 0.5 * trunkArea) ++headHits;
+    if (areas.size() == 2 && areas[1] >= 0.3 * areas[0]) ++twoHits;
+  }
+  s.head = double(headHits) / headN;
+  s.twoHeads = double(twoHits) / headN;
+  // Legs thinner than the trunk.
+  if (legHits > 0 && legArea / legHits > 0.9 * trunkArea) s.legs = 0;
+  return s;
+}
+
+glm::vec3 axisVec(int a, int sign) {
+  glm::vec3 v(0);
+  v[a] = float(sign);
+  return v;
+}
+
+// ------------------------------------------------------------------------------- helpers
+
+float smoothstep01(float t) {
+  t = std::clamp(t, 0.0f, 1.0f);
+  return t * t * (3 - 2 * t);
+}
+
+// Least-squares line through points (centroid + principal direction).
+void fitLine(const std::vector<glm::vec3>& pts, glm::vec3* c, glm::vec3* dir) {
+  glm::vec3 m(0);
+  for (const auto& p : pts) m += p;
+  m /= float(std::max<size_t>(1, pts.size()));
+  glm::mat3 C(0);
+  for (const auto& p : pts) {
+    const glm::vec3 d = p - m;
+    C += glm::outerProduct(d, d);
+  }
+  glm::vec3 v(0, 1, 0);
+  for (int it = 0; it < 50; ++it) {
+    glm::vec3 w = C * v;
+    const float L = glm::length(w);
+    if (L < 1e-12f) break;
+    v = w / L;
+  }
+  *c = m;
+  *dir = v;
+}
+
+// How the skin's weight passes from a parent bone to the child bone across a joint: the child's share
+// is smoothstep(0.5 + 0.5 (d - centre) / halfWidth), d the distance past the joint along the child bone
+// (fraction of stature H). The centre and half-width vary around the bone with c (cosine of the angle from
+// the forward direction, perpendicular to the bone) and s (sine, toward the body's midline for the legs
+// and the armpit for the arms): centre = c0 + cc c + cs s + cc2 (c^2 - s^2) + cs2 2cs, halfWidth = h0 +
+// hc c + hs s. Least-squares fits to the MakeHuman MPFB2 (CC0) game_engine rig's skin weights (folded
+// onto the 18 joints as tools/build_body_pack.py does) of 24 bodies of the project's calibrated body
+// model (1.51-1.95 m, BMI 19-33, both sexes), with that rig's joints; residual RMS 0.06-0.08 (hip, knee,
+// elbow) and 0.15 (shoulder, whose armpit side the trunk shares). A scan then bends at the hips, knees,
+// shoulders and elbows (the joints the seated pose moves) as the body model does.
+struct BlendModel { float c0, cc, cs, cc2, cs2, h0, hc, hs; };
+constexpr BlendModel kHipBlend{0.0206f, -0.0024f, 0.0329f, -0.0082f, 0.0030f, 0.0754f, -0.0184f, -0.0263f};
+constexpr BlendModel kKneeBlend{0.0173f, 0.0080f, 0.0050f, -0.0026f, 0.0021f, 0.0529f, 0.0045f, -0.0033f};
+constexpr BlendModel kShoulderBlend{-0.0088f, -0.0120f, 0.0516f, -0.0017f, 0.0112f, 0.0846f, 0.0265f, -0.0354f};
+constexpr BlendModel kElbowBlend{-0.0096f, 0.0109f, 0.0007f, 0.0022f, 0.0017f, 0.0273f, -0.0043f, 0.0013f};
+// Diffusion length of the final weight smoothing (fraction of H): wide enough to hide the seams between
+// the chains, short against the joint blends above.
+constexpr float kSeamDiffusion = 0.006f;
+
+float blendAcross(const BlendModel& m, const glm::vec3& p, const glm::vec3& joint, const glm::vec3& childEnd, bool left,
+                  float H, float* radOut) {
+  glm::vec3 u = childEnd - joint;
+  const float L = glm::length(u);
+  u = L > 1e-6f ? u / L : glm::vec3(0, -1, 0);
+  glm::vec3 f = glm::vec3(0, 0, 1) - u * u.z;
+  f = glm::length(f) > 1e-4f ? glm::normalize(f) : glm::vec3(0, 1, 0);
+  const glm::vec3 sideAxis = glm::cross(u, f) * (left ? 1.0f : -1.0f);
+  const glm::vec3 r = p - joint;
+  const float along = glm::dot(r, u);
+  const glm::vec3 rr = r - u * along;
+  const float rad = glm::length(rr);
+  if (radOut) *radOut = rad;
+  const float c = rad > 1e-6f ? glm::dot(rr, f) / rad : 0.0f, s = rad > 1e-6f ? glm::dot(rr, sideAxis) / rad : 0.0f;
+  const float centre = m.c0 + m.cc * c + m.cs * s + m.cc2 * (c * c - s * s) + m.cs2 * 2 * c * s;
+  const float hw = std::max(m.h0 + m.hc * c + m.hs * s, 0.005f);
+  return smoothstep01(0.5f + 0.5f * (along / H - centre) / hw);
+}
+
+// One arm's analysis.
+struct ArmResult {
+  bool ok = false;
+  glm::vec3 tip{0}, shoulder{0}, elbow{0}, wrist{0};
+  glm::vec3 junction{0};  // centre of the last ring before the armpit
+  float abductionDeg = 0;
+  std::vector<size_t> voxels;  // arm voxels (rings before the armpit)
+};
+
+}  // namespace
+
+const char* scanUnitName(ScanUnit u) {
+  switch (u) {
+    case ScanUnit::Auto: return "auto";
+    case ScanUnit::Metre: return "m";
+    case ScanUnit::Decimetre: return "dm";
+    case ScanUnit::Centimetre: return "cm";
+    case ScanUnit::Millimetre: return "mm";
+    case ScanUnit::Inch: return "inch";
+  }
+  return "auto";
+}
+
+const char* scanPoseName(ScanPose p) {
+  switch (p) {
+    case ScanPose::T: return "T";
+    case ScanPose::A: return "A";
+    case ScanPose::ArmsDown: return "arms-down";
+  }
+  return "A";
+}
+
+namespace {
+
+float unitMetres(ScanUnit u) {
+  switch (u) {
+    case ScanUnit::Metre: return 1.0f;
+    case ScanUnit::Decimetre: return 0.1f;
+    case ScanUnit::Centimetre: return 0.01f;
+    case ScanUnit::Millimetre: return 0.001f;
+    case ScanUnit::Inch: return 0.0254f;
+    default: return 1.0f;
+  }
+}
+
+// The body in the canonical frame: voxels, slice labels and the tracked legs and trunk.
+struct Body {
+  Grid g;
+  float H = 0;
+  std::vector<int32_t> layerLab;  // per voxel: 2D component label within its y layer (0 = empty)
+  std::vector<std::vector<Comp2>> layers;  // per y layer: components (index = label)
+  // Per y layer: tracked component label of left leg, right leg, trunk (0 = none).
+  std::vector<int> legL, legR, trunk;
+  int crotchLayer = -1;
+  std::vector<uint8_t> part;  // per voxel: 0 none, 1 trunk/head, 2 left leg, 3 right leg, 4 left arm, 5 right arm
+};
+
+glm::vec2 compCentroid(const Body& b, int layer, int label) {
+  const Comp2& c = b.layers[size_t(layer)][size_t(label)];
+  return glm::vec2(b.g.origin.x + b.g.h * (float(c.su / c.area) + 0.5f), b.g.origin.z + b.g.h * (float(c.sv / c.area) + 0.5f));
+}
+
+int layerOf(const Body& b, float y) {
+  return std::clamp(int(std::floor((y - b.g.origin.y) / b.g.h)), 0, b.g.ny - 1);
+}
+float layerY(const Body& b, int layer) { return b.g.origin.y + b.g.h * (float(layer) + 0.5f); }
+
+// Overlap counts between component `label` in layer `from` and components in layer `to`; returns the
+// label with the largest overlap (0 if none).
+int bestOverlap(const Body& b, int from, int label, int to) {
+  const Grid& g = b.g;
+  std::vector<int> count(b.layers[size_t(to)].size(), 0);
+  const Comp2& c = b.layers[size_t(from)][size_t(label)];
+  for (int z = c.vmin; z <= c.vmax; ++z)
+    for (int x = c.umin; x <= c.umax; ++x) {
+      if (b.layerLab[g.idx(x, from, z)] != label) continue;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!g.in(x + dx, to, z + dz)) continue;
+          const int32_t l = b.layerLab[g.idx(x + dx, to, z + dz)];
+          if (l > 0) count[size_t(l)] += (dx == 0 && dz == 0) ? 3 : 1;
+        }
+    }
+  int best = 0;
+  for (size_t l = 1; l < count.size(); ++l)
+    if (count[l] > 0 && (best == 0 || count[l] > count[size_t(best)])) best = int(l);
+  return best;
+}
+
+// Geodesic (26-neighbour chamfer) distances inside the body voxels from `src`, up to `maxD`.
+std::vector<float> geodesic(const Grid& g, const std::vector<uint8_t>& mask, size_t src, float maxD) {
+  std::vector<float> d(g.v.size(), std::numeric_limits<float>::infinity());
+  using Item = std::pair<float, size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+  d[src] = 0;
+  q.push({0.0f, src});
+  const size_t sz = size_t(g.nx) * size_t(g.ny);
+  while (!q.empty()) {
+    const auto [dc, c] = q.top();
+    q.pop();
+    if (dc > d[c] || dc > maxD) continue;
+    const int x = int(c % size_t(g.nx)), y = int((c / size_t(g.nx)) % size_t(g.ny)), z = int(c / sz);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!(dx | dy | dz) || !g.in(x + dx, y + dy, z + dz)) continue;
+          const size_t nb = g.idx(x + dx, y + dy, z + dz);
+          if (!mask[nb]) continue;
+          const int n2 = dx * dx + dy * dy + dz * dz;
+          const float w = n2 == 1 ? 1.0f : n2 == 2 ? 1.41421356f : 1.7320508f;
+          const float nd = dc + w * g.h;
+          if (nd < d[nb]) { d[nb] = nd; q.push({nd, nb}); }
+        }
+  }
+  return d;
+}
+
+// Traces one arm from its fingertip by geodesic level sets; `side` +1 = left (+X), -1 = right.
+ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const std::vector<uint8_t>* eroded,
+                   int side, glm::vec3 chestCentre,
+                   const std::vector<float>& topAt) {
+  const std::vector<uint8_t>& mask = fullMask;
+  ArmResult r;
+  const Grid& g = b.g;
+  const float H = b.H;
+  // Fingertip: the body voxel on this side farthest from the shoulder region (the arm is the longest
+  // limb from there in any of the poses), above the knees, off the legs and outside the head. Euclidean, so
+  // that an arm touching the trunk does not shorten the way to it.
+  const glm::vec3 anchor(chestCentre.x + float(side) * 0.10f * H, 0.80f * H, chestCentre.z);
+  size_t tip = SIZE_MAX;
+  float best = -1;
+  for (size_t i = 0; i < g.v.size(); ++i) {
+    if (!mask[i]) continue;
+    const int x = int(i % size_t(g.nx)), y = int((i / size_t(g.nx)) % size_t(g.ny)), z = int(i / (size_t(g.nx) * g.ny));
+    const glm::vec3 p = g.centre(x, y, z);
+    if (p.y < 0.3f * H || float(side) * (p.x - chestCentre.x) < 0.06f * H) continue;
+    if (b.part[i] == 2 || b.part[i] == 3) continue;
+    const float d = glm::length(p - anchor);
+    if (d > best) { best = d; tip = i; }
+  }
+  if (tip == SIZE_MAX) return r;
+  // Where the arm touches the trunk, trace it in the eroded body (thin contacts broken), keeping the hand
+  // whole (its fingers would erode away and move the fingertip).
+  std::vector<uint8_t> armMask;
+  if (eroded) {
+    armMask = *eroded;
+    const std::vector<float> hand = geodesic(g, fullMask, tip, 0.10f * H);
+    for (size_t i = 0; i < hand.size(); ++i)
+      if (std::isfinite(hand[i])) armMask[i] = 1;
+  }
+  const std::vector<uint8_t>& amask = eroded ? armMask : fullMask;
+  const std::vector<float> dt = geodesic(g, amask, tip, 0.75f * H);
+  // Bands of width h from the tip; the arm ring in each band is the set of band voxels 26-adjacent to the
+  // previous ring (fingers join the ring as they merge at the palm).
+  const int nb = int(0.75f * H / g.h);
+  std::vector<uint8_t> inRing(g.v.size(), 0);
+  std::vector<glm::vec3> cen;
+  std::vector<float> area;
+  const size_t sz = size_t(g.nx) * size_t(g.ny);
+  std::vector<size_t> prev{tip}, ring;
+  inRing[tip] = 1;
+  std::vector<size_t> all{tip};
+  int junction = -1;
+  for (int k = 1; k < nb; ++k) {
+    // Grow: voxels of band k connected (through band k) to the previous ring.
+    ring.clear();
+    std::vector<uint8_t>& mark = inRing;
+    std::vector<size_t> stack;
+    for (size_t c : prev) stack.push_back(c);
+    const int K = k;
+    while (!stack.empty()) {
+      const size_t c = stack.back();
+      stack.pop_back();
+      const int x = int(c % size_t(g.nx)), y = int((c / size_t(g.nx)) % size_t(g.ny)), z = int(c / sz);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (!g.in(x + dx, y + dy, z + dz)) continue;
+            const size_t q = g.idx(x + dx, y + dy, z + dz);
+            if (!amask[q] || mark[q] || !(dt[q] < 0.75f * H) || int(dt[q] / g.h) != K) continue;
+            mark[q] = 1;
+            ring.push_back(q);
+            stack.push_back(q);
+          }
+    }
+    if (ring.empty()) break;
+    glm::vec3 c(0);
+    for (size_t q : ring) {
+      const int x = int(q % size_t(g.nx)), y = int((q / size_t(g.nx)) % size_t(g.ny)), z = int(q / sz);
+      c += g.centre(x, y, z);
+    }
+    c /= float(ring.size());
+    // Junction: the ring spills into the trunk: much larger than the arm's rings so far, or its centre
+    // comes close to the trunk axis.
+    const float a = float(ring.size());
+    if (k * g.h > 0.2f * H && !area.empty()) {
+      std::vector<float> recent(area.end() - std::min<size_t>(area.size(), size_t(0.08f * H / g.h)), area.end());
+      std::sort(recent.begin(), recent.end());
+      const float med = recent[recent.size() / 2];
+      const float lateral = float(side) * (c.x - chestCentre.x);
+      if (a > 2.2f * med || lateral < 0.07f * H) { junction = k; break; }
+    }
+    cen.push_back(c);
+    area.push_back(a);
+    for (size_t q : ring) all.push_back(q);
+    prev = ring;
+  }
+  if (junction < 0 || cen.size() < size_t(0.3f * H / g.h)) return r;
+  // Arc length along the smoothed centre line.
+  const size_t n = cen.size();
+  std::vector<glm::vec3> sm(n);
+  const int win = std::max(1, int(0.012f * H / g.h));
+  for (size_t i = 0; i < n; ++i) {
+    glm::vec3 s(0);
+    int cnt = 0;
+    for (int o = -win; o <= win; ++o) {
+      const long j = long(i) + o;
+      if (j < 0 || j >= long(n)) continue;
+      s += cen[size_t(j)];
+      ++cnt;
+    }
+    sm[i] = s / float(cnt);
+  }
+  std::vector<float> arc(n, 0);
+  for (size_t i = 1; i < n; ++i) arc[i] = arc[i - 1] + glm::length(sm[i] - sm[i - 1]);
+  auto atArc = [&](float s) {
+    if (s <= 0) return sm[0];
+    for (size_t i = 1; i < n; ++i)
+      if (arc[i] >= s) {
+        const float t = (s - arc[i - 1]) / std::max(1e-6f, arc[i] - arc[i - 1]);
+        return sm[i - 1] + (sm[i] - sm[i - 1]) * t;
+      }
+    return sm[n - 1];
+  };
+  auto indexAtArc = [&](float s) {
+    size_t i = 0;
+    while (i + 1 < n && arc[i] < s) ++i;
+    return i;
+  };
+  // Smoothed areas.
+  std::vector<float> as(n);
+  for (size_t i = 0; i < n; ++i) {
+    float s = 0;
+    int cnt = 0;
+    for (int o = -win; o <= win; ++o) {
+      const long j = long(i) + o;
+      if (j < 0 || j >= long(n)) continue;
+      s += area[size_t(j)];
+      ++cnt;
+    }
+    as[i] = s / float(cnt);
+  }
+  // Wrist and elbow along the centre line (arc length s from the fingertip). Priors (MakeHuman game_engine
+  // rig on the 24 training bodies, see the header): wrist 0.1055 H from the fingertip (sd 0.004 H; Drillis
+  // hand 0.108 H), forearm 0.139 H along the line (sd 0.005 H; Drillis 0.146 H). Cues: the narrowest slice
+  // 0.08-0.15 H from the tip (the wrist), and, for an elbow bent by more than ~15 degrees (MakeHuman's rest
+  // pose: ~44), where the lines fitted to the forearm and the upper arm meet.
+  float sWmin = 0.105f * H;
+  {
+    const size_t i0 = indexAtArc(0.08f * H), i1 = indexAtArc(0.15f * H);
+    float bestA = 1e30f;
+    for (size_t i = i0; i <= i1 && i < n; ++i)
+      if (as[i] < bestA) { bestA = as[i]; sWmin = arc[i]; }
+  }
+  auto lineThrough = [&](float s0, float s1, glm::vec3* c, glm::vec3* d) {
+    std::vector<glm::vec3> pts;
+    for (size_t i = 0; i < n; ++i)
+      if (arc[i] > s0 && arc[i] < s1) pts.push_back(sm[i]);
+    if (pts.size() < 3) return false;
+    fitLine(pts, c, d);
+    if (glm::dot(*d, pts.back() - pts.front()) < 0) *d = -*d;  // toward the shoulder
+    return true;
+  };
+  const float sW0 = 0.1055f * H, sE0 = sW0 + 0.139f * H;
+  // Wrist: the mean of the prior and the narrowest slice less 0.0044 H (sd 0.0029 H). Elbow: the forearm
+  // prior past the wrist, averaged, when the elbow is bent, with the meeting point of the two axes less
+  // 0.0106 H (sd 0.0040 H against 0.0057 H for either alone).
+  float sW = 0.5f * sW0 + 0.5f * (sWmin - 0.0044f * H), sElbow = sW + 0.139f * H;
+  float bentW = 0;
+  glm::vec3 bendN(0), foreDir(0);
+  {
+    glm::vec3 c1, d1, c2, d2;
+    if (lineThrough(sW0 + 0.02f * H, sE0 - 0.04f * H, &c1, &d1) && lineThrough(sE0 + 0.04f * H, arc[n - 1] - 0.02f * H, &c2, &d2)) {
+      foreDir = -d1;  // toward the wrist
+      const float bendDeg = std::acos(std::clamp(glm::dot(d1, d2), -1.0f, 1.0f)) * 57.2957795f;
+      const glm::vec3 w = c1 - c2;
+      const float aa = glm::dot(d1, d1), bb = glm::dot(d1, d2), cc = glm::dot(d2, d2), dd = glm::dot(d1, w), ee = glm::dot(d2, w);
+      const float den = aa * cc - bb * bb;
+      if (den > 1e-4f) {
+        const float t1 = (bb * ee - cc * dd) / den, t2 = (aa * ee - bb * dd) / den;
+        const glm::vec3 X = 0.5f * ((c1 + d1 * t1) + (c2 + d2 * t2));
+        // Arc position of the nearest centre-line point to X.
+        float bestD = 1e30f, sX = sE0;
+        for (size_t i = 0; i < n; ++i) {
+          const float dd2 = glm::dot(sm[i] - X, sm[i] - X);
+          if (dd2 < bestD) { bestD = dd2; sX = arc[i]; }
+        }
+        bentW = smoothstep01((bendDeg - 12.0f) / 13.0f) * (std::fabs(sX - sE0) < 0.06f * H ? 1.0f : 0.0f);
+        sElbow += bentW * 0.5f * (sX - 0.0106f * H - sElbow);
+        bendN = -d1 - d2 * glm::dot(-d1, d2);
+        if (glm::length(bendN) > 1e-3f) bendN = glm::normalize(bendN);
+        else bentW = 0;
+      }
+    }
+  }
+  sW = std::clamp(sW, 0.08f * H, 0.15f * H);
+  const size_t iw = indexAtArc(sW);
+  r.wrist = atArc(sW);
+  r.elbow = atArc(sElbow);
+  // Upper-arm axis: centre line from just above the elbow to before the armpit.
+  glm::vec3 dir;
+  {
+    glm::vec3 c;
+    if (!lineThrough(sElbow + 0.04f * H, arc[n - 1] - 0.02f * H, &c, &dir)) dir = glm::normalize(atArc(arc[n - 1]) - r.elbow);
+  }
+  // The joint centres lie off the centre line (it cuts the inside of a bent elbow): offsets in the frame of
+  // the upper arm (t, toward the shoulder), the bend (n, toward the forearm) and b = t x n, sign by side
+  // (training bodies: elbow -0.0064 H n - 0.0028 H t, wrist 0.0009 H along the forearm, -0.0019 H toward
+  // the upper arm's side and -0.0026 H b; sd 0.001-0.0035 H).
+  if (bentW > 0) {
+    const glm::vec3 bAxis = glm::cross(dir, bendN) * float(side);
+    r.elbow += bentW * H * (-0.0064f * bendN - 0.0028f * dir + 0.0004f * bAxis);
+    glm::vec3 n2 = dir - foreDir * glm::dot(dir, foreDir);
+    if (glm::length(n2) > 1e-3f) {
+      n2 = glm::normalize(n2);
+      r.wrist += H * (0.0009f * foreDir + bentW * (-0.0019f * n2 - 0.0026f * glm::cross(foreDir, n2) * float(side)));
+    }
+  }
+  // Shoulder: on the upper-arm axis, at the distance t from the elbow that best fits (least squares) the
+  // upper-arm length 0.157 H (sd 0.0119 H), the arm's length past the elbow to the armpit junction (where
+  // its rings reach the trunk) plus a pose-dependent offset (below), and the shoulder's height 0.040 H
+  // below the front-view silhouette top 0.09 H either side of the midline (the top of the shoulders; sd
+  // 0.0034 H; in a T pose the axis is level and this term drops out); then 0.001 H up and 0.0025 H forward
+  // (training bodies).
+  {
+    auto topAtX = [&](float x) {
+      const float q = (x - g.origin.x) / g.h - 0.5f;
+      const int i0 = std::clamp(int(std::floor(q)), 0, g.nx - 1), i1 = std::min(i0 + 1, g.nx - 1);
+      const float t = std::clamp(q - float(i0), 0.0f, 1.0f);
+      return topAt[size_t(i0)] * (1 - t) + topAt[size_t(i1)] * t;
+    };
+    const float shoulderTop = 0.5f * (topAtX(chestCentre.x + 0.09f * H) + topAtX(chestCentre.x - 0.09f * H));
+    r.junction = sm[n - 1];
+    // The upper arm past the last ring: 0.06 H with the arm down, 0 at 60 degrees, -0.03 H in a T
+    // (mannequin and MakeHuman bodies; 0.0185 H at MakeHuman's 43 degrees, sd 0.0056 H).
+    const float abdDeg0 = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) * 57.2957795f;
+    const float tArc = (arc[n - 1] - sElbow) + (0.06f - 0.09f * std::min(abdDeg0, 100.0f) / 90.0f) * H;
+    const float sp = 0.0119f * H, sy = 0.0034f * H, sa = 0.0056f * H;
+    const float num = 0.157f * H / (sp * sp) + dir.y * (shoulderTop - 0.040f * H - r.elbow.y) / (sy * sy) + tArc / (sa * sa);
+    const float den = 1 / (sp * sp) + dir.y * dir.y / (sy * sy) + 1 / (sa * sa);
+    const float t = std::clamp(num / den, 0.11f * H, 0.20f * H);
+    r.shoulder = r.elbow + dir * t + H * glm::vec3(0.0007f * float(side), 0.001f, 0.0025f);
+  }
+  // Plausible only if the upper arm was seen past the elbow and the shoulder is where shoulders are
+  // (otherwise the arm touched the trunk lower down and the caller retries with the contact cut).
+  if (arc[n - 1] < sElbow + 0.04f * H || glm::length(r.shoulder - anchor) > 0.09f * H) return r;
+  r.abductionDeg = std::acos(std::clamp(glm::dot(-dir, glm::vec3(0, -1, 0)), -1.0f, 1.0f)) * 57.2957795f;
+  {
+    const int x = int(tip % size_t(g.nx)), y = int((tip / size_t(g.nx)) % size_t(g.ny)), z = int(tip / sz);
+    r.tip = g.centre(x, y, z);
+  }
+  // The whole hand belongs to the arm, including fingers whose level sets never touched the ring (they
+  // join it only at the palm): everything closer to the fingertip than the wrist's ring.
+  const float handReach = float(iw + 3) * g.h;
+  for (size_t i = 0; i < dt.size(); ++i)
+    if (dt[i] < handReach && !inRing[i]) all.push_back(i);
+  r.voxels = std::move(all);
+  r.ok = true;
+  return r;
+}
+
+}  // namespace
+
+Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* out, ScanRigInfo* infoOut) {
+  if (!out) return invalid("no output avatar");
+  ScanRigInfo info;
+  const size_t nt = scan.triangleCount();
+  if (nt == 0) return invalid("the mesh has no triangles");
+  if (scan.positions.empty()) return invalid("the mesh has no vertices");
+  for (uint32_t i : scan.indices)
+    if (i >= scan.positions.size()) return invalid("a triangle index is out of range");
+  for (const glm::vec3& p : scan.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return invalid("a vertex coordinate is NaN or infinite");
+  if (nt < 200) return invalid("too few triangles (" + std::to_string(nt) + ") for a body scan");
+  if (!(options.voxelFraction >= 1.0f / 400 && options.voxelFraction <= 1.0f / 50))
+    return invalid("voxelFraction must be within 1/400-1/50");
+  if (options.stature_m != 0 && !(options.stature_m >= 0.5f && options.stature_m <= 2.6f))
+    return invalid("stature_m must be within 0.5-2.6 m");
+
+  // ---- 1. Up axis and facing, on a coarse voxel model in the file's frame.
+  std::vector<uint8_t> used(scan.positions.size(), 0);
+  for (uint32_t i : scan.indices) used[i] = 1;
+  Aabb box0;
+  for (size_t i = 0; i < used.size(); ++i)
+    if (used[i]) box0.expand(scan.positions[i]);
+  const glm::vec3 ext0 = box0.size();
+  const float maxExt = std::max({ext0.x, ext0.y, ext0.z});
+  if (!(maxExt > 0) || !std::isfinite(maxExt)) return invalid("the mesh is flat or a point");
+  // Work relative to the box centre so large file offsets do not eat float precision.
+  const glm::vec3 c0 = box0.centre();
+  std::vector<glm::vec3> P0(scan.positions.size());
+  for (size_t i = 0; i < P0.size(); ++i) P0[i] = scan.positions[i] - c0;
+  Aabb boxC{box0.min - c0, box0.max - c0};
+  const Grid cg = voxelise(P0, scan.indices, boxC, maxExt / 90.0f);
+  std::vector<size_t> csizes;
+  const std::vector<int32_t> clab = components3d(cg, &csizes);
+  std::vector<int32_t> order;
+  for (size_t l = 1; l < csizes.size(); ++l) order.push_back(int32_t(l));
+  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return csizes[size_t(a)] > csizes[size_t(b)]; });
+  if (order.empty()) return invalid("the mesh encloses no volume (not a closed surface)");
+  auto compRange = [&](int32_t L, int axis, int* kmin, int* kmax) {
+    *kmin = 1 << 30; *kmax = -1;
+    for (int z = 0; z < cg.nz; ++z)
+      for (int y = 0; y < cg.ny; ++y)
+        for (int x = 0; x < cg.nx; ++x)
+          if (clab[cg.idx(x, y, z)] == L) {
+            const int c = axis == 0 ? x : axis == 1 ? y : z;
+            *kmin = std::min(*kmin, c); *kmax = std::max(*kmax, c);
+          }
+  };
+  auto minorExtent = [&](int32_t L, int a) {
+    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
+    double m1 = 0, m2 = 0, n = 0;
+    std::vector<glm::vec2> pts;
+    for (int z = 0; z < cg.nz; ++z)
+      for (int y = 0; y < cg.ny; ++y)
+        for (int x = 0; x < cg.nx; ++x)
+          if (clab[cg.idx(x, y, z)] == L) {
+            const int c[3] = {x, y, z};
+            pts.emplace_back(float(c[a1]), float(c[a2]));
+            m1 += c[a1]; m2 += c[a2]; ++n;
+          }
+    m1 /= n; m2 /= n;
+    double s11 = 0, s22 = 0, s12 = 0;
+    for (const auto& p : pts) {
+      s11 += (p.x - m1) * (p.x - m1); s22 += (p.y - m2) * (p.y - m2); s12 += (p.x - m1) * (p.y - m2);
+    }
+    const double ang = 0.5 * std::atan2(2 * s12, s11 - s22) + 1.5707963;  // minor axis
+    const double cx = std::cos(ang), cy = std::sin(ang);
+    double lo = 1e30, hi = -1e30;
+    for (const auto& p : pts) {
+      const double t = p.x * cx + p.y * cy;
+      lo = std::min(lo, t); hi = std::max(hi, t);
+    }
+    return hi - lo + 1;
+  };
+  struct Best { int axis = -1, sign = 0; AxisScore s; };
+  auto bestAxis = [&](int32_t L) {
+    Best best;
+    int e[3];
+    int rng[3][2];
+    for (int a = 0; a < 3; ++a) { compRange(L, a, &rng[a][0], &rng[a][1]); e[a] = rng[a][1] - rng[a][0] + 1; }
+    for (int a = 0; a < 3; ++a) {
+      if (options.up == ScanUpAxis::Y && a != 1) continue;
+      if (options.up == ScanUpAxis::Z && a != 2) continue;
+      // The body is slender: its thickness (extent along the minor horizontal principal axis) is at most
+      // 0.45 of its height (chairs and boxes are not).
+      if (minorExtent(L, a) > 0.45 * e[a]) continue;
+      for (int sign = -1; sign <= 1; sign += 2) {
+        const AxisScore s = humanoidScore(cg, clab, L, a, sign, rng[a][0], rng[a][1]);
+        auto key = [](const AxisScore& x) { return x.score() + (x.fourLegs ? 0.5 : 0) + x.twoHeads * 0.5; };
+        if (best.axis < 0 || key(s) > key(best.s)) { best.axis = a; best.sign = sign; best.s = s; }
+      }
+    }
+    return best;
+  };
+  Best best = bestAxis(order[0]);
+  const bool humanoid = best.axis >= 0 && best.s.legs >= 0.6 && best.s.head >= 0.5;
+  if (order.size() >= 2 && csizes[size_t(order[1])] >= 0.3 * csizes[size_t(order[0])]) {
+    const Best b2 = bestAxis(order[1]);
+    if ((humanoid || (best.axis >= 0 && best.s.head >= 0.5)) && b2.axis >= 0 && b2.s.legs >= 0.6 && b2.s.head >= 0.5)
+      return invalid("two people in one file: rig one person per scan");
+  }
+  if (!humanoid) {
+    if (best.axis >= 0 && best.s.fourLegs && (best.s.head >= 0.5 || best.s.twoHeads >= 0.5))
+      return invalid("two people in one file: rig one person per scan");
+    return invalid("this does not look like a standing person (no two legs below and one head above)");
+  }
+  if (best.axis == 0) return invalid("the person is lying down: rig a standing scan (T, A or arms-down pose)");
+  const glm::vec3 up = axisVec(best.axis, best.sign);
+  info.upAxis = char('x' + best.axis);
+  info.upSign = best.sign;
+  const int32_t L0 = order[0];
+  // Lateral axis: the major horizontal principal axis of the body voxels, snapped to a file axis within 10 deg.
+  glm::vec3 lateral, forward;
+  {
+    glm::vec3 m(0);
+    size_t cnt = 0;
+    std::vector<glm::vec3> pts;
+    for (int z = 0; z < cg.nz; ++z)
+      for (int y = 0; y < cg.ny; ++y)
+        for (int x = 0; x < cg.nx; ++x)
+          if (clab[cg.idx(x, y, z)] == L0) { pts.push_back(cg.centre(x, y, z)); m += pts.back(); ++cnt; }
+    m /= float(cnt);
+    glm::mat3 C(0);
+    for (const auto& p : pts) {
+      glm::vec3 d = p - m;
+      d -= up * glm::dot(d, up);
+      C += glm::outerProduct(d, d);
+    }
+    const glm::vec3 h1 = axisVec((best.axis + 1) % 3, 1), h2 = axisVec((best.axis + 2) % 3, 1);
+    const float a11 = glm::dot(h1, C * h1), a22 = glm::dot(h2, C * h2), a12 = glm::dot(h1, C * h2);
+    const float ang = 0.5f * std::atan2(2 * a12, a11 - a22);  // major axis angle from h1
+    lateral = glm::normalize(h1 * std::cos(ang) + h2 * std::sin(ang));
+    for (const glm::vec3& ax : {h1, h2})
+      if (std::fabs(glm::dot(lateral, ax)) > std::cos(10.0f * 3.14159265f / 180.0f))
+        lateral = ax * (glm::dot(lateral, ax) > 0 ? 1.0f : -1.0f);
+    glm::vec3 ap = glm::cross(up, lateral);  // a horizontal axis across the body
+    // Feet point forward.
+    float hmin = 1e30f, hmax = -1e30f;
+    for (const auto& p : pts) { hmin = std::min(hmin, glm::dot(p, up)); hmax = std::max(hmax, glm::dot(p, up)); }
+    const float Hc = hmax - hmin;
+    double footN = 0, shank = 0, shankN = 0, fmin = 1e30, fmax = -1e30;
+    for (const auto& p : pts) {
+      const float f = (glm::dot(p, up) - hmin) / Hc;
+      const float a = glm::dot(p, ap);
+      if (f < 0.035f) { ++footN; fmin = std::min<double>(fmin, a); fmax = std::max<double>(fmax, a); }
+      if (f > 0.08f && f < 0.16f) { shank += a; ++shankN; }
+    }
+    float sgn = 0;
+    if (footN > 0 && shankN > 0) {
+      const double sc = shank / shankN;
+      const double front = fmax - sc, back = sc - fmin;
+      if (std::fabs(front - back) > 0.02 * Hc) sgn = front > back ? 1.0f : -1.0f;
+    }
+    if (sgn == 0) {
+      // No clear feet: keep the file's convention (+Z forward when Y is up, -Y when Z is up).
+      const glm::vec3 conv = best.axis == 1 ? glm::vec3(0, 0, 1) : glm::vec3(0, -1, 0);
+      sgn = glm::dot(ap, conv) >= 0 ? 1.0f : -1.0f;
+    }
+    forward = ap * sgn;
+    lateral = glm::cross(up, forward);  // the person's left when facing forward (+X for +Z)
+  }
+  // Rotation rows: lateral -> X, up -> Y, forward -> Z.
+  glm::mat3 R;
+  R = glm::transpose(glm::mat3(lateral, up, forward));
+
+  // The body's vertices: those next to a voxel of the main component (debris and unused vertices do not
+  // count for the stature or the fine grid).
+  std::vector<uint8_t> onBody(P0.size(), 0);
+  for (size_t i = 0; i < P0.size(); ++i) {
+    if (!used[i]) continue;
+    const glm::ivec3 c = cg.cell(P0[i]);
+    for (int dz = -1; dz <= 1 && !onBody[i]; ++dz)
+      for (int dy = -1; dy <= 1 && !onBody[i]; ++dy)
+        for (int dx = -1; dx <= 1 && !onBody[i]; ++dx)
+          if (cg.in(c.x + dx, c.y + dy, c.z + dz) && clab[cg.idx(c.x + dx, c.y + dy, c.z + dz)] == L0) onBody[i] = 1;
+  }
+  auto bodyBounds = [&](const std::vector<glm::vec3>& pts) {
+    Aabb bb;
+    for (size_t i = 0; i < pts.size(); ++i)
+      if (onBody[i]) bb.expand(pts[i]);
+    return bb;
+  };
+
+  // ---- 2. Units and scale.
+  std::vector<glm::vec3> P(scan.positions.size());
+  for (size_t i = 0; i < P.size(); ++i) P[i] = R * P0[i];
+  Aabb box = bodyBounds(P);
+  if (box.empty()) return invalid("no body surface found");
+  const float fileH = box.size().y;
+  info.fileStature = fileH;
+  float scale = 1;
+  if (options.stature_m > 0) {
+    scale = options.stature_m / fileH;
+    info.unit = options.unit;
+    info.normalisedHeight = fileH >= 0.9f && fileH <= 1.1f && options.unit == ScanUnit::Auto;
+  } else if (options.unit != ScanUnit::Auto) {
+    scale = unitMetres(options.unit);
+    info.unit = options.unit;
+    const float s = fileH * scale;
+    if (s < 0.5f || s > 2.6f)
+      return invalid("in " + std::string(scanUnitName(options.unit)) + " the stature would be " +
+                     std::to_string(s) + " m");
+  } else {
+    if (fileH >= 0.9f && fileH <= 1.1f)
+      return invalid("the scan is normalised to height 1: give your stature");
+    const ScanUnit units[5] = {ScanUnit::Metre, ScanUnit::Decimetre, ScanUnit::Centimetre, ScanUnit::Millimetre,
+                               ScanUnit::Inch};
+    bool found = false;
+    for (ScanUnit u : units) {
+      const float s = fileH * unitMetres(u);
+      if (s >= 1.2f && s <= 2.2f) { scale = unitMetres(u); info.unit = u; found = true; break; }
+    }
+    if (!found)
+      return invalid("cannot tell the units (height " + std::to_string(fileH) +
+                     " in file units is no plausible stature in m, dm, cm, mm or inches): give stature_m");
+  }
+  const float H = fileH * scale;
+  for (glm::vec3& p : P) p *= scale;
+  box = bodyBounds(P);
+  const glm::vec3 floorShift(-box.centre().x, -box.min.y, -box.centre().z);  // feet on y = 0, body on x = z = 0
+  for (glm::vec3& p : P) p += floorShift;
+  box = bodyBounds(P);
+  {
+    const glm::vec3 n = box.size() / (H * options.voxelFraction);
+    if (double(n.x + 5) * double(n.y + 5) * double(n.z + 5) > 64e6)
+      return invalid("the body's bounding box is too large for its height (crop the scan)");
+  }
+
+  // ---- 3. Fine voxel model in the canonical frame, largest component only.
+  Body b;
+  b.H = H;
+  b.g = voxelise(P, scan.indices, box, H * options.voxelFraction);
+  Grid& g = b.g;
+  {
+    std::vector<size_t> sizes;
+    const std::vector<int32_t> lab = components3d(g, &sizes);
+    size_t bestL = 1;
+    for (size_t l = 1; l < sizes.size(); ++l)
+      if (sizes[l] > sizes[bestL]) bestL = l;
+    for (size_t i = 0; i < g.v.size(); ++i) g.v[i] = lab[i] == int32_t(bestL);
+  }
+  // Horizontal layers.
+  b.layerLab.assign(g.v.size(), 0);
+  b.layers.resize(size_t(g.ny));
+  {
+    std::vector<uint8_t> m(size_t(g.nx) * size_t(g.nz));
+    for (int y = 0; y < g.ny; ++y) {
+      for (int z = 0; z < g.nz; ++z)
+        for (int x = 0; x < g.nx; ++x) m[size_t(z) * size_t(g.nx) + size_t(x)] = g.v[g.idx(x, y, z)];
+      const std::vector<int32_t> l2 = components2d(m, g.nx, g.nz, &b.layers[size_t(y)]);
+      for (int z = 0; z < g.nz; ++z)
+        for (int x = 0; x < g.nx; ++x) b.layerLab[g.idx(x, y, z)] = l2[size_t(z) * size_t(g.nx) + size_t(x)];
+    }
+  }
+  b.legL.assign(size_t(g.ny), 0);
+  b.legR.assign(size_t(g.ny), 0);
+  b.trunk.assign(size_t(g.ny), 0);
+  // Legs at 0.15 H: the two largest components.
+  const int kLeg = layerOf(b, 0.15f * H);
+  {
+    const auto& cs = b.layers[size_t(kLeg)];
+    int a1 = 0, a2 = 0;
+    for (size_t l = 1; l < cs.size(); ++l) {
+      if (a1 == 0 || cs[l].area > cs[size_t(a1)].area) { a2 = a1; a1 = int(l); }
+      else if (a2 == 0 || cs[l].area > cs[size_t(a2)].area) a2 = int(l);
+    }
+    if (a1 == 0 || a2 == 0 || cs[size_t(a2)].area < 0.4 * cs[size_t(a1)].area)
+      return invalid("cannot find two separate legs (the legs touch, or this is not a standing person)");
+    const bool firstLeft = compCentroid(b, kLeg, a1).x > compCentroid(b, kLeg, a2).x;
+    b.legL[size_t(kLeg)] = firstLeft ? a1 : a2;
+    b.legR[size_t(kLeg)] = firstLeft ? a2 : a1;
+  }
+  // Up to the crotch.
+  for (int y = kLeg + 1; y < g.ny; ++y) {
+    const int l = bestOverlap(b, y - 1, b.legL[size_t(y - 1)], y);
+    const int r = bestOverlap(b, y - 1, b.legR[size_t(y - 1)], y);
+    if (l == 0 || r == 0) return invalid("a leg ends in mid-air (not a standing person)");
+    if (l == r) { b.crotchLayer = y; b.trunk[size_t(y)] = l; break; }
+    b.legL[size_t(y)] = l;
+    b.legR[size_t(y)] = r;
+  }
+  if (b.crotchLayer < 0) return invalid("the legs never join a trunk");
+  // Down to the floor.
+  for (int y = kLeg - 1; y >= 0; --y) {
+    b.legL[size_t(y)] = bestOverlap(b, y + 1, b.legL[size_t(y + 1)], y);
+    b.legR[size_t(y)] = bestOverlap(b, y + 1, b.legR[size_t(y + 1)], y);
+    if (!b.legL[size_t(y)] || !b.legR[size_t(y)]) { b.legL[size_t(y)] = b.legR[size_t(y)] = 0; break; }
+  }
+  // Trunk up to the top.
+  int topLayer = b.crotchLayer;
+  const float midX = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]).x;
+  for (int y = b.crotchLayer + 1; y < g.ny; ++y) {
+    int t = bestOverlap(b, y - 1, b.trunk[size_t(y - 1)], y);
+    if (!t) break;
+    // Where the trunk splits (T-pose arms above the shoulders' top), keep the part on the midline.
+    if (std::fabs(compCentroid(b, y, t).x - midX) > 0.06f * H) {
+      float bestD = std::fabs(compCentroid(b, y, t).x - midX);
+      const auto& cs = b.layers[size_t(y)];
+      for (size_t l = 1; l < cs.size(); ++l) {
+        const float d = std::fabs(compCentroid(b, y, int(l)).x - midX);
+        if (d < bestD && bestOverlap(b, y, int(l), y - 1) == b.trunk[size_t(y - 1)]) { bestD = d; t = int(l); }
+      }
+    }
+    b.trunk[size_t(y)] = t;
+    topLayer = y;
+  }
+  // Thighs that touch (heavy bodies) merge below the crotch: while the merged slice is still two lobes,
+  // thinner (front to back) between the two thigh centres than half of either thigh, it is the thighs.
+  int crotchTop = b.crotchLayer;
+  {
+    const int yl = b.crotchLayer - 1;
+    const float xL = compCentroid(b, yl, b.legL[size_t(yl)]).x, xR = compCentroid(b, yl, b.legR[size_t(yl)]).x;
+    const int iL = int(std::floor((xL - g.origin.x) / g.h)), iR = int(std::floor((xR - g.origin.x) / g.h));
+    for (int y = b.crotchLayer; y < std::min(topLayer, layerOf(b, 0.56f * H)); ++y) {
+      const int t = b.trunk[size_t(y)];
+      const Comp2& c = b.layers[size_t(y)][size_t(t)];
+      auto thickAt = [&](int x) {
+        int n = 0;
+        for (int z = c.vmin; z <= c.vmax; ++z) n += b.layerLab[g.idx(x, y, z)] == t;
+        return n;
+      };
+      int maxL = 0, maxR = 0, minMid = 1 << 30;
+      for (int x = std::max(c.umin, iR - 4); x <= std::min(c.umax, iL + 4); ++x) {
+        const int n = thickAt(x);
+        if (x <= iR) maxR = std::max(maxR, n);
+        if (x >= iL) maxL = std::max(maxL, n);
+        if (x > iR + (iL - iR) / 4 && x < iL - (iL - iR) / 4) minMid = std::min(minMid, n);
+      }
+      if (iL - iR < 4 || minMid >= 0.5f * float(std::min(maxL, maxR))) break;
+      crotchTop = y + 1;
+    }
+  }
+  const float crotchY = layerY(b, crotchTop);
+  if (crotchY < 0.35f * H || crotchY > 0.56f * H)
+    return invalid("the legs join at " + std::to_string(int(100 * crotchY / H)) +
+                   "% of the height (a standing person's crotch is at 40-52%)");
+  // Voxel parts: legs and trunk (arms come below).
+  b.part.assign(g.v.size(), 0);
+  for (int y = 0; y < g.ny; ++y)
+    for (int z = 0; z < g.nz; ++z)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t id = g.idx(x, y, z);
+        const int l = b.layerLab[id];
+        if (!l) continue;
+        if (l == b.legL[size_t(y)]) b.part[id] = 2;
+        else if (l == b.legR[size_t(y)]) b.part[id] = 3;
+        else b.part[id] = 1;
+      }
+
+  // ---- 4. Trunk joints: neck, head.
+  auto trunkArea = [&](int y) { return b.trunk[size_t(y)] ? b.layers[size_t(y)][size_t(b.trunk[size_t(y)])].area : 0; };
+  // The neck's smallest slice; the neck joint (C7) is where, going down, the slices start widening
+  // into the shoulders (area 1.3 x the smallest); the head joint (skull base) where, going up, they
+  // widen into the jaw (1.4 x).
+  int neckLayer = -1;
+  {
+    const int y0 = layerOf(b, 0.80f * H), y1 = std::min(topLayer, layerOf(b, 0.93f * H));
+    int bestA = 1 << 30;
+    for (int y = y0; y <= y1; ++y) {
+      const int a = trunkArea(y);
+      if (a > 0 && a < bestA) { bestA = a; neckLayer = y; }
+    }
+  }
+  if (neckLayer < 0) return invalid("no neck found above the shoulders");
+  const float neckArea = float(trunkArea(neckLayer));
+  auto crossing = [&](int from, int step, float ratio, int limit) {
+    for (int y = from; y != limit; y += step) {
+      const float a0 = float(trunkArea(y)), a1 = float(trunkArea(y + step));
+      if (a1 >= ratio * neckArea || a1 == 0) {
+        const float t = a1 > a0 ? (ratio * neckArea - a0) / (a1 - a0) : 0.5f;
+        return layerY(b, y) + float(step) * g.h * std::clamp(t, 0.0f, 1.0f);
+      }
+    }
+    return layerY(b, limit);
+  };
+  const float neckY0 = crossing(neckLayer, -1, 1.6f, std::max(1, layerOf(b, 0.78f * H)));
+  // The skull base sits 0.09 H below the vertex (MakeHuman 0.081-0.105 H; Drillis & Contini's head
+  // height 0.130 H less the chin below the skull base); refined with the neck below (see the arms).
+  const float topY = layerY(b, topLayer) + 0.5f * g.h;
+  const float headY0 = std::max(neckY0 + 0.03f * H, topY - 0.09f * H);
+  auto trunkZ = [&](float y, float frac) {
+    const int l = layerOf(b, y);
+    if (!b.trunk[size_t(l)]) return 0.0f;
+    const Comp2& c = b.layers[size_t(l)][size_t(b.trunk[size_t(l)])];
+    const float z0 = g.origin.z + g.h * float(c.vmin), z1 = g.origin.z + g.h * float(c.vmax + 1);
+    return z0 + frac * (z1 - z0);
+  };
+  // Depth on the midline only (the chest's front there is the sternum, not the breasts).
+  const float midlineX = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]).x;
+  auto midlineZ = [&](float y, float frac) {
+    const int l = layerOf(b, y);
+    const int t = b.trunk[size_t(l)];
+    if (!t) return 0.0f;
+    const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
+    int z0 = 1 << 30, z1 = -1;
+    for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
+      for (int z = 0; z < g.nz; ++z)
+        if (b.layerLab[g.idx(x, l, z)] == t) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
+    if (z1 < 0) return trunkZ(y, frac);
+    return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
+  };
+  // The same over every voxel of the layer on the midline (at the skull base the chin may be a separate
+  // slice component in front of the neck's).
+  auto midlineZAll = [&](float y, float frac) {
+    const int l = layerOf(b, y);
+    const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
+    int z0 = 1 << 30, z1 = -1;
+    for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
+      for (int z = 0; z < g.nz; ++z)
+        if (g.v[g.idx(x, l, z)]) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
+    if (z1 < 0) return midlineZ(y, frac);
+    return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
+  };
+  const glm::vec2 neckC = compCentroid(b, neckLayer, b.trunk[size_t(neckLayer)]);
+  JointPositions J{};
+  J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY0, trunkZ(neckY0 + 0.01f * H, kNeckZ));
+  J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY0, trunkZ(headY0 - 0.01f * H, kHeadZ));
+
+  // ---- 5. Legs: hip, knee, ankle, toe heights, then each leg's joints. The constants are least-squares
+  // fits on the training bodies (header; leave-one-out RMS in brackets).
+  auto trunkWidth = [&](int y) {
+    const int t = b.trunk[size_t(y)];
+    return t ? g.h * float(b.layers[size_t(y)][size_t(t)].umax - b.layers[size_t(y)][size_t(t)].umin + 1) : 0.0f;
+  };
+  // Hip joints above the crotch by 0.316 of the hips' width just above it (at the crotch + 0.03 H) less 0.139
+  // of the waist's (the narrowest trunk slice 0.55-0.68 H): a wide pelvis over a narrow waist has a deep
+  // crotch (3.0 mm). Within 0.03-0.08 H of the crotch (MakeHuman 0.040-0.056 H).
+  float waistW = 1e30f;
+  for (int y = std::max(b.crotchLayer, layerOf(b, 0.55f * H)); y <= std::min(topLayer, layerOf(b, 0.68f * H)); ++y)
+    if (trunkWidth(y) > 0) waistW = std::min(waistW, trunkWidth(y));
+  const float hipsW = trunkWidth(std::min(topLayer, layerOf(b, crotchY + 0.03f * H)));
+  if (!(waistW < 1e29f)) waistW = 0.8f * hipsW;
+  const float hipY = std::clamp(crotchY + 0.316f * hipsW - 0.139f * waistW, crotchY + 0.03f * H, crotchY + 0.08f * H);
+  // Knees at 0.340 of the crotch height + 0.111 H (3.0 mm; Drillis & Contini: knee 0.285 H, crotch 0.47 H).
+  const float kneeY = 0.340f * crotchY + 0.111f * H;
+  // Ankles from the narrowest slice of the lower shank, 0.05-0.15 H (the ankle is 0.61 of its height above
+  // the floor): 0.313 of its height + 0.0229 H (5 mm; Drillis: malleolus 0.039 H).
+  float ankleMinY = 0;
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
+    auto legArea = [&](int y) { return leg[size_t(y)] ? b.layers[size_t(y)][size_t(leg[size_t(y)])].area : 0; };
+    float bestA = 1e30f, by = 0.1f * H;
+    for (int y = layerOf(b, 0.05f * H); y <= layerOf(b, 0.15f * H); ++y) {
+      float s3 = 0;
+      for (int o = -1; o <= 1; ++o) s3 += float(legArea(y + o));
+      if (s3 < bestA) { bestA = s3; by = layerY(b, y); }
+    }
+    ankleMinY += 0.5f * by;
+  }
+  const float ankleY = 0.313f * ankleMinY + 0.0229f * H;
+  const glm::vec2 crotchC = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]);
+  for (int side = 0; side < 2; ++side) {
+    const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
+    const float lat = side == 0 ? 1.0f : -1.0f;  // +X is the left leg's lateral side
+    auto legC = [&](int y) {
+      int yy = y;
+      while (yy < b.crotchLayer && !leg[size_t(yy)]) ++yy;
+      return compCentroid(b, yy, leg[size_t(yy)]);
+    };
+    // Knee: the leg slice's centroid, 0.0024 H lateral and 0.0007 H forward of it (sd 3.3 / 2.3 mm).
+    const int yk = layerOf(b, kneeY);
+    const glm::vec2 kc = legC(yk);
+    const glm::vec3 knee(kc.x + lat * 0.0024f * H, kneeY, kc.y + 0.0007f * H);
+    // Ankle: on the shank's centre line (centroids at 0.08-0.12 H, above the foot), 0.0015 H lateral and
+    // 0.0016 H forward of it (sd 0.8 / 1.9 mm).
+    glm::vec2 shankC(0);
+    int cnt = 0;
+    for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.12f * H); ++y) { shankC += legC(y); ++cnt; }
+    shankC /= float(std::max(cnt, 1));
+    const glm::vec3 ankle(shankC.x + lat * 0.0015f * H, ankleY, shankC.y + 0.0016f * H);
+    // Toe (ball of the foot): foot voxels below 0.035 H: 0.72 of the way from the heel to the tip.
+    float zmin = 1e30f, zmax = -1e30f, xs = 0;
+    int fc = 0;
+    for (int y = 0; y <= layerOf(b, 0.035f * H); ++y) {
+      if (!leg[size_t(y)]) continue;
+      const Comp2& c = b.layers[size_t(y)][size_t(leg[size_t(y)])];
+      zmin = std::min(zmin, g.origin.z + g.h * float(c.vmin));
+      zmax = std::max(zmax, g.origin.z + g.h * float(c.vmax + 1));
+      xs += float(c.su / c.area) * float(c.area);
+      fc += c.area;
+    }
+    glm::vec3 toe = ankle + glm::vec3(0, -ankle.y + 0.006f * H, 0.072f * H);
+    if (fc > 0) {
+      const float fx = g.origin.x + g.h * (xs / float(fc) + 0.5f);
+      toe = glm::vec3(fx, 0.006f * H, zmin + 0.72f * (zmax - zmin));
+    }
+    // Hip: 0.0655 H either side of the trunk's centre at the crotch (3.1 mm; MakeHuman's tightest joint
+    // ratio, steadier than the thigh axes); in depth 0.564 of the way from the back of the hips (the trunk
+    // slice at the hip joints) to the front of the knee (3.3 mm).
+    glm::vec3 hip(crotchC.x + lat * 0.0655f * H, hipY, 0.0f);
+    {
+      const int yh = layerOf(b, hipY);
+      const int t = b.trunk[size_t(yh)];
+      const float back = t ? g.origin.z + g.h * float(b.layers[size_t(yh)][size_t(t)].vmin) : trunkZ(hipY, 0.0f);
+      float kneeFront = knee.z + 0.05f * H;
+      if (leg[size_t(yk)]) kneeFront = g.origin.z + g.h * float(b.layers[size_t(yk)][size_t(leg[size_t(yk)])].vmax + 1);
+      hip.z = back + 0.564f * (kneeFront - back);
+    }
+    const bool left = side == 0;
+    J[jointIndex(left ? Joint::LKnee : Joint::RKnee)] = knee;
+    J[jointIndex(left ? Joint::LAnkle : Joint::RAnkle)] = ankle;
+    J[jointIndex(left ? Joint::LToe : Joint::RToe)] = toe;
+    J[jointIndex(left ? Joint::LHip : Joint::RHip)] = hip;
+  }
+  {
+    glm::vec3& hl = J[jointIndex(Joint::LHip)];
+    glm::vec3& hr = J[jointIndex(Joint::RHip)];
+    hl.z = hr.z = 0.5f * (hl.z + hr.z);
+  }
+  // Pelvis (MakeHuman's joint-pelvis cube): 0.0088 H above and 0.0049 H in front of the hips' mid-point
+  // (sd 0.0007 / 0.0009 H).
+  const glm::vec3 hipMid = 0.5f * (J[jointIndex(Joint::LHip)] + J[jointIndex(Joint::RHip)]);
+  J[jointIndex(Joint::Pelvis)] = hipMid + glm::vec3(0, 0.0088f * H, 0.0049f * H);
+  // Chest: the body model's chest joint is the game_engine rig's spine_03 head (~T12, tools/
+  // build_body_pack.py), on average kChestFraction (0.42, rig_mapping.h: the rigged importer's definition
+  // too) of the way from the pelvis to the neck (0.36-0.45); its height follows the pelvis: 1.548 pelvis
+  // height - 0.167 H (4.6 mm); depth 0.25 of the trunk's on the midline.
+  auto placeChest = [&]() {
+    const glm::vec3 nk = J[jointIndex(Joint::Neck)], pv = J[jointIndex(Joint::Pelvis)];
+    const float cy = std::clamp(1.548f * pv.y - 0.167f * H, pv.y + 0.3f * (nk.y - pv.y), pv.y + 0.55f * (nk.y - pv.y));
+    J[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, midlineZ(cy, kChestZ));
+  };
+  placeChest();
+
+  // ---- 6. Arms.
+  std::vector<uint8_t> mask(g.v.begin(), g.v.end());
+  const glm::vec3 chestC = J[jointIndex(Joint::Chest)];
+  // Front-view silhouette top per x column, below the head's top region.
+  std::vector<float> topAt(size_t(g.nx), 0.0f);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < std::min(g.ny, layerOf(b, 0.92f * H)); ++y)
+      for (int x = 0; x < g.nx; ++x)
+        if (g.v[g.idx(x, y, z)]) topAt[size_t(x)] = std::max(topAt[size_t(x)], layerY(b, y) + 0.5f * g.h);
+  // Neck (C7) 0.0177 H above the front-view silhouette top 0.09 H either side of the midline, the top of the
+  // shoulders (5.7 mm on the training bodies; the slices alone, neckY0, give 11 mm); the skull base the mean
+  // of 0.091 H below the vertex and 0.059 H above the neck (MakeHuman sd 0.0045 / 0.0059 H), at 0.386 of
+  // the head's depth on the midline (sd 0.012). The chest follows the pelvis (above).
+  {
+    auto topAtX = [&](float x) {
+      const int i = std::clamp(int(std::floor((x - g.origin.x) / g.h)), 0, g.nx - 1);
+      return topAt[size_t(i)];
+    };
+    const float mid = J[jointIndex(Joint::Chest)].x;
+    const float shoulderTop = 0.5f * (topAtX(mid + 0.09f * H) + topAtX(mid - 0.09f * H));
+    const float neckY = std::clamp(shoulderTop + 0.0177f * H, neckY0 - 0.04f * H, neckY0 + 0.04f * H);
+    const float headY = std::max(neckY + 0.03f * H, 0.5f * (topY - 0.091f * H + neckY + 0.059f * H));
+    J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY, trunkZ(neckY + 0.01f * H, kNeckZ));
+    J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY, midlineZAll(headY, kHeadZ));
+    placeChest();
+  }
+  ArmResult arms[2];
+  std::vector<uint8_t> eroded[2];  // the body eroded by 1 and 2 voxels (6-neighbourhood), made when needed
+  auto erode = [&](const std::vector<uint8_t>& in) {
+    std::vector<uint8_t> o(in.size(), 0);
+    for (int z = 1; z + 1 < g.nz; ++z)
+      for (int y = 1; y + 1 < g.ny; ++y)
+        for (int x = 1; x + 1 < g.nx; ++x) {
+          const size_t i = g.idx(x, y, z);
+          o[i] = in[i] && in[i - 1] && in[i + 1] && in[g.idx(x, y - 1, z)] && in[g.idx(x, y + 1, z)] &&
+                 in[g.idx(x, y, z - 1)] && in[g.idx(x, y, z + 1)];
+        }
+    return o;
+  };
+  // Arms pressed to the trunk (arms-down): in the front view of each horizontal slice the contact is a
+  // concavity, the thinnest column between the arm's lobe and the trunk. Cutting the slice there (3 voxels
+  // wide, so that no diagonal step crosses) separates the arm. Only the outermost lobe of each side of a
+  // slice component is cut, and only when it is arm-sized. A last resort: the arm's rings near the contact
+  // are distorted, so the result carries a warning.
+  std::vector<uint8_t> cut;
+  auto makeCut = [&]() {
+    cut = mask;
+    std::vector<int> thick;
+    for (int y = layerOf(b, 0.30f * H); y <= layerOf(b, 0.80f * H); ++y) {
+      const auto& cs = b.layers[size_t(y)];
+      for (size_t l = 1; l < cs.size(); ++l) {
+        const Comp2& c = cs[l];
+        const int w = c.umax - c.umin + 1;
+        if (w < 4) continue;
+        thick.assign(size_t(w), 0);
+        for (int z = c.vmin; z <= c.vmax; ++z)
+          for (int x = c.umin; x <= c.umax; ++x)
+            if (b.layerLab[g.idx(x, y, z)] == int(l)) ++thick[size_t(x - c.umin)];
+        for (int sgn = -1; sgn <= 1; sgn += 2) {
+          // Walk in from the lateral edge: up the arm's lobe, down to the contact, up into the trunk.
+          const int start = sgn > 0 ? w - 1 : 0;
+          int lobeMax = 0, minT = 1 << 30, minAt = -1;
+          for (int k = 0; k < w && float(k) * g.h <= 0.12f * H; ++k) {
+            const int i = start - sgn * k;
+            const int t = thick[size_t(i)];
+            if (minAt < 0 && float(t) * 1.4f + 1 > float(lobeMax)) { lobeMax = std::max(lobeMax, t); continue; }
+            if (minAt < 0 || t < minT) { minT = t; minAt = i; continue; }
+            if (float(t) >= 1.4f * float(minT) + 1) {
+              const float lobe = float(std::abs(minAt - start)) * g.h;
+              if (lobe >= 0.015f * H && float(minT) * g.h < 0.06f * H)
+                for (int dx = -1; dx <= 1; ++dx) {
+                  const int x = c.umin + minAt + dx;
+                  for (int z = c.vmin; z <= c.vmax; ++z)
+                    if (x >= 0 && x < g.nx && b.layerLab[g.idx(x, y, z)] == int(l)) cut[g.idx(x, y, z)] = 0;
+                }
+              break;
+            }
+          }
+        }
+      }
+    }
+  };
+  bool armsCut = false;
+  for (int side = 0; side < 2; ++side) {
+    // Where the arm touches the trunk through a thin contact, eroding the body by 1 or 2 voxels breaks it;
+    // failing that, the concavity cut, then the cut body eroded by 1.
+    for (int level = 0; level <= 4; ++level) {
+      const std::vector<uint8_t>* m2 = nullptr;
+      if (level == 1 || level == 2) {
+        if (eroded[level - 1].empty()) eroded[level - 1] = erode(level == 1 ? mask : eroded[0]);
+        m2 = &eroded[level - 1];
+      } else if (level >= 3) {
+        if (cut.empty()) makeCut();
+        if (level == 4) cut = erode(cut);
+        m2 = &cut;
+      }
+      arms[side] = traceArm(b, mask, m2, side == 0 ? 1 : -1, chestC, topAt);
+      if (arms[side].ok) { armsCut = armsCut || level >= 3; break; }
+    }
+    if (!arms[side].ok)
+      return invalid(std::string("cannot trace the ") + (side == 0 ? "left" : "right") +
+                     " arm (arms pressed to the body, or not a standing person)");
+    for (size_t q : arms[side].voxels) b.part[q] = uint8_t(4 + side);
+    info.armAbductionDeg[side] = arms[side].abductionDeg;
+  }
+  // Shoulder height and depth refined on the trunk (training bodies, A pose): height 0.3205 of the way from
+  // the shoulders' silhouette top (0.09 H either side of the midline) down to the armpit junction, less
+  // 0.0204 H (3.8 mm against 4.7 mm); depth 0.4478 of the way from the back of the trunk 0.03 H below the
+  // joint to its front 0.02 H above it, plus 0.018 H (4.5 mm against 7.1 mm). Faded in with the abduction
+  // like the spacing below.
+  {
+    const float mid = chestC.x;
+    const int i0 = std::clamp(int(std::floor((mid + 0.09f * H - g.origin.x) / g.h)), 0, g.nx - 1);
+    const int i1 = std::clamp(int(std::floor((mid - 0.09f * H - g.origin.x) / g.h)), 0, g.nx - 1);
+    const float shoulderTop = 0.5f * (topAt[size_t(i0)] + topAt[size_t(i1)]);
+    for (ArmResult& a : arms) {
+      if (armsCut) break;
+      const float abd = a.abductionDeg;
+      const float wAbd = smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
+      const float y = shoulderTop + 0.3205f * (a.junction.y - shoulderTop) - 0.0204f * H;
+      const int yb = layerOf(b, a.shoulder.y - 0.03f * H), yf = layerOf(b, a.shoulder.y + 0.02f * H);
+      const int tb = b.trunk[size_t(yb)], tf = b.trunk[size_t(yf)];
+      a.shoulder.y += wAbd * (y - a.shoulder.y);
+      if (tb && tf) {
+        const float back = g.origin.z + g.h * float(b.layers[size_t(yb)][size_t(tb)].vmin);
+        const float front = g.origin.z + g.h * float(b.layers[size_t(yf)][size_t(tf)].vmax + 1);
+        a.shoulder.z += wAbd * (back + 0.4478f * (front - back) + 0.018f * H - a.shoulder.z);
+      }
+    }
+  }
+  // Shoulder spacing: the mean of the arm-axis estimate and 1.1695 x the armpit junction's distance from
+  // the midline less 0.2683 x the chest's half-width 0.08 H below the shoulders (training bodies, A pose:
+  // 3.3 mm against 5.7 mm for the axes alone); used with the arms 30-60 degrees from the body, faded out
+  // by 20 and 75 degrees (the armpit moves with the pose).
+  {
+    const float mid = chestC.x;
+    const float sy = 0.5f * (arms[0].shoulder.y + arms[1].shoulder.y);
+    const int yc = layerOf(b, sy - 0.08f * H);
+    const int tc = b.trunk[size_t(yc)];
+    if (tc && !armsCut) {
+      const Comp2& c = b.layers[size_t(yc)][size_t(tc)];
+      const float halfChest = 0.5f * g.h * float(c.umax - c.umin + 1);
+      for (int side = 0; side < 2; ++side) {
+        ArmResult& a = arms[side];
+        const float sgn = side == 0 ? 1.0f : -1.0f;
+        const float abd = a.abductionDeg;
+        const float wAbd = smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
+        const float halfJ = 1.1695f * sgn * (a.junction.x - mid) - 0.2683f * halfChest;
+        const float halfA = sgn * (a.shoulder.x - mid);
+        // The two cues scatter by ~0.006 H on MakeHuman bodies; a larger disagreement means the armpit is not
+        // shaped like theirs, and the axis estimate stands.
+        const float agree = 1.0f - smoothstep01((std::fabs(halfJ - halfA) - 0.008f * H) / (0.004f * H));
+        a.shoulder.x = mid + sgn * (halfA + 0.5f * wAbd * agree * (halfJ - halfA));
+      }
+    }
+  }
+  J[jointIndex(Joint::LShoulder)] = arms[0].shoulder;
+  J[jointIndex(Joint::LElbow)] = arms[0].elbow;
+  J[jointIndex(Joint::LWrist)] = arms[0].wrist;
+  J[jointIndex(Joint::RShoulder)] = arms[1].shoulder;
+  J[jointIndex(Joint::RElbow)] = arms[1].elbow;
+  J[jointIndex(Joint::RWrist)] = arms[1].wrist;
+  const float abd = 0.5f * (arms[0].abductionDeg + arms[1].abductionDeg);
+  info.pose = abd > 67.5f ? ScanPose::T : abd > 25.0f ? ScanPose::A : ScanPose::ArmsDown;
+
+  // ---- 7. Centre on the feet and write the avatar.
+  const glm::vec3 feet = 0.5f * (J[jointIndex(Joint::LAnkle)] + J[jointIndex(Joint::RAnkle)]);
+  const glm::vec3 shift(-feet.x, 0, -feet.z);
+  for (glm::vec3& p : P) p += shift;
+  for (glm::vec3& j : J) j += shift;
+  g.origin += shift;
+
+  Avatar a;
+  a.source = AvatarSource::Scan;
+  a.mesh.positions = P;
+  a.mesh.indices = scan.indices;
+  a.joints = J;
+  a.anthropometry.stature_m = H;
+  if (armsCut)
+    a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
+  // ---- 8. Skin weights and labels per vertex.
+  const size_t nv = P.size();
+  auto jp = [&](Joint j) { return J[jointIndex(j)]; };
+  const float blend = options.weightBlend;
+  // Blend weight of the child bone at a point `d` past the joint (d < 0 before it), half-width `hw`.
+  auto cross = [&](float d, float hw) { return smoothstep01(0.5f + 0.5f * d / std::max(hw, 1e-4f)); };
+  const float neckY = jp(Joint::Neck).y, headY = jp(Joint::Head).y, chestY = jp(Joint::Chest).y,
+              pelvisY = jp(Joint::Pelvis).y;
+  const float midPelvisX = jp(Joint::Pelvis).x;
+  const glm::vec2 neckAxis = neckC + glm::vec2(shift.x, shift.z);
+  const float neckRadius = std::sqrt(neckArea / 3.14159265f) * g.h;
+  const float lTrunk = neckY - pelvisY;
+  using Dense = std::array<float, kJointCount>;
+  std::vector<Dense> w(nv);
+  // The trunk's share `s` of a vertex spread over pelvis, chest, neck and head by height (the trunk is rigid
+  // in the seated pose, so these blends only need to be smooth).
+  auto addTrunk = [&](const glm::vec3& p, float s, Dense* wv) {
+    auto put = [&](Joint j0, Joint j1, float t) {
+      (*wv)[size_t(jointIndex(j0))] += s * (1 - t);
+      (*wv)[size_t(jointIndex(j1))] += s * t;
+    };
+    const bool jaw = p.y >= neckY + 0.02f * H &&
+                     glm::length(glm::vec2(p.x - neckAxis.x, p.z - neckAxis.y)) > 1.3f * neckRadius;
+    if (jaw || p.y > 0.5f * (neckY + headY)) put(Joint::Neck, Joint::Head, jaw ? 1.0f : cross(p.y - headY, 0.02f * H));
+    else if (p.y > 0.5f * (chestY + neckY)) put(Joint::Chest, Joint::Neck, cross(p.y - neckY, 0.02f * H));
+    else put(Joint::Pelvis, Joint::Chest, cross(p.y - chestY, blend * lTrunk * 0.5f));
+  };
+  for (size_t v = 0; v < nv; ++v) {
+    const glm::vec3 p = P[v];
+    Dense& wv = w[v];
+    wv.fill(0);
+    // Voxel part at or next to the vertex (the vertex is on the surface: look 2 voxels around).
+    const glm::ivec3 c = g.cell(p);
+    int part = 0;
+    float bestD = 1e30f;
+    for (int dz = -2; dz <= 2; ++dz)
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          if (!g.in(c.x + dx, c.y + dy, c.z + dz)) continue;
+          const size_t id = g.idx(c.x + dx, c.y + dy, c.z + dz);
+          if (!b.part[id]) continue;
+          const glm::vec3 q = g.centre(c.x + dx, c.y + dy, c.z + dz);
+          const float d = glm::dot(q - p, q - p);
+          if (d < bestD) { bestD = d; part = b.part[id]; }
+        }
+    if (part == 0 || (part == 1 && p.y < crotchY)) part = p.y < crotchY ? (p.x > midPelvisX ? 2 : 3) : 1;
+    if (part >= 4 || (part == 1 && p.y > chestY)) {
+      // Arm chain: chest -> shoulder -> elbow -> wrist. Trunk vertices take the shoulder's share only near
+      // the upper-arm axis (the deltoid and the top of the shoulder).
+      const bool left = part == 4 || (part == 1 && p.x > midPelvisX);
+      const glm::vec3 S = jp(left ? Joint::LShoulder : Joint::RShoulder), E = jp(left ? Joint::LElbow : Joint::RElbow),
+                      W = jp(left ? Joint::LWrist : Joint::RWrist), T = arms[left ? 0 : 1].tip + shift;
+      float rad = 0;
+      float wS = blendAcross(kShoulderBlend, p, S, E, left, H, &rad);
+      float wE = 0, wW = 0;
+      if (part >= 4) {
+        wE = blendAcross(kElbowBlend, p, E, W, left, H, nullptr);
+        wW = cross(glm::dot(p - W, glm::normalize(T - W)), blend * std::min(glm::length(W - E), glm::length(T - W)));
+      } else {
+        // The trunk around the shoulder (the deltoid cap, the top of the shoulder, the armpit's chest wall):
+        // the upper arm's share by the lateral offset dx from the joint, a boundary that leans medially with
+        // height dy and laterally with depth |dz| (fraction of H): smoothstep(0.5 + 0.5 (dx - c) / w),
+        // c = -0.0068 - 0.0345 dy + 0.0334 |dz|, w = 0.0511 + 0.507 dy (fitted like the blends above on
+        // the trunk within 0.18 m of the joint and above 0.06 H below it; RMS 0.09); fading out from 0.06
+        // to 0.09 H below the joint (MakeHuman's chest wall under the armpit) and from 0.08 to 0.11 H away
+        // from it (the fitted region).
+        // Above the joint (the top of the shoulder, where the biacromial breadth is measured) a fit on that
+        // region alone (dy 0-0.05 H; RMS 0.07): c = -0.0348 + 0.4505 dy + 0.7853 |dz|, w = 0.0802 + 0.165 dy.
+        const glm::vec3 r = (p - S) / H;
+        const float dx = r.x * (left ? 1.0f : -1.0f);
+        const float below = smoothstep01(0.5f + 0.5f * (dx - (-0.0068f - 0.0345f * r.y + 0.0334f * std::fabs(r.z))) /
+                                                     std::max(0.0511f + 0.507f * r.y, 0.01f));
+        const float above = smoothstep01(0.5f + 0.5f * (dx - (-0.0348f + 0.4505f * r.y + 0.7853f * std::fabs(r.z))) /
+                                                     std::max(0.0802f + 0.165f * r.y, 0.01f));
+        const float t = std::clamp((r.y + 0.01f) / 0.01f, 0.0f, 1.0f);
+        wS = (below + (above - below) * t) * (1.0f - smoothstep01((-r.y - 0.06f) / 0.03f)) *
+             (1.0f - smoothstep01((glm::length(r) - 0.08f) / 0.03f));
+        (void)rad;
+      }
+      addTrunk(p, 1 - wS, &wv);
+      wv[size_t(jointIndex(left ? Joint::LShoulder : Joint::RShoulder))] += wS * (1 - wE);
+      wv[size_t(jointIndex(left ? Joint::LElbow : Joint::RElbow))] += wS * wE * (1 - wW);
+      wv[size_t(jointIndex(left ? Joint::LWrist : Joint::RWrist))] += wS * wE * wW;
+      continue;
+    }
+    // Leg chain: pelvis -> hip -> knee -> ankle -> toe; trunk vertices below the chest joint take the hip's
+    // share (the buttocks, the groin).
+    const bool left = part == 2 || (part == 1 && p.x > midPelvisX);
+    const Joint jh = left ? Joint::LHip : Joint::RHip, jk = left ? Joint::LKnee : Joint::RKnee,
+                ja = left ? Joint::LAnkle : Joint::RAnkle, jt = left ? Joint::LToe : Joint::RToe;
+    const glm::vec3 Hh = jp(jh), K = jp(jk), A = jp(ja), T = jp(jt);
+    const float wH = blendAcross(kHipBlend, p, Hh, K, left, H, nullptr);
+    float wK = 0, wA = 0, wT = 0;
+    if (part == 2 || part == 3) {
+      wK = blendAcross(kKneeBlend, p, K, A, left, H, nullptr);
+      const float ls = glm::length(A - K);
+      if (p.y < A.y || (p.y < A.y + 0.015f * H && p.z > A.z + 0.02f * H)) {
+        wA = 1;
+        wT = cross(p.z - T.z, 0.02f * H);
+      } else if (p.y < 0.5f * (A.y + K.y)) {
+        wA = cross(A.y - p.y, blend * 0.5f * ls);
+      }
+    }
+    addTrunk(p, 1 - wH, &wv);
+    wv[size_t(jointIndex(jh))] += wH * (1 - wK);
+    wv[size_t(jointIndex(jk))] += wH * wK * (1 - wA);
+    wv[size_t(jointIndex(ja))] += wH * wK * wA * (1 - wT);
+    wv[size_t(jointIndex(jt))] += wH * wK * wA * wT;
+  }
+  // Smooth the weights over the surface (Jacobi averaging with the edge neighbours) so the seams between
+  // the chains (trunk / thigh at the groin and the midline, trunk / arm at the armpit) blend too. The
+  // iteration count makes the diffusion length ~kSeamDiffusion H whatever the mesh resolution.
+  {
+    std::vector<std::vector<uint32_t>> nbr(nv);
+    double edgeSum = 0;
+    size_t edgeN = 0;
+    for (size_t t = 0; t + 2 < scan.indices.size(); t += 3)
+      for (int c = 0; c < 3; ++c) {
+        const uint32_t i = scan.indices[t + size_t(c)], j = scan.indices[t + size_t((c + 1) % 3)];
+        if (i == j) continue;
+        nbr[i].push_back(j);
+        nbr[j].push_back(i);
+        edgeSum += glm::length(P[i] - P[j]);
+        ++edgeN;
+      }
+    for (auto& n : nbr) {
+      std::sort(n.begin(), n.end());
+      n.erase(std::unique(n.begin(), n.end()), n.end());
+    }
+    const float e = edgeN ? float(edgeSum / double(edgeN)) : 0.01f * H;
+    const float ratio = kSeamDiffusion * H / std::max(e, 1e-6f);
+    const int iters = std::clamp(int(2 * ratio * ratio), 0, 40);
+    std::vector<Dense> w2(nv);
+    for (int it = 0; it < iters; ++it) {
+      for (size_t v = 0; v < nv; ++v) {
+        Dense acc = w[v];
+        for (uint32_t q : nbr[v])
+          for (int j = 0; j < kJointCount; ++j) acc[size_t(j)] += w[q][size_t(j)];
+        const float inv = 1.0f / float(1 + nbr[v].size());
+        for (int j = 0; j < kJointCount; ++j) w2[v][size_t(j)] = acc[size_t(j)] * inv;
+      }
+      std::swap(w, w2);
+    }
+  }
+  // The 4 largest weights, normalised; the label from the dominant joint (as the body model labels its
+  // vertices, tools/build_body_pack.py): limbs, neck and head by that joint; thigh-dominated vertices behind
+  // the hip joint and above the gluteal fold (0.2 of the thigh below the hip) are buttocks; the rigid trunk
+  // is chest (in front of the spine) or back above the chest joint, buttocks behind the spine below the
+  // top of the buttocks (0.042 H above the hip joints, MakeHuman's lowest lumbar joint), waist otherwise.
+  a.skin.joints.assign(nv, {0, 0, 0, 0});
+  a.skin.weights.assign(nv, {1, 0, 0, 0});
+  a.vertexParts.assign(nv, BodyPart::Chest);
+  const float hipYm = 0.5f * (jp(Joint::LHip).y + jp(Joint::RHip).y);
+  const float thighLen = hipYm - 0.5f * (jp(Joint::LKnee).y + jp(Joint::RKnee).y);
+  const float glutealFold = hipYm - 0.2f * thighLen, buttockTop = hipYm + 0.042f * H;
+  auto spineZ = [&](float y) {
+    const glm::vec3 pv = jp(Joint::Pelvis), ch = jp(Joint::Chest), nk = jp(Joint::Neck);
+    if (y <= pv.y) return pv.z;
+    if (y <= ch.y) return pv.z + (ch.z - pv.z) * (y - pv.y) / std::max(ch.y - pv.y, 1e-6f);
+    if (y <= nk.y) return ch.z + (nk.z - ch.z) * (y - ch.y) / std::max(nk.y - ch.y, 1e-6f);
+    return nk.z;
+  };
+  for (size_t v = 0; v < nv; ++v) {
+    std::array<int, kJointCount> ord;
+    for (int j = 0; j < kJointCount; ++j) ord[size_t(j)] = j;
+    std::partial_sort(ord.begin(), ord.begin() + 4, ord.end(),
+                      [&](int x, int y) { return w[v][size_t(x)] > w[v][size_t(y)]; });
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) sum += w[v][size_t(ord[size_t(k)])];
+    for (int k = 0; k < 4; ++k) {
+      const float wk = sum > 0 ? w[v][size_t(ord[size_t(k)])] / sum : (k == 0 ? 1.0f : 0.0f);
+      a.skin.joints[v][size_t(k)] = wk > 0 ? uint8_t(ord[size_t(k)]) : 0;
+      a.skin.weights[v][size_t(k)] = wk;
+    }
+    const glm::vec3 p = P[v];
+    const Joint dom = jointAt(ord[0]);
+    BodyPart part = BodyPart::Chest;
+    switch (dom) {
+      case Joint::Head: part = BodyPart::Head; break;
+      case Joint::Neck: part = BodyPart::Neck; break;
+      case Joint::LShoulder: case Joint::RShoulder: part = BodyPart::UpperArms; break;
+      case Joint::LElbow: case Joint::RElbow: part = BodyPart::Forearms; break;
+      case Joint::LWrist: case Joint::RWrist: part = BodyPart::Hands; break;
+      case Joint::LKnee: case Joint::RKnee: part = BodyPart::Legs; break;
+      case Joint::LAnkle: case Joint::RAnkle: case Joint::LToe: case Joint::RToe: part = BodyPart::Feet; break;
+      case Joint::LHip: case Joint::RHip: {
+        const glm::vec3 hp = jp(dom);
+        const bool behind = p.z < hp.z - 0.15f * std::fabs(p.x - hp.x);
+        part = behind && p.y > glutealFold ? BodyPart::Buttocks : BodyPart::Thighs;
+        break;
+      }
+      default:
+        if (p.y >= chestY) part = p.z >= spineZ(p.y) ? BodyPart::Chest : BodyPart::Back;
+        else if (p.y >= buttockTop || p.z >= spineZ(p.y)) part = BodyPart::Waist;
+        else part = BodyPart::Buttocks;
+    }
+    a.vertexParts[v] = part;
+  }
+  // avatar = R (file - c0) scale + t  =>  fileOrigin = c0 - R^T t / scale.
+  const glm::vec3 t = floorShift + shift;
+  info.rotation = R;
+  info.scale = scale;
+  info.fileOrigin = c0 - glm::transpose(R) * t / scale;
+  *out = std::move(a);
+  if (infoOut) *infoOut = info;
+  return Status::success();
+}
+
+}  // namespace chairfit

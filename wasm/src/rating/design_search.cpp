@@ -1,0 +1,129 @@
+// Design optimisation: see design_search.h.
+#include "chairfit/rating/design_search.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "chairfit/chair/chair_analysis.h"
+#include "chairfit/rating/ergonomic_rating.h"
+#include "chairfit/io/glb_writer.h"
+#include "chairfit/fit/sitting_pose.h"
+
+namespace chairfit {
+namespace {
+
+struct Knob {
+  const char* name;
+  float ChairDesign::*field;
+  float step, lo, hi;
+  bool needsBack = false, needsArms = false;
+};
+
+// Searched parameters with their first step and bounds (the generator's valid ranges or narrower).
+const Knob kKnobs[] = {
+    {"seatHeight_m", &ChairDesign::seatHeight_m, 0.03f, 0.30f, 0.75f},
+    {"seatDepth_m", &ChairDesign::seatDepth_m, 0.03f, 0.32f, 0.70f},
+    {"seatWidth_m", &ChairDesign::seatWidth_m, 0.04f, 0.36f, 0.80f},
+    {"seatToBackAngle_deg", &ChairDesign::seatToBackAngle_deg, 4.0f, 92.0f, 130.0f, true},
+    {"backrestTop_m", &ChairDesign::backrestTop_m, 0.05f, 0.30f, 0.80f, true},
+    {"lumbarHeight_m", &ChairDesign::lumbarHeight_m, 0.02f, 0.10f, 0.32f, true},
+    {"armrestHeight_m", &ChairDesign::armrestHeight_m, 0.02f, 0.14f, 0.34f, false, true},
+    {"seatAngle_deg", &ChairDesign::seatAngle_deg, 2.0f, -2.0f, 10.0f},
+};
+
+}  // namespace
+
+Status evaluateDesign(const ChairDesign& design, const std::vector<const Avatar*>& bodies, bool deform, DesignCandidate* out) {
+  (void)deform;  // the rigid fit (see DesignSearchOptions)
+  *out = DesignCandidate();
+  out->design = design;
+  if (bodies.empty()) return Status::error(StatusCode::InvalidInput, "design search: no bodies to fit");
+  GeneratedChair chair;
+  Status s = generateChair(design, &chair);
+  if (!s.ok()) return s;
+  std::vector<uint8_t> glb;
+  s = writeChairGlb(chair, GlbWriteOptions{}, &glb);
+  if (!s.ok()) return s;
+  ChairAnalysis analysis;
+  s = analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &analysis);
+  if (!s.ok()) return s;
+  double sum = 0;
+  for (const Avatar* body : bodies) {
+    FitResult fit;
+    s = fitSittingPose(analysis, *body, nullptr, FitOptions{}, &fit);
+    if (!s.ok()) return s;
+    const RatingScores r = rateChair(analysis, 0, *body, fit, nullptr);
+    // Without the deformation the pressure term is absent: the objective is position and support,
+    // weighted as in eq. (7) and rescaled to 0-100.
+    const float score = (0.5f * r.position + 0.25f * r.support) / 0.75f;
+    out->scores.push_back(score);
+    // The search's objective: the score, with the distance of out-of-range values to their ranges
+    // (1 point per 2 cm or 5 degrees) so that moves within a checklist step still count.
+    sum += score - checklistDeviation(r);
+  }
+  out->meanScore = float(sum / bodies.size());
+  return Status::success();
+}
+
+Status suggestDesign(const ChairDesign& start, const std::vector<const Avatar*>& bodies, const DesignSearchOptions& options,
+                     DesignSearchResult* out) {
+  *out = DesignSearchResult();
+  Status s = evaluateDesign(start, bodies, options.deform, &out->start);
+  if (!s.ok()) return s;
+  out->best = out->start;
+  out->evaluations = 1;
+  out->history.push_back(out->best.meanScore);
+  const bool hasBack = start.backrestTop_m > 0, hasArms = start.armrestHeight_m > 0;
+  std::vector<float> steps;
+  for (const Knob& k : kKnobs) steps.push_back(k.step);
+  while (out->evaluations < options.maxEvaluations) {
+    bool improved = false;
+    for (size_t i = 0; i < std::size(kKnobs) && out->evaluations < options.maxEvaluations; ++i) {
+      const Knob& k = kKnobs[i];
+      if ((k.needsBack && !hasBack) || (k.needsArms && !hasArms)) continue;
+      if (k.field == &ChairDesign::lumbarHeight_m && start.lumbarHeight_m <= 0) continue;
+      for (float dir : {1.0f, -1.0f}) {
+        ChairDesign d = out->best.design;
+        const float v = std::fmin(k.hi, std::fmax(k.lo, d.*(k.field) + dir * steps[i]));
+        if (v == d.*(k.field)) continue;
+        d.*(k.field) = v;
+        if (!validateChairDesign(d).ok()) continue;
+        DesignCandidate c;
+        if (!evaluateDesign(d, bodies, options.deform, &c).ok()) continue;
+        ++out->evaluations;
+        if (c.meanScore > out->best.meanScore + 0.05f) {
+          out->best = c;
+          improved = true;
+        }
+        out->history.push_back(out->best.meanScore);
+        if (improved || out->evaluations >= options.maxEvaluations) break;
+      }
+    }
+    if (!improved) {
+      bool any = false;
+      for (size_t i = 0; i < steps.size(); ++i) {
+        steps[i] *= 0.5f;
+        any |= steps[i] >= kKnobs[i].step / 8;
+      }
+      if (!any) break;
+    }
+  }
+  for (const Knob& k : kKnobs) {
+    const float a = out->start.design.*(k.field), b = out->best.design.*(k.field);
+    if (std::fabs(a - b) > 1e-4f) {
+      char line[96];
+      std::snprintf(line, sizeof line, "%s %.3g -> %.3g", k.name, a, b);
+      out->changed.push_back(line);
+    }
+  }
+  return Status::success();
+}
+
+nlohmann::json designSearchJson(const DesignSearchResult& r) {
+  auto cand = [](const DesignCandidate& c) {
+    return nlohmann::json{{"design", chairDesignToJson(c.design)}, {"meanScore", std::round(c.meanScore * 10) / 10}, {"scores", c.scores}};
+  };
+  return {{"start", cand(r.start)}, {"best", cand(r.best)}, {"evaluations", r.evaluations}, {"changed", r.changed}, {"history", r.history}};
+}
+
+}  // namespace chairfit
