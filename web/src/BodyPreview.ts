@@ -3,8 +3,8 @@
 // taller or heavier body looks taller or wider; drag or the arrow keys turn the body. Renders on demand.
 import * as THREE from 'three';
 import { disposeTree } from './disposeTree';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { BODY_COLOUR, CLEAR_COLOUR } from './constants';
+import { Stage } from './Stage';
 
 const RULER_COLOUR = '#6b7584';
 const CAMERA_FOV_DEG = 28;
@@ -15,47 +15,29 @@ const KEY_STEP = THREE.MathUtils.degToRad(15);
 
 export class BodyPreview {
   readonly canvas: HTMLCanvasElement;
-  private readonly renderer: THREE.WebGLRenderer;
-  private readonly scene = new THREE.Scene();
-  private readonly camera = new THREE.PerspectiveCamera(CAMERA_FOV_DEG, 1, 0.05, 30);
+  private readonly stage: Stage;
   private readonly turntable = new THREE.Group();
   private readonly ruler = new THREE.Group();
   private readonly material = new THREE.MeshStandardMaterial({ color: BODY_COLOUR, roughness: 0.75, metalness: 0 });
-  private readonly loader = new GLTFLoader();
-  private readonly resizeObserver: ResizeObserver;
   private body: THREE.Object3D | null = null;
   private bodyBox = new THREE.Box3(new THREE.Vector3(-0.25, 0, -0.15), new THREE.Vector3(0.25, 1.7, 0.15));
   private yaw = START_YAW;
-  private frameRequested = false;
-  /** increases with every show(); a slower parse of an older GLB must not replace a newer body */
-  private generation = 0;
 
-  constructor(private readonly container: HTMLElement) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(new THREE.Color(CLEAR_COLOUR), 1);
-    this.renderer.shadowMap.enabled = true;
-    this.renderer.shadowMap.type = THREE.PCFShadowMap;
-    this.canvas = this.renderer.domElement;
-    this.canvas.className = 'body-preview-canvas';
-    this.canvas.tabIndex = 0;
-    this.canvas.setAttribute('role', 'img');
-    container.appendChild(this.canvas);
+  constructor(container: HTMLElement) {
+    this.stage = new Stage(container, {
+      clearColour: CLEAR_COLOUR, fov_deg: CAMERA_FOV_DEG, near: 0.05, far: 30, canvasClass: 'body-preview-canvas', label: '',
+      lights: {
+        hemisphere: 1.7,
+        key: { intensity: 2.0, position: [1.2, 3.2, 2.4], shadow: { mapSize: 512, bias: -0.0005, radius: 3 } },
+        fill: { intensity: 0.7, position: [-2, 1.2, -1] },
+      },
+      orbit: null,  // drag and the arrow keys turn the body, not the camera (bindControls)
+    });
+    this.canvas = this.stage.canvas;
     this.describe('No body yet.');
-
-    this.scene.add(new THREE.HemisphereLight(0xffffff, 0xb9b2a6, 1.7));
-    const key = new THREE.DirectionalLight(0xffffff, 2.0);
-    key.position.set(1.2, 3.2, 2.4);
-    key.castShadow = true;
-    key.shadow.mapSize.set(512, 512);
-    key.shadow.radius = 3;
-    key.shadow.bias = -0.0005;
-    const cam = key.shadow.camera;
+    const cam = this.stage.keyLight.shadow.camera;
     cam.left = -1.2; cam.right = 1.2; cam.top = 2.4; cam.bottom = -0.4; cam.near = 0.5; cam.far = 7;
-    this.scene.add(key, key.target);
-    const fill = new THREE.DirectionalLight(0xdfe8ff, 0.7);
-    fill.position.set(-2, 1.2, -1);
-    this.scene.add(fill);
+    this.turn(START_YAW);
 
     const floor = new THREE.Mesh(new THREE.CircleGeometry(0.55, 48), new THREE.MeshBasicMaterial({ color: '#dde2ea' }));
     floor.rotation.x = -Math.PI / 2;
@@ -63,12 +45,11 @@ export class BodyPreview {
     shadow.rotation.x = -Math.PI / 2;
     shadow.position.y = 0.001;
     shadow.receiveShadow = true;
-    this.scene.add(floor, shadow, this.turntable, this.ruler);
+    this.stage.scene.add(floor, shadow, this.turntable, this.ruler);
 
     this.bindControls();
-    this.resizeObserver = new ResizeObserver(() => this.resize());
-    this.resizeObserver.observe(container);
-    this.resize();
+    this.stage.onResize = () => { this.frame(); this.renderNow(); };
+    this.stage.resize();
   }
 
   /**
@@ -76,11 +57,8 @@ export class BodyPreview {
    * canvas's accessible text, e.g. "Me: 163 cm, 68 kg". Resolves once drawn; rejects if the GLB does not load.
    */
   async show(glb: Uint8Array, description: string): Promise<void> {
-    const mine = ++this.generation;
-    const buffer = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
-    const gltf = await this.loader.parseAsync(buffer, '');
-    if (mine !== this.generation) { disposeTree(gltf.scene, this.material); return; }
-    const root = gltf.scene;
+    const root = await this.stage.parseGlb(glb);
+    if (!root) return;  // a newer body was asked for meanwhile
     root.traverse((o) => {
       const mesh = o as THREE.Mesh;
       if (!mesh.isMesh) return;
@@ -102,30 +80,28 @@ export class BodyPreview {
 
   /** Turns the body back to its three-quarter view. */
   resetView(): void {
-    this.yaw = START_YAW;
-    this.requestRender();
+    this.turn(START_YAW);
+    this.stage.requestRender();
   }
 
   renderNow(): void {
-    this.turntable.rotation.y = this.yaw;
-    this.renderer.render(this.scene, this.camera);
+    this.stage.renderNow();
   }
 
   dispose(): void {
-    this.resizeObserver.disconnect();
     if (this.body) disposeTree(this.body, this.material);
     this.material.dispose();
-    this.renderer.dispose();
+    this.stage.dispose();
   }
 
   private describe(text: string): void {
-    this.canvas.setAttribute('aria-label', `3D preview of the body. ${text} Drag, or use the left and right arrow keys, to turn it.`);
+    this.stage.describe(`3D preview of the body. ${text} Drag, or use the left and right arrow keys, to turn it.`);
   }
 
-  private requestRender(): void {
-    if (this.frameRequested) return;
-    this.frameRequested = true;
-    requestAnimationFrame(() => { this.frameRequested = false; this.renderNow(); });
+  /** Turns the body to `yaw` (radians about the vertical). */
+  private turn(yaw: number): void {
+    this.yaw = yaw;
+    this.turntable.rotation.y = yaw;
   }
 
   /** Camera in front, level with the middle of the view, far enough back for the reference box and the body at any turn. */
@@ -137,14 +113,15 @@ export class BodyPreview {
     const top = Math.max(REFERENCE_BOX.max.y, b.max.y + 0.05);
     const cx = (left + right) / 2, cy = top / 2;
     const tanV = Math.tan(THREE.MathUtils.degToRad(CAMERA_FOV_DEG) / 2);
-    const tanH = tanV * this.camera.aspect;
+    const tanH = tanV * this.stage.camera.aspect;
     const dist = Math.max(cy / tanV, (right - left) / 2 / tanH) * 1.04 + bodyR * 0.3;
     const elevation = THREE.MathUtils.degToRad(5);
-    this.camera.position.set(cx, cy + Math.sin(elevation) * dist, Math.cos(elevation) * dist);
-    this.camera.lookAt(cx, cy, 0);
-    this.camera.near = dist / 20;
-    this.camera.far = dist * 4;
-    this.camera.updateProjectionMatrix();
+    const camera = this.stage.camera;
+    camera.position.set(cx, cy + Math.sin(elevation) * dist, Math.cos(elevation) * dist);
+    camera.lookAt(cx, cy, 0);
+    camera.near = dist / 20;
+    camera.far = dist * 4;
+    camera.updateProjectionMatrix();
   }
 
   private rulerX(): number {
@@ -184,29 +161,20 @@ export class BodyPreview {
     });
     this.canvas.addEventListener('pointermove', (e) => {
       if (dragX === null) return;
-      this.yaw += (e.clientX - dragX) * 0.012;
+      this.turn(this.yaw + (e.clientX - dragX) * 0.012);
       dragX = e.clientX;
-      this.requestRender();
+      this.stage.requestRender();
     });
     const end = (): void => { dragX = null; };
     this.canvas.addEventListener('pointerup', end);
     this.canvas.addEventListener('pointercancel', end);
     this.canvas.addEventListener('keydown', (e) => {
-      if (e.key === 'ArrowLeft') this.yaw -= KEY_STEP;
-      else if (e.key === 'ArrowRight') this.yaw += KEY_STEP;
-      else if (e.key === 'Home') this.yaw = START_YAW;
+      if (e.key === 'ArrowLeft') this.turn(this.yaw - KEY_STEP);
+      else if (e.key === 'ArrowRight') this.turn(this.yaw + KEY_STEP);
+      else if (e.key === 'Home') this.turn(START_YAW);
       else return;
       e.preventDefault();
-      this.requestRender();
+      this.stage.requestRender();
     });
-  }
-
-  private resize(): void {
-    const w = Math.max(1, this.container.clientWidth);
-    const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setSize(w, h, false);
-    this.camera.aspect = w / h;
-    this.frame();
-    this.renderNow();
   }
 }

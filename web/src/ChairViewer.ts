@@ -3,9 +3,9 @@
 // chair's coordinates). Renders on demand (after a change, a resize or a camera move), not every frame.
 import * as THREE from 'three';
 import { disposeTree } from './disposeTree';
+import { PartLegend } from './PartLegend';
 import { pressureColourAttribute } from './pressureColours';
-import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
+import { Stage, frameView, viewDirection } from './Stage';
 import type { ChairReport } from '../../wasm/js/chairfit.js';
 import {
   BODY_COLOUR,
@@ -15,7 +15,6 @@ import {
   GRID_MINOR_COLOUR,
   GRID_SIZE_M,
   GROUP_COLOURS,
-  GROUP_LABELS,
   PART_CODES,
   PART_GROUP,
   VIEW_AZIMUTH_DEG,
@@ -62,75 +61,11 @@ export function buildPartGeometry(mesh: ChairMeshData): { geometry: THREE.Buffer
   return { geometry, triangles };
 }
 
-/**
- * Where to aim a perspective camera looking along -`dir` (a unit vector from the target towards the
- * camera), and how far back to put it, so that every vertex fits the view with `margin` to spare and the
- * chair is centred on screen. Uses at most ~100k vertices (evenly strided); the box corners without them.
- */
-export function frameView(positions: Float32Array | null, box: THREE.Box3, dir: THREE.Vector3, tanV: number,
-  tanH: number, margin: number): { target: THREE.Vector3; distance: number } {
-  const up = Math.abs(dir.y) > 0.999 ? new THREE.Vector3(0, 0, -1) : new THREE.Vector3(0, 1, 0);
-  const right = new THREE.Vector3().crossVectors(up, dir).normalize();
-  const camUp = new THREE.Vector3().crossVectors(dir, right);
-  const c = box.getCenter(new THREE.Vector3());
-  // Points in camera axes relative to the box centre: x right, y up, z towards the camera.
-  let pts: number[];
-  const n = positions ? positions.length / 3 : 0;
-  if (positions && n > 0) {
-    const stride = Math.max(1, Math.ceil(n / 100_000));
-    pts = [];
-    for (let i = 0; i < n; i += stride) {
-      const px = positions[i * 3] - c.x, py = positions[i * 3 + 1] - c.y, pz = positions[i * 3 + 2] - c.z;
-      pts.push(px * right.x + py * right.y + pz * right.z, px * camUp.x + py * camUp.y + pz * camUp.z,
-        px * dir.x + py * dir.y + pz * dir.z);
-    }
-  } else {
-    pts = [];
-    for (let i = 0; i < 8; i++) {
-      const p = new THREE.Vector3(i & 1 ? box.max.x : box.min.x, i & 2 ? box.max.y : box.min.y, i & 4 ? box.max.z : box.min.z).sub(c);
-      pts.push(p.dot(right), p.dot(camUp), p.dot(dir));
-    }
-  }
-  // Start from the centre of the orthographic outline, then correct once for perspective.
-  let xmin = Infinity, xmax = -Infinity, ymin = Infinity, ymax = -Infinity;
-  for (let i = 0; i < pts.length; i += 3) {
-    xmin = Math.min(xmin, pts[i]); xmax = Math.max(xmax, pts[i]);
-    ymin = Math.min(ymin, pts[i + 1]); ymax = Math.max(ymax, pts[i + 1]);
-  }
-  let cx = (xmin + xmax) / 2, cy = (ymin + ymax) / 2, dist = 0;
-  const fit = (): number => {
-    let d = 0.05;
-    for (let i = 0; i < pts.length; i += 3) {
-      const z = pts[i + 2];
-      d = Math.max(d, z + Math.abs(pts[i] - cx) / tanH, z + Math.abs(pts[i + 1] - cy) / tanV);
-    }
-    return d;
-  };
-  for (let pass = 0; pass < 2; pass++) {
-    dist = fit();
-    let nxMin = Infinity, nxMax = -Infinity, nyMin = Infinity, nyMax = -Infinity;
-    for (let i = 0; i < pts.length; i += 3) {
-      const depth = Math.max(1e-6, dist - pts[i + 2]);
-      const nx = (pts[i] - cx) / (depth * tanH), ny = (pts[i + 1] - cy) / (depth * tanV);
-      nxMin = Math.min(nxMin, nx); nxMax = Math.max(nxMax, nx); nyMin = Math.min(nyMin, ny); nyMax = Math.max(nyMax, ny);
-    }
-    cx += ((nxMin + nxMax) / 2) * dist * tanH;
-    cy += ((nyMin + nyMax) / 2) * dist * tanV;
-  }
-  dist = fit() * margin;
-  const target = c.clone().addScaledVector(right, cx).addScaledVector(camUp, cy);
-  return { target, distance: dist };
-}
-
 export class ChairViewer {
   readonly canvas: HTMLCanvasElement;
-  private readonly renderer: THREE.WebGLRenderer;
-  private readonly scene = new THREE.Scene();
-  private readonly camera = new THREE.PerspectiveCamera(CAMERA_FOV_DEG, 1, 0.01, 100);
-  private readonly controls: OrbitControls;
-  private readonly keyLight = new THREE.DirectionalLight(0xffffff, 2.2);
+  private readonly stage: Stage;
   private readonly floor = new THREE.Group();
-  private readonly legend: HTMLElement;
+  private readonly legend: PartLegend;
   private readonly materials: THREE.MeshStandardMaterial[];
   private readonly outlineMaterial = new THREE.LineBasicMaterial({ color: 0x1b2330, transparent: true, opacity: 0.35 });
   private chair: THREE.Group | null = null;
@@ -139,7 +74,6 @@ export class ChairViewer {
   private chairBounds = new THREE.Box3(new THREE.Vector3(-0.3, 0, -0.3), new THREE.Vector3(0.3, 1, 0.3));
   /** what the camera frames: the chair, and the seated body when there is one */
   private bounds = this.chairBounds.clone();
-  private readonly loader = new GLTFLoader();
   private readonly bodyMaterial = new THREE.MeshStandardMaterial({ color: BODY_COLOUR, roughness: 0.72, metalness: 0, transparent: false });
   private body: THREE.Object3D | null = null;
   private pressureChair: THREE.Mesh | null = null;
@@ -150,28 +84,23 @@ export class ChairViewer {
   private readonly bodyPressureMaterial = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.72, metalness: 0, transparent: true, opacity: 0.45, depthWrite: false });
   /** positions of the chair and a sample of the seated body's skinned vertices, for framing */
   private framePositions: Float32Array | null = null;
-  /** increases with every body shown or cleared: a slow parse of an older GLB must not come back */
-  private bodyGeneration = 0;
   private chairLabel = 'the chair';
   private forward = new THREE.Vector3(0, 0, 1);
-  private frameRequested = false;
-  /** true once the user moved the camera: a resize then keeps their view instead of framing again */
-  private userMoved = false;
-  private readonly resizeObserver: ResizeObserver;
 
   /** `legendHost` receives the colour legend (default: an overlay inside `container`). */
-  constructor(private readonly container: HTMLElement, legendHost: HTMLElement = container) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true, powerPreference: 'high-performance' });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(new THREE.Color(CLEAR_COLOUR), 1);
-    this.renderer.shadowMap.enabled = true;
-    this.renderer.shadowMap.type = THREE.PCFShadowMap;  // r187: PCFSoftShadowMap is gone; PCF with shadow.radius blurs
-    this.canvas = this.renderer.domElement;
-    this.canvas.className = 'viewer-canvas';
-    this.canvas.tabIndex = 0;
-    this.canvas.setAttribute('role', 'img');
-    this.canvas.setAttribute('aria-label', '3D view of the chair, coloured by part. Drag or use the arrow keys to move the view; scroll or pinch to zoom.');
-    container.appendChild(this.canvas);
+  constructor(container: HTMLElement, legendHost: HTMLElement = container) {
+    this.stage = new Stage(container, {
+      clearColour: CLEAR_COLOUR, fov_deg: CAMERA_FOV_DEG, near: 0.01, far: 100, powerPreference: 'high-performance',
+      canvasClass: 'viewer-canvas',
+      label: '3D view of the chair, coloured by part. Drag or use the arrow keys to move the view; scroll or pinch to zoom.',
+      lights: {
+        hemisphere: 1.6,
+        key: { intensity: 2.2, shadow: { mapSize: 1024, bias: -0.0004, normalBias: 0.015, radius: 4 } },  // placed on the chair by placeLight
+        fill: { intensity: 0.6, position: [-2, 1.5, -1.5] },
+      },
+      orbit: { pan: true, maxPolarAngle: Math.PI * 0.495 },  // stay above the floor
+    });
+    this.canvas = this.stage.canvas;
 
     this.materials = GROUP_ORDER.map((g) => new THREE.MeshStandardMaterial({
       color: new THREE.Color(GROUP_COLOURS[g]),
@@ -183,38 +112,17 @@ export class ChairViewer {
       polygonOffsetFactor: 1,
       polygonOffsetUnits: 1,
     }));
+    this.stage.scene.add(this.floor);
+    this.legend = new PartLegend(legendHost);
 
-    this.scene.add(new THREE.HemisphereLight(0xffffff, 0xb9b2a6, 1.6));
-    this.keyLight.castShadow = true;
-    this.keyLight.shadow.mapSize.set(1024, 1024);
-    this.keyLight.shadow.bias = -0.0004;
-    this.keyLight.shadow.normalBias = 0.015;
-    this.keyLight.shadow.radius = 4;
-    this.scene.add(this.keyLight, this.keyLight.target);
-    const fill = new THREE.DirectionalLight(0xdfe8ff, 0.6);
-    fill.position.set(-2, 1.5, -1.5);
-    this.scene.add(fill);
-    this.scene.add(this.floor);
-
-    this.controls = new OrbitControls(this.camera, this.canvas);
-    this.controls.enableDamping = true;
-    this.controls.dampingFactor = 0.12;
-    this.controls.screenSpacePanning = true;
-    this.controls.maxPolarAngle = Math.PI * 0.495;  // stay above the floor
-    this.controls.listenToKeyEvents(this.canvas);
-    this.controls.addEventListener('change', () => this.requestRender());
-    this.controls.addEventListener('start', () => { this.userMoved = true; });
-
-    this.legend = document.createElement('div');
-    this.legend.className = 'legend';
-    legendHost.appendChild(this.legend);
-    this.renderLegend(null);
-
-    this.resizeObserver = new ResizeObserver(() => this.resize());
-    this.resizeObserver.observe(container);
-    this.resize();
+    this.stage.onResize = () => {
+      if (this.chair && !this.stage.userMoved) this.resetView();
+      else this.stage.renderNow();
+    };
+    this.stage.resize();
     this.buildFloor();
-    this.frame();
+    this.stage.controls?.update();
+    this.stage.renderNow();
   }
 
   /**
@@ -237,7 +145,7 @@ export class ChairViewer {
       const edges = new THREE.EdgesGeometry(geometry, 28);
       group.add(new THREE.LineSegments(edges, this.outlineMaterial));
     }
-    this.scene.add(group);
+    this.stage.scene.add(group);
     this.chair = group;
     this.positions = mesh.positions;
     this.framePositions = mesh.positions;
@@ -248,7 +156,7 @@ export class ChairViewer {
     this.forward = fw.lengthSq() > 1e-8 ? fw.normalize() : new THREE.Vector3(0, 0, 1);
     this.buildFloor();
     this.placeLight();
-    this.renderLegend(triangles);
+    this.legend.show(triangles);
     this.frameOrKeep(keepView);
   }
 
@@ -258,13 +166,9 @@ export class ChairViewer {
    * the body for the canvas's accessible text. Resolves once drawn; rejects if the GLB does not load.
    */
   async showSeatedBody(glb: Uint8Array, description: string, { keepView = false } = {}): Promise<void> {
-    const mine = ++this.bodyGeneration;
-    const buffer = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
-    const gltf = await this.loader.parseAsync(buffer, '');
-    if (mine !== this.bodyGeneration) { disposeTree(gltf.scene, this.bodyMaterial); return; }
-    this.clearBody(false);
-    this.bodyGeneration = mine;
-    const root = gltf.scene;
+    const root = await this.stage.parseGlb(glb);
+    if (!root) return;  // another body was shown or the body cleared meanwhile
+    this.removeBody();
     root.updateMatrixWorld(true);
     const sample: number[] = [];
     const v = new THREE.Vector3();
@@ -288,7 +192,7 @@ export class ChairViewer {
       }
     });
     this.body = root;
-    this.scene.add(root);
+    this.stage.scene.add(root);
     this.setBodyStale(false);
     const bodyPositions = new Float32Array(sample);
     const bodyBox = new THREE.Box3().setFromArray(bodyPositions);
@@ -306,7 +210,7 @@ export class ChairViewer {
 
   /** Frames the scene again, unless `keep` and the user moved the view (then it is drawn as they left it). */
   private frameOrKeep(keep: boolean): void {
-    if (keep && this.userMoved) this.renderNow();
+    if (keep && this.stage.userMoved) this.stage.renderNow();
     else this.resetView();
   }
 
@@ -318,7 +222,7 @@ export class ChairViewer {
   setPressureOverlay(overlay: { positions: Float32Array; indices: Uint32Array; chairKpa: Float32Array; bodyKpa: Float32Array; top: number } | null,
     visible: boolean): void {
     if (this.pressureChair) {
-      this.scene.remove(this.pressureChair);
+      this.stage.scene.remove(this.pressureChair);
       this.pressureChair.geometry.dispose();
       this.pressureChair = null;
     }
@@ -331,7 +235,7 @@ export class ChairViewer {
       g.computeVertexNormals();
       this.pressureChair = new THREE.Mesh(g, this.pressureMaterial);
       this.pressureChair.receiveShadow = true;
-      this.scene.add(this.pressureChair);
+      this.stage.scene.add(this.pressureChair);
       this.bodyPressure = { values: overlay.bodyKpa, top: overlay.top };
     }
     this.showPressure(visible);
@@ -379,96 +283,62 @@ export class ChairViewer {
     this.requestRender();
   }
 
-  /** Removes the seated body; the chair stays. */
+  /** Removes the seated body (and drops one still being read); the chair stays. */
   clearBody(render = true): void {
-    this.bodyGeneration++;
+    this.stage.dropParses();
     if (!this.body) return;
-    this.scene.remove(this.body);
-    disposeTree(this.body, this.bodyMaterial);
-    this.body = null;
+    this.removeBody();
     this.bounds = this.chairBounds.clone();
     this.framePositions = this.positions;
     this.describe(null);
     if (render) { this.placeLight(); this.resetView(); }
   }
 
+  private removeBody(): void {
+    if (!this.body) return;
+    this.stage.scene.remove(this.body);
+    disposeTree(this.body, this.bodyMaterial);
+    this.body = null;
+  }
+
   /** Frames the chair (and a seated body) from its front-left three-quarter view (the sitter's left, slightly above). */
   resetView(): void {
-    this.userMoved = false;
     const box = this.bounds;
-    const up = new THREE.Vector3(0, 1, 0);
-    const left = new THREE.Vector3().crossVectors(up, this.forward).normalize();
-    const az = THREE.MathUtils.degToRad(VIEW_AZIMUTH_DEG);
-    const el = THREE.MathUtils.degToRad(VIEW_ELEVATION_DEG);
-    const dir = new THREE.Vector3()
-      .addScaledVector(this.forward, Math.cos(az) * Math.cos(el))
-      .addScaledVector(left, Math.sin(az) * Math.cos(el))
-      .addScaledVector(up, Math.sin(el))
-      .normalize();
-    const tanV = Math.tan(THREE.MathUtils.degToRad(this.camera.fov) / 2);
-    const { target, distance: dist } = frameView(this.framePositions, box, dir, tanV, tanV * this.camera.aspect, 1.16);
+    const dir = viewDirection(this.forward, VIEW_AZIMUTH_DEG, VIEW_ELEVATION_DEG);
+    const tan = this.stage.tanHalfFov;
+    const { target, distance } = frameView(this.framePositions, box, dir, tan.v, tan.h, 1.16);
     const size = box.getSize(new THREE.Vector3()).length();
-    this.camera.near = Math.max(0.01, dist / 100);
-    this.camera.far = dist * 10 + size * 4 + GRID_SIZE_M * 2;
-    this.camera.updateProjectionMatrix();
-    this.camera.position.copy(target).addScaledVector(dir, dist);
-    this.camera.lookAt(target);
-    this.controls.target.copy(target);
-    this.controls.minDistance = Math.max(0.05, size * 0.15);
-    this.controls.maxDistance = dist * 6;
-    this.controls.update();
-    this.renderNow();
+    this.stage.lookFrom(target, dir, distance, { far: distance * 10 + size * 4 + GRID_SIZE_M * 2, minDistance: Math.max(0.05, size * 0.15), maxDistance: distance * 6 });
   }
 
   /** Renders synchronously (the drawing buffer is preserved, so tests can read it straight after). */
   renderNow(): void {
-    this.renderer.render(this.scene, this.camera);
+    this.stage.renderNow();
   }
 
   requestRender(): void {
-    if (this.frameRequested) return;
-    this.frameRequested = true;
-    requestAnimationFrame(() => this.frame());
+    this.stage.requestRender();
   }
 
   /** Information for tests and for the page: WebGL renderer string. */
   describeGpu(): string {
-    const gl = this.renderer.getContext();
-    const ext = gl.getExtension('WEBGL_debug_renderer_info');
-    return String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
+    return this.stage.describeGpu();
   }
 
   dispose(): void {
-    this.resizeObserver.disconnect();
     this.clearBody(false);
     this.bodyMaterial.dispose();
     this.clearChair();
-    this.controls.dispose();
     for (const m of this.materials) m.dispose();
     this.outlineMaterial.dispose();
-    this.renderer.dispose();
-  }
-
-  private frame(): void {
-    this.frameRequested = false;
-    this.controls.update();  // dispatches 'change' (and so another frame) while damping is still moving
-    this.renderNow();
-  }
-
-  private resize(): void {
-    const w = Math.max(1, this.container.clientWidth);
-    const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setSize(w, h, false);
-    this.camera.aspect = w / h;
-    this.camera.updateProjectionMatrix();
-    if (this.chair && !this.userMoved) this.resetView();
-    else this.renderNow();  // resizing clears the canvas: draw again before the next paint
+    for (const m of [this.pressureMaterial, this.bodyPressureMaterial]) m.dispose();
+    this.stage.dispose();
   }
 
   private clearChair(): void {
     this.setPressureOverlay(null, false);
     if (!this.chair) return;
-    this.scene.remove(this.chair);
+    this.stage.scene.remove(this.chair);
     this.chair.traverse((o) => {
       if (o instanceof THREE.Mesh || o instanceof THREE.LineSegments) o.geometry.dispose();
     });
@@ -502,48 +372,22 @@ export class ChairViewer {
     const size = this.bounds.getSize(new THREE.Vector3());
     const r = Math.max(size.x, size.y, size.z, 0.3);
     const left = new THREE.Vector3().crossVectors(new THREE.Vector3(0, 1, 0), this.forward);
-    this.keyLight.position.copy(centre)
+    this.stage.keyLight.position.copy(centre)
       .addScaledVector(this.forward, 1.2 * r)
       .addScaledVector(left, 0.9 * r)
       .add(new THREE.Vector3(0, 2.2 * r, 0));
-    this.keyLight.target.position.copy(centre);
-    const cam = this.keyLight.shadow.camera;
+    this.stage.keyLight.target.position.copy(centre);
+    const cam = this.stage.keyLight.shadow.camera;
     cam.left = -1.6 * r; cam.right = 1.6 * r; cam.top = 1.6 * r; cam.bottom = -1.6 * r;
     cam.near = 0.01; cam.far = 6 * r;
-    this.keyLight.shadow.normalBias = 0.012 * r;
+    this.stage.keyLight.shadow.normalBias = 0.012 * r;
     cam.updateProjectionMatrix();
-    this.keyLight.target.updateMatrixWorld();
+    this.stage.keyLight.target.updateMatrixWorld();
   }
 
   /** The canvas's accessible text: the chair, and the body seated on it. */
   private describe(body: string | null): void {
     const what = body ? `${body} seated on ${this.chairLabel}, the chair coloured by part` : `${this.chairLabel}, coloured by part`;
-    this.canvas.setAttribute('aria-label', `3D view of ${what}. Drag or use the arrow keys to move the view; scroll or pinch to zoom.`);
-  }
-
-  private renderLegend(triangles: Record<PartGroup, number> | null): void {
-    this.legend.replaceChildren();
-    const title = document.createElement('h2');
-    title.className = 'visually-hidden';
-    title.id = 'legend-title';
-    title.textContent = 'Colours of the parts';
-    const list = document.createElement('ul');
-    list.setAttribute('aria-labelledby', title.id);
-    for (const { group, label } of GROUP_LABELS) {
-      const n = triangles?.[group] ?? 0;
-      if (group === 'unknown' && n === 0) continue;
-      const li = document.createElement('li');
-      if (triangles && n === 0) li.className = 'absent';
-      const sw = document.createElement('span');
-      sw.className = 'swatch';
-      sw.style.background = GROUP_COLOURS[group];
-      sw.setAttribute('aria-hidden', 'true');
-      const text = document.createElement('span');
-      text.textContent = triangles && n === 0 ? `${label} (none)` : label;
-      li.append(sw, text);
-      li.dataset.group = group;
-      list.appendChild(li);
-    }
-    this.legend.append(title, list);
+    this.stage.describe(`3D view of ${what}. Drag or use the arrow keys to move the view; scroll or pinch to zoom.`);
   }
 }
