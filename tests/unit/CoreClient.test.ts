@@ -1,9 +1,10 @@
 // CoreClient against fake workers: requests and their transfer lists, progress, errors, cancelling
 // (terminate + respawn, pending promises rejected with "cancelled", the body data sent again, late answers
-// of the old worker ignored), AbortSignal, a crashing worker. Then through the real handlers and the real
-// wasm core in an in-process "worker" that answers asynchronously, as a Worker would.
+// of the old worker ignored), AbortSignal, a crashing worker; the body data loaded once for the page
+// (ensureBodyData), the page's one client, and requests sent again after a cancel. Then through the real
+// handlers and the real wasm core in an in-process "worker" that answers asynchronously, as a Worker would.
 import { beforeAll, describe, expect, it } from 'vitest';
-import { CoreClient, CoreError, isCancelled, type WorkerLike } from '../../web/src/CoreClient';
+import { CoreClient, CoreError, isCancelled, resendWhenCancelled, type WorkerLike } from '../../web/src/CoreClient';
 import type { WorkerRequest, WorkerResponse } from '../../web/src/protocol';
 import { loadChairfitNode } from '../../wasm/js/node.js';
 import type { Chairfit } from '../../wasm/js/chairfit.js';
@@ -32,6 +33,7 @@ function fakeClient(): { client: CoreClient; workers: FakeWorker[] } {
   return { client, workers };
 }
 
+const tick = (): Promise<void> => new Promise((r) => setTimeout(r, 0));
 const glbBytes = (): Uint8Array => new TextEncoder().encode('glTF....');
 const report = { source: 'parametric', joints: {}, anthropometry: { stature_m: 1.7 }, rig: { mappedFrom: null, unmapped: [] }, parts: {}, vertices: 1, triangles: 1, warnings: [] };
 const params = { sex: 'male' as const, stature_m: 1.7, mass_kg: 70 };
@@ -197,6 +199,105 @@ describe('CoreClient with a fake worker', () => {
     workers[2].crash('script failed to load');
     expect(workers).toHaveLength(3);
     await expect(client.buildBody(params)).rejects.toMatchObject({ code: 'worker-failed' });
+  });
+
+  it('fitChair of a .gltf from numbers transfers the chair and its buffer, reports progress, resolves with the mesh', async () => {
+    const { client, workers } = fakeClient();
+    const chair = new Uint8Array(32);
+    const bin = new Uint8Array(8);
+    const progress: string[] = [];
+    const done = client.fitChair({ bytes: chair, fileName: 'c.gltf', externals: { 'c.bin': bin } }, { params }, { onProgress: (p) => progress.push(p.message) });
+    const req = workers[0].last();
+    if (req.type !== 'fitChair') throw new Error(req.type);
+    expect(req.body).toEqual({ params });
+    expect(workers[0].sent[0].transfer).toEqual([chair.buffer, bin.buffer]);
+    workers[0].answer({ type: 'progress', id: req.id, stage: 'fitting', message: 'Seating…' });
+    const mesh = { positions: new Float32Array(9), indices: new Uint32Array(3), parts: new Uint8Array(1) };
+    workers[0].answer({ type: 'result', request: 'fitChair', id: req.id, report: { pose: {} } as never, glb: new Uint8Array(4), chairMesh: mesh, elapsed_ms: 9 });
+    const r = await done;
+    expect(r.chairMesh).toBe(mesh);
+    expect(r.pressure).toBeNull();
+    expect(progress).toEqual(['Seating…']);
+  });
+
+  it('ensureBodyData loads the body data once, even when asked twice at the same time', async () => {
+    const { client, workers } = fakeClient();
+    let loads = 0;
+    const load = async () => { loads++; return { pack: new Uint8Array(16), calibration: {} }; };
+    const a = client.ensureBodyData(load);
+    const b = client.ensureBodyData(load);
+    await tick();
+    expect(loads).toBe(1);
+    const req = workers[0].last();
+    expect(req.type).toBe('loadBodyData');
+    workers[0].answer({ type: 'result', request: 'loadBodyData', id: req.id, elapsed_ms: 1 });
+    await Promise.all([a, b]);
+    await client.ensureBodyData(load);
+    expect(loads).toBe(1);
+    expect(workers[0].sent).toHaveLength(1);
+    // After a cancel the new worker gets the data again; ensureBodyData then waits for that copy.
+    client.cancel();
+    let ready = false;
+    const again = client.ensureBodyData(load).then(() => { ready = true; });
+    await tick();
+    expect(ready).toBe(false);
+    expect(loads).toBe(1);
+    workers[1].answer({ type: 'result', request: 'loadBodyData', id: workers[1].last().id, elapsed_ms: 1 });
+    await again;
+  });
+
+  it('ensureBodyData: a failed load (the fetch, or the worker refusing the data) is tried again next time', async () => {
+    const { client, workers } = fakeClient();
+    let loads = 0;
+    const failing = async (): Promise<never> => { loads++; throw new CoreError('body-data', 'HTTP 404'); };
+    await expect(client.ensureBodyData(failing)).rejects.toThrow('HTTP 404');
+    await expect(client.ensureBodyData(failing)).rejects.toThrow('HTTP 404');
+    expect(loads).toBe(2);
+    const junk = async () => { loads++; return { pack: new Uint8Array(4), calibration: {} }; };
+    const refused = client.ensureBodyData(junk);
+    await tick();
+    workers[0].answer({ type: 'error', id: workers[0].last().id, code: 'invalid-input', message: 'chairfit body: the body pack is not one' });
+    await expect(refused).rejects.toMatchObject({ code: 'invalid-input' });
+    void client.ensureBodyData(junk);
+    await tick();
+    expect(loads).toBe(4);
+  });
+
+  it('resendWhenCancelled asks again after a cancel while still wanted, and not otherwise', async () => {
+    const { client, workers } = fakeClient();
+    let wanted = true;
+    const built = resendWhenCancelled(() => client.buildBody(params), () => wanted);
+    client.cancel();
+    await tick();
+    expect(workers).toHaveLength(2);
+    expect(workers[1].last().type).toBe('buildBody');
+    workers[1].answer({ type: 'result', request: 'buildBody', id: workers[1].last().id, report: report as never, glb: glbBytes(), elapsed_ms: 1 });
+    await expect(built).resolves.toMatchObject({ elapsed_ms: 1 });
+    const dropped = resendWhenCancelled(() => client.buildBody(params), () => wanted);
+    wanted = false;
+    client.cancel();
+    await expect(dropped).rejects.toMatchObject({ code: 'cancelled' });
+    // Other errors are not sent again.
+    const bad = resendWhenCancelled(() => client.buildBody(params), () => true);
+    workers[2].answer({ type: 'error', id: workers[2].last().id, code: 'invalid-input', message: 'no' });
+    await expect(bad).rejects.toMatchObject({ code: 'invalid-input' });
+    expect(workers[2].sent).toHaveLength(1);
+  });
+
+  it('shared() is one client for the whole page', () => {
+    const started: number[] = [];
+    const g = globalThis as { Worker?: unknown };
+    const had = g.Worker;
+    g.Worker = class { constructor() { started.push(1); } postMessage(): void {} terminate(): void {} };
+    try {
+      const a = CoreClient.shared();
+      expect(CoreClient.shared()).toBe(a);
+      expect(started).toHaveLength(1);
+      a.dispose();
+    } finally {
+      g.Worker = had;
+      delete (globalThis as Record<symbol, unknown>)[Symbol.for('chairfit.CoreClient')];
+    }
   });
 
   it('dispose() rejects pending requests with "disposed"', async () => {

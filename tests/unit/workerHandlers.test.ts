@@ -148,7 +148,7 @@ describe('handleRequest', () => {
   it('rejects a message that is not a request', async () => {
     const { posted, post } = collect();
     await handleRequest(core, { type: 'nonsense', id: 4 }, post);
-    expect(posted).toEqual([expect.objectContaining({ type: 'error', id: 4, code: 'invalid-request' })]);
+    expect(posted).toEqual([{ type: 'error', id: 4, code: 'invalid-request', message: 'chairfit worker: unknown or malformed request' }]);
   });
 });
 
@@ -375,6 +375,11 @@ describe('fit handler', () => {
     await handleRequest(fitCore, fit(41, junk(200, 31337), 'broken.glb', { params: man }), (m) => { posted.push(m); });
     expect(posted.map((m) => m.type === 'progress' ? m.stage : m.type)).toEqual(['fitting', 'error']);
     expect(posted[1]).toMatchObject({ type: 'error', id: 41, code: 'invalid-input', message: expect.stringMatching(/^chairfit fit: broken\.glb: /) });
+    // ...and with the core still loading, "loading-core" first (64 bytes of 7s: junk named .glb).
+    posted.length = 0;
+    await handleRequest(Promise.resolve(fitCore), fit(52, new Uint8Array(64).fill(7), 'junk.glb', { params: man }), (m) => { posted.push(m); });
+    expect(posted.map((m) => m.type === 'progress' ? m.stage : m.type)).toEqual(['loading-core', 'fitting', 'error']);
+    expect(posted[2]).toMatchObject({ type: 'error', id: 52, code: 'invalid-input', message: expect.stringMatching(/junk\.glb/) });
   });
 
   it('an unreadable avatar file is one error naming the avatar; a rigged one is seated', () => {

@@ -1,5 +1,7 @@
 // Main-thread side of the core worker: numbered requests, a map of pending promises, buffers transferred,
 // and cancelling (the worker is terminated and a fresh one started: a wasm call cannot be interrupted).
+// One client per page (CoreClient.shared()): the app and every <chair-fit> element on the page talk to the
+// same worker, so the wasm and the body model are loaded once.
 import type { AvatarReport, BodyParams, ChairDesign, ChairReport, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import type { FitResultReport } from './fitReport';
 import {
@@ -27,6 +29,30 @@ export class CoreError extends Error {
 
 /** True for the rejection of a request stopped by CoreClient.cancel (or an aborted signal). */
 export const isCancelled = (err: unknown): boolean => err instanceof CoreError && err.code === 'cancelled';
+
+/**
+ * Sends a request again while it is rejected as cancelled and `stillWanted()`: a cancel restarts the worker
+ * for everyone on the page (a fit or a long job was stopped), so a chair, a body or a design that was in
+ * the same worker is asked for again by whoever still needs it. `send` must make fresh copies of its buffers.
+ */
+export async function resendWhenCancelled<R>(send: () => Promise<R>, stillWanted: () => boolean): Promise<R> {
+  for (;;) {
+    try {
+      return await send();
+    } catch (err) {
+      if (!isCancelled(err) || !stillWanted()) throw err;
+    }
+  }
+}
+
+/** The body data buildBody and the fits of bodies from numbers need (protocol.ts LoadBodyDataRequest). */
+export interface BodyData {
+  pack: Uint8Array;
+  calibration: string | object;
+}
+
+/** Where the page's one client is kept: on globalThis, so that the app and the embed script share it. */
+const PAGE_CLIENT = Symbol.for('chairfit.CoreClient');
 
 export interface AnalysedChair {
   report: ChairReport;
@@ -99,9 +125,11 @@ export class CoreClient {
   private readonly pending = new Map<number, Pending>();
   private worker: WorkerLike;
   /** the body data, kept to send it again to a respawned worker */
-  private bodyData: { pack: Uint8Array; calibration: string | object } | null = null;
+  private bodyData: BodyData | null = null;
   /** settles when the body data is in the current worker */
   private bodyDataLoaded: Promise<void> | null = null;
+  /** ensureBodyData's load (the fetch, then the first worker's copy); null before it, or after it failed */
+  private bodyDataEnsured: Promise<void> | null = null;
   /** set when workers keep failing to start: every request then fails at once with this */
   private broken: CoreError | null = null;
   /** whether the current worker has answered anything (a worker that fails before that is not restarted twice) */
@@ -119,6 +147,13 @@ export class CoreClient {
   static create(): CoreClient {
     return new CoreClient(() =>
       new Worker(new URL('./chairfit.worker.ts', import.meta.url), { type: 'module', name: 'chairfit-core' }) as unknown as WorkerLike);
+  }
+
+  /** The page's one client (and worker), started on first use; the app and every <chair-fit> share it. */
+  static shared(): CoreClient {
+    const page = globalThis as { [PAGE_CLIENT]?: CoreClient };
+    page[PAGE_CLIENT] ??= CoreClient.create();
+    return page[PAGE_CLIENT];
   }
 
   /** Number of requests waiting for an answer. */
@@ -150,6 +185,21 @@ export class CoreClient {
     this.bodyData = { pack, calibration };
     this.bodyDataLoaded = this.sendBodyData();
     return this.bodyDataLoaded;
+  }
+
+  /**
+   * Loads the body data once for the page: `load` fetches it the first time (whoever asks first: the app or
+   * an element); later calls wait for the same load. A load that fails (the fetch or the worker) is tried
+   * again by the next call. Resolves once the current worker has the data.
+   */
+  ensureBodyData(load: () => Promise<BodyData>): Promise<void> {
+    if (!this.bodyDataEnsured) {
+      const ensured = load().then(({ pack, calibration }) => this.loadBodyData(pack, calibration));
+      this.bodyDataEnsured = ensured;
+      ensured.catch(() => { if (this.bodyDataEnsured === ensured) this.bodyDataEnsured = null; });
+    }
+    // After a restart the data is on its way to the new worker: wait for that copy.
+    return this.bodyDataEnsured.then(() => this.bodyDataLoaded ?? undefined);
   }
 
   /** Builds a body from its parameters (metres, kg, years). */

@@ -14,3 +14,14 @@ export function headerCell(scope: 'row' | 'col', className?: string, text?: stri
   th.scope = scope;
   return th;
 }
+
+/** A new `tag` element with its properties set (`class` for the class name) and its children appended. */
+export function h<K extends keyof HTMLElementTagNameMap>(tag: K, props: Partial<HTMLElementTagNameMap[K]> & { class?: string } = {},
+  ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
+  const e = document.createElement(tag);
+  const { class: cls, ...rest } = props;
+  if (cls) e.className = cls;
+  Object.assign(e, rest);
+  e.append(...children);
+  return e;
+}

@@ -84,3 +84,13 @@ export async function readModelFiles(files: File[], kind: ModelKind): Promise<Mo
   }
   return { fileName: model.name, bytes, externals };
 }
+
+/** A copy of the externals whose buffers may be transferred to the worker while the originals are kept. */
+export function copyExternals(externals: Record<string, Uint8Array>): Record<string, Uint8Array> {
+  return Object.fromEntries(Object.entries(externals).map(([uri, bytes]) => [uri, bytes.slice()]));
+}
+
+/** A copy of a model file to send to the worker (its buffers are transferred), the original kept. */
+export function copyModelFile(file: ModelFile): ModelFile {
+  return { fileName: file.fileName, bytes: file.bytes.slice(), externals: copyExternals(file.externals) };
+}

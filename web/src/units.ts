@@ -76,3 +76,9 @@ export function rangeIn(lo: number, hi: number, units: UnitSystem, kind: 'length
   const toM = (i: number): number => i * CM_PER_INCH / 100;
   return [toM(Math.ceil(toIn(lo) * 2 - 1e-9) / 2), toM(Math.floor(toIn(hi) * 2 + 1e-9) / 2)];
 }
+
+/** Imperial where people measure in feet and pounds (the browser's language en-US, en-LR, my); metric everywhere else. */
+export function localUnits(language: string = typeof navigator !== 'undefined' ? navigator.language : ''): UnitSystem {
+  const lang = (language || '').toLowerCase();
+  return /^en-(us|lr)$|^my\b/.test(lang) ? 'imperial' : 'metric';
+}

@@ -1,36 +1,35 @@
 // <chair-fit chair="catalogue/office.glb" body='{"sex":"female","stature_m":1.65,"mass_kg":62}' units="metric">:
 // a product page's "try this chair on" box. Shadow DOM (the page's styles stay out, its own stay in): a small
 // 3D view of the chair, the shopper's body (the `body` attribute, or a compact form remembered in
-// localStorage under the app's key), "Try it", and the fit in plain words. The fit runs in the embed's
-// worker (EmbedCore); when it finishes the element dispatches `score` (bubbles, composed) with a ScoreDetail.
+// localStorage under the app's key), "Try it", and the fit in plain words. The fit runs in the page's one
+// core worker (CoreClient.shared(), the app's client, protocol and handlers); when it finishes the element
+// dispatches `score` (bubbles, composed) with a ScoreDetail.
 // Attributes: chair (URL on the page's own origin), body (JSON, optional), units (metric | imperial, optional).
-import calibration from '../../../data/body-calibration.json';
 import type { BodyParams, ChairReport } from '../../../wasm/js/chairfit.js';
-import { BodyStore } from '../BodyStore';
-import { CoreError } from '../CoreClient';
-import { bodyFormOf, bodyParamsOf, readBodyForm, type BodyForm, type FieldKey, type Sex } from '../bodyProfile';
+import { CoreClient, CoreError, resendWhenCancelled, type AnalysedChair, type FitResult } from '../CoreClient';
+import { bodyParamsOf } from '../bodyProfile';
+import { h } from '../dom';
+import type { FitResultReport } from '../fitReport';
+import { LatestOnly, type Ticket } from '../LatestOnly';
 import { readableMessage } from '../messages';
+import { copyModelFile } from '../modelFiles';
 import type { ChairMeshData } from '../protocol';
 import { formatLength, type UnitSystem } from '../units';
 import css from './embed.css?inline';
-import { EmbedCore } from './EmbedCore';
+import { EmbedBodyForm } from './EmbedBodyForm';
 import { EmbedViewer } from './EmbedViewer';
 import { parseBodyAttribute } from './embedBody';
 import { describeBody, describeFit, scoreDetail, type ScoreDetail } from './fitSummary';
-import type { FitResultReport } from './fitProtocol';
+import { fetchBodyData, fetchChair, type PageChair } from './pageFiles';
 
 /** What the element is doing; also reflected for tests and for the page's own styling hooks. */
 export type ChairFitState = 'idle' | 'loading' | 'ready' | 'fitting' | 'fitted' | 'error';
 
 /** Where the site's files are (the directory of chairfit-embed.js): the body pack is under it. */
-let assetBase = new URL('./', document.baseURI);
-export function setAssetBase(url: URL): void { assetBase = url; }
+const assets = { base: new URL('./', document.baseURI) };
+export function setAssetBase(url: URL): void { assets.base = url; }
 
-interface LoadedChair {
-  url: string;
-  fileName: string;
-  bytes: Uint8Array;
-  externals: Record<string, Uint8Array>;
+interface LoadedChair extends PageChair {
   report: ChairReport;
 }
 
@@ -38,109 +37,38 @@ interface LoadedChair {
 type Shown = { kind: 'chair'; mesh: ChairMeshData; forward: number[]; name: string }
   | { kind: 'fit'; mesh: ChairMeshData; forward: number[]; glb: Uint8Array; name: string };
 
-/** Imperial where people measure in feet and pounds (as the app decides). */
-function localUnits(): UnitSystem {
-  const lang = (navigator.language || '').toLowerCase();
-  return /^en-(us|lr)$|^my\b/.test(lang) ? 'imperial' : 'metric';
-}
-
-function h<K extends keyof HTMLElementTagNameMap>(tag: K, props: Partial<HTMLElementTagNameMap[K]> & { class?: string } = {}, ...children: (Node | string)[]): HTMLElementTagNameMap[K] {
-  const e = document.createElement(tag);
-  const { class: cls, ...rest } = props;
-  if (cls) e.className = cls;
-  Object.assign(e, rest);
-  e.append(...children);
-  return e;
-}
-
-async function loadBodyData(): Promise<{ pack: Uint8Array; calibration: object }> {
-  const url = new URL('data/body-pack.bin', assetBase);
-  let res: Response;
-  try {
-    res = await fetch(url, { credentials: 'same-origin' });
-  } catch (err) {
-    throw new CoreError('body-data', `the body model (${url.pathname}) did not load: ${err instanceof Error ? err.message : String(err)}`);
-  }
-  if (!res.ok) throw new CoreError('body-data', `the body model (${url.pathname}) did not load: HTTP ${res.status}`);
-  return { pack: new Uint8Array(await res.arrayBuffer()), calibration };
-}
-
-/** The chair file and, for a .gltf, the buffers it names, all from the page's own origin. */
-async function fetchChair(attr: string): Promise<{ url: string; fileName: string; bytes: Uint8Array; externals: Record<string, Uint8Array> }> {
-  let url: URL;
-  try {
-    url = new URL(attr, document.baseURI);
-  } catch {
-    throw new Error(`The chair attribute "${attr}" is not a URL.`);
-  }
-  const fileName = decodeURIComponent(url.pathname.split('/').pop() || '') || 'chair.glb';
-  if (url.origin !== location.origin) {
-    throw new Error(`The chair ${url.href} is on another site; chairfit loads chairs only from this page’s own site (${location.origin}).`);
-  }
-  const get = async (u: URL, what: string): Promise<Uint8Array> => {
-    let res: Response;
-    try {
-      res = await fetch(u, { credentials: 'same-origin' });
-    } catch (err) {
-      throw new Error(`${what} did not load (${err instanceof Error ? err.message : String(err)}).`);
-    }
-    if (!res.ok) throw new Error(`${what} did not load: the server answered ${res.status}${res.status === 404 ? ' (not found)' : ''}.`);
-    // Servers that send their start page for any unknown path (single-page-app hosting) answer 200.
-    if (/text\/html/i.test(res.headers.get('content-type') ?? '')) throw new Error(`${what} was not found: the server answered with a web page instead.`);
-    return new Uint8Array(await res.arrayBuffer());
-  };
-  const bytes = await get(url, `The chair file ${fileName}`);
-  const externals: Record<string, Uint8Array> = {};
-  const isGlb = bytes.length >= 4 && bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46;
-  if (!isGlb && bytes[0] === 0x7b) {
-    // A .gltf: fetch the buffers it names beside it (data: URIs are read by the core itself).
-    let uris: string[] = [];
-    try {
-      const json = JSON.parse(new TextDecoder().decode(bytes)) as { buffers?: { uri?: unknown }[] };
-      uris = (json.buffers ?? []).map((b) => b.uri).filter((u): u is string => typeof u === 'string' && !u.startsWith('data:'));
-    } catch { /* the core says what is wrong with the file */ }
-    for (const uri of uris) {
-      const u = new URL(uri, url);
-      if (u.origin !== location.origin) throw new Error(`${fileName} names a buffer on another site (${u.href}); chairfit loads only from this site.`);
-      externals[uri] = await get(u, `${fileName}’s buffer ${uri}`);
-    }
-  }
-  return { url: url.href, fileName, bytes, externals };
-}
-
-const copyExternals = (e: Record<string, Uint8Array>): Record<string, Uint8Array> =>
-  Object.fromEntries(Object.entries(e).map(([k, v]) => [k, v.slice()]));
-
 export class ChairFitElement extends HTMLElement {
   static readonly observedAttributes = ['chair', 'body', 'units'];
 
   private readonly shadow: ShadowRoot;
   private readonly ui: {
     title: HTMLElement; view: HTMLElement; viewNote: HTMLElement; chairLine: HTMLElement; bodyLine: HTMLElement;
-    form: HTMLFieldSetElement; tryButton: HTMLButtonElement; status: HTMLElement; error: HTMLElement;
-    summary: HTMLElement;
+    tryButton: HTMLButtonElement; status: HTMLElement; error: HTMLElement; summary: HTMLElement;
   };
+  private readonly form: EmbedBodyForm;
   private viewer: EmbedViewer | null = null;
   private shown: Shown | null = null;
-  private store: BodyStore | null = null;
-  private formUnits: UnitSystem = 'metric';
-  private formErrors: Partial<Record<FieldKey, string>> = {};
   private chair: LoadedChair | null = null;
-  private chairLoading: Promise<void> | null = null;
   private fitReport: { report: FitResultReport; params: BodyParams } | null = null;
   /** the shopper asked for a fit: a new chair or body runs it again */
   private wantFit = false;
-  private chairSeq = 0;
-  private fitSeq = 0;
   private started = false;
   private _state: ChairFitState = 'idle';
   private _error: string | null = null;
+  /** the chair attribute's file, fetched and analysed: only the latest attribute's is shown */
+  private readonly chairLoads = new LatestOnly((attr: string, ticket: Ticket) => this.fetchAndAnalyse(attr, ticket), { dropStale: true });
+  /** the fits asked for: only the latest (for the chair and body shown now) is shown */
+  private readonly fits = new LatestOnly((job: { chair: LoadedChair; params: BodyParams }, ticket: Ticket) => this.fit(job.chair, job.params, ticket), { dropStale: true });
   /** the last `score` detail, for pages that attach their listener late */
   lastScore: ScoreDetail | null = null;
 
   constructor() {
     super();
     this.shadow = this.attachShadow({ mode: 'open' });
+    this.form = new EmbedBodyForm(this.shadow, {
+      submit: () => { void this.tryIt(); },
+      unitsChanged: () => this.unitsChanged(),
+    });
     const style = h('style');
     style.textContent = css;
     const view = h('div', { class: 'view' });
@@ -154,15 +82,14 @@ export class ChairFitElement extends HTMLElement {
     error.setAttribute('role', 'alert');
     const summary = h('section', { class: 'summary', hidden: true });
     summary.setAttribute('aria-live', 'polite');
-    const form = h('fieldset', { class: 'body-form', hidden: true });
     this.ui = {
       title: h('p', { class: 'title' }, h('strong', { textContent: 'Try this chair' }), h('span', { class: 'brand', textContent: 'chairfit' })),
       view, viewNote,
       chairLine: h('p', { class: 'chair-line' }),
       bodyLine: h('p', { class: 'body-line', hidden: true }),
-      form, tryButton, status, error, summary,
+      tryButton, status, error, summary,
     };
-    const root = h('div', { class: 'cf' }, this.ui.title, view, this.ui.chairLine, form, this.ui.bodyLine,
+    const root = h('div', { class: 'cf' }, this.ui.title, view, this.ui.chairLine, this.form.fieldset, this.ui.bodyLine,
       h('div', { class: 'actions' }, tryButton, status), error, summary);
     root.setAttribute('part', 'root');
     this.shadow.append(style, root);
@@ -192,57 +119,60 @@ export class ChairFitElement extends HTMLElement {
     if (name === 'chair') void this.loadChair();
     else if (name === 'body') {
       this.renderBody();
-      this.fitSeq++;
+      this.fits.supersede();  // a fit of the previous body no longer counts
       if (this.wantFit) void this.tryIt();
     } else if (name === 'units') {
-      this.renderBody();
-      this.renderSummary();
-      if (this.chair) this.renderChairLine(this.chair.report);
+      this.unitsChanged();
     }
   }
 
   // ---- the chair ------------------------------------------------------------------------------------
 
-  private loadChair(): Promise<void> {
-    const mine = ++this.chairSeq;
-    this.fitSeq++;  // a fit of the previous chair no longer counts
+  private async loadChair(): Promise<void> {
+    this.fits.supersede();  // a fit of the previous chair no longer counts
     this.chair = null;
     this.fitReport = null;
     this.renderSummary();
     this.clearError();
     const attr = (this.getAttribute('chair') ?? '').trim();
     if (!attr) {
+      this.chairLoads.supersede();
       this.fail('No chair given: set the chair attribute to the address of a .glb or .gltf file on this site.');
-      this.chairLoading = null;
-      return Promise.resolve();
+      return;
     }
     this.setState('loading');
     this.setStatus('Loading the chair…');
     this.setTryEnabled(false);
     this.ui.tryButton.textContent = 'Try it';  // a fit of the previous chair may have been running
-    const run = async (): Promise<void> => {
-      try {
-        const file = await fetchChair(attr);
-        if (mine !== this.chairSeq) return;
-        const analysed = await EmbedCore.shared().analyseChair(file.bytes.slice(), file.fileName, copyExternals(file.externals), (m) => {
-          if (mine === this.chairSeq) this.setStatus(m);
-        });
-        if (mine !== this.chairSeq) return;
-        this.chair = { ...file, report: analysed.report };
-        this.show({ kind: 'chair', mesh: analysed.mesh, forward: analysed.report.forward, name: `the chair ${file.fileName}` });
-        this.renderChairLine(analysed.report);
-        this.setStatus('');
-        this.setState('ready');
-        this.setTryEnabled(true);
-        if (this.wantFit) void this.tryIt();
-      } catch (err) {
-        if (mine !== this.chairSeq) return;
-        this.setTryEnabled(true);
-        this.fail(this.chairProblem(err, attr));
-      }
-    };
-    this.chairLoading = run();
-    return this.chairLoading;
+    let outcome;
+    try {
+      outcome = await this.chairLoads.run(attr);
+    } catch (err) {
+      this.setTryEnabled(true);
+      this.fail(this.chairProblem(err, attr));
+      return;
+    }
+    if (outcome.status === 'superseded' || !outcome.result) return;
+    const { file, analysed } = outcome.result;
+    this.chair = { ...file, report: analysed.report };
+    this.show({ kind: 'chair', mesh: analysed.mesh, forward: analysed.report.forward, name: `the chair ${file.fileName}` });
+    this.renderChairLine(analysed.report);
+    this.setStatus('');
+    this.setState('ready');
+    this.setTryEnabled(true);
+    if (this.wantFit) void this.tryIt();
+  }
+
+  /** The chair attribute's file from the page's site, analysed in the worker (null once a newer attribute came). */
+  private async fetchAndAnalyse(attr: string, ticket: Ticket): Promise<{ file: PageChair; analysed: AnalysedChair } | null> {
+    const file = await fetchChair(attr);
+    if (!ticket()) return null;
+    const client = CoreClient.shared();
+    const analysed = await resendWhenCancelled(() => {
+      const copy = copyModelFile(file);
+      return client.analyseChair(copy.bytes, copy.fileName, copy.externals, (p) => { if (ticket()) this.setStatus(p.message); });
+    }, ticket);
+    return { file, analysed };
   }
 
   private chairProblem(err: unknown, attr: string): string {
@@ -266,19 +196,21 @@ export class ChairFitElement extends HTMLElement {
   private units(): UnitSystem {
     const u = this.getAttribute('units');
     if (u === 'metric' || u === 'imperial') return u;
-    return this.bodyStore().units;
+    return this.form.store.units;
   }
 
-  private bodyStore(): BodyStore {
-    this.store ??= new BodyStore(undefined, localUnits());
-    return this.store;
+  /** The units attribute or the form's link changed them: the form and the words again, nothing refitted. */
+  private unitsChanged(): void {
+    this.renderBody();
+    this.renderSummary();
+    if (this.chair) this.renderChairLine(this.chair.report);
   }
 
   /** The body attribute's line, or the form (with the stored body) when there is no attribute. */
   private renderBody(): void {
     const attr = this.getAttribute('body');
     if (attr !== null) {
-      this.ui.form.hidden = true;
+      this.form.fieldset.hidden = true;
       this.ui.bodyLine.hidden = false;
       const parsed = parseBodyAttribute(attr);
       this.ui.bodyLine.textContent = parsed.ok ? `For ${describeBody(parsed.params, this.units())}.` : parsed.message;
@@ -286,110 +218,16 @@ export class ChairFitElement extends HTMLElement {
       return;
     }
     this.ui.bodyLine.hidden = true;
-    this.ui.form.hidden = false;
-    const units = this.units();
-    const store = this.bodyStore();
-    this.formUnits = units;
-    this.formErrors = {};
-    this.buildForm(bodyFormOf(store.selected, units), units);
-  }
-
-  private buildForm(values: BodyForm, units: UnitSystem): void {
-    const form = this.ui.form;
-    form.replaceChildren();
-    const legend = h('legend', { textContent: 'Your body' });
-    const sex = h('div', { class: 'field' });
-    const sexLabel = h('span', { class: 'label', id: 'sex-label', textContent: 'Sex' });
-    const seg = h('div', { class: 'segmented' });
-    seg.setAttribute('role', 'radiogroup');
-    seg.setAttribute('aria-labelledby', 'sex-label');
-    for (const [value, text] of [['female', 'Female'], ['male', 'Male']] as [Sex, string][]) {
-      const input = h('input', { type: 'radio', name: 'sex', value, checked: values.sex === value });
-      input.addEventListener('change', () => this.formChanged());
-      seg.append(h('label', {}, input, text));
-    }
-    sex.append(sexLabel, seg);
-
-    const heightField = h('div', { class: 'field' });
-    if ('cm' in values.height) {
-      const input = this.numberInput('height-cm', values.height.cm, 'Height in centimetres');
-      heightField.append(h('label', { class: 'label', htmlFor: 'height-cm', textContent: 'Height' }), h('div', { class: 'pair' }, input, h('span', { class: 'unit', textContent: 'cm' })));
-    } else {
-      const ft = this.numberInput('height-ft', values.height.ft, 'Height, feet', 'short');
-      const inches = this.numberInput('height-in', values.height.in, 'Height, inches', 'short');
-      heightField.append(h('label', { class: 'label', htmlFor: 'height-ft', textContent: 'Height' }),
-        h('div', { class: 'pair' }, ft, h('span', { class: 'unit', textContent: 'ft' }), inches, h('span', { class: 'unit', textContent: 'in' })));
-    }
-    const weightUnit = units === 'metric' ? 'kg' : 'lb';
-    const weight = this.numberInput('weight', values.weight, `Weight in ${units === 'metric' ? 'kilograms' : 'pounds'}`);
-    const weightField = h('div', { class: 'field' }, h('label', { class: 'label', htmlFor: 'weight', textContent: 'Weight' }),
-      h('div', { class: 'pair' }, weight, h('span', { class: 'unit', textContent: weightUnit })));
-    const row = h('div', { class: 'row' }, sex, heightField, weightField);
-    const errors = h('div', { class: 'errors' });
-    errors.setAttribute('aria-live', 'polite');
-    form.append(legend, row, errors);
-    if (this.getAttribute('units') === null) {
-      const other: UnitSystem = units === 'metric' ? 'imperial' : 'metric';
-      const toggle = h('button', { type: 'button', class: 'link', textContent: other === 'imperial' ? 'Use ft, in and lb' : 'Use cm and kg' });
-      toggle.addEventListener('click', () => {
-        this.bodyStore().units = other;
-        this.renderBody();
-        this.renderSummary();
-        if (this.chair) this.renderChairLine(this.chair.report);
-        (this.shadow.querySelector('.body-form .link') as HTMLElement | null)?.focus();
-      });
-      form.append(toggle);
-    }
-  }
-
-  private numberInput(id: string, value: string, label: string, size = ''): HTMLInputElement {
-    const input = h('input', { id, value, inputMode: 'decimal', autocomplete: 'off', class: size });
-    input.setAttribute('aria-label', label);
-    input.addEventListener('input', () => this.formChanged(false));
-    input.addEventListener('change', () => this.formChanged());
-    input.addEventListener('keydown', (e) => { if (e.key === 'Enter') { e.preventDefault(); void this.tryIt(); } });
-    return input;
-  }
-
-  /** The form's text as the app's BodyForm (age from the stored body: the embed does not ask for it). */
-  private readForm(): BodyForm {
-    const q = (id: string): string => (this.shadow.getElementById(id) as HTMLInputElement | null)?.value ?? '';
-    const sex = (this.shadow.querySelector('input[name="sex"]:checked') as HTMLInputElement | null)?.value === 'male' ? 'male' : 'female';
-    const height = this.formUnits === 'metric' ? { cm: q('height-cm') } : { ft: q('height-ft'), in: q('height-in') };
-    return { sex, height, weight: q('weight'), age: String(this.bodyStore().selected.age_years), measurements: {} };
-  }
-
-  /** Checks the form; valid numbers are saved at once. `showErrors` false while typing (only clears fixed ones). */
-  private formChanged(showErrors = true): void {
-    const reading = readBodyForm(this.readForm(), this.formUnits);
-    if (reading.values) {
-      const store = this.bodyStore();
-      // The stored measurements stay with the body: the embed only changes what it shows.
-      store.update(store.selected.id, { ...reading.values, measurements: { ...store.selected.measurements } });
-    }
-    const errors = showErrors ? reading.errors : Object.fromEntries(Object.entries(this.formErrors).filter(([k]) => k in reading.errors));
-    this.showFormErrors(errors);
-  }
-
-  private showFormErrors(errors: Partial<Record<FieldKey, string>>): void {
-    this.formErrors = errors;
-    const box = this.ui.form.querySelector('.errors');
-    if (!box) return;
-    box.replaceChildren(...Object.values(errors).map((m) => h('p', { class: 'field-error', textContent: m })));
-    const mark = (ids: string[], bad: boolean): void => ids.forEach((id) => this.shadow.getElementById(id)?.setAttribute('aria-invalid', String(bad)));
-    mark(['height-cm', 'height-ft', 'height-in'], !!errors.height);
-    mark(['weight'], !!errors.weight);
+    this.form.fieldset.hidden = false;
+    this.form.render(this.units(), this.getAttribute('units') === null);
   }
 
   /** The body to fit, or a message saying what to fix. */
   private bodyParams(): { ok: true; params: BodyParams } | { ok: false; message: string } {
     const attr = this.getAttribute('body');
     if (attr !== null) return parseBodyAttribute(attr);
-    const reading = readBodyForm(this.readForm(), this.formUnits);
-    this.showFormErrors(reading.errors);
-    if (!reading.values) return { ok: false, message: 'Check your height and weight above.' };
-    const stored = this.bodyStore().selected;
-    return { ok: true, params: bodyParamsOf({ ...reading.values, measurements: { ...stored.measurements } }) };
+    const values = this.form.read();
+    return values ? { ok: true, params: bodyParamsOf(values) } : { ok: false, message: 'Check your height and weight above.' };
   }
 
   // ---- the fit --------------------------------------------------------------------------------------
@@ -400,7 +238,7 @@ export class ChairFitElement extends HTMLElement {
     if (!body.ok) {
       // The problem is already shown where it is (the body line, or the fields): point there.
       this.clearError();
-      if (this.getAttribute('body') === null) (this.ui.form.querySelector('[aria-invalid="true"]') as HTMLElement | null)?.focus();
+      if (this.getAttribute('body') === null) this.form.focusInvalid();
       else this.setStatus('Nothing to try: the page gave chairfit an unusable body (see above).');
       return;
     }
@@ -411,45 +249,58 @@ export class ChairFitElement extends HTMLElement {
       return;
     }
     const chair = this.chair;
-    const mine = ++this.fitSeq;
     this.clearError();
     this.setState('fitting');
     this.setTryEnabled(false);
     this.ui.tryButton.textContent = 'Trying…';
     this.setStatus('Loading the body model…');
-    const core = EmbedCore.shared();
+    let outcome;
     try {
-      await core.ensureBodyData(loadBodyData);
-      if (mine !== this.fitSeq) return;
-      this.setStatus('Seating the body…');
-      const result = await core.fitChair(chair.bytes.slice(), chair.fileName, body.params, copyExternals(chair.externals), (m) => {
-        if (mine === this.fitSeq) this.setStatus(m);
-      });
-      if (mine !== this.fitSeq) return;
-      this.fitReport = { report: result.report, params: body.params };
-      const summary = describeFit(result.report, this.units());
-      this.renderSummary();
-      this.show({ kind: 'fit', mesh: result.chairMesh, forward: result.report.chair.forward, glb: result.glb,
-        name: `${describeBody(body.params, this.units())} seated on the chair ${chair.fileName}` });
-      this.setStatus('');
-      this.setState('fitted');
-      const detail = scoreDetail(result.report, chair.url, body.params, summary, result.elapsed_ms);
-      this.lastScore = detail;
-      this.dispatchEvent(new CustomEvent<ScoreDetail>('score', { detail, bubbles: true, composed: true }));
+      outcome = await this.fits.run({ chair, params: body.params });
     } catch (err) {
-      if (mine !== this.fitSeq) return;
-      const message = err instanceof CoreError && err.code === 'body-data'
-        ? `The body model did not load, so the fit cannot run: ${err.message}.`
-        : err instanceof CoreError && err.code === 'no-seat'
-          ? `There is nothing to sit on in ${chair.fileName}: ${readableMessage(err, chair.fileName)}`
-          : `The fit did not work: ${readableMessage(err, chair.fileName)}`;
-      this.fail(message);
-    } finally {
-      if (mine === this.fitSeq) {
-        this.setTryEnabled(true);
-        this.ui.tryButton.textContent = 'Try it';
-      }
+      this.fail(this.fitProblem(err, chair.fileName));
+      this.fitIdle();
+      return;
     }
+    if (outcome.status === 'superseded' || !outcome.result) return;
+    this.showFit(chair, body.params, outcome.result);
+    this.fitIdle();
+  }
+
+  /** The fit in the worker, once the page's body data is there (null once something newer was asked for). */
+  private async fit(chair: LoadedChair, params: BodyParams, ticket: Ticket): Promise<FitResult | null> {
+    const client = CoreClient.shared();
+    await client.ensureBodyData(() => fetchBodyData(assets.base));
+    if (!ticket()) return null;
+    this.setStatus('Seating the body…');
+    return resendWhenCancelled(() => client.fitChair(copyModelFile(chair), { params }, {
+      onProgress: (p) => { if (ticket()) this.setStatus(p.message); },
+    }), ticket);
+  }
+
+  private showFit(chair: LoadedChair, params: BodyParams, result: FitResult): void {
+    this.fitReport = { report: result.report, params };
+    const summary = describeFit(result.report, this.units());
+    this.renderSummary();
+    this.show({ kind: 'fit', mesh: result.chairMesh, forward: result.report.chair.forward, glb: result.glb,
+      name: `${describeBody(params, this.units())} seated on the chair ${chair.fileName}` });
+    this.setStatus('');
+    this.setState('fitted');
+    const detail = scoreDetail(result.report, chair.url, params, summary, result.elapsed_ms);
+    this.lastScore = detail;
+    this.dispatchEvent(new CustomEvent<ScoreDetail>('score', { detail, bubbles: true, composed: true }));
+  }
+
+  private fitProblem(err: unknown, fileName: string): string {
+    if (err instanceof CoreError && err.code === 'body-data') return `The body model did not load, so the fit cannot run: ${err.message}.`;
+    if (err instanceof CoreError && err.code === 'no-seat') return `There is nothing to sit on in ${fileName}: ${readableMessage(err, fileName)}`;
+    return `The fit did not work: ${readableMessage(err, fileName)}`;
+  }
+
+  /** "Try it" again after the latest fit finished or failed. */
+  private fitIdle(): void {
+    this.setTryEnabled(true);
+    this.ui.tryButton.textContent = 'Try it';
   }
 
   private renderSummary(): void {

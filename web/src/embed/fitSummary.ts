@@ -3,7 +3,7 @@
 // own: the event's `scores` is the core's report.scores when it has one, else null.
 import type { BodyParams, DesignParameters, PoseReport } from '../../../wasm/js/chairfit.js';
 import { formatLength, formatMass, type UnitSystem } from '../units';
-import type { FitResultReport } from './fitProtocol';
+import type { FitResultReport } from '../fitReport';
 
 /** `event.detail` of the `score` event <chair-fit> dispatches when a fit finishes. */
 export interface ScoreDetail {
