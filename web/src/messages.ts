@@ -94,3 +94,9 @@ export function fitProblem(err: unknown, chairFile: string, chairTitle: string, 
   }
   return make('other', 'The fit did not work', `${readable} Try it again, or pick another chair.`);
 }
+
+/** A fit's problem as one line, "Title. Detail" (a row of the family table, the ranking, the designer). */
+export function fitProblemText(err: unknown, chair: { fileName: string; title: string }): string {
+  const p = fitProblem(err, chair.fileName, chair.title, null);
+  return `${p.title}. ${p.detail}`;
+}
