@@ -4,20 +4,21 @@
 import { AVATAR_FILES, findModel, readModelFiles, type ModelFile } from './modelFiles';
 import { feetInchesToMetres, metresToFeetInches, parseNumber, trimNumber, type UnitSystem } from './units';
 import { el } from './dom';
+import { dragHasFiles, fileZone } from './FileZone';
 
 export class AvatarDrop {
   readonly input: HTMLInputElement;
   private readonly zone: HTMLElement;
-  private readonly status: HTMLElement;
-  private readonly errorBox: HTMLElement;
-  private readonly prompt: HTMLFormElement;
-  private readonly promptText: HTMLElement;
-  private readonly promptCm: HTMLInputElement;
-  private readonly promptFt: HTMLInputElement;
-  private readonly promptIn: HTMLInputElement;
-  private readonly promptMetric: HTMLElement;
-  private readonly promptImperial: HTMLElement;
-  private readonly promptError: HTMLElement;
+  private readonly status = el('p', 'status small');
+  private readonly errorBox = el('div', 'error-box');
+  private readonly prompt = el('form', 'stature-prompt');
+  private readonly promptText = el('p');
+  private readonly promptCm = this.numberInput('avatar-stature-cm', 'Height of the person in the scan, in centimetres');
+  private readonly promptFt = this.numberInput('avatar-stature-ft', 'Height of the person in the scan: feet');
+  private readonly promptIn = this.numberInput('avatar-stature-in', 'Height of the person in the scan: inches');
+  private readonly promptMetric = el('div', 'input-row');
+  private readonly promptImperial = el('div', 'input-row');
+  private readonly promptError = el('p', 'field-error');
   private lastFiles: File[] = [];
   private dragDepth = 0;
 
@@ -29,48 +30,33 @@ export class AvatarDrop {
     private readonly onError: (fileName: string, message: string) => void,
     private readonly units: () => UnitSystem) {
     root.classList.add('avatar-drop');
-    const h = el('h3', 'subheading', 'Or use your own avatar');
-    h.id = 'avatar-heading';
-    root.setAttribute('aria-labelledby', h.id);
-    this.zone = el('div', 'drop-zone');
-    this.input = el('input');
-    this.input.type = 'file';
-    this.input.id = 'avatar-file';
-    this.input.multiple = true;
-    this.input.accept = '.glb,.gltf,.bin,.obj,.ply,model/gltf-binary,model/gltf+json';
-    this.input.className = 'visually-hidden-input';
-    this.input.setAttribute('aria-describedby', 'avatar-file-help');
-    const label = el('label', 'button', 'Choose an avatar file');
-    label.htmlFor = this.input.id;
-    const help = el('p', 'muted small');
-    help.id = 'avatar-file-help';
-    const dropText = el('span', 'drop-only', 'Or drop it here. ');
-    help.append(dropText, 'A rigged avatar (GLB, or glTF with its .bin) or a standing scan (OBJ, PLY). It stays on this device: read in this page, never uploaded.');
-    this.status = el('p', 'status small');
+    const heading = el('h3', 'subheading', 'Or use your own avatar');
+    heading.id = 'avatar-heading';
+    root.setAttribute('aria-labelledby', heading.id);
+    const { zone, input } = fileZone({
+      id: 'avatar-file', accept: '.glb,.gltf,.bin,.obj,.ply,model/gltf-binary,model/gltf+json', button: 'Choose an avatar file', buttonClass: 'button',
+      dropText: 'Or drop it here. ',
+      help: 'A rigged avatar (GLB, or glTF with its .bin) or a standing scan (OBJ, PLY). It stays on this device: read in this page, never uploaded.',
+    }, (files) => { void this.accept(files, 0); });
+    this.zone = zone;
+    this.input = input;
     this.status.setAttribute('role', 'status');
     this.status.hidden = true;
-    this.zone.append(this.input, label, help);
-
-    this.errorBox = el('div', 'error-box');
     this.errorBox.setAttribute('role', 'alert');
     this.errorBox.dataset.testid = 'avatar-error';
     this.errorBox.hidden = true;
+    root.append(heading, this.zone, this.status, this.errorBox, this.buildPrompt());
+    this.listenForDrops();
+  }
 
-    // Asks for the height of a scan that does not say it.
-    this.prompt = el('form', 'stature-prompt');
+  /** The form that asks for the height of a scan that does not say it. */
+  private buildPrompt(): HTMLFormElement {
     this.prompt.noValidate = true;
     this.prompt.hidden = true;
     this.prompt.setAttribute('aria-labelledby', 'avatar-stature-text');
-    this.promptText = el('p');
     this.promptText.id = 'avatar-stature-text';
-    this.promptMetric = el('div', 'input-row');
-    this.promptCm = this.numberInput('avatar-stature-cm', 'Height of the person in the scan, in centimetres');
     this.promptMetric.append(this.promptCm, el('span', 'unit', 'cm'));
-    this.promptImperial = el('div', 'input-row');
-    this.promptFt = this.numberInput('avatar-stature-ft', 'Height of the person in the scan: feet');
-    this.promptIn = this.numberInput('avatar-stature-in', 'Height of the person in the scan: inches');
     this.promptImperial.append(this.promptFt, el('span', 'unit', 'ft'), this.promptIn, el('span', 'unit', 'in'));
-    this.promptError = el('p', 'field-error');
     this.promptError.hidden = true;
     const use = el('button', 'button small-button primary', 'Use this height');
     use.type = 'submit';
@@ -79,22 +65,18 @@ export class AvatarDrop {
     const row = el('div', 'profile-row');
     row.append(use, cancel);
     this.prompt.append(this.promptText, this.promptMetric, this.promptImperial, this.promptError, row);
-
-    root.append(h, this.zone, this.status, this.errorBox, this.prompt);
-
-    this.input.addEventListener('change', () => {
-      const files = [...(this.input.files ?? [])];
-      this.input.value = '';
-      if (files.length) void this.accept(files, 0);
-    });
     this.prompt.addEventListener('submit', (e) => { e.preventDefault(); this.submitStature(); });
     cancel.addEventListener('click', () => { this.prompt.hidden = true; this.input.focus(); });
-    // This zone takes its own drops (the chair's zone takes drops everywhere else on the page).
-    this.zone.addEventListener('dragenter', (e) => { if (this.hasFiles(e)) { e.preventDefault(); this.dragDepth++; this.zone.classList.add('dragging'); } });
-    this.zone.addEventListener('dragover', (e) => { if (this.hasFiles(e)) { e.preventDefault(); if (e.dataTransfer) e.dataTransfer.dropEffect = 'copy'; } });
+    return this.prompt;
+  }
+
+  /** This zone takes its own drops (the chair's zone takes drops everywhere else on the page). */
+  private listenForDrops(): void {
+    this.zone.addEventListener('dragenter', (e) => { if (dragHasFiles(e)) { e.preventDefault(); this.dragDepth++; this.zone.classList.add('dragging'); } });
+    this.zone.addEventListener('dragover', (e) => { if (dragHasFiles(e)) { e.preventDefault(); if (e.dataTransfer) e.dataTransfer.dropEffect = 'copy'; } });
     this.zone.addEventListener('dragleave', () => { if (--this.dragDepth <= 0) this.endDrag(); });
     this.zone.addEventListener('drop', (e) => {
-      if (!this.hasFiles(e)) return;
+      if (!dragHasFiles(e)) return;
       e.preventDefault();
       this.endDrag();
       const files = [...(e.dataTransfer?.files ?? [])];
@@ -161,7 +143,7 @@ export class AvatarDrop {
     if (this.lastFiles.length) void this.accept(this.lastFiles, m);
   }
 
-  private numberInput(id: string, aria: string): HTMLInputElement {
+  private numberInput(id: string, aria: string): HTMLInputElement {  // (no `this`: used by the field initialisers)
     const i = el('input', 'number-input');
     i.id = id;
     i.type = 'text';
@@ -169,10 +151,6 @@ export class AvatarDrop {
     i.autocomplete = 'off';
     i.setAttribute('aria-label', aria);
     return i;
-  }
-
-  private hasFiles(e: DragEvent): boolean {
-    return !!e.dataTransfer && [...e.dataTransfer.types].includes('Files');
   }
 
   private endDrag(): void {

@@ -18,20 +18,20 @@ export interface DesignerHandlers {
 }
 
 export class DesignerPanel {
-  private readonly kindSelect: HTMLSelectElement;
-  private readonly sliderHost: HTMLElement;
-  private readonly materialWrap: HTMLElement;
-  private readonly materialSelect: HTMLSelectElement;
-  private readonly missing: HTMLElement;
-  private readonly status: HTMLElement;
-  private readonly errorBox: HTMLElement;
-  private readonly suggestButton: HTMLButtonElement;
-  private readonly suggestIntro: HTMLElement;
-  private readonly forAll: HTMLInputElement;
-  private readonly forAllLabel: HTMLLabelElement;
+  private readonly kindSelect = el('select', 'select');
+  private readonly sliderHost = el('div', 'designer-sliders');
+  private readonly materialWrap = el('div', 'designer-field');
+  private readonly materialSelect = el('select', 'select');
+  private readonly missing = el('p', 'muted small');
+  private readonly status = el('p', 'designer-status');
+  private readonly errorBox = el('div', 'error-box');
+  private readonly suggestButton = el('button', 'button primary', 'Suggest');
+  private readonly suggestIntro = el('p', 'muted small');
+  private readonly forAll = el('input');
+  private readonly forAllLabel = el('label', undefined, 'For all my saved bodies');
   private readonly suggestProgress: ProgressRow;
-  private readonly suggestNote: HTMLElement;
-  private readonly suggestion: HTMLElement;
+  private readonly suggestNote = el('p', 'fit-note');
+  private readonly suggestion = el('div', 'suggestion');
   private readonly inputs = new Map<DesignKey, { input: HTMLInputElement; value: HTMLElement }>();
   private current: ChairDesign | null = null;
   private target: [string | null, number, string | null] = [null, 0, null];
@@ -41,74 +41,70 @@ export class DesignerPanel {
     const heading = el('h2', 'section-heading', 'Design a chair');
     heading.id = 'designer-heading';
     const intro = el('p', 'muted small', 'Move a slider: when you stop, the chair is made again and your body seated on it.');
-
-    const kindRow = el('div', 'designer-field');
-    const kindLabel = el('label', 'field-label', 'Start from');
-    kindLabel.htmlFor = 'design-kind';
-    this.kindSelect = el('select', 'select');
-    this.kindSelect.id = 'design-kind';
-    this.kindSelect.addEventListener('change', () => this.handlers.onKind(this.kindSelect.value));
-    kindRow.append(kindLabel, this.kindSelect);
-
-    this.sliderHost = el('div', 'designer-sliders');
     this.sliderHost.setAttribute('role', 'group');
     this.sliderHost.setAttribute('aria-label', 'Chair parameters');
+    this.status.setAttribute('role', 'status');
+    this.status.setAttribute('aria-live', 'polite');
+    this.status.dataset.testid = 'designer-status';
+    this.errorBox.setAttribute('role', 'alert');
+    this.errorBox.dataset.testid = 'designer-error';
+    this.errorBox.hidden = true;
+    this.suggestProgress = new ProgressRow('suggest', 'the design search', () => this.handlers.onCancelSuggest());
+    root.append(heading, intro, this.buildKindRow(), this.sliderHost, this.buildMaterialRow(), this.missing, this.status, this.errorBox,
+      this.buildSuggestSection());
+  }
 
-    this.materialWrap = el('div', 'designer-field');
-    const materialLabel = el('label', 'field-label', 'Seat material');
-    materialLabel.htmlFor = 'design-material';
-    this.materialSelect = el('select', 'select');
+  /** "Start from": the kind of chair whose design the sliders show. */
+  private buildKindRow(): HTMLElement {
+    const row = el('div', 'designer-field');
+    const label = el('label', 'field-label', 'Start from');
+    label.htmlFor = 'design-kind';
+    this.kindSelect.id = 'design-kind';
+    this.kindSelect.addEventListener('change', () => this.handlers.onKind(this.kindSelect.value));
+    row.append(label, this.kindSelect);
+    return row;
+  }
+
+  /** The seat material, for the kinds that have one. */
+  private buildMaterialRow(): HTMLElement {
+    const label = el('label', 'field-label', 'Seat material');
+    label.htmlFor = 'design-material';
     this.materialSelect.id = 'design-material';
     this.materialSelect.addEventListener('change', () => {
       if (!this.current) return;
       this.current = { ...this.current, material: this.materialSelect.value };
       this.handlers.onChange(this.design!, true);
     });
-    this.materialWrap.append(materialLabel, this.materialSelect);
+    this.materialWrap.append(label, this.materialSelect);
     this.materialWrap.hidden = true;
+    return this.materialWrap;
+  }
 
-    this.missing = el('p', 'muted small');
-    this.status = el('p', 'designer-status');
-    this.status.setAttribute('role', 'status');
-    this.status.setAttribute('aria-live', 'polite');
-    this.status.dataset.testid = 'designer-status';
-    this.errorBox = el('div', 'error-box');
-    this.errorBox.setAttribute('role', 'alert');
-    this.errorBox.dataset.testid = 'designer-error';
-    this.errorBox.hidden = true;
-
-    // --- Suggest ---
-    const suggestSection = el('section', 'designer-suggest');
-    const suggestHeading = el('h3', 'tool-subheading', 'Suggest a better design');
-    suggestHeading.id = 'suggest-heading';
-    suggestSection.setAttribute('aria-labelledby', suggestHeading.id);
-    this.suggestIntro = el('p', 'muted small');
+  /** "Suggest a better design": the button, "for all my saved bodies", the progress and the suggestion. */
+  private buildSuggestSection(): HTMLElement {
+    const section = el('section', 'designer-suggest');
+    const heading = el('h3', 'tool-subheading', 'Suggest a better design');
+    heading.id = 'suggest-heading';
+    section.setAttribute('aria-labelledby', heading.id);
     this.suggestIntro.id = 'suggest-intro';
     const forAllRow = el('div', 'check-row');
-    this.forAll = el('input');
     this.forAll.type = 'checkbox';
     this.forAll.id = 'suggest-all';
-    this.forAllLabel = el('label', undefined, 'For all my saved bodies');
     this.forAllLabel.htmlFor = this.forAll.id;
     this.forAll.addEventListener('change', () => this.setSuggestTarget(...this.target));
     forAllRow.append(this.forAll, this.forAllLabel);
-    this.suggestButton = el('button', 'button primary', 'Suggest');
     this.suggestButton.type = 'button';
     this.suggestButton.id = 'design-suggest';
     this.suggestButton.setAttribute('aria-describedby', this.suggestIntro.id);
     this.suggestButton.addEventListener('click', () => this.handlers.onSuggest(this.forAll.checked));
-    this.suggestProgress = new ProgressRow('suggest', 'the design search', () => this.handlers.onCancelSuggest());
-    this.suggestNote = el('p', 'fit-note');
     this.suggestNote.setAttribute('role', 'status');
     this.suggestNote.dataset.testid = 'suggest-note';
-    this.suggestion = el('div', 'suggestion');
     this.suggestion.dataset.testid = 'suggestion';
     this.suggestion.hidden = true;
     const suggestRow = el('div', 'suggest-row');
     suggestRow.append(this.suggestButton, forAllRow);
-    suggestSection.append(suggestHeading, this.suggestIntro, suggestRow, this.suggestProgress.root, this.suggestNote, this.suggestion);
-
-    root.append(heading, intro, kindRow, this.sliderHost, this.materialWrap, this.missing, this.status, this.errorBox, suggestSection);
+    section.append(heading, this.suggestIntro, suggestRow, this.suggestProgress.root, this.suggestNote, this.suggestion);
+    return section;
   }
 
   /** The design the sliders show (every generator field), or null before the first. */

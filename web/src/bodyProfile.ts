@@ -86,61 +86,55 @@ export interface FormReading {
 
 const between = (x: number, [lo, hi]: readonly [number, number]): boolean => x >= lo - 1e-9 && x <= hi + 1e-9;
 
-/** Reads and checks the form in the given units. */
-export function readBodyForm(form: BodyForm, units: UnitSystem): FormReading {
-  const errors: Partial<Record<FieldKey, string>> = {};
+/** A number read from a field, or the sentence saying what is wrong with it. */
+type Read = { value: number; error?: undefined } | { value: number; error: string };
+const bad = (error: string): Read => ({ value: NaN, error });
 
-  // Height
-  let stature = NaN;
-  const hRange = rangeIn(LIMITS.stature_m[0], LIMITS.stature_m[1], units, 'length');
-  const hRangeText = `${units === 'metric' ? trimNumber(hRange[0] * 100) : formatLimit(hRange[0], units)} and ${formatLimit(hRange[1], units)}`;
-  if ('cm' in form.height) {
-    const cm = parseNumber(form.height.cm);
-    if (form.height.cm.trim() === '') errors.height = 'Enter your height in centimetres.';
-    else if (!Number.isFinite(cm)) errors.height = 'Height must be a number of centimetres, such as 172.';
-    else stature = cm / 100;
+/** The height in metres, from cm or from ft and in. */
+function readHeight(height: BodyForm['height'], units: UnitSystem): Read {
+  const range = rangeIn(LIMITS.stature_m[0], LIMITS.stature_m[1], units, 'length');
+  const rangeText = `${units === 'metric' ? trimNumber(range[0] * 100) : formatLimit(range[0], units)} and ${formatLimit(range[1], units)}`;
+  let stature: number;
+  if ('cm' in height) {
+    const cm = parseNumber(height.cm);
+    if (height.cm.trim() === '') return bad('Enter your height in centimetres.');
+    if (!Number.isFinite(cm)) return bad('Height must be a number of centimetres, such as 172.');
+    stature = cm / 100;
   } else {
-    const ftText = form.height.ft.trim(), inText = form.height.in.trim();
+    const ftText = height.ft.trim(), inText = height.in.trim();
     const ft = parseNumber(ftText), inches = inText === '' ? 0 : parseNumber(inText);
-    if (ftText === '' && inText === '') errors.height = 'Enter your height in feet and inches.';
-    else if (!Number.isFinite(ft) || !Number.isFinite(inches) || !Number.isInteger(ft)) errors.height = 'Enter whole feet and a number of inches, such as 5 ft 8 in.';
-    else if (inches < 0 || inches >= 12) errors.height = 'Inches must be from 0 to under 12.';
-    else stature = feetInchesToMetres(ft, inches);
+    if (ftText === '' && inText === '') return bad('Enter your height in feet and inches.');
+    if (!Number.isFinite(ft) || !Number.isFinite(inches) || !Number.isInteger(ft)) return bad('Enter whole feet and a number of inches, such as 5 ft 8 in.');
+    if (inches < 0 || inches >= 12) return bad('Inches must be from 0 to under 12.');
+    stature = feetInchesToMetres(ft, inches);
   }
-  if (!errors.height && !between(stature, hRange)) errors.height = `Height must be between ${hRangeText}.`;
+  return between(stature, range) ? { value: stature } : bad(`Height must be between ${rangeText}.`);
+}
 
-  // Weight
-  let mass = NaN;
-  const mRange = rangeIn(LIMITS.mass_kg[0], LIMITS.mass_kg[1], units, 'mass');
-  const w = parseNumber(form.weight);
+/** The weight in kilograms, from kg or lb. */
+function readWeight(text: string, units: UnitSystem): Read {
+  const range = rangeIn(LIMITS.mass_kg[0], LIMITS.mass_kg[1], units, 'mass');
+  const w = parseNumber(text);
   const unitWord = units === 'metric' ? 'kilograms' : 'pounds';
-  if (form.weight.trim() === '') errors.weight = `Enter your weight in ${unitWord}.`;
-  else if (!Number.isFinite(w)) errors.weight = `Weight must be a number of ${unitWord}, such as ${units === 'metric' ? '70' : '155'}.`;
-  else {
-    mass = units === 'metric' ? w : poundsToKg(w);
-    if (!between(mass, mRange)) {
-      errors.weight = `Weight must be between ${units === 'metric' ? trimNumber(mRange[0]) : trimNumber(kgToPounds(mRange[0]))} and ${formatMassLimit(mRange[1], units)}.`;
-    }
+  if (text.trim() === '') return bad(`Enter your weight in ${unitWord}.`);
+  if (!Number.isFinite(w)) return bad(`Weight must be a number of ${unitWord}, such as ${units === 'metric' ? '70' : '155'}.`);
+  const mass = units === 'metric' ? w : poundsToKg(w);
+  if (!between(mass, range)) {
+    return bad(`Weight must be between ${units === 'metric' ? trimNumber(range[0]) : trimNumber(kgToPounds(range[0]))} and ${formatMassLimit(range[1], units)}.`);
   }
+  return { value: mass };
+}
 
-  // Age
-  let age = NaN;
-  const a = parseNumber(form.age);
-  if (form.age.trim() === '') errors.age = 'Enter your age in years.';
-  else if (!Number.isFinite(a)) errors.age = 'Age must be a number of years, such as 40.';
-  else if (!between(a, LIMITS.age_years)) errors.age = `Age must be between ${LIMITS.age_years[0]} and ${LIMITS.age_years[1]} years (the body model is of adults).`;
-  else age = a;
+function readAge(text: string): Read {
+  const a = parseNumber(text);
+  if (text.trim() === '') return bad('Enter your age in years.');
+  if (!Number.isFinite(a)) return bad('Age must be a number of years, such as 40.');
+  if (!between(a, LIMITS.age_years)) return bad(`Age must be between ${LIMITS.age_years[0]} and ${LIMITS.age_years[1]} years (the body model is of adults).`);
+  return { value: a };
+}
 
-  // The core's BMI range, said in the user's words.
-  if (!errors.height && !errors.weight) {
-    const bmi = mass / (stature * stature);
-    if (!between(bmi, LIMITS.bmi)) {
-      errors.weight = `${formatMass(mass, units)} at ${formatLength(stature, units)} is a BMI of ${bmi.toFixed(1)}; ` +
-        `the body model covers a BMI of ${LIMITS.bmi[0]} to ${LIMITS.bmi[1]}. Check the height and the weight.`;
-    }
-  }
-
-  // Optional measurements
+/** The optional measurements given (metres), and an error per field that is not empty and not right. */
+function readMeasurements(form: BodyForm, units: UnitSystem, errors: Partial<Record<FieldKey, string>>): Partial<Record<MeasurementKey, number>> {
   const measurements: Partial<Record<MeasurementKey, number>> = {};
   for (const m of MEASUREMENTS) {
     const text = (form.measurements[m.key] ?? '').trim();
@@ -154,9 +148,28 @@ export function readBodyForm(form: BodyForm, units: UnitSystem): FormReading {
     if (!between(metres, range)) { errors[m.key] = `${m.label} must be between ${rangeText} (or leave it empty).`; continue; }
     measurements[m.key] = metres;
   }
+  return measurements;
+}
 
+/** Reads and checks the form in the given units. */
+export function readBodyForm(form: BodyForm, units: UnitSystem): FormReading {
+  const errors: Partial<Record<FieldKey, string>> = {};
+  const height = readHeight(form.height, units), weight = readWeight(form.weight, units), age = readAge(form.age);
+  if (height.error) errors.height = height.error;
+  if (weight.error) errors.weight = weight.error;
+  if (age.error) errors.age = age.error;
+  const stature = height.value, mass = weight.value;
+  // The core's BMI range, said in the user's words.
+  if (!errors.height && !errors.weight) {
+    const bmi = mass / (stature * stature);
+    if (!between(bmi, LIMITS.bmi)) {
+      errors.weight = `${formatMass(mass, units)} at ${formatLength(stature, units)} is a BMI of ${bmi.toFixed(1)}; ` +
+        `the body model covers a BMI of ${LIMITS.bmi[0]} to ${LIMITS.bmi[1]}. Check the height and the weight.`;
+    }
+  }
+  const measurements = readMeasurements(form, units, errors);
   const ok = Object.keys(errors).length === 0;
-  return { values: ok ? { sex: form.sex, stature_m: stature, mass_kg: mass, age_years: age, measurements } : null, errors };
+  return { values: ok ? { sex: form.sex, stature_m: stature, mass_kg: mass, age_years: age.value, measurements } : null, errors };
 }
 
 /** The form's text for stored values, in the given units (the inverse of readBodyForm up to rounding). */
