@@ -7,7 +7,7 @@ import type { Catalogue } from '../Catalogue';
 import { CatalogueList, type CatalogueEntry } from '../CatalogueList';
 import { ChairDrop } from '../ChairDrop';
 import { ChairViewer } from '../ChairViewer';
-import { resendWhenCancelled, type CoreClient } from '../CoreClient';
+import { resendWhenCancelled, type AnalysedChair, type CoreClient } from '../CoreClient';
 import { LatestOnly, type Ticket } from '../LatestOnly';
 import { readableMessage } from '../messages';
 import { copyModelFile, type ModelFile } from '../modelFiles';
@@ -46,7 +46,7 @@ export class ChairController {
   private readonly list: CatalogueList;
   private shown: ChairSource | null = null;
   private reading = false;
-  private readonly analyses: LatestOnly<Analysis, Awaited<ReturnType<CoreClient['analyseChair']>>>;
+  private readonly analyses: LatestOnly<Analysis, AnalysedChair>;
 
   /** `isAvatarDrop(target)`: a drop there belongs to the avatar's drop zone, not to the chair's. */
   constructor(hosts: ChairHosts, private readonly client: CoreClient, private readonly app: AppState,

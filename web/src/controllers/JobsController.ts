@@ -11,7 +11,7 @@ import type { CoreClient } from '../CoreClient';
 import { fitFacts, mainIssue, rankFits, scoresOf, type FitResultReport } from '../fitReport';
 import type { JobLock, JobKind } from '../JobLock';
 import { fitProblemText, readableMessage } from '../messages';
-import { copyExternals } from '../modelFiles';
+import { copyModelFile } from '../modelFiles';
 import type { BodyController } from './BodyController';
 import type { ChairController, ChairSource } from './ChairController';
 import type { FitController } from './FitController';
@@ -68,8 +68,7 @@ export class JobsController {
     try {
       await this.body.bodyData();
       const { outcomes, cancelled } = await runBatch(bodies, async (b) => {
-        const result = await this.client.fitChair({ bytes: chair.bytes.slice(), fileName: chair.fileName, externals: copyExternals(chair.externals) },
-          { params: b.params }, { seat, signal: controller.signal });
+        const result = await this.client.fitChair(copyModelFile(chair), { params: b.params }, { seat, signal: controller.signal });
         this.fit.remember(chair, b.key, b.name, result, seat);
         return result;
       }, { signal: controller.signal, onStart: (i, n, b) => this.family.setProgress(i, n, b.name) });
