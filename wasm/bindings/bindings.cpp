@@ -2,11 +2,14 @@
 // Inputs arrive as Uint8Array (copied once into the wasm heap); outputs leave as plain JS objects holding
 // typed-array copies, so no heap view outlives a call (memory growth may detach them).
 #include <emscripten/bind.h>
+#include <emscripten/heap.h>
 #include <emscripten/val.h>
+#include <malloc.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -222,11 +225,83 @@ double blendBodyOnlyJs(std::string paramsJson) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The try-on options shared by fitChair and tryOn: {seat?, material?, deform? (default true), solver?
+// "static" | "midpoint", load? "contact" | "paper", optimizer? "hill-climbing" (default) | "pattern-search"}.
+Status trialOptionsFromJson(const nlohmann::json& oj, TrialOptions* options) {
+  if (oj.contains("seat")) {
+    if (!oj["seat"].is_number_integer() || oj["seat"].get<long long>() < 0)
+      return Status::error(StatusCode::InvalidInput, "--seat must be a seat number from 0");
+    options->fit.seatIndex = size_t(oj["seat"].get<long long>());
+  }
+  if (oj.contains("material")) {
+    if (!oj["material"].is_string() || !findSeatMaterial(oj["material"].get<std::string>())) {
+      std::string names;
+      for (const auto& m : seatMaterials()) names += (names.empty() ? "" : ", ") + m.name;
+      return Status::error(StatusCode::InvalidInput, "--material must be one of " + names);
+    }
+    options->deformation.material = oj["material"].get<std::string>();
+  }
+  if (oj.contains("optimizer") &&
+      (!oj["optimizer"].is_string() || !parseFitOptimizer(oj["optimizer"].get<std::string>(), &options->fit.optimizer)))
+    return Status::error(StatusCode::InvalidInput, "--optimizer must be hill-climbing or pattern-search");
+  options->deform = oj.value("deform", true);
+  if (oj.value("solver", std::string("static")) == "midpoint") options->deformation.solver = DeformationSolver::MidpointDynamic;
+  if (oj.value("load", std::string("contact")) == "paper") options->deformation.load = LoadModel::Paper;
+  return Status::success();
+}
+
+// What a try-on hands back besides its report; each costs a copy (or a GLB write), so only on request.
+struct TrialOutputs {
+  bool posedGlb = false;       // the seated, skinned body as GLB
+  bool chairMesh = false;      // the (deformed) chair's positions, indices, parts and kPa per vertex
+  bool bodyPressure = false;   // kPa per body vertex
+  bool pressureMap = false;    // the --pressure-map JSON
+};
+
+double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::round(std::chrono::duration<double, std::milli>(b - a).count() * 100) / 100;
+}
+
+// {ok, report, glb?, positions?/indices?/parts?/chairPressure?, bodyPressure?, pressureMap?} for a trial.
+val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const Avatar& avatar, const ChairTrial& trial,
+                const TrialOptions& options, const TrialOutputs& outputs, nlohmann::json timings) {
+  const auto t0 = std::chrono::steady_clock::now();
+  val r = val::object();
+  r.set("ok", true);
+  if (outputs.posedGlb) {
+    std::vector<uint8_t> glb;
+    Status s = writeAvatarGlb(avatar, &trial.fit.pose.local, trial.fit.pose.rootTranslation, &glb);
+    if (!s.ok()) return errorResult(s);
+    r.set("glb", typedCopy("Uint8Array", glb.data(), glb.size()));
+  }
+  if (outputs.chairMesh) {
+    std::vector<glm::vec3> positions = chair.scene.mesh.positions;
+    if (trial.deformed)
+      for (size_t i = 0; i < positions.size() && i < trial.deformation.deformedChair.positions.size(); ++i)
+        positions[i] = trial.scene.frame.toWorld(trial.deformation.deformedChair.positions[i]);
+    r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(positions.data()), positions.size() * 3));
+    r.set("indices", typedCopy("Uint32Array", chair.scene.mesh.indices.data(), chair.scene.mesh.indices.size()));
+    r.set("parts", typedCopy("Uint8Array", reinterpret_cast<const uint8_t*>(chair.triangleParts.data()), chair.triangleParts.size()));
+    if (trial.deformed) {
+      const auto& cp = trial.deformation.chairVertexPressure_kPa;
+      r.set("chairPressure", typedCopy("Float32Array", cp.data(), cp.size()));
+    }
+  }
+  if (outputs.bodyPressure && trial.deformed) {
+    const auto& bp = trial.deformation.bodyVertexPressure_kPa;
+    r.set("bodyPressure", typedCopy("Float32Array", bp.data(), bp.size()));
+  }
+  if (outputs.pressureMap && trial.deformed) r.set("pressureMap", pressureMapJson(trial).dump());
+  nlohmann::json report = trialReportJson(chair, chairFile, avatar, trial, options);
+  for (const auto& [k, v] : timings.items()) report["timings_ms"][k] = v;
+  report["timings_ms"]["all"] = timings.value("all", 0.0) + msBetween(t0, std::chrono::steady_clock::now());
+  r.set("report", report.dump());
+  return r;
+}
+
 // fitChair(chairBytes, chairFile, chairExternals, body, optionsJson)
 //   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
-//   for the user's avatar file; options: {seat?, material?, deform? (default true), solver? "static" |
-//   "midpoint", load? "contact" | "paper", pressureMap? (default false), optimizer? "hill-climbing" (default)
-//   | "pattern-search"}
+//   for the user's avatar file; options: trialOptionsFromJson's, and pressureMap? (default false)
 //   -> {ok, report: string(JSON: chair, avatar, pose, pressure, scores, timings_ms), glb: Uint8Array (posed,
 //       skinned), positions/indices/parts of the (deformed) chair, chairPressure: Float32Array (kPa per
 //       chair vertex), bodyPressure: Float32Array (kPa per body vertex), pressureMap?: string(JSON)}
@@ -236,28 +311,11 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
   if (oj.is_discarded() || !oj.is_object()) return errorResult(Status::error(StatusCode::InvalidInput, "fit options: bad JSON"));
   TrialOptions options;
-  if (oj.contains("seat")) {
-    if (!oj["seat"].is_number_integer() || oj["seat"].get<long long>() < 0)
-      return errorResult(Status::error(StatusCode::InvalidInput, "--seat must be a seat number from 0"));
-    options.fit.seatIndex = size_t(oj["seat"].get<long long>());
-  }
-  if (oj.contains("material")) {
-    if (!oj["material"].is_string() || !findSeatMaterial(oj["material"].get<std::string>())) {
-      std::string names;
-      for (const auto& m : seatMaterials()) names += (names.empty() ? "" : ", ") + m.name;
-      return errorResult(Status::error(StatusCode::InvalidInput, "--material must be one of " + names));
-    }
-    options.deformation.material = oj["material"].get<std::string>();
-  }
-  if (oj.contains("optimizer") &&
-      (!oj["optimizer"].is_string() || !parseFitOptimizer(oj["optimizer"].get<std::string>(), &options.fit.optimizer)))
-    return errorResult(Status::error(StatusCode::InvalidInput, "--optimizer must be hill-climbing or pattern-search"));
-  options.deform = oj.value("deform", true);
-  if (oj.value("solver", std::string("static")) == "midpoint") options.deformation.solver = DeformationSolver::MidpointDynamic;
-  if (oj.value("load", std::string("contact")) == "paper") options.deformation.load = LoadModel::Paper;
+  Status s = trialOptionsFromJson(oj, &options);
+  if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(chairBytes);
   ChairAnalysis chair;
-  Status s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), ChairAnalysisOptions{}, &chair);
+  s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), ChairAnalysisOptions{}, &chair);
   if (!s.ok()) return errorResult(Status::error(s.code, chairFile + ": " + s.message));
   Avatar avatar;
   if (body["params"].isString()) {
@@ -279,31 +337,157 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   ChairTrial trial;
   s = tryChair(chair, avatar, nullptr, options, &trial);
   if (!s.ok()) return errorResult(s);
-  std::vector<uint8_t> glb;
-  s = writeAvatarGlb(avatar, &trial.fit.pose.local, trial.fit.pose.rootTranslation, &glb);
-  if (!s.ok()) return errorResult(s);
-  nlohmann::json report = trialReportJson(chair, chairFile, avatar, trial, options);
-  const auto ms = [](auto a, auto b) { return std::round(std::chrono::duration<double, std::milli>(b - a).count() * 100) / 100; };
-  report["timings_ms"]["chairAndBody"] = ms(t0, t1);
-  report["timings_ms"]["all"] = ms(t0, std::chrono::steady_clock::now());
+  TrialOutputs outputs;
+  outputs.posedGlb = outputs.chairMesh = outputs.bodyPressure = true;
+  outputs.pressureMap = oj.value("pressureMap", false);
+  return trialResult(chair, chairFile, avatar, trial, options, outputs,
+                     {{"chairAndBody", msBetween(t0, t1)}, {"all", msBetween(t0, std::chrono::steady_clock::now())}});
+}
+
+// ---- Handles: an analysed chair and a built body kept in the wasm heap (analyse once, fit many). JS owns
+// each handle and frees it with delete() (wasm/js/chairfit.js wraps that as dispose()).
+
+// An analysed chair (chair_analysis.h): what fitChair would analyse again on every call.
+class ChairHandle {
+ public:
+  ChairHandle(ChairAnalysis analysis, std::string fileName) : analysis_(std::move(analysis)), fileName_(std::move(fileName)) {}
+  const ChairAnalysis& analysis() const { return analysis_; }
+  const std::string& fileName() const { return fileName_; }
+  // The `chairfit chair --json` report.
+  std::string report() const { return chairReportJson(analysis_, fileName_).dump(); }
+  int seatCount() const { return int(analysis_.seats.size()); }
+  int triangleCount() const { return int(analysis_.scene.mesh.triangleCount()); }
+  // Copies of the chair's mesh: {positions: Float32Array, indices: Uint32Array, parts: Uint8Array}.
+  val mesh() const {
+    const auto& m = analysis_.scene.mesh;
+    val r = val::object();
+    r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(m.positions.data()), m.positions.size() * 3));
+    r.set("indices", typedCopy("Uint32Array", m.indices.data(), m.indices.size()));
+    r.set("parts", typedCopy("Uint8Array", reinterpret_cast<const uint8_t*>(analysis_.triangleParts.data()), analysis_.triangleParts.size()));
+    return r;
+  }
+
+ private:
+  ChairAnalysis analysis_;
+  std::string fileName_;
+};
+
+// A built body (parametric, rigged or scan; avatar.h) and, once it has been fitted, its skinner (the
+// optimised centres of rotation, built on the first try-on and kept).
+class BodyHandle {
+ public:
+  BodyHandle(Avatar avatar, nlohmann::json reportExtra) : avatar_(std::move(avatar)), reportExtra_(std::move(reportExtra)) {}
+  const Avatar& avatar() const { return avatar_; }
+  // The `chairfit avatar --json` report.
+  std::string report() const {
+    nlohmann::json r = avatarReportJson(avatar_);
+    for (const auto& [k, v] : reportExtra_.items()) r[k] = v;
+    return r.dump();
+  }
+  int vertexCount() const { return int(avatar_.mesh.vertexCount()); }
+  // The skinned GLB in its rest pose: {ok, glb} | {ok: false, code, error}.
+  val restGlb() const {
+    std::vector<uint8_t> glb;
+    Status s = writeAvatarGlb(avatar_, nullptr, glm::vec3(0), &glb);
+    if (!s.ok()) return errorResult(s);
+    val r = val::object();
+    r.set("ok", true);
+    r.set("glb", typedCopy("Uint8Array", glb.data(), glb.size()));
+    return r;
+  }
+  Status skinner(const Skinner** out) {
+    if (!skinner_) {
+      auto built = std::make_unique<Skinner>();
+      Status s = built->build(avatar_.mesh, avatar_.joints, avatar_.skin);
+      if (!s.ok()) return s;
+      skinner_ = std::move(built);
+    }
+    *out = skinner_.get();
+    return Status::success();
+  }
+
+ private:
+  Avatar avatar_;
+  nlohmann::json reportExtra_;
+  std::unique_ptr<Skinner> skinner_;
+};
+
+val handleResult(val handle) {
   val r = val::object();
   r.set("ok", true);
-  r.set("report", report.dump());
-  r.set("glb", typedCopy("Uint8Array", glb.data(), glb.size()));
-  std::vector<glm::vec3> positions = chair.scene.mesh.positions;
-  if (trial.deformed)
-    for (size_t i = 0; i < positions.size() && i < trial.deformation.deformedChair.positions.size(); ++i)
-      positions[i] = trial.scene.frame.toWorld(trial.deformation.deformedChair.positions[i]);
-  r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(positions.data()), positions.size() * 3));
-  r.set("indices", typedCopy("Uint32Array", chair.scene.mesh.indices.data(), chair.scene.mesh.indices.size()));
-  r.set("parts", typedCopy("Uint8Array", reinterpret_cast<const uint8_t*>(chair.triangleParts.data()), chair.triangleParts.size()));
-  if (trial.deformed) {
-    const auto& cp = trial.deformation.chairVertexPressure_kPa;
-    const auto& bp = trial.deformation.bodyVertexPressure_kPa;
-    r.set("chairPressure", typedCopy("Float32Array", cp.data(), cp.size()));
-    r.set("bodyPressure", typedCopy("Float32Array", bp.data(), bp.size()));
-    if (oj.value("pressureMap", false)) r.set("pressureMap", pressureMapJson(trial).dump());
-  }
+  r.set("handle", handle);
+  return r;
+}
+
+// analyseChairHandle(bytes, fileName, externals) -> {ok, handle: ChairHandle} | {ok: false, code, error}
+val analyseChairHandleJs(val bytes, std::string fileName, val externals) {
+  const std::vector<uint8_t> data = bytesFrom(bytes);
+  ChairAnalysis analysis;
+  Status s = analyseChair(data.data(), data.size(), externalsFrom(externals), ChairAnalysisOptions{}, &analysis);
+  if (!s.ok()) return errorResult(Status::error(s.code, fileName + ": " + s.message));
+  return handleResult(val(std::make_unique<ChairHandle>(std::move(analysis), std::move(fileName))));
+}
+
+// buildBodyHandle(paramsJson) -> {ok, handle: BodyHandle} | {ok: false, code, error}; params as buildBody's.
+val buildBodyHandleJs(std::string paramsJson) {
+  BodyData& d = bodyData();
+  if (!d.loaded) return errorResult(Status::error(StatusCode::InvalidInput, "body: the body data is not loaded"));
+  BodyParams params;
+  Status s = bodyParamsFromJson(nlohmann::json::parse(paramsJson, nullptr, false), &params);
+  if (!s.ok()) return errorResult(s);
+  const auto t0 = std::chrono::steady_clock::now();
+  Avatar avatar;
+  s = buildCalibratedBody(d.pack, d.calibration, params, &avatar);
+  if (!s.ok()) return errorResult(s);
+  nlohmann::json extra = {{"timings_ms", {{"build", msBetween(t0, std::chrono::steady_clock::now())}}}};
+  return handleResult(val(std::make_unique<BodyHandle>(std::move(avatar), std::move(extra))));
+}
+
+// importAvatarHandle(bytes, fileName, externals, stature_m) -> {ok, handle: BodyHandle} | {ok: false, code, error}
+val importAvatarHandleJs(val bytes, std::string fileName, val externals, double stature) {
+  const std::vector<uint8_t> data = bytesFrom(bytes);
+  AvatarImportOptions options;
+  options.stature_m = float(stature);
+  const auto t0 = std::chrono::steady_clock::now();
+  Avatar avatar;
+  Status s = importAvatar(data.data(), data.size(), externalsFrom(externals), options, &avatar);
+  if (!s.ok()) return errorResult(Status::error(s.code, fileName + ": " + s.message));
+  nlohmann::json extra = {{"file", fileName}, {"timings_ms", {{"import", msBetween(t0, std::chrono::steady_clock::now())}}}};
+  return handleResult(val(std::make_unique<BodyHandle>(std::move(avatar), std::move(extra))));
+}
+
+// tryOn(chair: ChairHandle, body: BodyHandle, optionsJson): the try-on of fitChair on handles. options:
+// trialOptionsFromJson's and the outputs wanted, each default false: posedGlb, chairMesh, bodyPressure,
+// pressureMap -> {ok, report, ...the outputs asked for} | {ok: false, code, error}
+val tryOnJs(const ChairHandle& chair, BodyHandle& body, std::string optionsJson) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  if (oj.is_discarded() || !oj.is_object()) return errorResult(Status::error(StatusCode::InvalidInput, "try-on options: bad JSON"));
+  TrialOptions options;
+  Status s = trialOptionsFromJson(oj, &options);
+  if (!s.ok()) return errorResult(s);
+  TrialOutputs outputs;
+  outputs.posedGlb = oj.value("posedGlb", false);
+  outputs.chairMesh = oj.value("chairMesh", false);
+  outputs.bodyPressure = oj.value("bodyPressure", false);
+  outputs.pressureMap = oj.value("pressureMap", false);
+  const Skinner* skinner = nullptr;
+  s = body.skinner(&skinner);
+  if (!s.ok()) return errorResult(s);
+  ChairTrial trial;
+  s = tryChair(chair.analysis(), body.avatar(), skinner, options, &trial);
+  if (!s.ok()) return errorResult(s);
+  return trialResult(chair.analysis(), chair.fileName(), body.avatar(), trial, options, outputs,
+                     {{"all", msBetween(t0, std::chrono::steady_clock::now())}});
+}
+
+// heapStats() -> {usedBytes: bytes malloc holds now, heapBytes: the wasm memory's size}: for the tests that
+// check a loop of create / dispose frees what it allocates.
+val heapStatsJs() {
+  const struct mallinfo mi = mallinfo();
+  val r = val::object();
+  r.set("usedBytes", double(mi.uordblks));
+  r.set("heapBytes", double(emscripten_get_heap_size()));
   return r;
 }
 
@@ -415,4 +599,18 @@ EMSCRIPTEN_BINDINGS(chairfit) {
   emscripten::function("kendallTau", &kendallTauJs);
   emscripten::function("suggestDesign", &suggestDesignJs);
   emscripten::function("version", &versionJs);
+  emscripten::class_<ChairHandle>("ChairHandle")
+      .function("report", &ChairHandle::report)
+      .function("seatCount", &ChairHandle::seatCount)
+      .function("triangleCount", &ChairHandle::triangleCount)
+      .function("mesh", &ChairHandle::mesh);
+  emscripten::class_<BodyHandle>("BodyHandle")
+      .function("report", &BodyHandle::report)
+      .function("vertexCount", &BodyHandle::vertexCount)
+      .function("restGlb", &BodyHandle::restGlb);
+  emscripten::function("analyseChairHandle", &analyseChairHandleJs);
+  emscripten::function("buildBodyHandle", &buildBodyHandleJs);
+  emscripten::function("importAvatarHandle", &importAvatarHandleJs);
+  emscripten::function("tryOn", &tryOnJs);
+  emscripten::function("heapStats", &heapStatsJs);
 }

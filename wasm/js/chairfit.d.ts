@@ -204,4 +204,75 @@ export interface Chairfit {
   kendallTau(a: number[], b: number[]): number;
 }
 
+/** Options of a try-on (fitChair's, and tryOn's). */
+export interface TrialOptions {
+  seat?: number;
+  /** a seat material preset for the seat and back (soft-foam, medium-foam, firm-foam, upholstery, mesh, wood, plastic, metal) */
+  material?: string;
+  /** deform the seat under the body (default true) */
+  deform?: boolean;
+  solver?: 'static' | 'midpoint';
+  load?: 'contact' | 'paper';
+  optimizer?: 'hill-climbing' | 'pattern-search';
+}
+
+/** tryOn's options: the try-on's, and which outputs to build besides the report (each default false). */
+export interface TryOnOptions extends TrialOptions {
+  /** the seated, skinned body as GLB */
+  posedGlb?: boolean;
+  /** the chair as the body leaves it (deformed), with kPa per vertex */
+  chairMesh?: boolean;
+  /** kPa per body vertex */
+  bodyPressure?: boolean;
+  /** the `--pressure-map` JSON */
+  pressureMap?: boolean;
+}
+
+export interface TryOnResult {
+  /** fitChair's report: chair, avatar, pose, pressure, scores, timings_ms */
+  report: FitReport;
+  glb: Uint8Array | null;
+  chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array; pressure_kPa: Float32Array | null } | null;
+  bodyPressure_kPa: Float32Array | null;
+  pressureMap: unknown | null;
+}
+
+/** An analysed chair kept in the core: analyse once, try on many bodies. Holds wasm memory until dispose(). */
+export class ChairHandle {
+  readonly fileName: string;
+  readonly disposed: boolean;
+  /** the `chairfit chair --json` report */
+  readonly report: ChairReport;
+  readonly seatCount: number;
+  readonly triangles: number;
+  /** copies of the chair's mesh */
+  mesh(): ChairMesh;
+  /** frees the chair in the core; calling it twice is harmless, using the handle afterwards throws */
+  dispose(): void;
+}
+
+/** A built or imported body kept in the core (with its skinner, built on the first try-on). */
+export class BodyHandle {
+  readonly disposed: boolean;
+  /** the `chairfit avatar --json` report */
+  readonly report: AvatarReport;
+  readonly vertices: number;
+  /** the skinned GLB in its rest pose, written on each call */
+  restGlb(): Uint8Array;
+  dispose(): void;
+}
+
+export interface Chairfit {
+  /** Loads, segments and measures a chair once: a handle for tryOn. Throws ChairfitError ("chairfit chair: FILE: ..."). */
+  analyseChairHandle(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>): ChairHandle;
+  /** Builds a body from measurements once (needs loadBodyData): a handle for tryOn. */
+  buildBodyHandle(params: BodyParams): BodyHandle;
+  /** Reads, rigs and measures an avatar file once: a handle for tryOn. */
+  importAvatarHandle(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, stature_m?: number): BodyHandle;
+  /** fitChair on handles: the same report; the GLB, meshes and pressure arrays only when asked for. */
+  tryOn(chair: ChairHandle, body: BodyHandle, options?: TryOnOptions): TryOnResult;
+  /** The core's memory: bytes malloc holds now and the wasm memory's size. */
+  heapStats(): { usedBytes: number; heapBytes: number };
+}
+
 export function loadChairfit(moduleOptions?: { wasmBinary?: ArrayBuffer | Uint8Array; locateFile?: (path: string) => string }): Promise<Chairfit>;

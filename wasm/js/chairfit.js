@@ -151,3 +151,129 @@ Chairfit.prototype.suggestDesign = function suggestDesign(design, bodies, option
   if (!r.ok) throw new ChairfitError(r.code, `chairfit design: ${r.error}`);
   return JSON.parse(r.result);
 };
+
+// ---- Handles: analyse a chair once and build a body once, then try them on as often as needed. Each
+// handle holds wasm memory until dispose() (a disposed handle refuses every call).
+
+function liveHandle(handle, Type, what) {
+  if (!(handle instanceof Type)) throw new ChairfitError('invalid-input', `chairfit try-on: ${what} must be a ${Type.name} (from Chairfit.${Type === ChairHandle ? 'analyseChairHandle' : 'buildBodyHandle or importAvatarHandle'})`);
+  if (handle.disposed) throw new ChairfitError('invalid-input', `chairfit try-on: the ${what} handle was disposed`);
+  return handle._native;
+}
+
+/** An analysed chair kept in the core (Chairfit.analyseChairHandle). */
+export class ChairHandle {
+  constructor(native, fileName) {
+    this._native = native;
+    this.fileName = fileName;
+    this._report = null;
+  }
+
+  /** True once dispose() has freed the chair. */
+  get disposed() { return this._native === null; }
+
+  /** The `chairfit chair --json` report (parsed once). */
+  get report() {
+    if (!this._report) this._report = JSON.parse(liveHandle(this, ChairHandle, 'chair').report());
+    return this._report;
+  }
+
+  get seatCount() { return liveHandle(this, ChairHandle, 'chair').seatCount(); }
+
+  get triangles() { return liveHandle(this, ChairHandle, 'chair').triangleCount(); }
+
+  /** Copies of the chair's mesh: {positions, indices, parts}, as analyseChair's `mesh`. */
+  mesh() { return liveHandle(this, ChairHandle, 'chair').mesh(); }
+
+  /** Frees the chair's memory in the core; safe to call twice. */
+  dispose() {
+    if (this._native) this._native.delete();
+    this._native = null;
+  }
+}
+
+/** A built or imported body kept in the core (Chairfit.buildBodyHandle, Chairfit.importAvatarHandle). */
+export class BodyHandle {
+  constructor(native) {
+    this._native = native;
+    this._report = null;
+  }
+
+  get disposed() { return this._native === null; }
+
+  /** The `chairfit avatar --json` report (parsed once). */
+  get report() {
+    if (!this._report) this._report = JSON.parse(liveHandle(this, BodyHandle, 'body').report());
+    return this._report;
+  }
+
+  get vertices() { return liveHandle(this, BodyHandle, 'body').vertexCount(); }
+
+  /** The skinned GLB in its rest pose, written on each call (as buildBody's `glb`). */
+  restGlb() {
+    const r = liveHandle(this, BodyHandle, 'body').restGlb();
+    if (!r.ok) throw new ChairfitError(r.code, `chairfit avatar: ${r.error}`);
+    return r.glb;
+  }
+
+  /** Frees the body's memory in the core; safe to call twice. */
+  dispose() {
+    if (this._native) this._native.delete();
+    this._native = null;
+  }
+}
+
+if (typeof Symbol.dispose === 'symbol') {
+  ChairHandle.prototype[Symbol.dispose] = ChairHandle.prototype.dispose;
+  BodyHandle.prototype[Symbol.dispose] = BodyHandle.prototype.dispose;
+}
+
+/** Loads, segments and measures a chair once and keeps it: a ChairHandle for tryOn. Throws ChairfitError. */
+Chairfit.prototype.analyseChairHandle = function analyseChairHandle(bytes, fileName = 'chair.glb', externals = {}) {
+  const data = asBytes(bytes, fileName);
+  const ext = {};
+  for (const [k, v] of Object.entries(externals)) ext[k] = asBytes(v, `${fileName}: buffer '${k}'`);
+  const r = this.core.analyseChairHandle(data, String(fileName), ext);
+  if (!r.ok) throw new ChairfitError(r.code, `chairfit chair: ${r.error}`);
+  return new ChairHandle(r.handle, String(fileName));
+};
+
+/** Builds a body from measurements once and keeps it (params as buildBody's): a BodyHandle for tryOn. */
+Chairfit.prototype.buildBodyHandle = function buildBodyHandle(params) {
+  const r = this.core.buildBodyHandle(JSON.stringify(params));
+  if (!r.ok) throw new ChairfitError(r.code, `chairfit avatar: ${r.error}`);
+  return new BodyHandle(r.handle);
+};
+
+/** Reads, rigs and measures an avatar file once and keeps it (as importAvatar): a BodyHandle for tryOn. */
+Chairfit.prototype.importAvatarHandle = function importAvatarHandle(bytes, fileName = 'avatar.glb', externals = {}, stature_m = 0) {
+  const ext = {};
+  for (const [k, v] of Object.entries(externals)) ext[k] = asBytes(v, `${fileName}: buffer '${k}'`);
+  const r = this.core.importAvatarHandle(asBytes(bytes, fileName), String(fileName), ext, Number(stature_m) || 0);
+  if (!r.ok) throw new ChairfitError(r.code, `chairfit avatar: ${r.error}`);
+  return new BodyHandle(r.handle);
+};
+
+/**
+ * Tries a body on a chair (fit, deformation rounds, rating) as fitChair does, on handles. The report is
+ * fitChair's; everything else only when asked for: options {seat?, material?, deform?, solver?, load?,
+ * optimizer?, posedGlb?: false, chairMesh?: false, bodyPressure?: false, pressureMap?: false}.
+ */
+Chairfit.prototype.tryOn = function tryOn(chair, body, options = {}) {
+  const c = liveHandle(chair, ChairHandle, 'chair');
+  const b = liveHandle(body, BodyHandle, 'body');
+  const r = this.core.tryOn(c, b, JSON.stringify(options));
+  if (!r.ok) throw new ChairfitError(r.code, `chairfit fit: ${r.error}`);
+  return {
+    report: JSON.parse(r.report),
+    glb: r.glb ?? null,
+    chairMesh: r.positions ? { positions: r.positions, indices: r.indices, parts: r.parts, pressure_kPa: r.chairPressure ?? null } : null,
+    bodyPressure_kPa: r.bodyPressure ?? null,
+    pressureMap: r.pressureMap ? JSON.parse(r.pressureMap) : null,
+  };
+};
+
+/** The core's memory: {usedBytes (held by malloc now), heapBytes (the wasm memory's size)}. */
+Chairfit.prototype.heapStats = function heapStats() {
+  return this.core.heapStats();
+};
