@@ -13,6 +13,13 @@
 //                  [--share SEAT_LOAD_SHARE] [--feet-on-floor | --feet-free] (else the fit's)     (gen:KIND@H: that kind with seat height H metres)
 //                                                fit, then deformSeat `runs` times; JSON line: median ms and summary
 //                                                (gen:KIND = the generator's default design of that kind)
+//   chairfit_native try-on <chair.glb|gen:KIND|gen:KIND:MIN_TRIANGLES> <pack> <calibration.json> <female|male> <stature_m> <mass_kg>
+//                  [runs] [--material NAME]
+//                                                the whole try-on (tryChair: fit, deformation rounds, rating) `runs`
+//                                                times on a chair analysed once and a body built once; JSON line:
+//                                                median ms and the parts of the median run
+//                                                (gen:KIND:N: the design's detail raised until it has N triangles,
+//                                                as bench/run.mjs makes its office chair)
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -35,7 +42,7 @@
 #include "chairfit/seat/seat_deformation.h"
 #include "chairfit/fit/sitting_pose.h"
 #include "chairfit/core/bvh.h"
-#include "chairfit/chair/chair_generator.h"
+#include "chairfit/rating/chair_trial.h"
 
 using namespace chairfit;
 
@@ -337,10 +344,78 @@ static int deformCommand(int argc, char** argv) {
   return 0;
 }
 
+// A chair file from a path or a generator spec (gen:KIND, gen:KIND@SEAT_HEIGHT_M, gen:KIND:MIN_TRIANGLES).
+static bool chairBytesOf(const std::string& spec, std::vector<uint8_t>* out) {
+  if (spec.rfind("gen:", 0) != 0) return readFile(spec, out);
+  std::string kindName = spec.substr(4);
+  float seatHeight = 0;
+  size_t minTriangles = 0;
+  if (const size_t at = kindName.find('@'); at != std::string::npos) {
+    seatHeight = float(std::atof(kindName.c_str() + at + 1));
+    kindName = kindName.substr(0, at);
+  }
+  if (const size_t colon = kindName.find(':'); colon != std::string::npos) {
+    minTriangles = size_t(std::atol(kindName.c_str() + colon + 1));
+    kindName = kindName.substr(0, colon);
+  }
+  ChairKind kind;
+  if (!parseChairKind(kindName, &kind)) return false;
+  ChairDesign design = defaultDesign(kind);
+  if (seatHeight > 0) design.seatHeight_m = seatHeight;
+  GeneratedChair g;
+  for (int tenths = 10; tenths <= 80; ++tenths) {  // bench/run.mjs's detail search
+    if (minTriangles > 0) design.detail = tenths / 10.0f;
+    if (!generateChair(design, &g).ok()) return false;
+    if (minTriangles == 0 || g.mesh.mesh.triangleCount() >= minTriangles) break;
+  }
+  return writeChairGlb(g, GlbWriteOptions{}, out).ok();
+}
+
+static int tryOnCommand(int argc, char** argv) {
+  std::vector<uint8_t> chairBytes;
+  const std::string chairPath = argv[2];
+  if (!chairBytesOf(chairPath, &chairBytes)) {
+    std::fprintf(stderr, "try-on: cannot read or generate %s\n", chairPath.c_str());
+    return 2;
+  }
+  int runs = 1;
+  TrialOptions options;
+  for (int i = 8; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--material" && i + 1 < argc) options.deformation.material = argv[++i];
+    else if (a[0] != '-') runs = std::max(1, std::atoi(a.c_str()));
+    else { std::fprintf(stderr, "try-on: unknown option %s\n", a.c_str()); return 2; }
+  }
+  ChairAnalysis chair;
+  Avatar avatar;
+  Skinner skinner;
+  if (!loadChairAndBody(chairPath, chairBytes, argv, &chair, &avatar, &skinner)) return 2;
+  std::vector<double> ms;
+  std::vector<ChairTrial> trials(static_cast<size_t>(runs));
+  for (int i = 0; i < runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Status s = tryChair(chair, avatar, &skinner, options, &trials[size_t(i)]);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    if (!s.ok()) { std::fprintf(stderr, "try-on: %s\n", s.message.c_str()); return 2; }
+  }
+  std::vector<size_t> order(ms.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
+  const ChairTrial& t = trials[order[order.size() / 2]];
+  nlohmann::json j = {{"name", "try-on"}, {"runtime", "native"}, {"chair", chairPath}, {"triangles", chair.scene.mesh.triangleCount()},
+                      {"vertices", avatar.mesh.vertexCount()}, {"material", options.deformation.material.empty() ? "from the chair" : options.deformation.material},
+                      {"median_ms", ms[order[order.size() / 2]]}, {"runs", runs}, {"alternations", t.alternations},
+                      {"deform_ms", t.deformation.ms}, {"lastFit_ms", t.fit.totalMs}, {"voxel_mm", t.deformation.voxel_m * 1000},
+                      {"nodes", t.deformation.nodes}, {"total", t.scores.total}};
+  std::printf("%s\n", j.dump().c_str());
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 8 && std::string(argv[1]) == "fit") return fitCommand(argc, argv);
   if (argc >= 2 && std::string(argv[1]) == "bvh") return bvhCommand(argc > 2 ? std::max(1, std::atoi(argv[2])) : 15);
   if (argc >= 8 && std::string(argv[1]) == "deform") return deformCommand(argc, argv);
+  if (argc >= 8 && std::string(argv[1]) == "try-on") return tryOnCommand(argc, argv);
   if (argc < 3) {
     std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh [runs]\n");
     return 2;
