@@ -1,8 +1,8 @@
-// Seat deformation and contact pressure (Mao et al. 2021, Sec 5.3): materials, the two solvers on a
-// generated cushion, plausibility against measured seat pressures, bad input.
+// Seat deformation and contact pressure (Mao et al. 2021, Sec 5.3): the two solvers on a generated
+// cushion, plausibility against measured seat pressures, bad input. (Materials: seat_materials_test.cpp;
+// the springs and voxels on hand-solved cases: seat_springs_test.cpp, seat_voxels_test.cpp.)
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -41,8 +41,6 @@ FitScene sceneOf(const ChairAnalysis& chair) {
   EXPECT_TRUE(buildFitScene(chair, 0, FitSceneOptions{}, &s).ok());
   return s;
 }
-
-int materialIndex(const char* name) { return int(findSeatMaterial(name) - seatMaterials().data()); }
 
 // An ellipsoid "buttock" (semi-axes r) with its lowest point `sink` below y = bottom, all Buttocks.
 struct Blob {
@@ -148,100 +146,6 @@ std::unique_ptr<Seated> seatMeanMan(const ChairAnalysis& chair) {
 
 }  // namespace
 
-// --- Materials.
-
-TEST(SeatMaterials, PresetsCarryRealNumbers) {
-  std::printf("%-12s %9s %9s %9s %9s %9s %7s  %s\n", "material", "E_kPa", "s5_kPa", "s25_kPa", "sec25", "s65_kPa", "rho", "source");
-  for (const SeatMaterial& m : seatMaterials()) {
-    EXPECT_FALSE(m.source.empty()) << m.name;
-    EXPECT_GT(m.density_kg_m3, 0) << m.name;
-    const float s25 = seatMaterialStress_kPa(m, 0.25f);
-    std::printf("%-12s %9.4g %9.3g %9.3g %9.3g %9.3g %7.0f  %s\n", m.name.c_str(), m.youngsModulus_kPa, seatMaterialStress_kPa(m, 0.05f),
-                s25, s25 / 0.25f, seatMaterialStress_kPa(m, 0.65f), m.density_kg_m3, m.source.c_str());
-    if (m.rigid) {
-      EXPECT_TRUE(m.stressStrain.empty());
-      EXPECT_GE(m.youngsModulus_kPa, 1e6f) << m.name << ": rigid materials are GPa-stiff";
-      continue;
-    }
-    // Monotone, from (0, 0), small-strain modulus = first slope.
-    ASSERT_GE(m.stressStrain.size(), 3u);
-    EXPECT_EQ(m.stressStrain[0], glm::vec2(0, 0));
-    for (size_t i = 1; i < m.stressStrain.size(); ++i) {
-      EXPECT_GT(m.stressStrain[i].x, m.stressStrain[i - 1].x);
-      EXPECT_GT(m.stressStrain[i].y, m.stressStrain[i - 1].y);
-    }
-    EXPECT_NEAR(m.youngsModulus_kPa, m.stressStrain[1].y / m.stressStrain[1].x, 1e-3f);
-    EXPECT_LT(m.youngsModulus_kPa, 200.0f) << "foam is kPa-soft";
-  }
-  // ERGONOMICS.md: seat foam ILD 30-40 lbf = 4.1-5.5 kPa at 25% strain, secant 16-22 kPa.
-  const float s25 = seatMaterialStress_kPa(*findSeatMaterial("medium-foam"), 0.25f);
-  EXPECT_GE(s25, 4.1f);
-  EXPECT_LE(s25, 5.5f);
-  EXPECT_GE(s25 / 0.25f, 16.0f);
-  EXPECT_LE(s25 / 0.25f, 22.0f);
-  EXPECT_LT(seatMaterialStress_kPa(*findSeatMaterial("soft-foam"), 0.25f), s25);
-  EXPECT_GT(seatMaterialStress_kPa(*findSeatMaterial("firm-foam"), 0.25f), s25);
-  // Plateau then densification: the slope falls after 5% and rises steeply past 65%.
-  const SeatMaterial& m = *findSeatMaterial("medium-foam");
-  const float slopeLinear = seatMaterialStress_kPa(m, 0.04f) / 0.04f;
-  const float slopePlateau = (seatMaterialStress_kPa(m, 0.5f) - seatMaterialStress_kPa(m, 0.2f)) / 0.3f;
-  const float slopeDense = (seatMaterialStress_kPa(m, 0.85f) - seatMaterialStress_kPa(m, 0.75f)) / 0.1f;
-  EXPECT_LT(slopePlateau, 0.3f * slopeLinear);
-  EXPECT_GT(slopeDense, 10 * slopePlateau);
-  EXPECT_EQ(findSeatMaterial("nonsense"), nullptr);
-}
-
-TEST(SeatMaterials, FromNames) {
-  const std::map<std::string, std::string> expected = {
-      {"Fabric", "upholstery"},       {"cushion_foam", "medium-foam"}, {"Oak", "wood"},         {"leather", "upholstery"},
-      {"BlackLeather", "upholstery"}, {"memory foam", "soft-foam"},    {"FirmFoam", "firm-foam"}, {"chrome_steel", "metal"},
-      {"Aluminium", "metal"},         {"Plastic_PP", "plastic"},       {"walnut.001", "wood"},  {"mesh", "mesh"},
-      {"seat_mesh_fabric", "mesh"},   {"medium-foam", "medium-foam"},  {"wood", "wood"}};
-  for (const auto& [name, preset] : expected) {
-    const SeatMaterial* m = seatMaterialFromName(name);
-    ASSERT_NE(m, nullptr) << name;
-    EXPECT_EQ(m->name, preset) << name;
-  }
-  for (const char* nothing : {"Material", "Material.001", "Chair", "Default", "", "lambert2SG"})
-    EXPECT_EQ(seatMaterialFromName(nothing), nullptr) << nothing;
-}
-
-TEST(SeatMaterials, ChairTrianglesFromGltfNamesAndTheUpholsteryFlag) {
-  // Labelled office chair: material names medium-foam (seat), mesh (back), plastic (frame).
-  const ChairAnalysis office = chairOf(defaultDesign(ChairKind::Office));
-  const std::vector<int> m = chairTriangleMaterials(office, "");
-  ASSERT_EQ(m.size(), office.scene.mesh.triangleCount());
-  std::map<Part, std::map<int, int>> counts;
-  for (size_t t = 0; t < m.size(); ++t) ++counts[office.triangleParts[t]][m[t]];
-  auto only = [&](Part p, const char* name) {
-    ASSERT_EQ(counts[p].size(), 1u) << partName(p);
-    EXPECT_EQ(counts[p].begin()->first, materialIndex(name)) << partName(p);
-  };
-  only(Part::Seat, "medium-foam");
-  only(Part::Back, "mesh");
-  only(Part::Arm, "plastic");
-  only(Part::Other, "plastic");
-  // An override names every seat and back triangle.
-  const std::vector<int> firm = chairTriangleMaterials(office, "firm-foam");
-  for (size_t t = 0; t < firm.size(); ++t) {
-    const Part p = office.triangleParts[t];
-    if (p == Part::Seat || p == Part::Back) EXPECT_EQ(firm[t], materialIndex("firm-foam"));
-    else EXPECT_EQ(firm[t], materialIndex("plastic"));
-  }
-  // Unlabelled (one node "Chair", one material "Material"): names say nothing; the upholstered flag
-  // decides: a wooden dining chair is wood throughout, an armchair (thick seat) foam on seat and back.
-  const ChairAnalysis dining = chairOf(defaultDesign(ChairKind::Dining), false);
-  EXPECT_FALSE(dining.upholstered);
-  for (int v : chairTriangleMaterials(dining, "")) EXPECT_EQ(v, materialIndex("wood"));
-  const ChairAnalysis armchair = chairOf(defaultDesign(ChairKind::Armchair), false);
-  ASSERT_TRUE(armchair.upholstered);
-  const std::vector<int> am = chairTriangleMaterials(armchair, "");
-  for (size_t t = 0; t < am.size(); ++t) {
-    const Part p = armchair.triangleParts[t];
-    EXPECT_EQ(am[t], materialIndex(p == Part::Seat || p == Part::Back || p == Part::Headrest ? "medium-foam" : "wood")) << t;
-  }
-}
-
 // --- Solvers.
 
 // The midpoint-method dynamic solve (the paper's) and the static Newton-CG solve reach the same steady
@@ -265,13 +169,11 @@ TEST(SeatDeformation, StaticAndDynamicReachTheSameSteadyState) {
     SeatDeformation st, dy;
     ASSERT_TRUE(deformSeat(scene, mats, body, o, &st).ok());
     o.solver = DeformationSolver::MidpointDynamic;
-    const auto t0 = std::chrono::steady_clock::now();
     ASSERT_TRUE(deformSeat(scene, mats, body, o, &dy).ok());
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const Stats a = statsOf(st), b = statsOf(dy);
-    std::printf("%s load, %zu nodes (%zu fixed), h %.0f mm: static %d Newton iterations, %.1f ms; dynamic %d midpoint steps, %.0f ms\n",
-                load == LoadModel::Contact ? "contact" : "paper", st.nodes, st.fixedNodes, st.voxel_m * 1000, st.iterations, st.ms,
-                dy.iterations, ms);
+    std::printf("%s load, %zu nodes (%zu fixed), h %.0f mm: static %d Newton iterations; dynamic %d midpoint steps\n",
+                load == LoadModel::Contact ? "contact" : "paper", st.nodes, st.fixedNodes, st.voxel_m * 1000, st.iterations,
+                dy.iterations);
     std::printf("  max |u| %.4f / %.4f mm (%.3f%%), mean |u| %.4f / %.4f mm (%.3f%%), reaction %.3f / %.3f N (%.3f%%), peak %.2f / %.2f kPa\n",
                 a.maxDisp * 1e3, b.maxDisp * 1e3, 100 * relDiff(b.maxDisp, a.maxDisp), a.meanDisp * 1e3, b.meanDisp * 1e3,
                 100 * relDiff(b.meanDisp, a.meanDisp), a.force, b.force, 100 * relDiff(b.force, a.force), st.summary.seatPeak_kPa,
@@ -388,7 +290,6 @@ TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
     const ChairAnalysis* chair;
     SeatDeformation d;
     bool fitFeet = false;
-    double ms = 0;
   } rows[2] = {{"office, medium foam", &office, {}}, {"dining, wood", &dining, {}}};
   for (Row& r : rows) {
     const auto seated = seatMeanMan(*r.chair);
@@ -398,7 +299,6 @@ TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
     const std::vector<int> mats = chairTriangleMaterials(*r.chair, "");
     const Status s = deformSeat(seated->scene, mats, b, DeformationOptions{}, &r.d);
     ASSERT_TRUE(s.ok()) << s.message;
-    r.ms = r.d.ms;
     const SeatDeformation& d = r.d;
     EXPECT_TRUE(d.converged) << r.name;
     EXPECT_NEAR(d.summary.seatForce_N, 0.75f * 85.5f * 9.81f, 0.01f * 0.75f * 85.5f * 9.81f) << r.name;
@@ -438,13 +338,13 @@ TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
   const PressureSummary& wood = rows[1].d.summary;
   std::printf("\nmean man (1.756 m, 85.5 kg), feet on the floor (the fit: office %s, dining %s), seat load 75%% of weight\n",
               rows[0].fitFeet ? "on" : "off", rows[1].fitFeet ? "on" : "off");
-  std::printf("%-22s %10s %10s %10s %8s %8s %8s %8s %10s %10s %8s %9s\n", "seat", "area_cm2", "mean_kPa", "peak_kPa", "IT<5cm",
-              "buttock", "thigh", "back", "back_cm2", "back_kPa", "nodes", "ms");
+  std::printf("%-22s %10s %10s %10s %8s %8s %8s %8s %10s %10s %8s\n", "seat", "area_cm2", "mean_kPa", "peak_kPa", "IT<5cm",
+              "buttock", "thigh", "back", "back_cm2", "back_kPa", "nodes");
   for (const Row& r : rows) {
     const PressureSummary& p = r.d.summary;
-    std::printf("%-22s %10.0f %10.2f %10.1f %8.2f %8.2f %8.2f %8.2f %10.0f %10.2f %8zu %9.1f\n", r.name, p.seatContact_m2 * 1e4,
+    std::printf("%-22s %10.0f %10.2f %10.1f %8.2f %8.2f %8.2f %8.2f %10.0f %10.2f %8zu\n", r.name, p.seatContact_m2 * 1e4,
                 p.seatMean_kPa, p.seatPeak_kPa, p.ischialShare, p.buttocksShare, p.thighsShare, p.backShare, p.backContact_m2 * 1e4,
-                p.backMean_kPa, r.d.nodes, r.ms);
+                p.backMean_kPa, r.d.nodes);
   }
   std::printf("%-22s %10s %10s %10s\n", "literature (office)", "630-1100", "4-8", "20-45");
   std::printf("(BMC Biomed Eng 2018: rear 496-527 + front 342-350 cm2, mean 7.1-8.1 / 3.5-4.9 kPa, peak 36-41 / 6.5-10.7 kPa;\n"

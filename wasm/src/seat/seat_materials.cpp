@@ -1,4 +1,4 @@
-// Seat materials and the per-triangle material of a chair: see seat_deformation.h.
+// Seat materials and the per-triangle material of a chair: see seat_materials.h.
 //
 // Foam (flexible polyurethane): stress-strain in compression has three regions (Gibson & Ashby,
 // Cellular Solids, 2nd ed. 1997, ch. 5): linear elastic to ~5% strain, a long low-slope plateau (cell
@@ -26,7 +26,7 @@
 #include <set>
 
 #include "chairfit/chair/part_names.h"
-#include "chairfit/seat/seat_deformation.h"
+#include "chairfit/seat/seat_materials.h"
 
 namespace chairfit {
 namespace {

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "chairfit/seat/seat_deformation.h"
+#include "chairfit/seat/seat_materials.h"
 
 namespace chairfit::detail {
 namespace {

@@ -15,30 +15,9 @@
 #include "chairfit/core/mesh.h"
 #include "chairfit/body/skeleton.h"
 #include "chairfit/core/status.h"
+#include "chairfit/seat/seat_materials.h"
 
 namespace chairfit {
-
-// A seat material: compressive stress (kPa) as a piecewise-linear function of engineering strain
-// (foam: linear, plateau, densification), or rigid. Values and sources in seat_materials.cpp
-// (seat foam ILD 30-40 lbf by ASTM D3574 = 4.1-5.5 kPa at 25% strain, secant ~16-22 kPa).
-struct SeatMaterial {
-  std::string name;                       // "soft-foam", "medium-foam", "firm-foam", "upholstery", "wood", "plastic", "mesh", "metal"
-  std::vector<glm::vec2> stressStrain;    // (strain, stress_kPa), strain increasing from (0, 0); empty when rigid
-  float youngsModulus_kPa = 0;            // small-strain modulus (the first segment's slope)
-  bool rigid = false;                     // wood, plastic, metal: GPa-stiff, treated as not deforming
-  float density_kg_m3 = 0;                // for the masses of the dynamic solver
-  std::string source;                     // where the numbers come from (one line)
-};
-
-const std::vector<SeatMaterial>& seatMaterials();           // all presets
-const SeatMaterial* findSeatMaterial(const std::string& name);  // exact preset name; null if unknown
-// The preset a glTF material or node name suggests ("Fabric", "cushion_foam", "Oak", "leather", ...), or
-// null when the name says nothing.
-const SeatMaterial* seatMaterialFromName(const std::string& name);
-// The preset's compressive stress (kPa, positive in compression) at an engineering strain (positive in
-// compression): the piecewise-linear curve, its last slope beyond the last point, linear with the
-// small-strain modulus in tension. Rigid materials: the Young's modulus times the strain.
-float seatMaterialStress_kPa(const SeatMaterial& material, float strain);
 
 enum class DeformationSolver {
   Static,          // the default: Newton's method on the system's (convex) energy, each step solved by
@@ -124,15 +103,8 @@ struct SeatDeformation {
   double ms = 0;
 };
 
-// Per-triangle material of a chair (scene triangles, i.e. FitScene::mesh triangles), as indices into
-// seatMaterials(): materialOverride (a preset or a name seatMaterialFromName knows; ignored when unknown)
-// on seat and back triangles; else the first of the triangle's material name, node name, mesh name and
-// the node's ancestors' names that names a material; else medium foam on seat and back triangles of an
-// upholstered chair (ChairAnalysis::upholstered), wood for everything else.
-std::vector<int> chairTriangleMaterials(const ChairAnalysis& chair, const std::string& materialOverride);
-
 // Deforms the seat of `scene` under `body` (posed, seat frame). triangleMaterial: per scene triangle
-// (chairTriangleMaterials), or empty for medium foam on the seat and back and wood elsewhere. Fails with
+// (chairTriangleMaterials, seat_materials.h), or empty for medium foam on the seat and back and wood elsewhere. Fails with
 // InvalidInput (no body, a bad mass, non-finite vertices, an empty scene, mismatched materials, a body
 // not on the seat, bad options), NoSeat (no seat surface) or TooLarge (cannot be voxelised within the
 // limits); a steady state not reached within the iterations is reported by `converged`.
