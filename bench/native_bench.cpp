@@ -310,6 +310,7 @@ static int deformCommand(int argc, char** argv) {
   sb.mass_kg = float(std::atof(argv[7]));
   sb.feetOnFloor = feetOverride >= 0 ? feetOverride == 1 : fit.feetOnFloor || fit.feetOnFootrest;
   sb.joints = &joints;
+  sb.sex = avatar.sex;
   const std::vector<int> materials = chairTriangleMaterials(chair, "");
   std::vector<double> ms, cpu;
   SeatDeformation d;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
 
 #include "chairfit/body/body_calibration.h"
 #include "chairfit/chair/chair_analysis.h"
@@ -119,6 +120,7 @@ struct Seated {
     b.mass_kg = avatar.anthropometry.mass_kg;
     b.feetOnFloor = fit.feetOnFloor;
     b.joints = &joints;
+    b.sex = avatar.sex;
     return b;
   }
 };
@@ -242,6 +244,44 @@ TEST(SeatDeformation, APlatePressedFlatFollowsTheFoamCurve) {
               d.nodePressure_kPa[centre], expected, d.nodePressure_kPa[centre] / expected);
   EXPECT_GT(strain, 0.1f);
   EXPECT_NEAR(d.nodePressure_kPa[centre] / expected, 1.05f, 0.1f);
+}
+
+// The pitch's pivot is the centre of mass of what the seat carries, from de Leva's (1996, Table 4)
+// segment masses: a "buttocks" blob centred 5 cm behind the seat's middle and a "thighs" blob 8 cm in
+// front of it (each symmetric, so its skin centroid is its centre) give, with the trunk's share on the
+// buttocks (they are all of the trunk's skin here) and both thighs' on the thighs,
+//   z = (m_trunk z_b + 2 m_thigh z_t) / (m_trunk + 2 m_thigh)
+// male: trunk 43.46%, thigh 14.16%; female: 42.57%, 14.78%; unknown sex: the tables' mean.
+TEST(SeatDeformation, PitchPivotFromDeLevasSegmentMassesBySex) {
+  const ChairAnalysis& chair = cushionChair();
+  const FitScene scene = sceneOf(chair);
+  const SurfaceMap& map = scene.parts[int(Compartment::Seat)].map;
+  const float top = map.maxFront();
+  const float zMid = map.uvMin().y + 0.5f * map.rows() * map.cellSize();
+  const float zb = zMid - 0.05f, zt = zMid + 0.08f;
+  Blob body = ellipsoid({0, 0, zb}, top, {0.12f, 0.06f, 0.06f}, 0.004f);
+  const Blob thighs = ellipsoid({0, 0, zt}, top, {0.12f, 0.05f, 0.06f}, 0.004f);
+  body.mesh.append(thighs.mesh);
+  body.parts.resize(body.mesh.positions.size(), BodyPart::Thighs);
+  SeatedBody seated;
+  seated.mesh = &body.mesh;
+  seated.parts = &body.parts;
+  seated.mass_kg = 40;
+  auto pivot = [&](double trunk, double thigh) { return (trunk * zb + 2 * thigh * zt) / (trunk + 2 * thigh); };
+  struct Case {
+    std::optional<Sex> sex;
+    double expected;
+  } cases[3] = {{Sex::Male, pivot(0.4346, 0.1416)},
+                {Sex::Female, pivot(0.4257, 0.1478)},
+                {std::nullopt, pivot(0.5 * (0.4346 + 0.4257), 0.5 * (0.1416 + 0.1478))}};
+  for (const Case& c : cases) {
+    seated.sex = c.sex;
+    SeatDeformation d;
+    ASSERT_TRUE(deformSeat(scene, chairTriangleMaterials(chair, ""), seated, DeformationOptions{}, &d).ok());
+    EXPECT_NEAR(d.summary.pitchPivotZ_m, c.expected, 1e-5) << (c.sex ? sexName(*c.sex) : "unknown");
+  }
+  // The female table puts more of the mass in the thighs: her pivot lies further forward.
+  EXPECT_GT(cases[1].expected, cases[0].expected + 1e-3);
 }
 
 // The paper's load model: the body weight shared by the receptor nodes within 10 mm of the skin.

@@ -421,6 +421,7 @@ Status buildParametricBody(const BodyPack& pack, const BodyParams& params, Avata
   a.anthropometry.stature_m = box.size().y;
   a.anthropometry.mass_kg = params.mass_kg;
   a.massGiven = true;
+  a.sex = params.sex;
   if (sliders.weight < 0 || sliders.weight > 1)
     a.warnings.push_back(fmt("the weight slider is extrapolated to %.2f (outside MakeHuman's 0-1) to reach "
                              "this BMI; the shape is less reliable",

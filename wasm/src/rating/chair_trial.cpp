@@ -70,6 +70,7 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
       seated.parts = &avatar.vertexParts;
       seated.mass_kg = avatar.anthropometry.mass_kg;
       seated.feetOnFloor = out->fit.feetOnFloor;
+      seated.sex = avatar.sex;
       SeatDeformation deformation;
       s = deformSeat(out->scene, materials, seated, options.deformation, &deformation);
       if (!s.ok()) {

@@ -28,7 +28,8 @@
 //   seatLoadShare x G; the back k_e |cos theta_b| x the seat load (the paper's backrest rule applied to
 //   the totals) when the fitted body's back is within 2 cm of the backrest, else nothing; the pitch
 //   moment is zero about the estimated centre of mass of what the seat carries (the seat's centre of
-//   pressure lies under it). options.rigidBody: the brief's literal model instead: the body is rigid,
+//   pressure lies under it; segment masses from de Leva 1996's male or female table, see
+//   carriedMassCentreZ). options.rigidBody: the literal model instead: the body is rigid,
 //   a node under the skin is moved onto it (prescribed displacement along -Y / -Z, no slip), nodes the
 //   cushion pulls away from the skin (negative reaction) are released, the reaction of the prescribed
 //   nodes is the contact force, and delta is searched (secant on sqrt(force), safeguarded by
@@ -44,9 +45,12 @@
 #include "chairfit/seat/seat_deformation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
+#include <optional>
 #include <unordered_map>
 
 #include "chairfit/core/bvh.h"
@@ -170,18 +174,26 @@ void rasteriseBody(const TriangleMesh& body, const std::vector<BodyPart>* parts,
   }
 }
 
+// The state deformSeat's stages pass on: the voxels and springs, the contact columns, the solution,
+// and per node the contact force and the body point it carries.
 struct Problem {
   const FitScene* scene = nullptr;
   const SeatedBody* body = nullptr;
   DeformationOptions options;
+  std::vector<int> triangleMaterial;  // per scene triangle, the override applied
   VoxelModel vm;
   SpringSystem sys;
   std::vector<Column> columns;
-  std::vector<int> nodeColumn;  // per node: column index or -1
-  bool rigidBody = false;       // prescribed displacement at deformable contact nodes
+  std::vector<int> nodeColumn;       // per node: column index or -1
+  std::vector<int> columnOfCell[2];  // per cell of the seat's (x, z) and the back's (x, y) grid: column or -1
+  bool rigidBody = false;            // prescribed displacement at deformable contact nodes
   SystemState x;
   int iterations = 0;
   bool converged = true;
+  // Set by the load stage, per node.
+  std::vector<double> nodeForce;        // contact force (N), 0 where unloaded
+  std::vector<glm::vec3> contactPoint;  // the body point a loaded node carries
+  std::vector<int> contactTriangle;     // its body triangle, or -1
 };
 
 Status solveSystem(Problem& p) {
@@ -413,14 +425,10 @@ void winklerGuess(const Problem& p, const double target[2], double delta[2]) {
   }
 }
 
-}  // namespace
+// ---- The stages of deformSeat, in order.
 
-Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMaterialIn, const SeatedBody& body,
-                  const DeformationOptions& options, SeatDeformation* out) {
-  const double t0 = nowMs();
-  *out = SeatDeformation();
-  const auto& mats = seatMaterials();
-  // --- Input checks.
+// 1. The inputs: a body with a finite mesh and a mass, a built scene with a seat, options in range.
+Status checkInputs(const FitScene& scene, const SeatedBody& body, const DeformationOptions& options) {
   if (!body.mesh || body.mesh->positions.empty() || body.mesh->triangleCount() == 0)
     return Status::error(StatusCode::InvalidInput, "no body: the seated body has no mesh");
   if (!(body.mass_kg > 0) || !std::isfinite(body.mass_kg) || body.mass_kg > 1000)
@@ -445,48 +453,57 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
   if (!(options.seatLoadShare >= 0 && options.seatLoadShare <= 1))
     return Status::error(StatusCode::InvalidInput, "seatLoadShare must be in [0, 1] (0: from the pose)");
   if (!(options.receptorDistance_m >= 0 && options.receptorDistance_m < 0.1f) || !(options.backrestFactor >= 0) ||
-      !std::isfinite(options.backrestFactor) ||
-      !(options.contactThreshold_kPa >= 0) || !(options.maxCushionDepth_m > 0) || options.maxNodes < 8)
+      !std::isfinite(options.backrestFactor) || !(options.contactThreshold_kPa >= 0) || !(options.maxCushionDepth_m > 0) ||
+      options.maxNodes < 8)
     return Status::error(StatusCode::InvalidInput, "a deformation option is out of range");
-  std::vector<int> triMat = triangleMaterialIn;
+  return Status::success();
+}
+
+bool seatOrBack(Compartment c) { return c == Compartment::Seat || c == Compartment::Back; }
+
+// 2. Per scene triangle its material: as given (or medium foam on the seat and back and wood elsewhere
+// when none is given), the override on every seat and back triangle.
+Status resolveMaterials(const FitScene& scene, const std::vector<int>& given, const std::string& override, std::vector<int>* out) {
+  const auto& mats = seatMaterials();
+  const size_t nt = scene.mesh.triangleCount();
+  std::vector<int>& triMat = *out;
+  triMat = given;
   if (triMat.empty()) {  // no names known: medium foam for the seat and back, wood elsewhere
     const int foam = int(findSeatMaterial("medium-foam") - mats.data()), wood = int(findSeatMaterial("wood") - mats.data());
     triMat.resize(nt);
-    for (size_t t = 0; t < nt; ++t)
-      triMat[t] = scene.triangleCompartment[t] == Compartment::Seat || scene.triangleCompartment[t] == Compartment::Back ? foam : wood;
+    for (size_t t = 0; t < nt; ++t) triMat[t] = seatOrBack(scene.triangleCompartment[t]) ? foam : wood;
   }
   if (triMat.size() != nt)
     return Status::error(StatusCode::InvalidInput, "triangleMaterial has " + std::to_string(triMat.size()) +
                                                        " entries for " + std::to_string(nt) + " chair triangles");
   for (int m : triMat)
     if (m < 0 || size_t(m) >= mats.size()) return Status::error(StatusCode::InvalidInput, "triangleMaterial holds an unknown material index");
-  if (!options.material.empty()) {
-    const SeatMaterial* m = findSeatMaterial(options.material);
-    if (!m) m = seatMaterialFromName(options.material);
-    if (!m) return Status::error(StatusCode::InvalidInput, "unknown seat material '" + options.material + "'");
+  if (!override.empty()) {
+    const SeatMaterial* m = findSeatMaterial(override);
+    if (!m) m = seatMaterialFromName(override);
+    if (!m) return Status::error(StatusCode::InvalidInput, "unknown seat material '" + override + "'");
     for (size_t t = 0; t < nt; ++t)
-      if (scene.triangleCompartment[t] == Compartment::Seat || scene.triangleCompartment[t] == Compartment::Back)
-        triMat[t] = int(m - mats.data());
+      if (seatOrBack(scene.triangleCompartment[t])) triMat[t] = int(m - mats.data());
   }
-  out->triangleMaterial = triMat;
-  const TriangleMesh& bodyMesh = *body.mesh;
-  const double G = double(body.mass_kg) * kGravity;
+  return Status::success();
+}
 
-  // --- Voxel grid over the seat and back near the body.
+// 3. The voxels: the seat and back within reach of the body (its box grown by a margin and, below and
+// behind, by the cushion depth), about the seat width / 40 (8-20 mm) unless given, coarsened by 1.25
+// until within the node limit.
+Status voxeliseNearBody(Problem& p) {
+  const FitScene& scene = *p.scene;
+  const DeformationOptions& options = p.options;
   Aabb chairBox;
-  for (size_t t = 0; t < nt; ++t)
-    if (scene.triangleCompartment[t] == Compartment::Seat || scene.triangleCompartment[t] == Compartment::Back)
+  for (size_t t = 0; t < scene.mesh.triangleCount(); ++t)
+    if (seatOrBack(scene.triangleCompartment[t]))
       for (int k = 0; k < 3; ++k) chairBox.expand(scene.mesh.vertex(t, k));
-  const Aabb bodyBox = boundsOf(bodyMesh.positions);
+  const Aabb bodyBox = boundsOf(p.body->mesh->positions);
   float h = options.voxel_m;
   if (h <= 0) {
     const float width = scene.parameters.seatWidth_m > 0 ? scene.parameters.seatWidth_m : 2 * scene.seatHalfWidth_m;
     h = std::clamp(width / 40.0f, 0.008f, 0.020f);
   }
-  Problem problem;
-  problem.scene = &scene;
-  problem.body = &body;
-  problem.options = options;
   for (int attempt = 0;; ++attempt) {
     const float margin = 0.03f + 2 * h;
     Aabb reach = bodyBox;
@@ -510,23 +527,24 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
     vo.clampMaxY = reach.max.y < chairBox.max.y;
     vo.clampMinZ = reach.min.z > chairBox.min.z;
     vo.clampMaxZ = reach.max.z < chairBox.max.z;
-    if (voxelise(scene, triMat, vo, &problem.vm)) {
-      if (problem.vm.nodeCount() == 0) return Status::error(StatusCode::InvalidInput, "no part of the seat lies under the body");
-      break;
+    if (voxelise(scene, p.triangleMaterial, vo, &p.vm)) {
+      if (p.vm.nodeCount() == 0) return Status::error(StatusCode::InvalidInput, "no part of the seat lies under the body");
+      return Status::success();
     }
     if (attempt > 12) return Status::error(StatusCode::TooLarge, "the seat cannot be voxelised within the node limit");
     h *= 1.25f;  // over the node or cell limit: coarser voxels
   }
-  const VoxelModel& V = problem.vm;
-  const size_t n = V.nodeCount();
-  out->voxel_m = h;
-  out->nodes = n;
+}
 
-  // --- The spring system.
-  SpringSystem& sys = problem.sys;
-  sys.resize(n);
+// 4a. The nodes: rest positions, masses, fixed or free; the materials' curves (Pa); the weak anchor
+// (1e-6 of the softest free material's stiffness). Returns the number of fixed nodes.
+size_t prepareNodes(Problem& p) {
+  const auto& mats = seatMaterials();
+  const VoxelModel& V = p.vm;
+  const float h = V.h;
+  SpringSystem& sys = p.sys;
+  sys.resize(V.nodeCount());
   sys.curves.resize(mats.size());
-  float minE = 1e30f;
   for (size_t m = 0; m < mats.size(); ++m) {
     StressCurve& c = sys.curves[m];
     c.tensionModulus = mats[m].youngsModulus_kPa * 1000.0;
@@ -536,24 +554,37 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
     }
     c.prepare();
   }
-  const double sLattice = (1 + kKappa) * (1 + 4 * kKappa) / (1 + 3 * kKappa);
-  for (size_t a = 0; a < n; ++a) {
+  float minE = 1e30f;
+  size_t fixed = 0;
+  for (size_t a = 0; a < V.nodeCount(); ++a) {
     sys.rest[a] = glm::dvec3(V.centre(V.cell[a]));
     sys.state[a] = V.fixed[a] ? kFixed : kFree;
     const SeatMaterial& mat = mats[V.material[a]];
     sys.mass[a] = double(mat.density_kg_m3) * h * h * h;
     if (!V.fixed[a]) minE = std::min(minE, mat.youngsModulus_kPa);
-    if (V.fixed[a]) ++out->fixedNodes;
+    if (V.fixed[a]) ++fixed;
   }
+  if (minE < 1e29f) sys.anchor = 1e-6 * minE * 1000.0 * h;
+  return fixed;
+}
+
+// 4b. The springs (see the file's head): to the 3 axial and 6 face-diagonal neighbours ahead of each
+// node, of the softer deformable end's material; none between two fixed or two rigid nodes. A free node
+// left without springs (a lone speck) is fixed.
+void connectSprings(Problem& p) {
+  const auto& mats = seatMaterials();
+  const VoxelModel& V = p.vm;
+  const float h = V.h;
+  SpringSystem& sys = p.sys;
+  const double sLattice = (1 + kKappa) * (1 + 4 * kKappa) / (1 + 3 * kKappa);
   const glm::ivec3 offsets[9] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {1, -1, 0}, {1, 0, 1}, {1, 0, -1}, {0, 1, 1}, {0, 1, -1}};
-  std::vector<int> springCount(n, 0);
-  for (size_t a = 0; a < n; ++a) {
+  std::vector<int> springCount(V.nodeCount(), 0);
+  for (size_t a = 0; a < V.nodeCount(); ++a) {
     const glm::ivec3 c = V.cell[a];
     for (int o = 0; o < 9; ++o) {
       const glm::ivec3 q = c + offsets[o];
       const int b = V.node(q.x, q.y, q.z);
       if (b < 0 || (V.fixed[a] && V.fixed[b])) continue;
-      // The spring's material: the deformable end's (the softer when both are).
       const SeatMaterial& ma = mats[V.material[a]];
       const SeatMaterial& mb = mats[V.material[b]];
       int mi = V.material[a];
@@ -572,277 +603,322 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
       ++springCount[b];
     }
   }
-  for (size_t a = 0; a < n; ++a)  // a free voxel with no springs (a lone speck) cannot carry anything
+  for (size_t a = 0; a < V.nodeCount(); ++a)
     if (sys.state[a] == kFree && springCount[a] == 0) sys.state[a] = kFixed;
-  out->springs = sys.springs.size();
-  if (minE < 1e29f) sys.anchor = 1e-6 * minE * 1000.0 * h;
+}
 
-  // --- Contact columns: the top voxel of each seat column, the front voxel of each back column.
-  problem.nodeColumn.assign(n, -1);
-  const SurfaceMap& seatMap = scene.parts[int(Compartment::Seat)].map;
-  const SurfaceMap& backMap = scene.parts[int(Compartment::Back)].map;
-  std::vector<int> seatColumnOfCell(size_t(V.nx) * V.nz, -1), backColumnOfCell(size_t(V.nx) * V.ny, -1);
-  for (int k = 0; k < V.nz; ++k)
-    for (int i = 0; i < V.nx; ++i)
-      for (int j = V.ny - 1; j >= 0; --j) {
-        const int a = V.node(i, j, k);
-        if (a < 0 || V.compartment[a] != uint8_t(Compartment::Seat)) continue;
+// 5. The contact columns of one side (0: the seat pan, columns over (x, z), the top voxel; 1: the back,
+// columns over (x, y), the front voxel), with the chair surface, the slab under the node and how deep it
+// may be pushed; then the body's surface over each.
+void findColumns(Problem& p, int side) {
+  const VoxelModel& V = p.vm;
+  const float h = V.h;
+  const Compartment comp = side == 0 ? Compartment::Seat : Compartment::Back;
+  const SurfaceMap& map = p.scene->parts[int(comp)].map;
+  const int nu = V.nx, nv = side == 0 ? V.nz : V.ny, nd = side == 0 ? V.ny : V.nz;
+  // The node at (u, v) and depth d along the side's normal (d = nd - 1 outermost).
+  auto nodeAt = [&](int u, int v, int d) { return side == 0 ? V.node(u, d, v) : V.node(u, v, d); };
+  auto inSide = [&](int a) { return a >= 0 && V.compartment[a] == uint8_t(comp); };
+  p.columnOfCell[side].assign(size_t(nu) * nv, -1);
+  for (int v = 0; v < nv; ++v)
+    for (int u = 0; u < nu; ++u)
+      for (int d = nd - 1; d >= 0; --d) {
+        const int a = nodeAt(u, v, d);
+        if (!inSide(a)) continue;
         Column c;
         c.node = a;
-        c.side = 0;
-        const glm::vec3 p = V.centre(V.cell[a]);
-        c.uv = {p.x, p.z};
-        const SurfaceSample s = seatMap.at(p.x, p.z);
-        c.surface = s.valid ? std::min(s.front, p.y + 0.5f * h) : p.y + 0.5f * h;
+        c.side = side;
+        const glm::vec3 q = V.centre(V.cell[a]);
+        c.uv = side == 0 ? glm::vec2(q.x, q.z) : glm::vec2(q.x, q.y);
+        const float outer = (side == 0 ? q.y : q.z) + 0.5f * h;
+        const SurfaceSample s = map.empty() ? SurfaceSample() : map.at(c.uv.x, c.uv.y);
+        c.surface = s.valid ? std::min(s.front, outer) : outer;
         int run = 0;
-        while (j - run >= 0 && V.node(i, j - run, k) >= 0 && V.compartment[V.node(i, j - run, k)] == uint8_t(Compartment::Seat)) ++run;
-        c.thickness = std::min(float(run) * h, options.maxCushionDepth_m);
+        while (d - run >= 0 && inSide(nodeAt(u, v, d - run))) ++run;
+        c.thickness = std::min(float(run) * h, p.options.maxCushionDepth_m);
         c.maxDepth = kMaxIndentStrain * std::max(c.thickness - h, 0.5f * h);
         c.rigidNode = V.fixed[a] != 0;
-        problem.nodeColumn[a] = int(problem.columns.size());
-        seatColumnOfCell[size_t(k) * V.nx + i] = int(problem.columns.size());
-        problem.columns.push_back(c);
+        p.nodeColumn[a] = int(p.columns.size());
+        p.columnOfCell[side][size_t(v) * nu + u] = int(p.columns.size());
+        p.columns.push_back(c);
         break;
       }
-  for (int j = 0; j < V.ny; ++j)
-    for (int i = 0; i < V.nx; ++i)
-      for (int k = V.nz - 1; k >= 0; --k) {
-        const int a = V.node(i, j, k);
-        if (a < 0 || V.compartment[a] != uint8_t(Compartment::Back)) continue;
-        Column c;
-        c.node = a;
-        c.side = 1;
-        const glm::vec3 p = V.centre(V.cell[a]);
-        c.uv = {p.x, p.y};
-        const SurfaceSample s = backMap.empty() ? SurfaceSample() : backMap.at(p.x, p.y);
-        c.surface = s.valid ? std::min(s.front, p.z + 0.5f * h) : p.z + 0.5f * h;
-        int run = 0;
-        while (k - run >= 0 && V.node(i, j, k - run) >= 0 && V.compartment[V.node(i, j, k - run)] == uint8_t(Compartment::Back)) ++run;
-        c.thickness = std::min(float(run) * h, options.maxCushionDepth_m);
-        c.maxDepth = kMaxIndentStrain * std::max(c.thickness - h, 0.5f * h);
-        c.rigidNode = V.fixed[a] != 0;
-        problem.nodeColumn[a] = int(problem.columns.size());
-        backColumnOfCell[size_t(j) * V.nx + i] = int(problem.columns.size());
-        problem.columns.push_back(c);
-        break;
-      }
-  rasteriseBody(bodyMesh, body.parts, 0, V, &problem.columns, seatColumnOfCell, V.nx, V.nz);
-  rasteriseBody(bodyMesh, body.parts, 1, V, &problem.columns, backColumnOfCell, V.nx, V.ny);
+}
 
-  // --- Loads and the steady state.
-  problem.rigidBody = options.rigidBody;
-  {
-    StressCurve& t = sys.tissue;
-    const double A = kTissueInitialModulus_kPa * 1000.0 / kTissueExponent;
-    for (int k = 0; k <= 18; ++k) {
-      const double e = 0.05 * k;
-      t.strain.push_back(e);
-      t.stress.push_back(A * (std::exp(kTissueExponent * e) - 1.0));
-    }
-    t.tensionModulus = kTissueInitialModulus_kPa * 1000.0;
-    t.prepare();
+// 6. The body's soft tissue between its rigid core and the seat (Fung's exponential law, see kTissue*),
+// sampled every 5% strain to 90%.
+void prepareTissue(SpringSystem& sys) {
+  StressCurve& t = sys.tissue;
+  const double A = kTissueInitialModulus_kPa * 1000.0 / kTissueExponent;
+  for (int k = 0; k <= 18; ++k) {
+    const double e = 0.05 * k;
+    t.strain.push_back(e);
+    t.stress.push_back(A * (std::exp(kTissueExponent * e) - 1.0));
   }
-  problem.x.u.assign(n, glm::dvec3(0));
-  problem.x.delta.assign(3, 0.0);
-  sys.bodies.resize(3);  // seat offset, back offset, the body's pitch on the seat
-  const std::optional<float>& backAngle = scene.parameters.seatToBackAngle_deg;
-  const float cosBack = backAngle ? std::fabs(std::cos(*backAngle * 3.14159265f / 180.0f)) : 0.0f;
-  const float share = options.seatLoadShare > 0 ? options.seatLoadShare : body.feetOnFloor ? kSeatShareFeetOnFloor : kSeatShareFeetFree;
-  std::vector<glm::vec3> contactPoint(n, glm::vec3(0));  // the body point of each loaded node
-  std::vector<int> contactTriangle(n, -1);
-  std::vector<double> nodeForce(n, 0.0);
-  PressureSummary& sum = out->summary;
-  double pitchPivot = 0;
+  t.tensionModulus = kTissueInitialModulus_kPa * 1000.0;
+  t.prepare();
+}
 
-  if (options.load == LoadModel::Contact) {
-    double gapMin[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
-    for (const Column& c : problem.columns)
-      if (c.hasSkin()) gapMin[c.side] = std::min(gapMin[c.side], double(c.gap()));
-    if (!std::isfinite(gapMin[0])) return Status::error(StatusCode::InvalidInput, "the body is not over the seat pan");
-    if (gapMin[0] > kNotSeated_m)
-      return Status::error(StatusCode::InvalidInput, "the body does not rest on the seat: its lowest point is " +
-                                                         std::to_string(int(std::lround(gapMin[0] * 100))) + " cm above it");
-    double target[2] = {share * G, 0};
-    const bool backLoaded = gapMin[1] <= kBackReach_m && options.backrestFactor * cosBack > 0;
-    if (backLoaded) target[1] = options.backrestFactor * cosBack * target[0];
-    double delta[2] = {0, 0}, force[2] = {0, 0};
-    // Contact springs: every column's node on its side's body (the back's only when the back is loaded).
-    for (int k = 0; k < 2; ++k) {
-      sys.bodies[k].load = target[k];
-      sys.bodies[k].mass = 0;
+// Segment masses as fractions of the body mass (de Leva, "Adjustments to Zatsiorsky-Seluyanov's segment
+// inertia parameters", J Biomech 29(9), 1996, Table 4): head and neck, trunk, and per side upper arm,
+// forearm, hand, thigh, shank and foot. A body of unknown sex (a scan, a rigged avatar) takes the mean
+// of the two tables.
+struct SegmentMasses {
+  double headNeck, trunk, upperArm, forearm, hand, thigh, shank, foot;
+};
+constexpr SegmentMasses kDeLevaMale{0.0694, 0.4346, 0.0271, 0.0162, 0.0061, 0.1416, 0.0433, 0.0137};
+constexpr SegmentMasses kDeLevaFemale{0.0668, 0.4257, 0.0255, 0.0138, 0.0056, 0.1478, 0.0481, 0.0129};
+
+SegmentMasses segmentMassesOf(const std::optional<Sex>& sex) {
+  if (sex) return *sex == Sex::Female ? kDeLevaFemale : kDeLevaMale;
+  const SegmentMasses& m = kDeLevaMale;
+  const SegmentMasses& f = kDeLevaFemale;
+  return {0.5 * (m.headNeck + f.headNeck), 0.5 * (m.trunk + f.trunk), 0.5 * (m.upperArm + f.upperArm), 0.5 * (m.forearm + f.forearm),
+          0.5 * (m.hand + f.hand),         0.5 * (m.thigh + f.thigh), 0.5 * (m.shank + f.shank),       0.5 * (m.foot + f.foot)};
+}
+
+// The share of the body mass a body part label carries (both sides; the trunk's and the head's shares
+// are split over their labels by the caller).
+double massFraction(const SegmentMasses& m, BodyPart part) {
+  switch (part) {
+    case BodyPart::Head: case BodyPart::Neck: return m.headNeck;
+    case BodyPart::Chest: case BodyPart::Back: case BodyPart::Waist: case BodyPart::Buttocks: return m.trunk;
+    case BodyPart::UpperArms: return 2 * m.upperArm;
+    case BodyPart::Forearms: return 2 * m.forearm;
+    case BodyPart::Hands: return 2 * m.hand;
+    case BodyPart::Thighs: return 2 * m.thigh;
+    case BodyPart::Legs: return 2 * m.shank;
+    case BodyPart::Feet: return 2 * m.foot;
+  }
+  return 0.0;
+}
+
+// The z of the centre of mass of what the seat carries: each body part's skin centroid weighted by its
+// segment mass (the trunk's share split over chest, back, waist and buttocks by skin area, the head's
+// over head and neck); the shanks and feet left out when the feet are on the floor. Without part labels,
+// the mean of the skin. *weight: the summed weights (0: none).
+double carriedMassCentreZ(const SeatedBody& body, double* weight) {
+  const TriangleMesh& mesh = *body.mesh;
+  std::array<double, kBodyPartCount> area{}, areaZ{};
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const int part = body.parts ? int((*body.parts)[mesh.indices[3 * t]]) : int(BodyPart::Buttocks);
+    const double a = mesh.triangleArea(t);
+    area[part] += a;
+    areaZ[part] += a * (mesh.vertex(t, 0).z + mesh.vertex(t, 1).z + mesh.vertex(t, 2).z) / 3.0;
+  }
+  const SegmentMasses masses = segmentMassesOf(body.sex);
+  auto areaOf = [&](std::initializer_list<BodyPart> parts) {
+    double s = 0;
+    for (BodyPart q : parts) s += area[int(q)];
+    return s;
+  };
+  const double trunkArea = areaOf({BodyPart::Chest, BodyPart::Back, BodyPart::Waist, BodyPart::Buttocks});
+  const double headArea = areaOf({BodyPart::Head, BodyPart::Neck});
+  double wz = 0, w = 0;
+  for (int k = 0; k < kBodyPartCount; ++k) {
+    const BodyPart part = BodyPart(k);
+    if (area[k] <= 0) continue;
+    if (body.feetOnFloor && (part == BodyPart::Legs || part == BodyPart::Feet)) continue;
+    const bool trunk = part == BodyPart::Chest || part == BodyPart::Back || part == BodyPart::Waist || part == BodyPart::Buttocks;
+    const bool head = part == BodyPart::Head || part == BodyPart::Neck;
+    const double m = !body.parts ? 1.0 : massFraction(masses, part) * (trunk ? area[k] / trunkArea : head ? area[k] / headArea : 1.0);
+    wz += m * areaZ[k] / area[k];
+    w += m;
+  }
+  *weight = w;
+  return w > 0 ? wz / w : 0.0;
+}
+
+// 7a. Contact model: the contact springs from each column's node to its side's body (the back's only
+// when the back is loaded), with the tissue's thickness by the body part over it.
+void attachContactSprings(Problem& p, bool backLoaded) {
+  SpringSystem& sys = p.sys;
+  const SeatedBody& body = *p.body;
+  const float h = p.vm.h;
+  for (int k = 0; k < 2; ++k) sys.bodies[k].mass = 0;
+  for (const Column& c : p.columns) {
+    if (!c.hasSkin()) continue;
+    if (body.parts && c.bodyTriangle >= 0)
+      sys.contactThickness[c.node] = tissueThicknessOf((*body.parts)[body.mesh->indices[3 * size_t(c.bodyTriangle)]]);
+    if (c.side == 1 && !backLoaded) continue;
+    const bool spring = c.rigidNode || !p.rigidBody;
+    if (!spring) continue;
+    sys.contactArea[c.node] = double(h) * h;
+    sys.contactDepth[c.node] = -c.gap();
+    sys.contactNormal[c.node] = glm::dvec3(c.normal());
+    sys.contactBody[c.node] = int8_t(c.side);
+    sys.bodies[c.side].mass += sys.mass[c.node];
+  }
+  for (int k = 0; k < 2; ++k) sys.bodies[k].mass = std::max(sys.bodies[k].mass, 1e-6);
+}
+
+// 7b. Contact model: the body's pitch about a lateral axis through the centre of mass of what the seat
+// carries (moment balance: the seat's centre of pressure comes to lie under it), a free degree of
+// freedom only when that point lies inside the seat's contact (3 cm in from its ends). Returns the
+// pivot's z.
+double setUpPitch(Problem& p, double seatDelta) {
+  SpringSystem& sys = p.sys;
+  double w = 0;
+  const double pivot = carriedMassCentreZ(*p.body, &w);
+  float zMin = 1e30f, zMax = -1e30f;
+  for (const Column& c : p.columns)
+    if (c.side == 0 && c.hasSkin() && c.gap() <= seatDelta) {
+      zMin = std::min(zMin, c.uv.y);
+      zMax = std::max(zMax, c.uv.y);
     }
-    for (const Column& c : problem.columns) {
-      if (!c.hasSkin()) continue;
-      if (body.parts && c.bodyTriangle >= 0)
-        sys.contactThickness[c.node] = tissueThicknessOf((*body.parts)[bodyMesh.indices[3 * size_t(c.bodyTriangle)]]);
-      if (c.side == 1 && !backLoaded) continue;
-      const bool spring = c.rigidNode || !problem.rigidBody;
-      if (!spring) continue;
-      sys.contactArea[c.node] = double(h) * h;
-      sys.contactDepth[c.node] = -c.gap();
-      sys.contactNormal[c.node] = glm::dvec3(c.normal());
-      sys.contactBody[c.node] = int8_t(c.side);
-      sys.bodies[c.side].mass += sys.mass[c.node];
-    }
-    for (int k = 0; k < 2; ++k) sys.bodies[k].mass = std::max(sys.bodies[k].mass, 1e-6);
-    winklerGuess(problem, target, delta);
-    // The pitch: the body may rotate about a lateral axis so that the seat's centre of pressure lies
-    // under the centre of mass of what the seat carries (moment balance; the feet take the shanks and
-    // feet when they are on the floor). That centre of mass: each body part's skin centroid weighted by
-    // its segment mass fraction (de Leva 1996, adult male, from memory: head and neck 6.9%, trunk 43.5%,
-    // upper arms 2 x 2.7%, forearms 2 x 1.6%, hands 2 x 0.6%, thighs 2 x 14.2%, shanks 2 x 4.3%, feet
-    // 2 x 1.4%; the trunk's share split over chest, back, waist and buttocks by skin area). Only when
-    // that point lies inside the seat's contact region.
-    {
-      std::array<double, kBodyPartCount> area{}, areaZ{};
-      for (size_t t = 0; t < bodyMesh.triangleCount(); ++t) {
-        const int part = body.parts ? int((*body.parts)[bodyMesh.indices[3 * t]]) : int(BodyPart::Buttocks);
-        const double a = bodyMesh.triangleArea(t);
-        area[part] += a;
-        areaZ[part] += a * (bodyMesh.vertex(t, 0).z + bodyMesh.vertex(t, 1).z + bodyMesh.vertex(t, 2).z) / 3.0;
-      }
-      auto fraction = [&](BodyPart p) {
-        switch (p) {
-          case BodyPart::Head: case BodyPart::Neck: return 0.069;
-          case BodyPart::Chest: case BodyPart::Back: case BodyPart::Waist: case BodyPart::Buttocks: return 0.435;
-          case BodyPart::UpperArms: return 0.054;
-          case BodyPart::Forearms: return 0.032;
-          case BodyPart::Hands: return 0.012;
-          case BodyPart::Thighs: return 0.284;
-          case BodyPart::Legs: return 0.087;
-          case BodyPart::Feet: return 0.027;
-        }
-        return 0.0;
-      };
-      const double trunkArea = area[int(BodyPart::Chest)] + area[int(BodyPart::Back)] + area[int(BodyPart::Waist)] + area[int(BodyPart::Buttocks)];
-      const double headArea = area[int(BodyPart::Head)] + area[int(BodyPart::Neck)];
-      double wz = 0, w = 0;
-      for (int k = 0; k < kBodyPartCount; ++k) {
-        const BodyPart part = BodyPart(k);
-        if (area[k] <= 0) continue;
-        if (body.feetOnFloor && (part == BodyPart::Legs || part == BodyPart::Feet)) continue;
-        const bool trunk = part == BodyPart::Chest || part == BodyPart::Back || part == BodyPart::Waist || part == BodyPart::Buttocks;
-        const bool head = part == BodyPart::Head || part == BodyPart::Neck;
-        const double m = !body.parts ? 1.0 : fraction(part) * (trunk ? area[k] / trunkArea : head ? area[k] / headArea : 1.0);
-        wz += m * areaZ[k] / area[k];
-        w += m;
-      }
-      float zMin = 1e30f, zMax = -1e30f;
-      for (const Column& c : problem.columns)
-        if (c.side == 0 && c.hasSkin() && c.gap() <= delta[0]) {
-          zMin = std::min(zMin, c.uv.y);
-          zMax = std::max(zMax, c.uv.y);
-        }
-      const double pivot = w > 0 ? wz / w : 0.0;
-      pitchPivot = pivot;
-      if (!problem.rigidBody && w > 0 && pivot > zMin + 0.03 && pivot < zMax - 0.03) {
-        sys.bodies[2].free = true;
-        sys.bodies[2].load = 0;
-        sys.bodies[2].mass = 0;
-        for (const Column& c : problem.columns) {
-          if (c.side != 0 || sys.contactArea[c.node] <= 0) continue;
-          sys.contactBody2[c.node] = 2;
-          sys.contactLever[c.node] = double(c.uv.y) - pivot;
-          sys.bodies[2].mass += sys.mass[c.node] * sys.contactLever[c.node] * sys.contactLever[c.node];
-        }
-        sys.bodies[2].mass = std::max(sys.bodies[2].mass, 1e-9);
-      }
-    }
-    if (!problem.rigidBody) {
-      // The body's offsets are unknowns loaded by the targets: one solve gives the deformation and the
-      // equilibrium offsets together (the energy is convex in both).
-      for (int k = 0; k < 2; ++k) {
-        sys.bodies[k].free = target[k] > 0;
-        problem.x.delta[k] = target[k] > 0 ? delta[k] : gapMin[k] - 0.01;
-      }
-      problem.x.delta[2] = 0;
-      // Only the neighbourhood of the contact moves; if the contact grows past it, solve again with all.
-      const bool loaded[2] = {target[0] > 0, target[1] > 0};
-      const std::vector<int> restricted = restrictToContact(problem, delta, loaded, 0.005f, 3);
-      winklerStart(problem, delta);
-      Status s = solveSystem(problem);
-      if (!s.ok()) return s;
-      bool outside = false;
-      for (int a : restricted) outside = outside || (sys.contactArea[a] > 0 && contactEngagement(sys, problem.x, a) > 0);
-      if (outside) {
-        for (int a : restricted) sys.state[a] = kFree;
-        s = solveSystem(problem);
-        if (!s.ok()) return s;
-      }
-      delta[0] = problem.x.delta[0];
-      delta[1] = problem.x.delta[1];
-      columnForces(problem, force);
-    } else {
-      Status s = searchRigidBody(problem, target, delta, delta, force);
-      if (!s.ok()) return s;
-    }
-    sum.seatTarget_N = float(target[0]);
-    sum.backTarget_N = float(target[1]);
-    sum.seatIndentation_m = float(delta[0] - gapMin[0]);
-    sum.bodyPitch_deg = float(problem.x.delta[2] * 180.0 / 3.14159265358979);
-    sum.pitchPivotZ_m = float(pitchPivot);
-    sum.backIndentation_m = target[1] > 0 ? float(delta[1] - gapMin[1]) : 0.0f;
-    for (const Column& c : problem.columns) {
-      if (c.force <= 0) continue;
-      nodeForce[c.node] = c.force;
-      contactPoint[c.node] = c.skinPoint();
-      contactTriangle[c.node] = c.bodyTriangle;
-    }
-  } else {
-    // The paper's receptors and forces.
-    const TriangleBvh bodyBvh(bodyMesh);
-    std::vector<int> seatRec, backRec;
-    for (size_t a = 0; a < n; ++a) {
-      if (!V.surface[a]) continue;
-      const uint8_t comp = V.compartment[a];
-      if (comp != uint8_t(Compartment::Seat) && comp != uint8_t(Compartment::Back)) continue;
-      const ClosestPointHit hit = bodyBvh.closestPoint(glm::vec3(sys.rest[a]), options.receptorDistance_m + 0.5f * h);
-      if (!hit.found) continue;
-      contactPoint[a] = hit.point;
-      contactTriangle[a] = int(hit.triangle);
-      (comp == uint8_t(Compartment::Seat) ? seatRec : backRec).push_back(int(a));
-    }
-    if (seatRec.empty()) return Status::error(StatusCode::InvalidInput, "no seat voxel lies within the receptor distance of the body");
-    const double F = G / double(seatRec.size());
-    const double Fb = options.backrestFactor * F * cosBack;
-    for (int a : seatRec) {
-      sys.external[a] = glm::dvec3(0, -F, 0);
-      nodeForce[a] = F;
-    }
-    for (int a : backRec) {
-      sys.external[a] = glm::dvec3(0, 0, -Fb);
-      nodeForce[a] = Fb;
-    }
-    Status s = solveSystem(problem);
+  if (p.rigidBody || !(w > 0) || !(pivot > zMin + 0.03 && pivot < zMax - 0.03)) return pivot;
+  sys.bodies[2].free = true;
+  sys.bodies[2].load = 0;
+  sys.bodies[2].mass = 0;
+  for (const Column& c : p.columns) {
+    if (c.side != 0 || sys.contactArea[c.node] <= 0) continue;
+    sys.contactBody2[c.node] = 2;
+    sys.contactLever[c.node] = double(c.uv.y) - pivot;
+    sys.bodies[2].mass += sys.mass[c.node] * sys.contactLever[c.node] * sys.contactLever[c.node];
+  }
+  sys.bodies[2].mass = std::max(sys.bodies[2].mass, 1e-9);
+  return pivot;
+}
+
+// 7c. Contact model, soft body: the offsets are unknowns loaded by the targets, so one solve gives the
+// deformation and the body's equilibrium together (the energy is convex in both). Only the neighbourhood
+// of the contact moves; when the contact grows past it, the solve runs again over everything.
+Status solveSoftBody(Problem& p, const double target[2], const double gapMin[2], double delta[2], double force[2]) {
+  SpringSystem& sys = p.sys;
+  for (int k = 0; k < 2; ++k) {
+    sys.bodies[k].free = target[k] > 0;
+    p.x.delta[k] = target[k] > 0 ? delta[k] : gapMin[k] - 0.01;
+  }
+  p.x.delta[2] = 0;
+  const bool loaded[2] = {target[0] > 0, target[1] > 0};
+  const std::vector<int> restricted = restrictToContact(p, delta, loaded, 0.005f, 3);
+  winklerStart(p, delta);
+  Status s = solveSystem(p);
+  if (!s.ok()) return s;
+  bool outside = false;
+  for (int a : restricted) outside = outside || (sys.contactArea[a] > 0 && contactEngagement(sys, p.x, a) > 0);
+  if (outside) {
+    for (int a : restricted) sys.state[a] = kFree;
+    s = solveSystem(p);
     if (!s.ok()) return s;
-    sum.seatTarget_N = float(G);
-    sum.backTarget_N = float(Fb * backRec.size());
   }
-  out->iterations = problem.iterations;
-  out->converged = problem.converged;
+  delta[0] = p.x.delta[0];
+  delta[1] = p.x.delta[1];
+  columnForces(p, force);
+  return Status::success();
+}
 
-  // --- Per node results.
-  const float area = h * h;
+// 7. Contact model (LoadModel::Contact, see the file's head): the targets (the seat's share of the
+// weight, the back's k_e |cos theta_b| of it when the back is within reach), the contact springs, the
+// first guess, the pitch, the solve; then each loaded column's force at its node.
+Status applyContactLoads(Problem& p, PressureSummary* sum) {
+  const SeatedBody& body = *p.body;
+  const double G = double(body.mass_kg) * kGravity;
+  const std::optional<float>& backAngle = p.scene->parameters.seatToBackAngle_deg;
+  const float cosBack = backAngle ? std::fabs(std::cos(*backAngle * 3.14159265f / 180.0f)) : 0.0f;
+  const float share = p.options.seatLoadShare > 0 ? p.options.seatLoadShare : body.feetOnFloor ? kSeatShareFeetOnFloor : kSeatShareFeetFree;
+  double gapMin[2] = {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  for (const Column& c : p.columns)
+    if (c.hasSkin()) gapMin[c.side] = std::min(gapMin[c.side], double(c.gap()));
+  if (!std::isfinite(gapMin[0])) return Status::error(StatusCode::InvalidInput, "the body is not over the seat pan");
+  if (gapMin[0] > kNotSeated_m)
+    return Status::error(StatusCode::InvalidInput, "the body does not rest on the seat: its lowest point is " +
+                                                       std::to_string(int(std::lround(gapMin[0] * 100))) + " cm above it");
+  double target[2] = {share * G, 0};
+  const bool backLoaded = gapMin[1] <= kBackReach_m && p.options.backrestFactor * cosBack > 0;
+  if (backLoaded) target[1] = p.options.backrestFactor * cosBack * target[0];
+  for (int k = 0; k < 2; ++k) p.sys.bodies[k].load = target[k];
+  attachContactSprings(p, backLoaded);
+  double delta[2] = {0, 0}, force[2] = {0, 0};
+  winklerGuess(p, target, delta);
+  const double pivot = setUpPitch(p, delta[0]);
+  Status s = !p.rigidBody ? solveSoftBody(p, target, gapMin, delta, force) : searchRigidBody(p, target, delta, delta, force);
+  if (!s.ok()) return s;
+  sum->seatTarget_N = float(target[0]);
+  sum->backTarget_N = float(target[1]);
+  sum->seatIndentation_m = float(delta[0] - gapMin[0]);
+  sum->bodyPitch_deg = float(p.x.delta[2] * 180.0 / 3.14159265358979);
+  sum->pitchPivotZ_m = float(pivot);
+  sum->backIndentation_m = target[1] > 0 ? float(delta[1] - gapMin[1]) : 0.0f;
+  for (const Column& c : p.columns) {
+    if (c.force <= 0) continue;
+    p.nodeForce[c.node] = c.force;
+    p.contactPoint[c.node] = c.skinPoint();
+    p.contactTriangle[c.node] = c.bodyTriangle;
+  }
+  return Status::success();
+}
+
+// 7'. The paper's model (LoadModel::Paper): surface nodes within the receptor distance of the skin
+// share G on the seat pan, k_e F |cos theta_b| each on the back.
+Status applyPaperLoads(Problem& p, PressureSummary* sum) {
+  const VoxelModel& V = p.vm;
+  SpringSystem& sys = p.sys;
+  const double G = double(p.body->mass_kg) * kGravity;
+  const std::optional<float>& backAngle = p.scene->parameters.seatToBackAngle_deg;
+  const float cosBack = backAngle ? std::fabs(std::cos(*backAngle * 3.14159265f / 180.0f)) : 0.0f;
+  const TriangleBvh bodyBvh(*p.body->mesh);
+  std::vector<int> seatRec, backRec;
+  for (size_t a = 0; a < V.nodeCount(); ++a) {
+    if (!V.surface[a]) continue;
+    const uint8_t comp = V.compartment[a];
+    if (comp != uint8_t(Compartment::Seat) && comp != uint8_t(Compartment::Back)) continue;
+    const ClosestPointHit hit = bodyBvh.closestPoint(glm::vec3(sys.rest[a]), p.options.receptorDistance_m + 0.5f * V.h);
+    if (!hit.found) continue;
+    p.contactPoint[a] = hit.point;
+    p.contactTriangle[a] = int(hit.triangle);
+    (comp == uint8_t(Compartment::Seat) ? seatRec : backRec).push_back(int(a));
+  }
+  if (seatRec.empty()) return Status::error(StatusCode::InvalidInput, "no seat voxel lies within the receptor distance of the body");
+  const double F = G / double(seatRec.size());
+  const double Fb = p.options.backrestFactor * F * cosBack;
+  for (int a : seatRec) {
+    sys.external[a] = glm::dvec3(0, -F, 0);
+    p.nodeForce[a] = F;
+  }
+  for (int a : backRec) {
+    sys.external[a] = glm::dvec3(0, 0, -Fb);
+    p.nodeForce[a] = Fb;
+  }
+  Status s = solveSystem(p);
+  if (!s.ok()) return s;
+  sum->seatTarget_N = float(G);
+  sum->backTarget_N = float(Fb * backRec.size());
+  return Status::success();
+}
+
+// ---- Readout.
+
+// 8. Per node: rest position, displacement, pressure (contact force over the voxel face, kPa).
+void readNodes(const Problem& p, SeatDeformation* out) {
+  const VoxelModel& V = p.vm;
+  const size_t n = V.nodeCount();
+  const float area = V.h * V.h;
   out->nodePositions.resize(n);
   out->nodeDisplacements.resize(n);
   out->nodePressure_kPa.assign(n, 0.0f);
   out->nodeSurface = V.surface;
   out->nodeCompartment = V.compartment;
   for (size_t a = 0; a < n; ++a) {
-    out->nodePositions[a] = glm::vec3(sys.rest[a]);
-    out->nodeDisplacements[a] = glm::vec3(problem.x.u[a]);
-    out->nodePressure_kPa[a] = float(nodeForce[a] / area / 1000.0);
+    out->nodePositions[a] = glm::vec3(p.sys.rest[a]);
+    out->nodeDisplacements[a] = glm::vec3(p.x.u[a]);
+    out->nodePressure_kPa[a] = float(p.nodeForce[a] / area / 1000.0);
   }
+}
 
-  // --- Summary.
-  const float thr = options.contactThreshold_kPa;
+// 9. The summary: force, peak and mean pressure and contact area on the seat pan and the back (mean and
+// area over the nodes above the contact threshold).
+void summarisePressure(const Problem& p, SeatDeformation* out) {
+  const VoxelModel& V = p.vm;
+  PressureSummary& sum = out->summary;
+  const float thr = p.options.contactThreshold_kPa, area = V.h * V.h;
   double seatSum = 0, backSum = 0, seatF = 0, backF = 0;
   size_t seatN = 0, backN = 0;
-  for (size_t a = 0; a < n; ++a) {
+  for (size_t a = 0; a < V.nodeCount(); ++a) {
     const float pk = out->nodePressure_kPa[a];
     if (pk <= 0) continue;
     const bool back = V.compartment[a] == uint8_t(Compartment::Back);
-    (back ? backF : seatF) += nodeForce[a];
+    (back ? backF : seatF) += p.nodeForce[a];
     if (pk <= thr) continue;
     if (back) {
       sum.backPeak_kPa = std::max(sum.backPeak_kPa, pk);
@@ -860,185 +936,252 @@ Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMateria
   sum.backMean_kPa = backN ? float(backSum / backN) : 0.0f;
   sum.seatContact_m2 = float(seatN) * area;
   sum.backContact_m2 = float(backN) * area;
-  // Body parts of the contact force.
-  if (body.parts) {
-    double butt = 0, thigh = 0, back = 0, total = 0;
-    for (size_t a = 0; a < n; ++a) {
-      if (nodeForce[a] <= 0 || contactTriangle[a] < 0) continue;
-      total += nodeForce[a];
-      const BodyPart part = (*body.parts)[bodyMesh.indices[3 * size_t(contactTriangle[a])]];
-      if (part == BodyPart::Buttocks) butt += nodeForce[a];
-      else if (part == BodyPart::Thighs) thigh += nodeForce[a];
-      else if (part == BodyPart::Back || part == BodyPart::Waist || part == BodyPart::Chest) back += nodeForce[a];
-    }
-    if (total > 0) {
-      sum.buttocksShare = float(butt / total);
-      sum.thighsShare = float(thigh / total);
-      sum.backShare = float(back / total);
-    }
-  }
-  // Ischial tuberosities (estimate): 6 cm either side of the pelvis midline (bi-ischial breadth ~12 cm)
-  // below the hip joints (their mean x and z; without joints the buttocks' centroid x and the z of their
-  // lowest point), on the lowest buttock skin within 2 cm.
-  {
-    glm::vec2 mid(0), lowest(0);
-    float lowY = 1e30f;
-    size_t nb = 0;
-    for (size_t v = 0; v < bodyMesh.positions.size(); ++v) {
-      if (body.parts && (*body.parts)[v] != BodyPart::Buttocks) continue;
-      const glm::vec3& p = bodyMesh.positions[v];
-      mid += glm::vec2(p.x, p.z);
-      ++nb;
-      if (p.y < lowY) {
-        lowY = p.y;
-        lowest = {p.x, p.z};
-      }
-    }
-    if (nb > 0) {
-      mid /= float(nb);
-      glm::vec2 centre(mid.x, lowest.y);
-      if (body.joints) {
-        const glm::vec3 l = (*body.joints)[jointIndex(Joint::LHip)], r = (*body.joints)[jointIndex(Joint::RHip)];
-        if (finite(l) && finite(r)) centre = {0.5f * (l.x + r.x), 0.5f * (l.z + r.z)};
-      }
-      for (int sideIdx = 0; sideIdx < 2; ++sideIdx) {  // 0: the sitter's left (+X)
-        const glm::vec2 c(centre.x + (sideIdx == 0 ? kIschialHalfSpacing_m : -kIschialHalfSpacing_m), centre.y);
-        float by = lowY;
-        bool found = false;
-        for (size_t v = 0; v < bodyMesh.positions.size(); ++v) {
-          if (body.parts && (*body.parts)[v] != BodyPart::Buttocks) continue;
-          const glm::vec3& p = bodyMesh.positions[v];
-          if (glm::length(glm::vec2(p.x, p.z) - c) > 0.02f || (found && p.y >= by)) continue;
-          by = p.y;
-          found = true;
-        }
-        sum.ischialTuberosities[sideIdx] = glm::vec3(c.x, by, c.y);
-      }
-      double near = 0, all = 0;
-      for (size_t a = 0; a < n; ++a) {
-        if (nodeForce[a] <= 0 || V.compartment[a] == uint8_t(Compartment::Back)) continue;
-        const glm::vec2 q(float(sys.rest[a].x), float(sys.rest[a].z));
-        all += nodeForce[a];
-        for (const auto& it : sum.ischialTuberosities)
-          if (glm::length(q - glm::vec2(it.x, it.z)) <= kIschialRadius_m) {
-            near += nodeForce[a];
-            break;
-          }
-      }
-      if (all > 0) sum.ischialShare = float(near / all);
-    }
-  }
+}
 
-  // --- Rating inputs (Sec 5.4): per surface voxel in contact its displacement and the gradient of the
-  // displacement over its neighbouring surface voxels (the contact columns beside it, central or
-  // one-sided differences along the two in-plane axes; dimensionless).
-  for (const Column& c : problem.columns) {
+// 10. The contact force by the body part at each loaded node: buttocks, thighs, back (back, waist, chest).
+void bodyPartShares(const Problem& p, PressureSummary* sum) {
+  if (!p.body->parts) return;
+  const auto& parts = *p.body->parts;
+  const auto& indices = p.body->mesh->indices;
+  double butt = 0, thigh = 0, back = 0, total = 0;
+  for (size_t a = 0; a < p.vm.nodeCount(); ++a) {
+    if (p.nodeForce[a] <= 0 || p.contactTriangle[a] < 0) continue;
+    total += p.nodeForce[a];
+    const BodyPart part = parts[indices[3 * size_t(p.contactTriangle[a])]];
+    if (part == BodyPart::Buttocks) butt += p.nodeForce[a];
+    else if (part == BodyPart::Thighs) thigh += p.nodeForce[a];
+    else if (part == BodyPart::Back || part == BodyPart::Waist || part == BodyPart::Chest) back += p.nodeForce[a];
+  }
+  if (total > 0) {
+    sum->buttocksShare = float(butt / total);
+    sum->thighsShare = float(thigh / total);
+    sum->backShare = float(back / total);
+  }
+}
+
+// 11a. The ischial tuberosities (estimate): 6 cm either side of the pelvis midline (bi-ischial breadth
+// ~12 cm) below the hip joints (their mean x and z; without joints the buttocks' centroid x and the z of
+// their lowest point), on the lowest buttock skin within 2 cm. False when the body has no buttocks.
+bool findIschialTuberosities(const SeatedBody& body, std::array<glm::vec3, 2>* out) {
+  const TriangleMesh& mesh = *body.mesh;
+  auto buttock = [&](size_t v) { return !body.parts || (*body.parts)[v] == BodyPart::Buttocks; };
+  glm::vec2 mid(0), lowest(0);
+  float lowY = 1e30f;
+  size_t nb = 0;
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    if (!buttock(v)) continue;
+    const glm::vec3& q = mesh.positions[v];
+    mid += glm::vec2(q.x, q.z);
+    ++nb;
+    if (q.y < lowY) {
+      lowY = q.y;
+      lowest = {q.x, q.z};
+    }
+  }
+  if (nb == 0) return false;
+  mid /= float(nb);
+  glm::vec2 centre(mid.x, lowest.y);
+  if (body.joints) {
+    const glm::vec3 l = (*body.joints)[jointIndex(Joint::LHip)], r = (*body.joints)[jointIndex(Joint::RHip)];
+    if (finite(l) && finite(r)) centre = {0.5f * (l.x + r.x), 0.5f * (l.z + r.z)};
+  }
+  for (int side = 0; side < 2; ++side) {  // 0: the sitter's left (+X)
+    const glm::vec2 c(centre.x + (side == 0 ? kIschialHalfSpacing_m : -kIschialHalfSpacing_m), centre.y);
+    float by = lowY;
+    bool found = false;
+    for (size_t v = 0; v < mesh.positions.size(); ++v) {
+      if (!buttock(v)) continue;
+      const glm::vec3& q = mesh.positions[v];
+      if (glm::length(glm::vec2(q.x, q.z) - c) > 0.02f || (found && q.y >= by)) continue;
+      by = q.y;
+      found = true;
+    }
+    (*out)[side] = glm::vec3(c.x, by, c.y);
+  }
+  return true;
+}
+
+// 11. The share of the seat pan's load within 5 cm (horizontally) of the ischial tuberosities.
+void ischialShare(const Problem& p, PressureSummary* sum) {
+  if (!findIschialTuberosities(*p.body, &sum->ischialTuberosities)) return;
+  double near = 0, all = 0;
+  for (size_t a = 0; a < p.vm.nodeCount(); ++a) {
+    if (p.nodeForce[a] <= 0 || p.vm.compartment[a] == uint8_t(Compartment::Back)) continue;
+    const glm::vec2 q(float(p.sys.rest[a].x), float(p.sys.rest[a].z));
+    all += p.nodeForce[a];
+    for (const auto& it : sum->ischialTuberosities)
+      if (glm::length(q - glm::vec2(it.x, it.z)) <= kIschialRadius_m) {
+        near += p.nodeForce[a];
+        break;
+      }
+  }
+  if (all > 0) sum->ischialShare = float(near / all);
+}
+
+// 12. The rating inputs (Sec 5.4): per surface voxel in contact its displacement and the gradient of the
+// displacement over its neighbouring surface voxels (the contact columns beside it, central or
+// one-sided differences along the two in-plane axes; dimensionless). The paper's receptors off the
+// columns count with no gradient.
+void ratingInputs(const Problem& p, SeatDeformation* out) {
+  const VoxelModel& V = p.vm;
+  const float h = V.h, thr = p.options.contactThreshold_kPa;
+  for (const Column& c : p.columns) {
     if (out->nodePressure_kPa[c.node] <= thr) continue;
     const glm::ivec3 cell = V.cell[c.node];
+    const int nu = V.nx, nv = c.side == 0 ? V.nz : V.ny;
     auto neighbour = [&](int du, int dv) -> int {
-      const int i = cell.x + du;
-      const int j = c.side == 0 ? cell.z + dv : cell.y + dv;
-      const int nu = V.nx, nv = c.side == 0 ? V.nz : V.ny;
+      const int i = cell.x + du, j = (c.side == 0 ? cell.z : cell.y) + dv;
       if (i < 0 || j < 0 || i >= nu || j >= nv) return -1;
-      const int ci = c.side == 0 ? seatColumnOfCell[size_t(j) * nu + i] : backColumnOfCell[size_t(j) * nu + i];
-      return ci < 0 ? -1 : problem.columns[ci].node;
+      const int ci = p.columnOfCell[c.side][size_t(j) * nu + i];
+      return ci < 0 ? -1 : p.columns[ci].node;
     };
+    const glm::vec3 u0 = out->nodeDisplacements[c.node];
     float g2 = 0;
     for (int axis = 0; axis < 2; ++axis) {
       const int plus = axis == 0 ? neighbour(1, 0) : neighbour(0, 1);
       const int minus = axis == 0 ? neighbour(-1, 0) : neighbour(0, -1);
-      const glm::vec3 u0 = out->nodeDisplacements[c.node];
       glm::vec3 d(0);
       if (plus >= 0 && minus >= 0) d = (out->nodeDisplacements[plus] - out->nodeDisplacements[minus]) / (2 * h);
       else if (plus >= 0) d = (out->nodeDisplacements[plus] - u0) / h;
       else if (minus >= 0) d = (u0 - out->nodeDisplacements[minus]) / h;
       g2 += glm::dot(d, d);
     }
-    out->contactDisplacement_m.push_back(glm::length(out->nodeDisplacements[c.node]));
+    out->contactDisplacement_m.push_back(glm::length(u0));
     out->contactGradient.push_back(std::sqrt(g2));
   }
-  if (options.load == LoadModel::Paper) {  // the receptors are the contact voxels
-    for (size_t a = 0; a < n; ++a) {
-      if (out->nodePressure_kPa[a] <= thr || problem.nodeColumn[a] >= 0) continue;
+  if (p.options.load == LoadModel::Paper)
+    for (size_t a = 0; a < V.nodeCount(); ++a) {
+      if (out->nodePressure_kPa[a] <= thr || p.nodeColumn[a] >= 0) continue;
       out->contactDisplacement_m.push_back(glm::length(out->nodeDisplacements[a]));
       out->contactGradient.push_back(0.0f);
     }
-  }
   out->contactVoxels = out->contactDisplacement_m.size();
+}
 
-  // --- The chair moved by the voxels (paper: a triangle by the mean of the voxels it meets, a vertex by
-  // the mean of its triangles) and the pressure likewise.
-  {
-    const TriangleMesh& mesh = scene.mesh;
-    out->deformedChair = mesh;
-    const size_t nv = mesh.positions.size();
-    std::vector<glm::vec3> vSum(nv, glm::vec3(0));
-    std::vector<float> pSum(nv, 0.0f);
-    std::vector<int> vCount(nv, 0);
-    for (size_t t = 0; t < nt; ++t) {
-      glm::vec3 d(0);
-      float pr = 0;
-      int cnt = 0;
-      forEachCellOfTriangle(V, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2), [&](int i, int j, int k) {
-        const int a = V.node(i, j, k);
-        if (a < 0) return;
-        d += out->nodeDisplacements[a];
-        pr += out->nodePressure_kPa[a];
-        ++cnt;
-      });
-      if (cnt > 0) {
-        d /= float(cnt);
-        pr /= float(cnt);
-      }
-      for (int k = 0; k < 3; ++k) {
-        const uint32_t vi = mesh.indices[3 * t + k];
-        vSum[vi] += d;
-        pSum[vi] += pr;
-        ++vCount[vi];
-      }
+// 13. The chair moved by the voxels (the paper: a triangle by the mean of the voxels it meets, a vertex
+// by the mean of its triangles) and its pressure per vertex likewise.
+void deformChairMesh(const Problem& p, SeatDeformation* out) {
+  const VoxelModel& V = p.vm;
+  const TriangleMesh& mesh = p.scene->mesh;
+  out->deformedChair = mesh;
+  const size_t nv = mesh.positions.size();
+  std::vector<glm::vec3> vSum(nv, glm::vec3(0));
+  std::vector<float> pSum(nv, 0.0f);
+  std::vector<int> vCount(nv, 0);
+  for (size_t t = 0; t < mesh.triangleCount(); ++t) {
+    glm::vec3 d(0);
+    float pr = 0;
+    int cnt = 0;
+    forEachCellOfTriangle(V, mesh.vertex(t, 0), mesh.vertex(t, 1), mesh.vertex(t, 2), [&](int i, int j, int k) {
+      const int a = V.node(i, j, k);
+      if (a < 0) return;
+      d += out->nodeDisplacements[a];
+      pr += out->nodePressure_kPa[a];
+      ++cnt;
+    });
+    if (cnt > 0) {
+      d /= float(cnt);
+      pr /= float(cnt);
     }
-    out->chairVertexPressure_kPa.assign(nv, 0.0f);
-    for (size_t v = 0; v < nv; ++v) {
-      if (vCount[v] == 0) continue;
-      out->deformedChair.positions[v] += vSum[v] / float(vCount[v]);
-      out->chairVertexPressure_kPa[v] = pSum[v] / float(vCount[v]);
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t vi = mesh.indices[3 * t + k];
+      vSum[vi] += d;
+      pSum[vi] += pr;
+      ++vCount[vi];
     }
   }
+  out->chairVertexPressure_kPa.assign(nv, 0.0f);
+  for (size_t v = 0; v < nv; ++v) {
+    if (vCount[v] == 0) continue;
+    out->deformedChair.positions[v] += vSum[v] / float(vCount[v]);
+    out->chairVertexPressure_kPa[v] = pSum[v] / float(vCount[v]);
+  }
+}
 
-  // --- Body vertices: the pressure of the nearest loaded node's body point within one voxel.
-  {
-    const size_t nbv = bodyMesh.positions.size();
-    out->bodyVertexPressure_kPa.assign(nbv, 0.0f);
-    std::unordered_map<int64_t, std::vector<int>> hash;
-    auto key = [&](const glm::vec3& p) {
-      const glm::ivec3 c = glm::ivec3(glm::floor((p - V.origin) / h)) + glm::ivec3(1 << 14);
-      return (int64_t(c.x) << 40) ^ (int64_t(c.y) << 20) ^ int64_t(c.z);
-    };
-    for (size_t a = 0; a < n; ++a)
-      if (nodeForce[a] > 0 && contactTriangle[a] >= 0) hash[key(contactPoint[a])].push_back(int(a));
-    for (size_t v = 0; v < nbv; ++v) {
-      const glm::vec3 p = bodyMesh.positions[v];
-      if (!(p.x >= V.origin.x - h && p.y >= V.origin.y - h && p.z >= V.origin.z - h &&
-            p.x <= V.origin.x + (V.nx + 1) * h && p.y <= V.origin.y + (V.ny + 1) * h && p.z <= V.origin.z + (V.nz + 1) * h))
-        continue;
-      float best = h;
-      int bestNode = -1;
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            auto it = hash.find(key(p + glm::vec3(dx, dy, dz) * h));
-            if (it == hash.end()) continue;
-            for (int a : it->second) {
-              const float dd = glm::length(contactPoint[a] - p);
-              if (dd <= best) {
-                best = dd;
-                bestNode = a;
-              }
+// 14. Per body vertex: the pressure of the nearest loaded node's body point within one voxel (a hash
+// grid of the loaded nodes' body points, cell h).
+void bodyVertexPressure(const Problem& p, SeatDeformation* out) {
+  const VoxelModel& V = p.vm;
+  const float h = V.h;
+  const TriangleMesh& bodyMesh = *p.body->mesh;
+  out->bodyVertexPressure_kPa.assign(bodyMesh.positions.size(), 0.0f);
+  std::unordered_map<int64_t, std::vector<int>> hash;
+  auto key = [&](const glm::vec3& q) {
+    const glm::ivec3 c = glm::ivec3(glm::floor((q - V.origin) / h)) + glm::ivec3(1 << 14);
+    return (int64_t(c.x) << 40) ^ (int64_t(c.y) << 20) ^ int64_t(c.z);
+  };
+  for (size_t a = 0; a < V.nodeCount(); ++a)
+    if (p.nodeForce[a] > 0 && p.contactTriangle[a] >= 0) hash[key(p.contactPoint[a])].push_back(int(a));
+  const glm::vec3 lo = V.origin - h, hi = V.origin + glm::vec3(V.nx + 1, V.ny + 1, V.nz + 1) * h;
+  for (size_t v = 0; v < bodyMesh.positions.size(); ++v) {
+    const glm::vec3 q = bodyMesh.positions[v];
+    if (!(q.x >= lo.x && q.y >= lo.y && q.z >= lo.z && q.x <= hi.x && q.y <= hi.y && q.z <= hi.z)) continue;
+    float best = h;
+    int bestNode = -1;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          auto it = hash.find(key(q + glm::vec3(dx, dy, dz) * h));
+          if (it == hash.end()) continue;
+          for (int a : it->second) {
+            const float dd = glm::length(p.contactPoint[a] - q);
+            if (dd <= best) {
+              best = dd;
+              bestNode = a;
             }
           }
-      if (bestNode >= 0) out->bodyVertexPressure_kPa[v] = out->nodePressure_kPa[bestNode];
-    }
+        }
+    if (bestNode >= 0) out->bodyVertexPressure_kPa[v] = out->nodePressure_kPa[bestNode];
   }
+}
+
+}  // namespace
+
+// The driver: inputs -> materials -> voxels -> nodes and springs -> contact columns -> loads and the
+// steady state -> per node, summary, rating inputs, deformed chair and body pressure.
+Status deformSeat(const FitScene& scene, const std::vector<int>& triangleMaterial, const SeatedBody& body,
+                  const DeformationOptions& options, SeatDeformation* out) {
+  const double t0 = nowMs();
+  *out = SeatDeformation();
+  Status s = checkInputs(scene, body, options);
+  if (!s.ok()) return s;
+  Problem p;
+  p.scene = &scene;
+  p.body = &body;
+  p.options = options;
+  p.rigidBody = options.rigidBody;
+  if (!(s = resolveMaterials(scene, triangleMaterial, options.material, &p.triangleMaterial)).ok()) return s;
+  out->triangleMaterial = p.triangleMaterial;
+  if (!(s = voxeliseNearBody(p)).ok()) return s;
+  const size_t n = p.vm.nodeCount();
+  out->voxel_m = p.vm.h;
+  out->nodes = n;
+  out->fixedNodes = prepareNodes(p);
+  connectSprings(p);
+  out->springs = p.sys.springs.size();
+  p.nodeColumn.assign(n, -1);
+  findColumns(p, 0);
+  findColumns(p, 1);
+  rasteriseBody(*body.mesh, body.parts, 0, p.vm, &p.columns, p.columnOfCell[0], p.vm.nx, p.vm.nz);
+  rasteriseBody(*body.mesh, body.parts, 1, p.vm, &p.columns, p.columnOfCell[1], p.vm.nx, p.vm.ny);
+  prepareTissue(p.sys);
+  p.x.u.assign(n, glm::dvec3(0));
+  p.x.delta.assign(3, 0.0);
+  p.sys.bodies.resize(3);  // seat offset, back offset, the body's pitch on the seat
+  p.nodeForce.assign(n, 0.0);
+  p.contactPoint.assign(n, glm::vec3(0));
+  p.contactTriangle.assign(n, -1);
+  s = options.load == LoadModel::Contact ? applyContactLoads(p, &out->summary) : applyPaperLoads(p, &out->summary);
+  if (!s.ok()) return s;
+  out->iterations = p.iterations;
+  out->converged = p.converged;
+  readNodes(p, out);
+  summarisePressure(p, out);
+  bodyPartShares(p, &out->summary);
+  ischialShare(p, &out->summary);
+  ratingInputs(p, out);
+  deformChairMesh(p, out);
+  bodyVertexPressure(p, out);
   out->ms = nowMs() - t0;
   return Status::success();
 }

@@ -48,6 +48,7 @@ struct Anthropometry {
 };
 
 enum class AvatarSource { Parametric, Rigged, Scan };
+enum class Sex : uint8_t;  // body_model.h
 const char* avatarSourceName(AvatarSource s);  // "parametric", "rigged", "scan"
 
 struct Avatar {
@@ -58,6 +59,7 @@ struct Avatar {
   std::vector<BodyPart> vertexParts; // one per mesh vertex
   Anthropometry anthropometry;
   bool massGiven = false;            // mass from the user, not from the volume
+  std::optional<Sex> sex;            // parametric: from its params; files: unknown
   std::string mappedFrom;            // rigged: the rig convention recognised ("mixamo", "vrm1", ...)
   std::vector<std::string> unmapped; // rigged: source bones folded into a parent joint
   std::vector<std::string> warnings;

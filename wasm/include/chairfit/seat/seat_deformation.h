@@ -5,12 +5,14 @@
 // Everything is in the seat frame of fit_scene.h (metres, Y up, floor y = 0, the sitter facing +Z).
 #pragma once
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
 
 #include "chairfit/body/avatar.h"
+#include "chairfit/body/body_model.h"
 #include "chairfit/fit/fit_scene.h"
 #include "chairfit/core/mesh.h"
 #include "chairfit/body/skeleton.h"
@@ -61,6 +63,7 @@ struct SeatedBody {
   float mass_kg = 0;
   bool feetOnFloor = true;                          // for the default seat-load share
   const JointPositions* joints = nullptr;           // posed joints, seat frame (optional: ischial tuberosities)
+  std::optional<Sex> sex;                           // for the segment masses (de Leva 1996); unknown: both tables' mean
 };
 
 // Over the nodes "in contact": pressure above options.contactThreshold_kPa (0.5 kPa).
