@@ -5,9 +5,8 @@
 //   chairfit_native body <pack> <female|male> <stature_m> <mass_kg>   build, pose seated, measure
 //   chairfit_native fit <chair> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [posed.glb] [runs]
 //                                                fit a calibrated body on the chair; print the fit JSON
-//   chairfit_native bvh [runs]                   JSON lines: median ms of the BVH build over a generated
-//                                                ~40k-triangle office chair, and of 13,000 closest-point
-//                                                queries within 5 cm of its surface
+//   chairfit_native bvh <input.bin> [runs]       JSON lines: median ms of the BVH build over the mesh of
+//                                                input.bin and of its closest-point queries (bvhCommand)
 //   chairfit_native deform <chair.glb|gen:KIND> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [runs]
 //                  [--material NAME] [--solver static|dynamic] [--load contact|paper] [--voxel M] [--rigid-body]
 //                  [--share SEAT_LOAD_SHARE] [--feet-on-floor | --feet-free] (else the fit's)     (gen:KIND@H: that kind with seat height H metres)
@@ -16,8 +15,10 @@
 //   chairfit_native try-on <chair.glb|gen:KIND|gen:KIND:MIN_TRIANGLES> <pack> <calibration.json> <female|male> <stature_m> <mass_kg>
 //                  [runs] [--material NAME]
 //                                                the whole try-on (tryChair: fit, deformation rounds, rating) `runs`
-//                                                times on a chair analysed once and a body built once; JSON line:
-//                                                median ms and the parts of the median run
+//                                                times after one warm-up, on a chair analysed once and a body built
+//                                                once; JSON lines: try-on (median wall and thread-CPU ms, the parts
+//                                                of the median run) and deform (median ms of the last round's
+//                                                deformSeat as the core timed it)
 //                                                (gen:KIND:N: the design's detail raised until it has N triangles,
 //                                                as bench/run.mjs makes its office chair)
 #include <algorithm>
@@ -25,10 +26,10 @@
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -172,6 +173,13 @@ static double medianOf(std::vector<double> xs) {
   return xs[xs.size() / 2];
 }
 
+// CPU time of the calling thread (ms): what a run costs on a machine other processes load.
+static double threadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
 // Median ms of `runs` calls of fn after two warm-up calls.
 template <typename Fn>
 static double medianMs(int runs, Fn&& fn) {
@@ -185,21 +193,43 @@ static double medianMs(int runs, Fn&& fn) {
   return medianOf(ms);
 }
 
-// The BVH over the chair-analysis benchmark's office chair (~40k triangles), and the fit's query
-// pattern: points near the chair, here area-weighted random surface points moved by up to 5 cm
-// (uniform in the ball), in random order, fixed seed. Also the seat/back/arm subset the sitting-pose
-// fit queries, as its own BVH and as a masked query with a 5 cm cut-off.
-static int bvhCommand(int runs) {
-  ChairDesign design = defaultDesign(ChairKind::Office);
-  GeneratedChair chair;
-  for (int tenths = 10; tenths <= 80; ++tenths) {  // as bench/run.mjs's chair-analysis mesh
-    design.detail = tenths / 10.0f;
-    Status s = generateChair(design, &chair);
-    if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
-    if (chair.mesh.mesh.triangleCount() >= 40000) break;
-  }
-  const TriangleMesh& mesh = chair.mesh.mesh;
+// The BVH under the fit's contact queries, on a mesh and query points bench/run.mjs writes (the try-on's
+// office chair and 13,000 points within 5 cm of its surface, the same ones it gives the wasm core and
+// three-mesh-bvh): little-endian uint32 vertex, triangle and query counts, then float32 xyz positions,
+// uint32 triangle corners, uint8 part labels per triangle (mesh.h Part), float32 xyz queries. Also the
+// seat/back/arm subset the sitting-pose fit queries, as its own BVH and as a masked query with a 5 cm
+// cut-off.
+struct BvhBenchInput {
+  TriangleMesh mesh;
+  std::vector<uint8_t> parts;
+  std::vector<glm::vec3> queries;
+};
 
+static bool readBvhBenchInput(const std::string& path, BvhBenchInput* in) {
+  std::vector<uint8_t> bytes;
+  if (!readFile(path, &bytes) || bytes.size() < 12) return false;
+  uint32_t counts[3];
+  std::memcpy(counts, bytes.data(), sizeof counts);
+  const size_t nv = counts[0], nt = counts[1], nq = counts[2];
+  if (bytes.size() != 12 + nv * 12 + nt * 12 + nt + nq * 12) return false;
+  const uint8_t* positions = bytes.data() + 12;
+  const uint8_t* indices = positions + nv * 12;
+  const uint8_t* parts = indices + nt * 12;
+  const uint8_t* queries = parts + nt;
+  in->mesh.positions.resize(nv);
+  std::memcpy(in->mesh.positions.data(), positions, nv * 12);
+  in->mesh.indices.resize(nt * 3);
+  std::memcpy(in->mesh.indices.data(), indices, nt * 12);
+  in->parts.assign(parts, parts + nt);
+  in->queries.resize(nq);
+  std::memcpy(in->queries.data(), queries, nq * 12);
+  return true;
+}
+
+static int bvhCommand(const std::string& path, int runs) {
+  BvhBenchInput in;
+  if (!readBvhBenchInput(path, &in)) { std::fprintf(stderr, "bvh: %s is not a bench input file\n", path.c_str()); return 2; }
+  const TriangleMesh& mesh = in.mesh;
   size_t nodes = 0;
   int depth = 0;
   const double buildMs = medianMs(runs, [&] {
@@ -207,49 +237,30 @@ static int bvhCommand(int runs) {
     nodes = bvh.nodeCount();
     depth = bvh.depth();
   });
-
-  constexpr int kQueries = 13000;
-  std::mt19937 rng(2026);
-  std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<double> cumulativeArea;
-  double area = 0;
-  for (size_t t = 0; t < mesh.triangleCount(); ++t) cumulativeArea.push_back(area += mesh.triangleArea(t));
-  std::vector<glm::vec3> queries;
-  while (queries.size() < kQueries) {
-    const size_t t = std::lower_bound(cumulativeArea.begin(), cumulativeArea.end(), unit(rng) * area) - cumulativeArea.begin();
-    float u = float(unit(rng)), v = float(unit(rng));
-    if (u + v > 1) { u = 1 - u; v = 1 - v; }
-    const glm::vec3 a = mesh.vertex(t, 0);
-    const glm::vec3 onSurface = a + u * (mesh.vertex(t, 1) - a) + v * (mesh.vertex(t, 2) - a);
-    glm::vec3 offset;
-    do offset = glm::vec3(unit(rng), unit(rng), unit(rng)) * 2.0f - 1.0f; while (glm::dot(offset, offset) > 1);
-    queries.push_back(onSurface + 0.05f * offset);
-  }
   std::vector<uint8_t> contact(mesh.triangleCount());
   for (size_t t = 0; t < contact.size(); ++t) {
-    const Part part = chair.mesh.triangleParts[t];
+    const Part part = Part(in.parts[t]);
     contact[t] = part == Part::Seat || part == Part::Back || part == Part::Arm;
   }
-
   const TriangleBvh bvh(mesh), contactBvh(mesh, contact);
   volatile double checksum = 0;  // keeps the queries from being optimised away
   const double queryMs = medianMs(runs, [&] {
-    for (const glm::vec3& q : queries) checksum += bvh.closestPoint(q).distance;
+    for (const glm::vec3& q : in.queries) checksum += bvh.closestPoint(q).distance;
   });
   const double subsetMs = medianMs(runs, [&] {
-    for (const glm::vec3& q : queries) checksum += contactBvh.closestPoint(q).distance;
+    for (const glm::vec3& q : in.queries) checksum += contactBvh.closestPoint(q).distance;
   });
   const double maskedMs = medianMs(runs, [&] {
-    for (const glm::vec3& q : queries) checksum += bvh.closestPoint(q, 0.05f, &contact).distance;
+    for (const glm::vec3& q : in.queries) checksum += bvh.closestPoint(q, 0.05f, &contact).distance;
   });
   std::printf("{\"name\":\"bvh-build\",\"runtime\":\"native\",\"triangles\":%zu,\"nodes\":%zu,\"depth\":%d,"
               "\"median_ms\":%.3f,\"runs\":%d}\n",
               mesh.triangleCount(), nodes, depth, buildMs, runs);
-  const double us = 1000.0 / kQueries;
-  std::printf("{\"name\":\"bvh-closest-point\",\"runtime\":\"native\",\"triangles\":%zu,\"queries\":%d,"
+  const double us = 1000.0 / double(in.queries.size());
+  std::printf("{\"name\":\"bvh-closest-point\",\"runtime\":\"native\",\"triangles\":%zu,\"queries\":%zu,"
               "\"within_m\":0.05,\"median_ms\":%.3f,\"per_query_us\":%.3f,\"contact_subset_per_query_us\":%.3f,"
               "\"contact_masked_5cm_per_query_us\":%.3f,\"runs\":%d}\n",
-              mesh.triangleCount(), kQueries, queryMs, queryMs * us, subsetMs * us, maskedMs * us, runs);
+              mesh.triangleCount(), in.queries.size(), queryMs, queryMs * us, subsetMs * us, maskedMs * us, runs);
   return 0;
 }
 
@@ -391,34 +402,46 @@ static int tryOnCommand(int argc, char** argv) {
   Avatar avatar;
   Skinner skinner;
   if (!loadChairAndBody(chairPath, chairBytes, argv, &chair, &avatar, &skinner)) return 2;
-  std::vector<double> ms;
+  std::vector<double> ms, cpu, deformMs;
   std::vector<ChairTrial> trials(static_cast<size_t>(runs));
-  for (int i = 0; i < runs; ++i) {
+  for (int i = 0; i < runs + 1; ++i) {  // the first run warms up
+    ChairTrial& trial = trials[size_t(std::max(0, i - 1))];
+    const double c0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
-    Status s = tryChair(chair, avatar, &skinner, options, &trials[size_t(i)]);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    Status s = tryChair(chair, avatar, &skinner, options, &trial);
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!s.ok()) { std::fprintf(stderr, "try-on: %s\n", s.message.c_str()); return 2; }
+    if (i == 0) continue;
+    ms.push_back(wall);
+    cpu.push_back(threadCpuMs() - c0);
+    deformMs.push_back(trial.deformation.ms);
   }
   std::vector<size_t> order(ms.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
   const ChairTrial& t = trials[order[order.size() / 2]];
+  const std::string material = options.deformation.material.empty() ? "from the chair" : options.deformation.material;
   nlohmann::json j = {{"name", "try-on"}, {"runtime", "native"}, {"chair", chairPath}, {"triangles", chair.scene.mesh.triangleCount()},
-                      {"vertices", avatar.mesh.vertexCount()}, {"material", options.deformation.material.empty() ? "from the chair" : options.deformation.material},
-                      {"median_ms", ms[order[order.size() / 2]]}, {"runs", runs}, {"alternations", t.alternations},
-                      {"deform_ms", t.deformation.ms}, {"lastFit_ms", t.fit.totalMs}, {"voxel_mm", t.deformation.voxel_m * 1000},
-                      {"nodes", t.deformation.nodes}, {"total", t.scores.total}};
+                      {"vertices", avatar.mesh.vertexCount()}, {"material", material},
+                      {"median_ms", ms[order[order.size() / 2]]}, {"cpu_median_ms", medianOf(cpu)}, {"runs", runs},
+                      {"alternations", t.alternations}, {"deform_ms", t.deformation.ms}, {"lastFit_ms", t.fit.totalMs},
+                      {"voxel_mm", t.deformation.voxel_m * 1000}, {"nodes", t.deformation.nodes}, {"total", t.scores.total}};
   std::printf("%s\n", j.dump().c_str());
+  // The deformation inside those try-ons: deformSeat of the last alternation round, as the core timed it.
+  nlohmann::json d = {{"name", "deform"}, {"runtime", "native"}, {"chair", chairPath}, {"triangles", chair.scene.mesh.triangleCount()},
+                      {"material", material}, {"median_ms", medianOf(deformMs)}, {"runs", runs}, {"nodes", t.deformation.nodes},
+                      {"springs", t.deformation.springs}, {"iterations", t.deformation.iterations}};
+  std::printf("%s\n", d.dump().c_str());
   return 0;
 }
 
 int main(int argc, char** argv) {
   if (argc >= 8 && std::string(argv[1]) == "fit") return fitCommand(argc, argv);
-  if (argc >= 2 && std::string(argv[1]) == "bvh") return bvhCommand(argc > 2 ? std::max(1, std::atoi(argv[2])) : 15);
+  if (argc >= 3 && std::string(argv[1]) == "bvh") return bvhCommand(argv[2], argc > 3 ? std::max(1, std::atoi(argv[3])) : 15);
   if (argc >= 8 && std::string(argv[1]) == "deform") return deformCommand(argc, argv);
   if (argc >= 8 && std::string(argv[1]) == "try-on") return tryOnCommand(argc, argv);
   if (argc < 3) {
-    std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh [runs]\n");
+    std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh <input.bin> [runs]\n");
     return 2;
   }
   const std::string cmd = argv[1], path = argv[2];

@@ -1,26 +1,49 @@
 // npm run bench: benchmarks as JSON lines {name, runtime, median_ms, runs, ...}, separate from tests.
 // Each benchmark warms up, then takes the median of its runs; a final line per pair gives the
-// wasm / native ratio measured in the same process run.
+// wasm / native ratio measured in the same process run. Every line carries load1, the machine's
+// one-minute load average when it was written (the machine is shared: read a median beside its load).
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { ROOT } from '../scripts/lib.mjs';
 import { loadChairfitNode, loadChairfitWithBodies } from '../wasm/js/node.js';
 
 const RUNS = Number(process.env.BENCH_RUNS || 15);
+// `npm run bench -- try-on bvh` runs only those groups (chair-analysis, fit, try-on, bvh, body, avatar).
+const ONLY = process.argv.slice(2);
+const want = (group) => ONLY.length === 0 || ONLY.includes(group);
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
-const emit = (o) => console.log(JSON.stringify(o));
+const emit = (o) => console.log(JSON.stringify({ ...o, load1: +loadavg()[0].toFixed(2) }));
 
 function timeRuns(fn, runs = RUNS, warmup = 2) {
+  return timeRunsCpu(fn, runs, warmup).wall;
+}
+
+// Medians of the wall time and of the process's CPU time (user + system) per run, ms.
+function timeRunsCpu(fn, runs = RUNS, warmup = 2) {
   for (let i = 0; i < warmup; ++i) fn();
-  const ms = [];
+  const wall = [], cpu = [];
   for (let i = 0; i < runs; ++i) {
+    const c0 = process.cpuUsage();
     const t0 = performance.now();
     fn();
-    ms.push(performance.now() - t0);
+    wall.push(performance.now() - t0);
+    const c = process.cpuUsage(c0);
+    cpu.push((c.user + c.system) / 1000);
   }
-  return median(ms);
+  return { wall: median(wall), cpu: median(cpu) };
+}
+
+// The generator's office chair with its detail raised until it has at least 40,000 triangles (46,172).
+function officeChair(core, options) {
+  const design = { ...core.defaultChairDesign('office') };
+  let chair;
+  for (let detail = 1; detail <= 8; detail += 0.1) {
+    chair = core.generateChair({ ...design, detail: +detail.toFixed(1) }, options);
+    if (chair.triangles >= 40000) break;
+  }
+  return chair;
 }
 
 function ensureNative() {
@@ -36,13 +59,8 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
 
 // Chair analysis: load + segment + measure of a ~40k-triangle generated office chair,
 // unlabelled (one merged mesh), so the automatic segmentation runs.
-{
-  const design = { ...core.defaultChairDesign('office') };
-  let chair;
-  for (let detail = 1; detail <= 8; detail += 0.1) {
-    chair = core.generateChair({ ...design, detail: +detail.toFixed(1) }, { labelled: false });
-    if (chair.triangles >= 40000) break;
-  }
+if (want('chair-analysis')) {
+  const chair = officeChair(core, { labelled: false });
   const file = join(tmp, 'office-40k.glb');
   writeFileSync(file, chair.glb);
   const wasmMs = timeRuns(() => core.analyseChair(chair.glb, 'office-40k.glb'));
@@ -58,14 +76,9 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
 
 // Sitting pose fit: a 13k-vertex calibrated mean man (175.6 cm, 85.5 kg) on a ~40k-triangle
 // office chair: fitSittingPose alone (chair analysed and body built once), median in wasm; goal under 1 s.
-{
+if (want('fit')) {
   const bodies = await loadChairfitWithBodies();
-  const design = { ...bodies.defaultChairDesign('office') };
-  let chair;
-  for (let detail = 1; detail <= 8; detail += 0.1) {
-    chair = bodies.generateChair({ ...design, detail: +detail.toFixed(1) });
-    if (chair.triangles >= 40000) break;
-  }
+  const chair = officeChair(bodies);
   const params = JSON.stringify({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
   const runs = Math.min(RUNS, 7);
   const wasmMs = bodies.core.fitTimed(chair.glb, params, runs, 'hill-climbing');
@@ -87,36 +100,107 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
   }
 }
 
-// The BVH under the fit's contact queries: build over the same ~40k-triangle office chair (generated
-// natively) and 13,000 closest-point queries at points within 5 cm of its surface, with the
-// seat/back/arm subset as its own tree and as a masked query. Native only: the BVH has no binding yet.
-{
+// The whole try-on (tryChair: the fit, the paper's alternation of seat deformation and fine-level fit,
+// the rating) of the mean man (175.6 cm, 85.5 kg) on the 46k-triangle office chair in medium foam, on a
+// chair analysed once and a body built once (the core's handles), no posed GLB: wall and CPU medians in
+// wasm and natively; goal under 1 s in wasm and wasm/native at most 1.5. "deform": the last round's
+// deformSeat inside those try-ons, as the core timed it.
+if (want('try-on')) {
+  const bodies = await loadChairfitWithBodies();
+  const chair = officeChair(bodies);
+  const handle = bodies.analyseChairHandle(chair.glb, 'office-46k.glb');
+  const body = bodies.buildBodyHandle({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
+  const runs = Math.min(RUNS, 9);
+  const deformMs = [];
+  let report;
+  const t = timeRunsCpu(() => {
+    report = bodies.tryOn(handle, body, { material: 'medium-foam' }).report;
+    deformMs.push(report.timings_ms.deformation);
+  }, runs, 1);
+  const deform = median(deformMs.slice(1));
+  const parts = { triangles: chair.triangles, vertices: body.vertices, material: 'medium-foam' };
+  emit({ name: 'try-on', runtime: 'wasm', ...parts, median_ms: +t.wall.toFixed(1), cpu_median_ms: +t.cpu.toFixed(1), runs,
+    alternations: report.pressure.alternations, total: report.scores.total });
+  emit({ name: 'deform', runtime: 'wasm', ...parts, median_ms: +deform.toFixed(1), runs });
   const native = ensureNative();
   if (native) {
-    const r = spawnSync(native, ['bvh', String(RUNS)], { encoding: 'utf8' });
-    if (r.status !== 0) throw new Error(`chairfit_native bvh failed: ${r.stderr}`);
-    for (const line of r.stdout.trim().split('\n')) emit(JSON.parse(line));
+    const file = join(tmp, 'office-try-on-46k.glb');
+    writeFileSync(file, chair.glb);
+    const r = spawnSync(native, ['try-on', file, join(ROOT, 'public/data/body-pack.bin'), join(ROOT, 'data/body-calibration.json'),
+      'male', '1.756', '85.5', String(runs), '--material', 'medium-foam'], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`chairfit_native try-on failed: ${r.stderr}`);
+    const [tryOn, deformNative] = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
+    emit({ ...tryOn, chair: 'office-46k.glb' });
+    emit({ ...deformNative, chair: 'office-46k.glb' });
+    emit({ name: 'try-on', compare: 'wasm/native', ratio: +(t.wall / tryOn.median_ms).toFixed(2), cpu_ratio: +(t.cpu / tryOn.cpu_median_ms).toFixed(2) });
+    emit({ name: 'deform', compare: 'wasm/native', ratio: +(deform / deformNative.median_ms).toFixed(2) });
   }
+  handle.dispose();
+  body.dispose();
 }
 
-// Seat deformation (paper Sec 5.3): deformSeat alone (chair, body, fit and scene made once) for the mean
-// man on the generator's office chair (12 mm voxels, feet on the floor), native only (no wasm binding
-// yet); goal under 300 ms.
-{
+// The BVH under the fit's contact queries: build over the try-on's 46k-triangle office chair, and
+// 13,000 closest-point queries at points within 5 cm of its surface (area-weighted random surface
+// points moved by up to 5 cm, uniform in the ball, fixed seed), in wasm, natively and with
+// three-mesh-bvh's closestPointToPoint (the peer a three.js developer would pick; default build
+// options) on the same mesh and points; the distances must agree.
+if (want('bvh')) {
+  const bodies = await loadChairfitWithBodies();
+  const handle = bodies.analyseChairHandle(officeChair(bodies).glb, 'office-46k.glb');
+  const mesh = handle.mesh();
+  handle.dispose();
+  const queries = pointsNearSurface(mesh.positions, mesh.indices, 13000, 0.05, 2026);
+  const nq = queries.length / 3;
+  const triangles = mesh.indices.length / 3;
+  const runs = Math.min(RUNS, 9);
+  const core = new bodies.core.BvhBench(mesh.positions, mesh.indices);
+  const buildMs = timeRuns(() => core.build(), runs);
+  emit({ name: 'bvh-build', runtime: 'wasm', triangles, depth: core.depth(), median_ms: +buildMs.toFixed(3), runs });
+  let coreDistances;
+  const coreMs = timeRuns(() => { coreDistances = core.closestDistances(queries); }, runs);
+  core.delete();
+  emit({ name: 'bvh-closest-point', runtime: 'wasm', triangles, queries: nq, within_m: 0.05, median_ms: +coreMs.toFixed(3),
+    per_query_us: +(coreMs * 1000 / nq).toFixed(3), runs });
+
+  const { MeshBVH } = await import('three-mesh-bvh');
+  const { BufferAttribute, BufferGeometry, Vector3 } = await import('three');
+  const geometry = new BufferGeometry();
+  geometry.setAttribute('position', new BufferAttribute(mesh.positions, 3));
+  geometry.setIndex(new BufferAttribute(mesh.indices.slice(), 1));  // MeshBVH reorders the index in place
+  const tmbBuildMs = timeRuns(() => new MeshBVH(geometry), runs);
+  const tmb = new MeshBVH(geometry);
+  const point = new Vector3(), hit = {};
+  const tmbDistances = new Float32Array(nq);
+  const tmbMs = timeRuns(() => {
+    for (let i = 0; i < nq; ++i) {
+      point.set(queries[3 * i], queries[3 * i + 1], queries[3 * i + 2]);
+      tmbDistances[i] = tmb.closestPointToPoint(point, hit) ? hit.distance : -1;
+    }
+  }, runs);
+  let maxDifference = 0;
+  for (let i = 0; i < nq; ++i) maxDifference = Math.max(maxDifference, Math.abs(tmbDistances[i] - coreDistances[i]));
+  const { version } = JSON.parse(readFileSync(join(ROOT, 'node_modules/three-mesh-bvh/package.json'), 'utf8'));
+  emit({ name: 'bvh-build', runtime: 'three-mesh-bvh', version, triangles, median_ms: +tmbBuildMs.toFixed(3), runs });
+  emit({ name: 'bvh-closest-point', runtime: 'three-mesh-bvh', version, triangles, queries: nq, within_m: 0.05,
+    median_ms: +tmbMs.toFixed(3), per_query_us: +(tmbMs * 1000 / nq).toFixed(3), runs, maxDistanceDifference_m: maxDifference });
+  emit({ name: 'bvh-closest-point', compare: 'three-mesh-bvh/wasm', ratio: +(tmbMs / coreMs).toFixed(2) });
+
   const native = ensureNative();
   if (native) {
-    const r = spawnSync(native, ['deform', 'gen:office', join(ROOT, 'public/data/body-pack.bin'), join(ROOT, 'data/body-calibration.json'),
-      'male', '1.756', '85.5', String(Math.min(RUNS, 7)), '--feet-on-floor'], { encoding: 'utf8' });
-    if (r.status === 0) {
-      const { summary, ...line } = JSON.parse(r.stdout.trim());
-      emit({ ...line, seatContact_cm2: +summary.seatContact_cm2.toFixed(0), seatPeak_kPa: +summary.seatPeak_kPa.toFixed(1) });
-    }
+    const file = join(tmp, 'bvh-input.bin');
+    writeFileSync(file, bvhBenchInput(mesh, queries));
+    const r = spawnSync(native, ['bvh', file, String(RUNS)], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`chairfit_native bvh failed: ${r.stderr}`);
+    const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
+    for (const line of lines) emit(line);
+    const nativeQuery = lines.find((l) => l.name === 'bvh-closest-point');
+    emit({ name: 'bvh-closest-point', compare: 'wasm/native', ratio: +(coreMs / nativeQuery.median_ms).toFixed(2) });
   }
 }
 
 // A body from four numbers: the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).
-{
+if (want('body')) {
   const bodies = await loadChairfitWithBodies();
   const params = JSON.stringify({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
   const blend = timeRuns(() => { if (bodies.core.blendBodyOnly(params) < 0) throw new Error('blend failed'); });
@@ -128,7 +212,7 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
 // Avatar import: a rigged glTF (the parametric body written as a skinned GLB: 13,380
 // vertices) and an unrigged scan (the same body as OBJ, every triangle split in two at its longest edge:
 // 53,512 triangles). Both include the seated measurement.
-{
+if (want('avatar')) {
   const bodies = await loadChairfitWithBodies();
   const { glb } = bodies.buildBody({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 });
   const rigged = timeRuns(() => bodies.importAvatar(glb, 'body.glb'), 7, 1);
@@ -229,4 +313,56 @@ async function splitSkinnedGlb(glb) {
       vertices += data.POSITION.length;
     }
   return { glb: await io.writeBinary(doc), vertices };
+}
+
+// `count` points within `radius` of the mesh's surface: area-weighted random triangles, uniform points
+// on them, moved by a uniform offset in the ball of that radius (mulberry32 from `seed`): xyz Float32Array.
+function pointsNearSurface(positions, indices, count, radius, seed) {
+  let state = seed >>> 0;
+  const random = () => {
+    state = (state + 0x6d2b79f5) >>> 0;
+    let t = state;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+  const corner = (t, k) => { const v = indices[3 * t + k]; return [positions[3 * v], positions[3 * v + 1], positions[3 * v + 2]]; };
+  const triangles = indices.length / 3;
+  const cumulative = new Float64Array(triangles);
+  let area = 0;
+  for (let t = 0; t < triangles; ++t) {
+    const [a, b, c] = [corner(t, 0), corner(t, 1), corner(t, 2)];
+    const u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]], v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+    const n = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+    cumulative[t] = area += 0.5 * Math.hypot(...n);
+  }
+  const out = new Float32Array(3 * count);
+  for (let i = 0; i < count; ++i) {
+    const x = random() * area;
+    let lo = 0, hi = triangles - 1;
+    while (lo < hi) { const mid = (lo + hi) >> 1; if (cumulative[mid] < x) lo = mid + 1; else hi = mid; }
+    let u = random(), v = random();
+    if (u + v > 1) { u = 1 - u; v = 1 - v; }
+    const [a, b, c] = [corner(lo, 0), corner(lo, 1), corner(lo, 2)];
+    let o;
+    do o = [2 * random() - 1, 2 * random() - 1, 2 * random() - 1]; while (o[0] ** 2 + o[1] ** 2 + o[2] ** 2 > 1);
+    for (let k = 0; k < 3; ++k) out[3 * i + k] = a[k] + u * (b[k] - a[k]) + v * (c[k] - a[k]) + radius * o[k];
+  }
+  return out;
+}
+
+// chairfit_native bvh's input: uint32 vertex, triangle and query counts, float32 positions, uint32
+// indices, uint8 parts, float32 queries (little-endian).
+function bvhBenchInput(mesh, queries) {
+  const nv = mesh.positions.length / 3, nt = mesh.indices.length / 3, nq = queries.length / 3;
+  const out = new Uint8Array(12 + nv * 12 + nt * 13 + nq * 12);
+  new Uint32Array(out.buffer, 0, 3).set([nv, nt, nq]);
+  let at = 12;
+  for (const part of [new Uint8Array(mesh.positions.buffer, mesh.positions.byteOffset, nv * 12),
+    new Uint8Array(mesh.indices.buffer, mesh.indices.byteOffset, nt * 12), mesh.parts,
+    new Uint8Array(queries.buffer, queries.byteOffset, nq * 12)]) {
+    out.set(part, at);
+    at += part.length;
+  }
+  return out;
 }

@@ -18,6 +18,7 @@
 #include "chairfit/body/body_calibration.h"
 #include "chairfit/chair/chair_analysis.h"
 #include "chairfit/chair/chair_generator.h"
+#include "chairfit/core/bvh.h"
 #include "chairfit/rating/chair_trial.h"
 #include "chairfit/rating/design_search.h"
 #include "chairfit/rating/ergonomic_rating.h"
@@ -582,6 +583,39 @@ double mpjpeJs(std::string a, std::string b) {
 
 std::string versionJs() { return "chairfit-core 0.1.0"; }
 
+// For `npm run bench` only: the core's BVH (bvh.h) over a mesh given as positions (Float32Array, xyz) and
+// indices (Uint32Array), built by build() and queried by closestDistances(queries: Float32Array, xyz) ->
+// Float32Array of distances (-1 where none), so its queries can be timed beside another library's on the
+// same points.
+class BvhBench {
+ public:
+  BvhBench(val positions, val indices) {
+    const std::vector<float> xyz = emscripten::convertJSArrayToNumberVector<float>(positions);
+    mesh_.positions.resize(xyz.size() / 3);
+    for (size_t i = 0; i < mesh_.positions.size(); ++i) mesh_.positions[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+    mesh_.indices = emscripten::convertJSArrayToNumberVector<uint32_t>(indices);
+    build();
+  }
+  int build() {
+    bvh_ = TriangleBvh(mesh_);
+    return int(bvh_.nodeCount());
+  }
+  int depth() const { return bvh_.depth(); }
+  val closestDistances(val queries) const {
+    const std::vector<float> q = emscripten::convertJSArrayToNumberVector<float>(queries);
+    std::vector<float> d(q.size() / 3);
+    for (size_t i = 0; i < d.size(); ++i) {
+      const ClosestPointHit hit = bvh_.closestPoint({q[3 * i], q[3 * i + 1], q[3 * i + 2]});
+      d[i] = hit.found ? hit.distance : -1.0f;
+    }
+    return typedCopy("Float32Array", d.data(), d.size());
+  }
+
+ private:
+  TriangleMesh mesh_;
+  TriangleBvh bvh_;
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(chairfit) {
@@ -613,4 +647,9 @@ EMSCRIPTEN_BINDINGS(chairfit) {
   emscripten::function("importAvatarHandle", &importAvatarHandleJs);
   emscripten::function("tryOn", &tryOnJs);
   emscripten::function("heapStats", &heapStatsJs);
+  emscripten::class_<BvhBench>("BvhBench")
+      .constructor<val, val>()
+      .function("build", &BvhBench::build)
+      .function("depth", &BvhBench::depth)
+      .function("closestDistances", &BvhBench::closestDistances);
 }
