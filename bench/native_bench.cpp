@@ -7,6 +7,10 @@
 //                                                fit a calibrated body on the chair; print the fit JSON
 //   chairfit_native bvh <input.bin> [runs]       JSON lines: median ms of the BVH build over the mesh of
 //                                                input.bin and of its closest-point queries (bvhCommand)
+//   chairfit_native body-bench <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [runs]
+//                                                JSON lines: the body pack's parse, the body from numbers (blend and
+//                                                calibrated), the skinner's build and a seated deform (bodyBenchCommand)
+//   chairfit_native import-avatar <file> <row name> [runs]   JSON line: median ms of importAvatar on the file
 //   chairfit_native deform <chair.glb|gen:KIND> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [runs]
 //                  [--material NAME] [--solver static|dynamic] [--load contact|paper] [--voxel M] [--rigid-body]
 //                  [--share SEAT_LOAD_SHARE] [--feet-on-floor | --feet-free] (else the fit's)     (gen:KIND@H: that kind with seat height H metres)
@@ -33,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "chairfit/avatar/avatar_import.h"
 #include "chairfit/body/anthropometry.h"
 #include "chairfit/body/body_model.h"
 #include "chairfit/body/body_calibration.h"
@@ -435,11 +440,82 @@ static int tryOnCommand(int argc, char** argv) {
   return 0;
 }
 
+// The body pack and calibration of argv[at], argv[at + 1] parsed; false (with the reason printed) when not.
+static bool loadBodyData(char** argv, int at, BodyPack* pack, BodyCalibration* cal, double* parseMs) {
+  std::vector<uint8_t> packBytes, calBytes;
+  if (!readFile(argv[at], &packBytes) || !readFile(argv[at + 1], &calBytes)) {
+    std::fprintf(stderr, "cannot read the body data (%s, %s)\n", argv[at], argv[at + 1]);
+    return false;
+  }
+  *parseMs = medianMs(5, [&] { *pack = BodyPack(); parseBodyPack(packBytes.data(), packBytes.size(), pack); });
+  Status s = parseBodyPack(packBytes.data(), packBytes.size(), pack);
+  if (s.ok()) s = parseBodyCalibration(nlohmann::json::parse(calBytes.begin(), calBytes.end(), nullptr, false), cal);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return false; }
+  return true;
+}
+
+// A body from four numbers, natively: the body pack's parse, the MakeHuman blend with the stature/mass
+// solve (buildParametricBody, bench/run.mjs's wasm row body-from-numbers-blend-solve), the calibrated
+// body; then the skinner's precomputation (optimised centres of rotation) on that body and one deform of
+// a seated pose (hips and knees at 90 degrees, chest 15 degrees forward) by each method.
+static int bodyBenchCommand(int argc, char** argv) {
+  BodyPack pack;
+  BodyCalibration cal;
+  double parseMs = 0;
+  if (!loadBodyData(argv, 2, &pack, &cal, &parseMs)) return 2;
+  BodyParams params;
+  params.sex = std::string(argv[4]) == "male" ? Sex::Male : Sex::Female;
+  params.stature_m = float(std::atof(argv[5]));
+  params.mass_kg = float(std::atof(argv[6]));
+  const int runs = argc > 7 ? std::max(1, std::atoi(argv[7])) : 15;
+  Avatar avatar;
+  bool ok = true;
+  const double blendMs = medianMs(runs, [&] { ok = ok && buildParametricBody(pack, params, &avatar).ok(); });
+  const double calibratedMs = medianMs(std::min(runs, 7), [&] { ok = ok && buildCalibratedBody(pack, cal, params, &avatar).ok(); });
+  if (!ok) { std::fprintf(stderr, "body: the body could not be built\n"); return 2; }
+  Skinner skinner;
+  const double skinnerMs = medianMs(std::min(runs, 5), [&] { ok = ok && skinner.build(avatar.mesh, avatar.joints, avatar.skin).ok(); });
+  if (!ok) { std::fprintf(stderr, "body: the skinner could not be built\n"); return 2; }
+  Pose seated;
+  for (Joint hip : {Joint::LHip, Joint::RHip}) seated.local[jointIndex(hip)] = glm::angleAxis(glm::radians(-90.0f), glm::vec3(1, 0, 0));
+  for (Joint knee : {Joint::LKnee, Joint::RKnee}) seated.local[jointIndex(knee)] = hingeLocalRotation(avatar.joints, knee, 90);
+  seated.local[jointIndex(Joint::Chest)] = glm::angleAxis(glm::radians(-15.0f), glm::vec3(1, 0, 0));
+  std::vector<glm::vec3> out;
+  const double lbsMs = medianMs(runs, [&] { skinner.deform(seated, SkinningMethod::LinearBlend, &out); });
+  const double corMs = medianMs(runs, [&] { skinner.deform(seated, SkinningMethod::OptimizedCentersOfRotation, &out); });
+  const size_t n = avatar.mesh.vertexCount();
+  std::printf("{\"name\":\"body-pack-parse\",\"runtime\":\"native\",\"median_ms\":%.3f,\"runs\":5}\n", parseMs);
+  std::printf("{\"name\":\"body-from-numbers-blend-solve\",\"runtime\":\"native\",\"vertices\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", n, blendMs, runs);
+  std::printf("{\"name\":\"body-from-numbers-calibrated\",\"runtime\":\"native\",\"vertices\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", n, calibratedMs, std::min(runs, 7));
+  std::printf("{\"name\":\"skinner-build\",\"runtime\":\"native\",\"vertices\":%zu,\"centers\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", n,
+              skinner.stats().centers, skinnerMs, std::min(runs, 5));
+  std::printf("{\"name\":\"skinning-deform\",\"runtime\":\"native\",\"vertices\":%zu,\"lbs_median_ms\":%.3f,\"cor_median_ms\":%.3f,\"runs\":%d}\n", n,
+              lbsMs, corMs, runs);
+  return 0;
+}
+
+// An avatar file (rigged glTF/GLB or a scan) read, rigged and measured (importAvatar), natively: the
+// median ms of `runs` imports, as bench/run.mjs's wasm avatar-import rows.
+static int importAvatarCommand(const std::string& path, const std::string& name, int runs) {
+  std::vector<uint8_t> bytes;
+  if (!readFile(path, &bytes)) { std::fprintf(stderr, "import-avatar: cannot read %s\n", path.c_str()); return 2; }
+  Avatar avatar;
+  bool ok = true;
+  const double ms = medianMs(runs, [&] { ok = ok && importAvatar(bytes.data(), bytes.size(), {}, AvatarImportOptions{}, &avatar).ok(); });
+  if (!ok) { std::fprintf(stderr, "import-avatar: %s could not be imported\n", path.c_str()); return 2; }
+  std::printf("{\"name\":\"%s\",\"runtime\":\"native\",\"vertices\":%zu,\"triangles\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", name.c_str(),
+              avatar.mesh.vertexCount(), avatar.mesh.triangleCount(), ms, runs);
+  return 0;
+}
+
 int main(int argc, char** argv) {
   if (argc >= 8 && std::string(argv[1]) == "fit") return fitCommand(argc, argv);
   if (argc >= 3 && std::string(argv[1]) == "bvh") return bvhCommand(argv[2], argc > 3 ? std::max(1, std::atoi(argv[3])) : 15);
   if (argc >= 8 && std::string(argv[1]) == "deform") return deformCommand(argc, argv);
   if (argc >= 8 && std::string(argv[1]) == "try-on") return tryOnCommand(argc, argv);
+  if (argc >= 7 && std::string(argv[1]) == "body-bench") return bodyBenchCommand(argc, argv);
+  if (argc >= 4 && std::string(argv[1]) == "import-avatar")
+    return importAvatarCommand(argv[2], argv[3], argc > 4 ? std::max(1, std::atoi(argv[4])) : 5);
   if (argc < 3) {
     std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh <input.bin> [runs]\n");
     return 2;

@@ -207,6 +207,19 @@ if (want('body')) {
   emit({ name: 'body-from-numbers-blend-solve', runtime: 'wasm', vertices: 13380, median_ms: +blend.toFixed(3), runs: RUNS });
   const full = timeRuns(() => bodies.buildBody({ sex: 'male', stature_m: 1.756, mass_kg: 85.5 }), Math.min(RUNS, 7), 1);
   emit({ name: 'body-from-numbers-calibrated', runtime: 'wasm', median_ms: +full.toFixed(3), runs: Math.min(RUNS, 7) });
+  // Natively: the same two, the body pack's parse, and the skinner on that body (its optimised centres of
+  // rotation, built once per body before its first fit) with one seated deform by each method.
+  const native = ensureNative();
+  if (native) {
+    const r = spawnSync(native, ['body-bench', join(ROOT, 'public/data/body-pack.bin'), join(ROOT, 'data/body-calibration.json'),
+      'male', '1.756', '85.5', String(RUNS)], { encoding: 'utf8' });
+    if (r.status !== 0) throw new Error(`chairfit_native body-bench failed: ${r.stderr}`);
+    const lines = r.stdout.trim().split('\n').map((l) => JSON.parse(l));
+    for (const line of lines) emit(line);
+    const nativeMs = (name) => lines.find((l) => l.name === name).median_ms;
+    emit({ name: 'body-from-numbers-blend-solve', compare: 'wasm/native', ratio: +(blend / nativeMs('body-from-numbers-blend-solve')).toFixed(2) });
+    emit({ name: 'body-from-numbers-calibrated', compare: 'wasm/native', ratio: +(full / nativeMs('body-from-numbers-calibrated')).toFixed(2) });
+  }
 }
 
 // Avatar import: a rigged glTF (the parametric body written as a skinned GLB: 13,380
@@ -225,6 +238,19 @@ if (want('avatar')) {
   const scan = scanObj(glb);
   const rigScan = timeRuns(() => bodies.importAvatar(scan.bytes, 'scan.obj'), 5, 1);
   emit({ name: 'avatar-import-scan', runtime: 'wasm', triangles: scan.triangles, median_ms: +rigScan.toFixed(3), runs: 5 });
+  // Natively, the same three files.
+  const native = ensureNative();
+  if (native) {
+    for (const [name, file, bytes, wasmMs] of [['avatar-import-rigged', 'body.glb', glb, rigged], ['avatar-import-rigged', 'body-30k.glb', big.glb, riggedBig],
+      ['avatar-import-scan', 'scan.obj', scan.bytes, rigScan]]) {
+      writeFileSync(join(tmp, file), bytes);
+      const r = spawnSync(native, ['import-avatar', join(tmp, file), name, '5'], { encoding: 'utf8' });
+      if (r.status !== 0) throw new Error(`chairfit_native import-avatar failed: ${r.stderr}`);
+      const line = JSON.parse(r.stdout.trim());
+      emit(line);
+      emit({ name, file, compare: 'wasm/native', ratio: +(wasmMs / line.median_ms).toFixed(2) });
+    }
+  }
 }
 
 // The skinned GLB's mesh as OBJ text with each triangle split at its longest edge (shared midpoints).

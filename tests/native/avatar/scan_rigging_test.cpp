@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -364,20 +363,12 @@ TEST(ScanRigging, CorpusChairsAreNotPeople) {
   }
 }
 
-TEST(ScanRigging, Timing50kTriangles) {
+// A 50k-triangle scan rigs (its timing: `npm run bench`, avatar-import-scan).
+TEST(ScanRigging, Rigs50kTriangles) {
   const Mannequin m = mannequin(1.75f, MannequinPose::A, 34);
   Avatar a;
-  rigScan(m.mesh, {}, &a);  // warm-up
-  double best = 1e9;
-  for (int i = 0; i < 3; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    ASSERT_TRUE(rigScan(m.mesh, {}, &a).ok());
-    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::printf("rigScan: %zu triangles, %zu vertices: %.0f ms (best of 3)\n", m.mesh.triangleCount(),
-              m.mesh.vertexCount(), best);
+  ASSERT_TRUE(rigScan(m.mesh, {}, &a).ok());
   EXPECT_GT(m.mesh.triangleCount(), 45000u);
-  EXPECT_LT(best, 5000.0);
 }
 
 // ------------------------------------------------------------------ round trip of the parametric body

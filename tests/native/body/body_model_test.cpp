@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -165,9 +164,7 @@ TEST(BodyModel, SolvesStatureAndMassForAnsurBodies) {
   for (const ReferenceBody& person : kReferenceBodies) {
     SCOPED_TRACE(person.name);
     Avatar a;
-    const auto t0 = std::chrono::steady_clock::now();
     const Status st = buildParametricBody(*pk, paramsOf(person), &a);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     ASSERT_TRUE(st.ok()) << st.message;
     const float stature = statureOf(a.mesh);
     const float mass = meshVolume(a.mesh) * kBodyDensity_kg_m3;
@@ -182,9 +179,9 @@ TEST(BodyModel, SolvesStatureAndMassForAnsurBodies) {
     BodySolveReport rep;
     ASSERT_TRUE(solveBodySliders(*pk, paramsOf(person), &s, {}, &rep).ok());
     std::printf("%-10s stature %.4f m (asked %.4f), mass %.2f kg (asked %.1f), muscle %.3f weight %.3f height %.3f, "
-                "%d iterations, build %.1f ms\n",
+                "%d iterations\n",
                 person.name, stature, person.stature_m, mass, person.mass_kg, s.muscle, s.weight, s.height,
-                rep.iterations, ms);
+                rep.iterations);
   }
 }
 
@@ -408,35 +405,4 @@ TEST(BodyModel, AgeSliderFromYears) {
   EXPECT_FLOAT_EQ(ageSliderFromYears(150), 1.0f);
   EXPECT_FLOAT_EQ(defaultMuscleForBmi(21), 0.5f);
   EXPECT_FLOAT_EQ(defaultMuscleForBmi(40), 0.0f);
-}
-
-// Times one blend (what the app does per slider change) and one full build; printed, not asserted.
-TEST(BodyModel, BlendTime) {
-  REQUIRE_PACK();
-  BodySliders s = initialBodySliders(paramsOf(kReferenceBodies[2]));
-  s.weight = 0.7f;
-  s.height = 0.35f;
-  s.modifiers = {{"legs/lowerlegs-height", -0.3f}, {"legs/upperlegs-height", 0.2f}, {"hip/hip-scale-horiz", -0.4f}};
-  TriangleMesh m;
-  JointPositions j;
-  for (int i = 0; i < 3; ++i) ASSERT_TRUE(blendBody(*pk, s, &m, &j).ok());  // warm-up
-  std::vector<double> blend, build;
-  for (int i = 0; i < 15; ++i) {
-    auto t0 = std::chrono::steady_clock::now();
-    ASSERT_TRUE(blendBody(*pk, s, &m, &j).ok());
-    auto t1 = std::chrono::steady_clock::now();
-    Avatar a;
-    ASSERT_TRUE(buildParametricBody(*pk, paramsOf(kReferenceBodies[2]), &a).ok());
-    auto t2 = std::chrono::steady_clock::now();
-    blend.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-    build.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
-  }
-  std::sort(blend.begin(), blend.end());
-  std::sort(build.begin(), build.end());
-  auto t0 = std::chrono::steady_clock::now();
-  BodyPack p;
-  ASSERT_TRUE(parseBodyPack(packBytes().data(), packBytes().size(), &p).ok());
-  const double parseMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("blendBody median %.2f ms, buildParametricBody median %.2f ms, parseBodyPack %.1f ms\n",
-              blend[blend.size() / 2], build[build.size() / 2], parseMs);
 }

@@ -488,9 +488,10 @@ TEST(Skinning, SignedVolumeOfCubeAndTetrahedron) {
   EXPECT_NEAR(signedVolume(tet), -1.0f / 6, 1e-7f);
 }
 
-// Timings on a 13k-vertex, 26k-triangle procedural body with the default options (printed; no time
-// limit asserted: the machine is shared). Both weight styles. Exact-vs-binned: BinnedCentersMatchExact.
-TEST(Skinning, DenseBody13kTimings) {
+// A 13k-vertex, 26k-triangle procedural body with the default options builds and deforms to finite
+// positions by both methods, for both weight styles (its timings: `npm run bench`, skinner-build and
+// skinning-deform on the parametric body). Exact-vs-binned: BinnedCentersMatchExact.
+TEST(Skinning, DenseBody13kBuildsAndDeforms) {
   const JointPositions rest = standingSkeleton();
   Pose pose;
   pose.local[jointIndex(Joint::LHip)] = glm::angleAxis(rad(-90), glm::vec3(1, 0, 0));
@@ -500,33 +501,13 @@ TEST(Skinning, DenseBody13kTimings) {
     const SkinnedMesh s = denseBody(diffuse != 0);
     ASSERT_EQ(s.mesh.positions.size(), 13090u);
     ASSERT_EQ(s.mesh.triangleCount(), 26112u);
-    {
-      const SkinnerOptions opt;
-      Skinner skinner;
-      std::vector<double> buildMs;
-      for (int run = 0; run < 3; ++run) {
-        const auto t0 = std::chrono::steady_clock::now();
-        ASSERT_TRUE(skinner.build(s.mesh, rest, s.skin, opt).ok());
-        buildMs.push_back(msSince(t0));
-      }
-      std::sort(buildMs.begin(), buildMs.end());
-      std::vector<glm::vec3> out;
-      double deformMs[2];
-      for (int m = 0; m < 2; ++m) {
-        const SkinningMethod method = m ? SkinningMethod::OptimizedCentersOfRotation : SkinningMethod::LinearBlend;
-        skinner.deform(pose, method, &out);  // warm-up
-        const auto t0 = std::chrono::steady_clock::now();
-        for (int r = 0; r < 50; ++r) skinner.deform(pose, method, &out);
-        deformMs[m] = msSince(t0) / 50;
-        for (const glm::vec3& p : out) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
-      }
-      const SkinnerStats& st = skinner.stats();
-      std::printf("[ skinning ] 13k body, %s weights: precompute %.1f ms (median of 3; %zu weight sets, "
-                  "%zu CoRs, %zu elements, %zu pair entries, %zu binned pairs, %.1fM kernels); deform (mean of 50) "
-                  "LBS %.3f ms, CoR %.3f ms\n",
-                  diffuse ? "diffuse" : "banded", buildMs[1], st.weightSets, st.centers, st.elements,
-                  st.pairEntries, st.binnedPairs, st.kernelEvaluations / 1e6, deformMs[0], deformMs[1]);
-      EXPECT_LT(buildMs[1], 20000.0);
+    Skinner skinner;
+    ASSERT_TRUE(skinner.build(s.mesh, rest, s.skin, SkinnerOptions{}).ok());
+    std::vector<glm::vec3> out;
+    for (SkinningMethod method : {SkinningMethod::LinearBlend, SkinningMethod::OptimizedCentersOfRotation}) {
+      skinner.deform(pose, method, &out);
+      ASSERT_EQ(out.size(), s.mesh.positions.size());
+      for (const glm::vec3& p : out) ASSERT_TRUE(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z));
     }
   }
 }
