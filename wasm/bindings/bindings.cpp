@@ -226,7 +226,8 @@ double blendBodyOnlyJs(std::string paramsJson) {
 }
 
 // The try-on options shared by fitChair and tryOn: {seat?, material?, deform? (default true), solver?
-// "static" | "midpoint", load? "contact" | "paper", optimizer? "hill-climbing" (default) | "pattern-search"}.
+// "static" | "midpoint", load? "contact" | "paper", optimizer? "hill-climbing" (default) | "pattern-search",
+// units? "metric" (default) | "imperial": the rating's sentences}.
 Status trialOptionsFromJson(const nlohmann::json& oj, TrialOptions* options) {
   if (oj.contains("seat")) {
     if (!oj["seat"].is_number_integer() || oj["seat"].get<long long>() < 0)
@@ -244,6 +245,8 @@ Status trialOptionsFromJson(const nlohmann::json& oj, TrialOptions* options) {
   if (oj.contains("optimizer") &&
       (!oj["optimizer"].is_string() || !parseFitOptimizer(oj["optimizer"].get<std::string>(), &options->fit.optimizer)))
     return Status::error(StatusCode::InvalidInput, "--optimizer must be hill-climbing or pattern-search");
+  if (oj.contains("units") && (!oj["units"].is_string() || !parseUnitSystem(oj["units"].get<std::string>(), &options->rating.units)))
+    return Status::error(StatusCode::InvalidInput, "--units must be metric or imperial");
   options->deform = oj.value("deform", true);
   if (oj.value("solver", std::string("static")) == "midpoint") options->deformation.solver = DeformationSolver::MidpointDynamic;
   if (oj.value("load", std::string("contact")) == "paper") options->deformation.load = LoadModel::Paper;

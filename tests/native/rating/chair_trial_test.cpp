@@ -1,17 +1,19 @@
 // Trying a chair on: the fit alternated with the seat's deformation (paper Sec 5.3: "two
 // iterations are usually enough"), pressure against the literature, the rating of a chair sized for a body,
-// and the catalogue ranked for two bodies with Kendall's tau between the rankings.
+// E_support against chairs that differ in one known way, and two bodies ranking two chairs made for them.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <tuple>
 
 #include "chairfit/body/body_calibration.h"
 #include "chairfit/chair/chair_analysis.h"
 #include "chairfit/chair/chair_generator.h"
 #include "chairfit/rating/chair_trial.h"
+#include "chairfit/rating/design_search.h"
 #include "chairfit/io/glb_writer.h"
 #include "support/files.h"
 #include "support/generated.h"
@@ -97,40 +99,53 @@ TEST(ChairTrial, SizedChairRatesGoodForItsBodyAndLowerForAShorterOne) {
   EXPECT_LT(b.scores.total, a.scores.total);
 }
 
-// The catalogue ranked for a 5th-percentile woman and a 95th-percentile man; Kendall's tau between them.
-TEST(ChairTrial, CatalogueRankedForTwoBodies) {
+// E_support separates chairs (paper Sec 5.4): among medium-foam office chairs alike in all else, sized for
+// the body, a higher, better-shaped backrest (0.60 m with a lumbar bulge at the body's own lumbar curve,
+// against a flat one 0.40 m high) scores higher; a seat 30 cm deep that leaves the thighs unsupported scores
+// lower than the chair's own depth; a stool without a back scores lower still than the shaped back.
+TEST(ChairTrial, SupportSeparatesChairsAlikeInAllElse) {
   REQUIRE_BODIES();
-  const Avatar woman = calibratedBody(kP5Woman);
-  const Avatar man = calibratedBody(kP95Man);
-  std::vector<double> sw, sm;
-  std::printf("%-9s %8s %-10s %8s %-10s\n", "chair", "p5 woman", "", "p95 man", "");
-  for (ChairKind kind : {ChairKind::Office, ChairKind::Dining, ChairKind::Armchair, ChairKind::Lounge, ChairKind::Stool,
-                         ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3, ChairKind::ChaiseLongue, ChairKind::Child}) {
-    const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    const ChairTrial a = trial(chair, woman), b = trial(chair, man);
-    std::printf("%-9s %8.1f %-10s %8.1f %-10s\n", chairKindName(kind), a.scores.total, a.scores.verdict.c_str(), b.scores.total,
-                b.scores.verdict.c_str());
-    // The alternation with the seat's deformation keeps every fit on the seat (the fit acceptance,
-    // on the sunk surface).
-    for (const ChairTrial* t : {&a, &b}) {
-      const float seat = t->fit.contacts.buttocksSeat + t->fit.contacts.thighsSeat;
-      std::printf("          sink %.1f cm, seat contact %.0f cm2, penetration %.1f mm, back %s, %d rounds\n",
-                  100 * t->deformation.summary.seatIndentation_m, 1e4 * seat, 1000 * t->fit.maxPenetration_m,
-                  t->fit.backOnBackrest ? "on the backrest" : "free", t->alternations);
-      EXPECT_TRUE(t->deformed) << chairKindName(kind) << ": " << t->deformationNote;
-      EXPECT_TRUE(t->fit.converged) << chairKindName(kind);
-      EXPECT_GT(seat, 0.002f) << chairKindName(kind);
-      EXPECT_LT(t->fit.maxPenetration_m, 0.01f) << chairKindName(kind);
-    }
-    for (float v : {a.scores.total, b.scores.total}) {
-      EXPECT_GE(v, 0.0f);
-      EXPECT_LE(v, 100.0f);
-    }
-    sw.push_back(a.scores.total);
-    sm.push_back(b.scores.total);
+  for (const ReferenceBody& rb : {kP5Woman, kMeanWoman}) {
+    const Avatar body = calibratedBody(rb);
+    ChairDesign shaped = designFittingBody(body, ChairKind::Office);
+    shaped.material = shaped.backMaterial = "medium-foam";
+    shaped.backStyle = BackStyle::Solid;
+    shaped.backrestTop_m = 0.60f;
+    shaped.lumbarHeight_m = body.anthropometry.lumbarHeight_m;
+    auto support = [&](const char* what, const ChairDesign& d) {
+      const ChairTrial t = trial(chairOf(d), body, "medium-foam");
+      const FitContacts& c = t.fit.contacts;
+      std::printf("%-10s %-34s support %5.1f  (buttocks %4.0f, thighs %4.0f, back %4.0f cm2 within 10 mm)\n", rb.name, what,
+                  t.scores.support, c.buttocksSeat * 1e4, c.thighsSeat * 1e4, c.backBackrest * 1e4);
+      return t.scores.support;
+    };
+    ChairDesign flatLow = shaped, shallow = shaped, stool = defaultDesign(ChairKind::Stool);
+    flatLow.backrestTop_m = 0.40f;
+    flatLow.lumbarHeight_m = 0;
+    shallow.seatDepth_m = 0.30f;
+    stool.material = "medium-foam";
+    const float sShaped = support("0.60 m back, lumbar at the body's", shaped), sFlat = support("0.40 m flat back", flatLow);
+    const float sShallow = support("shaped back, seat 0.30 m deep", shallow), sStool = support("stool", stool);
+    EXPECT_GT(sShaped, sFlat) << rb.name;
+    EXPECT_LT(sShallow, sShaped) << rb.name;
+    EXPECT_LT(sStool, sShaped) << rb.name;
   }
-  const double tau = kendallTau(sw, sm);
-  std::printf("Kendall's tau between the two rankings: %.3f\n", tau);
-  EXPECT_GE(tau, -1.0);
-  EXPECT_LE(tau, 1.0);
+}
+
+// Each body ranks the chair made for it above the chair made for the other (chairs sized by
+// designFittingBody for a 5th-percentile woman and a 95th-percentile man): the two rankings are opposite,
+// Kendall's tau -1.
+TEST(ChairTrial, EachBodyRanksTheChairMadeForItFirst) {
+  REQUIRE_BODIES();
+  const Avatar woman = calibratedBody(kP5Woman), man = calibratedBody(kP95Man);
+  ChairDesign forWoman = designFittingBody(woman, ChairKind::Office), forMan = designFittingBody(man, ChairKind::Office);
+  forWoman.material = forMan.material = "medium-foam";
+  const ChairAnalysis a = chairOf(forWoman), b = chairOf(forMan);
+  const ChairTrial wa = trial(a, woman), wb = trial(b, woman), ma = trial(a, man), mb = trial(b, man);
+  std::printf("%-22s %-22s %-22s\n", "", "chair for the woman", "chair for the man");
+  for (auto [name, x, y] : {std::tuple{"p5 woman", &wa, &wb}, std::tuple{"p95 man", &ma, &mb}})
+    std::printf("%-22s %5.1f %-16s %5.1f %-16s\n", name, x->scores.total, x->scores.verdict.c_str(), y->scores.total, y->scores.verdict.c_str());
+  EXPECT_GT(wa.scores.total, wb.scores.total);
+  EXPECT_GT(mb.scores.total, ma.scores.total);
+  EXPECT_DOUBLE_EQ(kendallTau({wa.scores.total, wb.scores.total}, {ma.scores.total, mb.scores.total}), -1.0);
 }

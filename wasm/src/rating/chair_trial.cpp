@@ -98,9 +98,9 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
       lastPeak = peak;
     }
     const PressureInputs pressure = pressureInputs(out->deformation);
-    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, out->deformed ? &pressure : nullptr);
+    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, out->deformed ? &pressure : nullptr, options.rating);
   } else {
-    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, nullptr);
+    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, nullptr, options.rating);
   }
   out->ms = nowMs() - t0;
   return Status::success();

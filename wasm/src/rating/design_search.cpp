@@ -1,6 +1,7 @@
 // Design optimisation: see design_search.h.
 #include "chairfit/rating/design_search.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -117,6 +118,28 @@ Status suggestDesign(const ChairDesign& start, const std::vector<const Avatar*>&
     }
   }
   return Status::success();
+}
+
+ChairDesign designFittingBody(const Avatar& avatar, ChairKind kind) {
+  const Anthropometry& a = avatar.anthropometry;
+  constexpr float kDeg = 3.14159265f / 180;
+  ChairDesign d = defaultDesign(kind);
+  // The middle of the checklist's seat-height range, (popliteal height + shoe) x cos 30 .. cos 5.
+  const float ph = a.poplitealHeight_m + kShoeAllowance_m;
+  d.seatHeight_m = 0.5f * (ph * std::cos(30.0f * kDeg) + ph * std::cos(5.0f * kDeg));
+  d.seatDepth_m = 0.875f * a.buttockPoplitealLength_m;
+  d.seatWidth_m = std::max(d.seatWidth_m, 1.25f * a.hipBreadthSitting_m);
+  d.seatAngle_deg = 3.5f;
+  d.seatToBackAngle_deg = 105.0f;
+  // Sitting shoulder height from the rest skeleton: shoulder joints above the hip joints, plus the
+  // hips' height above a seat (~9 cm) and 3 cm to the acromion; the backrest at 0.7 of it.
+  const float shoulder = 0.5f * (avatar.joints[jointIndex(Joint::LShoulder)].y + avatar.joints[jointIndex(Joint::RShoulder)].y);
+  const float hips = 0.5f * (avatar.joints[jointIndex(Joint::LHip)].y + avatar.joints[jointIndex(Joint::RHip)].y);
+  // The generator wants the backrest's top at least 10 cm above its lumbar point.
+  d.lumbarHeight_m = a.lumbarHeight_m;
+  d.backrestTop_m = std::max(0.7f * (shoulder - hips + 0.09f + 0.03f), d.lumbarHeight_m + 0.11f);
+  d.armrestHeight_m = a.sittingElbowHeight_m + 0.015f;
+  return d;
 }
 
 nlohmann::json designSearchJson(const DesignSearchResult& r) {

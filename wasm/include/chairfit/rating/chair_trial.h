@@ -21,6 +21,7 @@ namespace chairfit {
 struct TrialOptions {
   FitOptions fit;
   DeformationOptions deformation;
+  RatingOptions rating;     // the units of the rating's sentences
   bool deform = true;       // false: the rigid fit alone (no pressure term)
   int maxAlternations = 3;  // fit + deformation rounds after the first fit
   // Both are taken to have stopped changing when the pose moves less than this (MPJPE, eq. 8) and the

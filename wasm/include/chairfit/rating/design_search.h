@@ -43,6 +43,11 @@ Status evaluateDesign(const ChairDesign& design, const std::vector<const Avatar*
 Status suggestDesign(const ChairDesign& start, const std::vector<const Avatar*>& bodies,
                      const DesignSearchOptions& options, DesignSearchResult* out);
 
+// A design of `kind` sized for this body: every checklist parameter in the middle of its target range
+// (seat height, depth, width, backrest top, lumbar point, armrest height, seat angle, seat-to-back angle;
+// checklist.h). The search's natural start for one body, and a chair "made for" a body in tests.
+ChairDesign designFittingBody(const Avatar& avatar, ChairKind kind);
+
 // {"start": {"design", "meanScore", "scores"}, "best": {...}, "evaluations", "changed", "history"}
 nlohmann::json designSearchJson(const DesignSearchResult& result);
 
