@@ -19,6 +19,7 @@ const USAGE = `usage:
   chairfit fit --chair C.glb (--avatar A.glb | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]
                [--posed out.glb] [--json]        sit the body on the chair (paper Sec 5.2)
                [--optimizer hill-climbing|pattern-search]   the paper's solver (default) or Hooke-Jeeves
+               [--units metric|imperial]         the rating's sentences in cm or in (default metric)
   chairfit mpjpe A.json B.json                   mean per-joint position error (paper eq. 8) between two
                                                  poses: fit JSON files, or {joint: [x, y, z]} maps
   chairfit rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] chairs... [--json]
@@ -31,7 +32,7 @@ const USAGE = `usage:
 // Options that take a value.
 const VALUED = new Set(['sex', 'stature-cm', 'mass-kg', 'age', 'popliteal-cm', 'buttock-popliteal-cm', 'hip-breadth-cm',
   'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed', 'material', 'pressure-map', 'family', 'top',
-  'optimizer']);
+  'optimizer', 'units']);
 
 const MAX_BYTES = 512 * 1024 * 1024;
 
@@ -226,6 +227,10 @@ function fitOptions(args) {
   }
   if (args.values.has('material')) o.material = args.values.get('material');
   if (args.values.has('optimizer')) o.optimizer = args.values.get('optimizer');  // checked by the core
+  if (args.values.has('units')) {
+    o.units = args.values.get('units');
+    if (!['metric', 'imperial'].includes(o.units)) throw new InputError(`--units must be metric or imperial, not '${o.units}'`);
+  }
   return o;
 }
 
@@ -237,7 +242,7 @@ function rankRow(name, report) {
     name, total: s ? s.total : null, verdict: s ? s.verdict : null,
     position: s ? s.position : null, pressure: s ? s.pressure : null, support: s ? s.support : null,
     seatPeak_kPa: report.pressure ? report.pressure.seatPeak_kPa : null,
-    worstIssue: worst && worst.score < 20 ? worst.message : null,
+    worstIssue: s?.limits?.length ? s.limits[0].message : worst && worst.score < 20 ? worst.message : null,
   };
 }
 
@@ -307,7 +312,11 @@ async function rankCommand(args) {
     top = Number(args.values.get('top'));
     if (!Number.isInteger(top) || top < 1) throw new InputError(`rank: --top must be a whole number from 1, not '${args.values.get('top')}'`);
   }
-  printRanking(rows, `${rows.length} chairs for ${avatarFile ?? `${body.params.sex}, ${(body.params.stature_m * 100).toFixed(0)} cm, ${body.params.mass_kg} kg`}`,
+  const inches = Math.round(body.params?.stature_m / 0.0254);
+  const size = options.units === 'imperial'
+    ? `${Math.floor(inches / 12)} ft ${inches % 12} in, ${(body.params?.mass_kg / 0.45359237).toFixed(0)} lb`
+    : `${(body.params?.stature_m * 100).toFixed(0)} cm, ${body.params?.mass_kg} kg`;
+  printRanking(rows, `${rows.length} chairs for ${avatarFile ?? `${body.params.sex}, ${size}`}`,
     args.flags.has('json'), top);
 }
 

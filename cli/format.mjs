@@ -64,6 +64,16 @@ export function formatFitReport(r, glbPath) {
     `  deepest penetration ${(p.maxPenetration_m * 1000).toFixed(1)} mm; energy ${p.energy.total.toExponential(2)}; ` +
       `${p.iterations} iterations, ${p.converged ? 'converged' : 'NOT converged'}; ${r.timings_ms.total.toFixed(0)} ms`,
   ];
+  if (r.scores) lines.push(...scoreLines(r.scores));
   if (glbPath) lines.push(`  posed body written to ${glbPath}`);
   return lines.join('\n') + '\n';
+}
+
+/** The rating in a few lines: E and its terms, why the verdict is limited, then each checklist sentence. */
+function scoreLines(s) {
+  const f = (v) => Math.round(v);
+  const lines = [`  score ${f(s.total)} (${s.verdict}): position ${f(s.position)}, pressure ${f(s.pressure)}, support ${f(s.support)}`];
+  for (const l of s.limits ?? []) lines.push(`    ${l.message}`);
+  for (const i of s.checklist ?? []) lines.push(`    ${i.score >= 20 ? 'good' : i.score > 0 ? 'fair' : 'poor'}  ${i.message}`);
+  return lines;
 }

@@ -26,7 +26,7 @@ describe('the fit in words and the score event', () => {
     const lines = describeFit(fit, 'metric');
     expect(lines.length).toBeGreaterThanOrEqual(4);
     expect(lines[0]).toMatch(/^The seat is \d+\.\d cm high at the front, (\d+\.\d cm (higher|lower) than|about the same as) the backs of your knees \(\d+\.\d cm seated\)\.$/);
-    expect(lines.some((l) => /^Your feet (rest on the floor|rest on the footrest|do not rest flat on the floor)\.$/.test(l))).toBe(true);
+    expect(lines.some((l) => /^(Your feet (rest on the floor|rest on the footrest|do not rest flat on the floor|hang \d+\.\d cm above the floor)|Your legs lie along the seat)\.$/.test(l))).toBe(true);
     expect(lines.some((l) => /backrest/.test(l))).toBe(true);
     for (const l of lines) expect(l).not.toMatch(/undefined|NaN|null/);
     const imperial = describeFit(fit, 'imperial');

@@ -37,15 +37,17 @@ describe('chairfit fit: pressure and scores', () => {
     expect(j.pressure.material).toBe('medium-foam');
     expect(j.pressure.seatPeak_kPa).toBeGreaterThan(j.pressure.seatMean_kPa);
     const s = j.scores;
-    for (const k of ['position', 'pressure', 'support', 'total']) {
-      expect(s[k], k).toBeGreaterThanOrEqual(0);
-      expect(s[k], k).toBeLessThanOrEqual(100);
-    }
-    expect(['excellent', 'good', 'fair', 'poor', 'bad']).toContain(s.verdict);
-    expect(Object.keys(s.paper)).toEqual(expect.arrayContaining(['position', 'pressure', 'support']));
+    // E is eq. (7) of the printed terms (to their one-decimal rounding), and the verdict the paper's band of E.
+    expect(s.totalBeforeLimits).toBeCloseTo(0.5 * s.position + 0.25 * s.pressure + 0.25 * s.support, 0);
+    const band = s.total >= 80 ? 'excellent' : s.total >= 60 ? 'good' : s.total >= 40 ? 'fair' : s.total >= 20 ? 'poor' : 'bad';
+    expect(s.verdict).toBe(band);
+    expect(s.pressureRated).toBe(true);
+    expect(Object.keys(s.paper)).toEqual(expect.arrayContaining(['position', 'pressure', 'support', 'Pc', 'deltaP', 'bodySupportArea_m2']));
+    expect(Object.keys(s.seated)).toEqual(expect.arrayContaining(['feet', 'feetAboveFloor_m', 'onSeatPan', 'legsAlongSeat']));
+    expect(s.units).toBe('metric');
     expect(s.checklist.length).toBe(10);
     for (const item of s.checklist) {
-      expect(Object.keys(item)).toEqual(expect.arrayContaining(['id', 'score', 'body', 'chair', 'target', 'message']));
+      expect(Object.keys(item)).toEqual(expect.arrayContaining(['id', 'score', 'body', 'chair', 'target', 'source', 'message']));
       expect([20, 10, -10]).toContain(item.score);
     }
     const m = JSON.parse(readFileSync(map, 'utf8'));
@@ -70,6 +72,31 @@ describe('chairfit fit: pressure and scores', () => {
   });
 });
 
+describe('chairfit fit --units', () => {
+  it('says the rating in inches with --units imperial, the same scores and numbers; a bad value exits 2', () => {
+    const metric = JSON.parse(chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--json').stdout);
+    const r = chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--units', 'imperial', '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const imperial = JSON.parse(r.stdout);
+    expect(imperial.scores.units).toBe('imperial');
+    expect(imperial.scores.total).toBe(metric.scores.total);
+    imperial.scores.checklist.forEach((item, i) => {
+      expect(item.score).toBe(metric.scores.checklist[i].score);
+      expect(item.chair).toBe(metric.scores.checklist[i].chair);
+      expect(item.message).not.toMatch(/ cm\b/);
+    });
+    const miss = metric.scores.checklist.find((i) => / \d+ cm /.test(i.message));
+    if (miss) expect(imperial.scores.checklist.find((i) => i.id === miss.id).message).toMatch(/ \d+(\.\d)? in /);
+    const text = chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--units', 'imperial');
+    expect(text.code).toBe(0);
+    expect(text.stdout).toMatch(/score \d+ \((excellent|good|fair|poor|bad)\)/);
+    const bad = chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--units', 'furlongs');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr.trim().split('\n')).toHaveLength(1);
+    expect(bad.stderr).toMatch(/--units must be metric or imperial/);
+  });
+});
+
 describe('chairfit rank and kendall', () => {
   it('ranks chairs for one body, best first, and compares two rankings', () => {
     const chairs = ['office', 'dining', 'stool'].map((k) => join(dir, `${k}.glb`));
@@ -88,8 +115,16 @@ describe('chairfit rank and kendall', () => {
     expect(k.code, k.stderr).toBe(0);
     const tau = JSON.parse(k.stdout);
     expect(tau.items).toBe(3);
-    expect(tau.tau).toBeGreaterThanOrEqual(-1);
-    expect(tau.tau).toBeLessThanOrEqual(1);
+    // Kendall's tau-b of the two rankings' totals, by hand: the three pairs' concordance.
+    const ta = ra.ranking, tb = JSON.parse(b.stdout).ranking;
+    const of = (rows, name) => rows.find((r) => r.name === name).total;
+    let c = 0, d = 0, tx = 0, ty = 0;
+    for (let i = 0; i < 3; i++) for (let j = i + 1; j < 3; j++) {
+      const x = of(ta, chairs[i]) - of(ta, chairs[j]), y = of(tb, chairs[i]) - of(tb, chairs[j]);
+      if (x === 0 && y === 0) continue;
+      if (x === 0) tx++; else if (y === 0) ty++; else if (x * y > 0) c++; else d++;
+    }
+    expect(tau.tau).toBeCloseTo((c - d) / Math.sqrt((c + d + tx) * (c + d + ty)), 9);
     const self = JSON.parse(chairfit('kendall', join(dir, 'a.json'), join(dir, 'a.json'), '--json').stdout);
     expect(self.tau).toBeCloseTo(1, 9);
   });

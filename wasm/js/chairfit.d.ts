@@ -182,7 +182,9 @@ export type FitBody = { params: BodyParams } | { bytes: Uint8Array | ArrayBuffer
 export interface Chairfit {
   fitChair(chairBytes: Uint8Array | ArrayBuffer, chairFile: string, chairExternals: Record<string, Uint8Array>, body: FitBody,
     options?: { seat?: number; material?: string; deform?: boolean; solver?: 'static' | 'midpoint'; load?: 'contact' | 'paper'; pressureMap?: boolean;
-      optimizer?: 'hill-climbing' | 'pattern-search' }): {
+      optimizer?: 'hill-climbing' | 'pattern-search';
+      /** the rating's sentences in cm or in (default 'metric') */
+      units?: 'metric' | 'imperial' }): {
     report: FitReport; glb: Uint8Array;
     /** the chair as the body leaves it (deformed), with kPa per vertex when the seat was deformed */
     chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array; pressure_kPa: Float32Array | null };

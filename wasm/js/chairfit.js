@@ -107,7 +107,8 @@ export const PART_NAMES = ['unknown', 'seat', 'back', 'arm', 'headrest', 'footre
  * body: {params: {sex, stature_m, mass_kg, ...}} (needs loadBodyData) or {bytes, fileName, externals?, stature_m?}.
  * options: {seat?: number, material?: string (seat material preset), deform?: boolean (default true),
  *           solver?: 'static'|'midpoint', load?: 'contact'|'paper', pressureMap?: boolean,
- *           optimizer?: 'hill-climbing' (the paper's, default) | 'pattern-search' (Hooke-Jeeves)}
+ *           optimizer?: 'hill-climbing' (the paper's, default) | 'pattern-search' (Hooke-Jeeves),
+ *           units?: 'metric' (default) | 'imperial' (the rating's sentences)}
  */
 Chairfit.prototype.fitChair = function fitChair(chairBytes, chairFile = 'chair.glb', chairExternals = {}, body = {}, options = {}) {
   const ext = {};

@@ -15,6 +15,12 @@ import {
   type FitScores,
 } from './fitReport';
 import { el, headerCell } from './dom';
+import type { UnitSystem } from './units';
+
+/** A contact area for the card: "312 cm²" or "48.4 in²" (1 in² = 6.4516 cm²). */
+function areaText(cm2: number, units: UnitSystem): string {
+  return units === 'imperial' ? `${(cm2 / 6.4516).toFixed(1)} in²` : `${Math.round(cm2)} cm²`;
+}
 
 /** A fit as the card shows it. */
 export interface FitView {
@@ -23,6 +29,8 @@ export interface FitView {
   chairTitle: string;
   /** from the click on Try it to the seated body drawn, ms (null for a result shown again) */
   roundTrip_ms: number | null;
+  /** the form's units for the card's own lengths and areas (the core's sentences come in the units of the request); default metric */
+  units?: UnitSystem;
 }
 
 /** A button the error box offers ("Use the body from my numbers", "Try it again"). */
@@ -76,7 +84,8 @@ export class FitCard {
     this.clearError();
     this.setStale(null);
     const { report } = view;
-    const d = describeFit(report);
+    const units = view.units ?? 'metric';
+    const d = describeFit(report, units);
     const frag = document.createDocumentFragment();
     const seats = report.chair?.seats?.length ?? 1;
     const title = el('p', 'fit-title');
@@ -119,11 +128,11 @@ export class FitCard {
     contact.appendChild(el('h3', undefined, 'Contact areas'));
     const ct = el('table', 'fit-table');
     ct.dataset.testid = 'fit-contacts';
-    ct.appendChild(el('caption', 'visually-hidden', 'Contact areas in square centimetres'));
+    ct.appendChild(el('caption', 'visually-hidden', `Contact areas in square ${units === 'imperial' ? 'inches' : 'centimetres'}`));
     for (const c of d.contacts) {
       const tr = el('tr');
       tr.dataset.contact = c.key;
-      tr.append(headerCell('row', undefined, c.label), el('td', c.cm2 > 0 ? 'value' : 'value none', c.cm2 > 0 ? `${Math.round(c.cm2)} cm²` : 'none'));
+      tr.append(headerCell('row', undefined, c.label), el('td', c.cm2 > 0 ? 'value' : 'value none', c.cm2 > 0 ? areaText(c.cm2, units) : 'none'));
       ct.appendChild(tr);
     }
     contact.appendChild(ct);
@@ -204,9 +213,15 @@ export class FitCard {
     const label = el('p', 'score-label', 'Overall score E');
     top.append(label, total, verdict);
     card.appendChild(top);
+    for (const limit of s.limits) {
+      const why = el('p', 'verdict-limit', limit.message);
+      why.dataset.limit = limit.id;
+      card.appendChild(why);
+    }
     const terms = el('dl', 'score-terms');
     const rows: [string, number, string][] = [
-      ['Position', s.position, 'the checklist below'], ['Pressure', s.pressure, 'how evenly the seat carries you'], ['Support', s.support, 'how much of you is supported'],
+      ['Position', s.position, 'the checklist below'], ['Pressure', s.pressure, 'how low the seat\'s peak pressure is'],
+      ['Support', s.support, 'how much of your back, buttocks and thighs the chair touches'],
     ];
     for (const [name, v, hint] of rows) {
       const dt = el('dt');

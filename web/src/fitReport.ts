@@ -4,6 +4,7 @@
 // the pressure summary are optional: they are read only when the report has them and are valid, and
 // nothing stands in for them otherwise. Pure functions, no DOM (tests/unit/fitReport.test.ts).
 import type { FitReport, PoseReport } from '../../wasm/js/chairfit.js';
+import { formatLength, type UnitSystem } from './units';
 
 /** One checklist item of the rating (ergonomic_rating.h ChecklistItem). */
 export interface ChecklistItem {
@@ -20,6 +21,23 @@ export interface ChecklistItem {
   message: string;
 }
 
+/** Why the verdict is held at "fair" at most (ergonomic_rating.h VerdictLimit). */
+export interface VerdictLimit {
+  /** "feetDoNotReach", "notOnSeatPan" */
+  id: string;
+  message: string;
+}
+
+/** What the fitted pose says, as the rating read it (seated_facts.h seatedFactsJson). */
+export interface SeatedFacts {
+  feet: 'floor' | 'footrest' | 'seat' | 'hanging';
+  /** the lowest point of the feet above the floor, metres (0 unless hanging) */
+  feetAboveFloor_m: number;
+  feetReachInShoes: boolean;
+  legsAlongSeat: boolean;
+  onSeatPan: boolean;
+}
+
 /** The ergonomic rating (paper eq. 7): every term and the total in 0-100. */
 export interface FitScores {
   position: number;
@@ -28,6 +46,10 @@ export interface FitScores {
   total: number;
   /** "excellent", "good", "fair", "poor", "bad" */
   verdict: string;
+  /** why the verdict is not above fair (empty when eq. 7 stands) */
+  limits: VerdictLimit[];
+  /** the pose's facts behind the sentences, when the core gives them */
+  seated: SeatedFacts | null;
   checklist: ChecklistItem[];
 }
 
@@ -57,7 +79,17 @@ export function scoresOf(report: FitResultReport): FitScores | null {
     id: i.id, score: i.score, message: i.message.trim(), target: typeof i.target === 'string' ? i.target : '',
     body: finite(i.body) ? i.body : null, chair: finite(i.chair) ? i.chair : null, unit: typeof i.unit === 'string' ? i.unit : undefined,
   }));
-  return { position: s.position, pressure: s.pressure, support: s.support, total: s.total, verdict: s.verdict, checklist };
+  const limits = (Array.isArray(s.limits) ? s.limits : []).filter((l): l is VerdictLimit => isObject(l) && typeof l.id === 'string' &&
+    typeof l.message === 'string' && l.message.trim() !== '').map((l) => ({ id: l.id, message: l.message.trim() }));
+  return { position: s.position, pressure: s.pressure, support: s.support, total: s.total, verdict: s.verdict, limits, seated: seatedOf(s.seated), checklist };
+}
+
+function seatedOf(x: unknown): SeatedFacts | null {
+  if (!isObject(x) || !['floor', 'footrest', 'seat', 'hanging'].includes(x.feet as string)) return null;
+  return {
+    feet: x.feet as SeatedFacts['feet'], feetAboveFloor_m: finite(x.feetAboveFloor_m) ? x.feetAboveFloor_m : 0,
+    feetReachInShoes: x.feetReachInShoes === true, legsAlongSeat: x.legsAlongSeat === true, onSeatPan: x.onSeatPan !== false,
+  };
 }
 
 /** The report's pressure summary when it has a seat peak; null otherwise. */
@@ -129,8 +161,8 @@ const CONTACTS: readonly [FitContactRow['key'], string][] = [
 /** A penetration deeper than this is mentioned on the card. */
 export const DEEP_PENETRATION_M = 0.02;
 
-/** Reads a fit report into the card's rows and sentences. */
-export function describeFit(report: FitReport): FitDescription {
+/** Reads a fit report into the card's rows and sentences (lengths in `units`). */
+export function describeFit(report: FitResultReport, units: UnitSystem = 'metric'): FitDescription {
   const p = report.pose;
   const a = p.angles_deg;
   const s = p.support;
@@ -147,8 +179,10 @@ export function describeFit(report: FitReport): FitDescription {
   ];
 
   const support: FitSupportLine[] = [];
+  const seated = scoresOf(report)?.seated ?? null;
   if (s.feetOnFootrest) support.push({ key: 'feet', ok: true, text: 'Your feet rest on the footrest.' });
   else if (s.feetOnFloor) support.push({ key: 'feet', ok: true, text: 'Your feet rest on the floor.' });
+  else if (seated?.feet === 'seat') support.push({ key: 'feet', ok: true, text: 'Your legs lie along the seat.' });
   else support.push({ key: 'feet', ok: false, text: 'Your feet do not reach the floor.' });
   if (s.backOnBackrest) support.push({ key: 'back', ok: true, text: 'Your back rests on the backrest.' });
   else support.push({ key: 'back', ok: false, text: hasBack ? 'Your back does not reach the backrest.' : 'There is no backrest to lean on.' });
@@ -161,7 +195,7 @@ export function describeFit(report: FitReport): FitDescription {
   const notes: string[] = [];
   if (p.converged === false) notes.push('The pose search stopped before it settled, so this pose may be rough.');
   if (finite(p.maxPenetration_m) && p.maxPenetration_m > DEEP_PENETRATION_M) {
-    notes.push(`The body sinks up to ${(p.maxPenetration_m * 100).toFixed(1)} cm into the chair somewhere: the picture is less exact there.`);
+    notes.push(`The body sinks up to ${formatLength(p.maxPenetration_m, units)} into the chair somewhere: the picture is less exact there.`);
   }
   const t = report.timings_ms ?? {};
   const coreMs = finite(t.all) ? t.all : finite(t.total) ? t.total : null;
@@ -169,9 +203,10 @@ export function describeFit(report: FitReport): FitDescription {
 }
 
 /** One line for the comparison list: "feet on the floor · back on the backrest · knees 93°". */
-export function fitSummary(report: FitReport): string {
+export function fitSummary(report: FitResultReport): string {
   const s = report.pose.support;
-  const feet = s.feetOnFootrest ? 'feet on the footrest' : s.feetOnFloor ? 'feet on the floor' : 'feet off the floor';
+  const seated = scoresOf(report)?.seated ?? null;
+  const feet = s.feetOnFootrest ? 'feet on the footrest' : s.feetOnFloor ? 'feet on the floor' : seated?.feet === 'seat' ? 'legs along the seat' : 'feet off the floor';
   const back = s.backOnBackrest ? 'back on the backrest' : 'back unsupported';
   const arms = s.forearmsOnArmrests ? 'forearms on the armrests' : null;
   const knees = report.pose.angles_deg;
@@ -201,12 +236,15 @@ export function rankTried<T extends TriedChair>(tried: readonly T[]): T[] {
 }
 
 /**
- * The main issue of a rated fit: the sentence of the checklist item that scored lowest, when it scored
- * below "good" (as `chairfit rank` prints it); null without scores or when every item is good.
+ * The main issue of a rated fit: why the verdict is held at fair, when it is; otherwise the sentence of the
+ * checklist item that scored lowest, when it scored below "good" (as `chairfit rank` prints it); null
+ * without scores or when every item is good.
  */
 export function mainIssue(report: FitResultReport): string | null {
   const s = scoresOf(report);
-  if (!s || s.checklist.length === 0) return null;
+  if (!s) return null;
+  if (s.limits.length > 0) return s.limits[0].message;
+  if (s.checklist.length === 0) return null;
   const worst = [...s.checklist].sort((a, b) => a.score - b.score)[0];
   return worst.score < 20 ? worst.message : null;
 }

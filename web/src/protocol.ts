@@ -66,6 +66,8 @@ export interface FitChairRequest {
   externals: Record<string, Uint8Array>;
   body: FitBodyInput;
   seat?: number;
+  /** the units of the rating's sentences (the form's units); default metric */
+  units?: 'metric' | 'imperial';
 }
 
 /** The generator's default design of a chair kind ("office", "dining", "armchair", ..., "child"). */
@@ -224,7 +226,8 @@ export function isWorkerRequest(data: unknown): data is WorkerRequest {
         typeof data.stature_m === 'number';
     case 'fitChair':
       return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) &&
-        isFitBody(data.body) && (data.seat === undefined || (Number.isInteger(data.seat) && (data.seat as number) >= 0));
+        isFitBody(data.body) && (data.seat === undefined || (Number.isInteger(data.seat) && (data.seat as number) >= 0)) &&
+        (data.units === undefined || data.units === 'metric' || data.units === 'imperial');
     case 'defaultChairDesign':
       return typeof data.kind === 'string' && data.kind !== '';
     case 'generateChair':

@@ -112,7 +112,7 @@ export function handleFitChair(core: Chairfit, request: FitChairRequest, started
   try {
     const b = request.body;
     const body = 'params' in b ? { params: b.params } : { bytes: b.bytes, fileName: b.fileName, externals: b.externals, stature_m: b.stature_m };
-    const options = request.seat !== undefined ? { seat: request.seat } : {};
+    const options = { ...(request.seat !== undefined ? { seat: request.seat } : {}), ...(request.units ? { units: request.units } : {}) };
     const { report, glb, chairMesh, bodyPressure_kPa } = core.fitChair(request.bytes, request.fileName, request.externals, body, options);
     const own = ownBuffer(glb);
     const positions = ownBuffer(chairMesh.positions);

@@ -1,6 +1,8 @@
-// A fit in plain words for the embed (a few sentences: the seat against the sitter's own measurements, and
-// what the body rests on), and the detail of the `score` event. Facts the core measured, no rating of its
-// own: the event's `scores` is the core's report.scores when it has one, else null.
+// A fit in plain words for the embed (a few sentences: the seat against the sitter's own measurements, what
+// the body rests on, and the core's verdict with the reason it is held at fair, when the report is rated),
+// and the detail of the `score` event. Facts the core measured, no rating of its own: the feet and the legs
+// along a chaise are said from the core's seated facts (report.scores.seated) when it has them, and the
+// event's `scores` is the core's report.scores when it has one, else null.
 import type { BodyParams, DesignParameters, PoseReport } from '../../../wasm/js/chairfit.js';
 import { formatLength, formatMass, type UnitSystem } from '../units';
 import type { FitResultReport } from '../fitReport';
@@ -39,9 +41,40 @@ function compare(value: number, reference: number, more: string, less: string, u
   return `${formatLength(Math.abs(d), units)} ${d > 0 ? more : less} than`;
 }
 
-/** The fit in a few sentences, in the given units. */
+/** What the core's rating says of the pose and the verdict, when the report has scores. */
+interface RatingWords {
+  verdict: string;
+  total: number;
+  limits: string[];
+  feet: 'floor' | 'footrest' | 'seat' | 'hanging' | null;
+  feetAboveFloor_m: number;
+  legsAlongSeat: boolean;
+}
+
+function ratingWords(report: FitResultReport): RatingWords | null {
+  const s = (report as { scores?: unknown }).scores;
+  if (typeof s !== 'object' || s === null) return null;
+  const r = s as Record<string, unknown>;
+  if (typeof r.verdict !== 'string' || num(r.total) === null) return null;
+  const seated = typeof r.seated === 'object' && r.seated !== null ? (r.seated as Record<string, unknown>) : {};
+  const feet = ['floor', 'footrest', 'seat', 'hanging'].includes(seated.feet as string) ? (seated.feet as RatingWords['feet']) : null;
+  const limits = Array.isArray(r.limits) ? r.limits.map((l) => (l as { message?: unknown })?.message).filter((m): m is string => typeof m === 'string') : [];
+  return { verdict: r.verdict, total: num(r.total) as number, limits, feet, feetAboveFloor_m: num(seated.feetAboveFloor_m) ?? 0, legsAlongSeat: seated.legsAlongSeat === true };
+}
+
+/** The feet in one sentence: from the rating's facts when the report has them, else from the pose's flags. */
+function feetSentence(s: PoseReport['support'], rated: RatingWords | null, units: UnitSystem): string {
+  if (s.feetOnFootrest) return 'Your feet rest on the footrest.';
+  if (s.feetOnFloor) return 'Your feet rest on the floor.';
+  if (rated?.feet === 'seat') return 'Your legs lie along the seat.';
+  if (rated?.feet === 'hanging' && rated.feetAboveFloor_m > 0) return `Your feet hang ${formatLength(rated.feetAboveFloor_m, units)} above the floor.`;
+  return 'Your feet do not rest flat on the floor.';
+}
+
+/** The fit in a few sentences, in the given units: the verdict (when rated), the seat against the body, what it rests on. */
 export function describeFit(report: FitResultReport, units: UnitSystem): string[] {
   const lines: string[] = [];
+  const rated = ratingWords(report);
   const pose = report.pose;
   const seat = report.chair.seats[pose.seat] ?? report.chair.seats[0];
   const p = seat?.designParameters;
@@ -52,10 +85,8 @@ export function describeFit(report: FitResultReport, units: UnitSystem): string[
     lines.push(`The seat is ${formatLength(p.seatHeight_m, units)} high at the front, ${compare(p.seatHeight_m, popliteal, 'higher', 'lower', units)} the backs of your knees (${formatLength(popliteal, units)} seated).`);
   }
   const s = pose.support;
-  if (s.feetOnFloor) lines.push('Your feet rest on the floor.');
-  else if (s.feetOnFootrest) lines.push('Your feet rest on the footrest.');
-  else lines.push('Your feet do not rest flat on the floor.');
-  if (p && thigh !== null) {
+  lines.push(feetSentence(s, rated, units));
+  if (p && thigh !== null && !rated?.legsAlongSeat) {
     lines.push(`The seat is ${formatLength(p.seatDepth_m, units)} deep, ${compare(p.seatDepth_m, thigh, 'longer', 'shorter', units)} your thighs (${formatLength(thigh, units)}, buttocks to the back of the knee).`);
   }
   if (p && hips !== null) {
@@ -70,6 +101,7 @@ export function describeFit(report: FitResultReport, units: UnitSystem): string[
   if (s.forearmsOnArmrests) lines.push('Your forearms rest on the armrests.');
   else if (s.handsOnThighs) lines.push(p?.armrestHeight_m != null ? 'Your forearms do not reach the armrests; your hands rest on your thighs.' : 'Your hands rest on your thighs.');
   if (!pose.converged) lines.push('The fit did not fully settle, so the pose is approximate.');
+  if (rated) lines.push(`Rated ${rated.verdict}, ${Math.round(rated.total)} of 100.`, ...rated.limits);
   return lines;
 }
 
