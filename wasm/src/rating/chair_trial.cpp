@@ -37,6 +37,67 @@ PressureInputs pressureInputs(const SeatDeformation& d) {
 }
 }  // namespace
 
+namespace {
+
+// The posed body in the seat frame of the rest chair. The fit compresses the sitter's tissue by 2 cm as a
+// rigid body (sitting_pose.cpp); the deformation models that tissue itself (its soft layer) and finds the
+// body's sink, so it starts from the uncompressed body resting on the seat.
+TriangleMesh uncompressedBody(const FitResult& fit, const FitScene& scene) {
+  TriangleMesh body;
+  body.indices = fit.posedMesh.indices;
+  body.positions.reserve(fit.posedMesh.positions.size());
+  for (const auto& p : fit.posedMesh.positions) body.positions.push_back(scene.frame.toSeat(p) + glm::vec3(0, kFitTissueCompression_m, 0));
+  return body;
+}
+
+// The state the paper's alternation carries from round to round.
+struct Alternation {
+  std::vector<int> materials;  // per chair triangle
+  ChairAnalysis deformedChair;  // the same analysis, its surface moved by the seat's deformation
+  float lastPeak = -1;          // the seat's peak displacement after the round before
+};
+
+// One round: the seat deformed under the current pose, then the fine-level pose again on the deformed
+// surface. Sets *settled when neither changes any more, or when the seat could not be deformed (the fit
+// left the body off the seat, a known fit gap on some chairs: the rigid fit is rated, and the note says why).
+Status alternate(const Avatar& avatar, const Skinner* skinner, const TrialOptions& options, int round, Alternation* a,
+                 ChairTrial* out, bool* settled) {
+  const TriangleMesh body = uncompressedBody(out->fit, out->scene);
+  SeatedBody seated;
+  seated.mesh = &body;
+  seated.parts = &avatar.vertexParts;
+  seated.mass_kg = avatar.anthropometry.mass_kg;
+  seated.feetOnFloor = out->fit.feetOnFloor;
+  seated.sex = avatar.sex;
+  SeatDeformation deformation;
+  Status s = deformSeat(out->scene, a->materials, seated, options.deformation, &deformation);
+  if (!s.ok()) {
+    out->deformationNote = "the seat was not deformed: " + s.message;
+    *settled = true;
+    return Status::success();
+  }
+  out->deformation = std::move(deformation);
+  out->deformed = true;
+  out->alternations = round + 1;
+  const TriangleMesh& d = out->deformation.deformedChair;
+  for (size_t i = 0; i < d.positions.size() && i < a->deformedChair.scene.mesh.positions.size(); ++i)
+    a->deformedChair.scene.mesh.positions[i] = out->scene.frame.toWorld(d.positions[i]);
+  FitResult refit;
+  FitOptions fine = options.fit;
+  fine.warmStart = out->fit.dofs;
+  s = fitSittingPose(a->deformedChair, avatar, skinner, fine, &refit);
+  if (!s.ok()) return s;
+  const float change = meanPerJointPositionError(refit.joints, out->fit.joints);
+  out->poseChange_m.push_back(change);
+  out->fit = std::move(refit);
+  const float peak = maxDisplacement(out->deformation);
+  *settled = change < options.poseTolerance_m && a->lastPeak >= 0 && std::fabs(peak - a->lastPeak) < 0.001f;
+  a->lastPeak = peak;
+  return Status::success();
+}
+
+}  // namespace
+
 Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner* prebuilt, const TrialOptions& options,
                 ChairTrial* out) {
   *out = ChairTrial();
@@ -53,55 +114,15 @@ Status tryChair(const ChairAnalysis& chair, const Avatar& avatar, const Skinner*
   s = fitSittingPose(chair, avatar, skinner, options.fit, &out->fit);
   if (!s.ok()) return s;
   if (options.deform) {
-    const std::vector<int> materials = chairTriangleMaterials(chair, options.deformation.material);
-    ChairAnalysis deformedChair = chair;  // the same analysis, its surface moved by the seat's deformation
-    float lastPeak = -1;
-    for (int round = 0; round < std::max(1, options.maxAlternations); ++round) {
-      // The posed body in the seat frame of the rest chair.
-      TriangleMesh body;
-      body.indices = out->fit.posedMesh.indices;
-      body.positions.reserve(out->fit.posedMesh.positions.size());
-      // The fit compresses the sitter's tissue by 2 cm as a rigid body (sitting_pose.cpp); the deformation
-      // models that tissue itself (its soft layer) and finds the body's sink, so it starts from the
-      // uncompressed body resting on the seat.
-      for (const auto& p : out->fit.posedMesh.positions) body.positions.push_back(out->scene.frame.toSeat(p) + glm::vec3(0, kFitTissueCompression_m, 0));
-      SeatedBody seated;
-      seated.mesh = &body;
-      seated.parts = &avatar.vertexParts;
-      seated.mass_kg = avatar.anthropometry.mass_kg;
-      seated.feetOnFloor = out->fit.feetOnFloor;
-      seated.sex = avatar.sex;
-      SeatDeformation deformation;
-      s = deformSeat(out->scene, materials, seated, options.deformation, &deformation);
-      if (!s.ok()) {
-        // The fit left the body off the seat (a known fit gap on some chairs): rate the rigid fit, say why.
-        out->deformationNote = "the seat was not deformed: " + s.message;
-        break;
-      }
-      out->deformation = std::move(deformation);
-      out->deformed = true;
-      out->alternations = round + 1;
-      // The fine-level pose again, on the deformed surface.
-      const TriangleMesh& d = out->deformation.deformedChair;
-      for (size_t i = 0; i < d.positions.size() && i < deformedChair.scene.mesh.positions.size(); ++i)
-        deformedChair.scene.mesh.positions[i] = out->scene.frame.toWorld(d.positions[i]);
-      FitResult refit;
-      FitOptions fine = options.fit;
-      fine.warmStart = out->fit.dofs;
-      s = fitSittingPose(deformedChair, avatar, skinner, fine, &refit);
+    Alternation a{chairTriangleMaterials(chair, options.deformation.material), chair};
+    bool settled = false;
+    for (int round = 0; round < std::max(1, options.maxAlternations) && !settled; ++round) {
+      s = alternate(avatar, skinner, options, round, &a, out, &settled);
       if (!s.ok()) return s;
-      const float change = meanPerJointPositionError(refit.joints, out->fit.joints);
-      out->poseChange_m.push_back(change);
-      out->fit = std::move(refit);
-      const float peak = maxDisplacement(out->deformation);
-      if (change < options.poseTolerance_m && lastPeak >= 0 && std::fabs(peak - lastPeak) < 0.001f) break;
-      lastPeak = peak;
     }
-    const PressureInputs pressure = pressureInputs(out->deformation);
-    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, out->deformed ? &pressure : nullptr, options.rating);
-  } else {
-    out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, nullptr, options.rating);
   }
+  const PressureInputs pressure = pressureInputs(out->deformation);
+  out->scores = rateChair(chair, options.fit.seatIndex, avatar, out->fit, out->deformed ? &pressure : nullptr, options.rating);
   out->ms = nowMs() - t0;
   return Status::success();
 }

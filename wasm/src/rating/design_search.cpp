@@ -66,6 +66,69 @@ Status evaluateDesign(const ChairDesign& design, const std::vector<const Avatar*
   return Status::success();
 }
 
+namespace {
+
+// The search's state between sweeps.
+struct PatternSearch {
+  const std::vector<const Avatar*>* bodies;
+  const DesignSearchOptions* options;
+  bool hasBack = false, hasArms = false, hasLumbar = false;
+  std::vector<float> steps;  // per knob
+};
+
+bool searched(const PatternSearch& p, const Knob& k) {
+  if ((k.needsBack && !p.hasBack) || (k.needsArms && !p.hasArms)) return false;
+  return k.field != &ChairDesign::lumbarHeight_m || p.hasLumbar;
+}
+
+// One sweep of coordinate moves (Hooke & Jeeves' exploratory moves): each knob up, then down, by its
+// step, keeping the first move that improves the best design. True when a move improved it.
+bool sweep(PatternSearch* p, DesignSearchResult* out) {
+  bool improved = false;
+  for (size_t i = 0; i < std::size(kKnobs) && out->evaluations < p->options->maxEvaluations; ++i) {
+    const Knob& k = kKnobs[i];
+    if (!searched(*p, k)) continue;
+    for (float dir : {1.0f, -1.0f}) {
+      ChairDesign d = out->best.design;
+      const float v = std::fmin(k.hi, std::fmax(k.lo, d.*(k.field) + dir * p->steps[i]));
+      if (v == d.*(k.field)) continue;
+      d.*(k.field) = v;
+      DesignCandidate c;
+      if (!validateChairDesign(d).ok() || !evaluateDesign(d, *p->bodies, p->options->deform, &c).ok()) continue;
+      ++out->evaluations;
+      const bool better = c.meanScore > out->best.meanScore + 0.05f;
+      if (better) out->best = c;
+      improved |= better;
+      out->history.push_back(out->best.meanScore);
+      if (better || out->evaluations >= p->options->maxEvaluations) break;
+    }
+  }
+  return improved;
+}
+
+// Halves every step; false once all are below an eighth of their first size.
+bool refine(PatternSearch* p) {
+  bool any = false;
+  for (size_t i = 0; i < p->steps.size(); ++i) {
+    p->steps[i] *= 0.5f;
+    any |= p->steps[i] >= kKnobs[i].step / 8;
+  }
+  return any;
+}
+
+std::vector<std::string> changedParameters(const ChairDesign& a, const ChairDesign& b) {
+  std::vector<std::string> changed;
+  for (const Knob& k : kKnobs)
+    if (std::fabs(a.*(k.field) - b.*(k.field)) > 1e-4f) {
+      char line[96];
+      std::snprintf(line, sizeof line, "%s %.3g -> %.3g", k.name, a.*(k.field), b.*(k.field));
+      changed.push_back(line);
+    }
+  return changed;
+}
+
+}  // namespace
+
 Status suggestDesign(const ChairDesign& start, const std::vector<const Avatar*>& bodies, const DesignSearchOptions& options,
                      DesignSearchResult* out) {
   *out = DesignSearchResult();
@@ -74,49 +137,11 @@ Status suggestDesign(const ChairDesign& start, const std::vector<const Avatar*>&
   out->best = out->start;
   out->evaluations = 1;
   out->history.push_back(out->best.meanScore);
-  const bool hasBack = start.backrestTop_m > 0, hasArms = start.armrestHeight_m > 0;
-  std::vector<float> steps;
-  for (const Knob& k : kKnobs) steps.push_back(k.step);
-  while (out->evaluations < options.maxEvaluations) {
-    bool improved = false;
-    for (size_t i = 0; i < std::size(kKnobs) && out->evaluations < options.maxEvaluations; ++i) {
-      const Knob& k = kKnobs[i];
-      if ((k.needsBack && !hasBack) || (k.needsArms && !hasArms)) continue;
-      if (k.field == &ChairDesign::lumbarHeight_m && start.lumbarHeight_m <= 0) continue;
-      for (float dir : {1.0f, -1.0f}) {
-        ChairDesign d = out->best.design;
-        const float v = std::fmin(k.hi, std::fmax(k.lo, d.*(k.field) + dir * steps[i]));
-        if (v == d.*(k.field)) continue;
-        d.*(k.field) = v;
-        if (!validateChairDesign(d).ok()) continue;
-        DesignCandidate c;
-        if (!evaluateDesign(d, bodies, options.deform, &c).ok()) continue;
-        ++out->evaluations;
-        if (c.meanScore > out->best.meanScore + 0.05f) {
-          out->best = c;
-          improved = true;
-        }
-        out->history.push_back(out->best.meanScore);
-        if (improved || out->evaluations >= options.maxEvaluations) break;
-      }
-    }
-    if (!improved) {
-      bool any = false;
-      for (size_t i = 0; i < steps.size(); ++i) {
-        steps[i] *= 0.5f;
-        any |= steps[i] >= kKnobs[i].step / 8;
-      }
-      if (!any) break;
-    }
-  }
-  for (const Knob& k : kKnobs) {
-    const float a = out->start.design.*(k.field), b = out->best.design.*(k.field);
-    if (std::fabs(a - b) > 1e-4f) {
-      char line[96];
-      std::snprintf(line, sizeof line, "%s %.3g -> %.3g", k.name, a, b);
-      out->changed.push_back(line);
-    }
-  }
+  PatternSearch p{&bodies, &options, start.backrestTop_m > 0, start.armrestHeight_m > 0, start.lumbarHeight_m > 0, {}};
+  for (const Knob& k : kKnobs) p.steps.push_back(k.step);
+  while (out->evaluations < options.maxEvaluations)
+    if (!sweep(&p, out) && !refine(&p)) break;
+  out->changed = changedParameters(out->start.design, out->best.design);
   return Status::success();
 }
 
