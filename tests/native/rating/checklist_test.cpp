@@ -190,6 +190,20 @@ TEST(Checklist, SentencesAndTargetsInTheUsersUnits) {
   EXPECT_EQ(find(items, "backSupport")->target.rfind("at least 12.4 in² (", 0), 0u) << find(items, "backSupport")->target;
 }
 
+// A level seat measured at -0.02 degrees is level (a miss under the sentences' 0.1 degree is no miss), and a
+// depth 0.3 mm short of its range is in range; 0.6 mm short is a miss said as 0.1 cm.
+TEST(Checklist, AMissBelowTheSaidResolutionIsNoMiss) {
+  Case c;
+  c.chair.seatAngle_deg = -0.02f;
+  c.chair.seatDepth_m = 0.384f - 0.0003f;
+  auto items = c.items();
+  EXPECT_EQ(find(items, "seatAngle")->score, kItemGood) << find(items, "seatAngle")->message;
+  EXPECT_EQ(find(items, "seatDepth")->score, kItemGood) << find(items, "seatDepth")->message;
+  c.chair.seatDepth_m = 0.384f - 0.0006f;
+  items = c.items();
+  EXPECT_EQ(find(items, "seatDepth")->message, "The seat is 0.1 cm shallower than your thighs suit, a small miss.");
+}
+
 TEST(Checklist, AnglesAndLumbarSayTheirDirection) {
   Case c;
   c.chair.seatAngle_deg = -2.0f;          // 2 degrees forward of the 0-7 range: fair

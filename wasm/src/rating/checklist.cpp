@@ -268,10 +268,17 @@ std::string rangeText(const Measure& m, const char* unit, UnitSystem u) {
   return m.hi ? "at most " + valueText(*m.hi, unit, u) : "";
 }
 
-Band rangeBand(const Measure& m) {
-  const float v = *m.chair;
-  if (m.lo && v < *m.lo) return v >= *m.lo - m.tolLow ? Band::NearLow : Band::Low;
-  if (m.hi && v > *m.hi) return v <= *m.hi + m.tolHigh ? Band::NearHigh : Band::High;
+// The finest step a sentence says a value in: 1 mm, 0.1 degree, 1 cm2. A miss smaller than half of it
+// would read "0.0" and is no miss: a level seat measured at -0.02 degrees is level.
+float resolution(const char* unit) {
+  if (std::string(unit) == "deg") return 0.1f;
+  return std::string(unit) == "m2" ? 1e-4f : 0.001f;
+}
+
+Band rangeBand(const Measure& m, const char* unit) {
+  const float v = *m.chair, half = 0.5f * resolution(unit);
+  if (m.lo && v < *m.lo - half) return v >= *m.lo - m.tolLow ? Band::NearLow : Band::Low;
+  if (m.hi && v > *m.hi + half) return v <= *m.hi + m.tolHigh ? Band::NearHigh : Band::High;
   return Band::InRange;
 }
 
@@ -279,7 +286,7 @@ Band bandOf(const Row& row, const ChecklistInputs& in, const Measure& m) {
   if (row.needsBackrest && !in.chair->backrestTop_m) return Band::NoBackrest;
   if (!m.present) return Band::Absent;
   if (row.judge) return row.judge(in, m);
-  return m.chair ? rangeBand(m) : Band::Absent;
+  return m.chair ? rangeBand(m, row.unit) : Band::Absent;
 }
 
 int scoreOf(const Row& row, Band b) {
