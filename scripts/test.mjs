@@ -1,8 +1,9 @@
 // npm test (after setup): every test layer, in order, with a summary line.
 //   1. native: configure + build + ctest (GoogleTest)
 //   2. the same GoogleTest binary built with emscripten, run under node
-//   3. vitest: the wasm module loaded in node (CLI, worker handlers, JS wrapper)
-//   4. the browser: a production build served locally and driven in Debian's chromium (playwright-core):
+//   3. vitest: the wasm module loaded in node (worker handlers, JS wrapper, the web code)
+//   4. the command line as a process (tests/cli: every chairfit command, batch, the job queue on a real Redis)
+//   5. the browser: a production build served locally and driven in Debian's chromium (playwright-core):
 //      the app (run.mjs), then the embed on the example page and offline use (embed.mjs)
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
@@ -34,7 +35,8 @@ if (layer('wasm test build', 'cmake', ['--build', wasmDir, '--target', 'chairfit
   // --no-experimental-fetch: emscripten 3.1.6 would fetch() the .wasm by path in node 20 and fail.
   layer('wasm tests under node', process.execPath, ['--no-experimental-fetch', join(wasmDir, 'chairfit_tests_wasm.cjs')]);
 }
-layer('vitest', process.execPath, [join(ROOT, 'node_modules', 'vitest', 'vitest.mjs'), 'run']);
+layer('vitest', process.execPath, [join(ROOT, 'node_modules', 'vitest', 'vitest.mjs'), 'run', '--project', 'unit']);
+layer('CLI process tests', process.execPath, [join(ROOT, 'node_modules', 'vitest', 'vitest.mjs'), 'run', '--project', 'cli']);
 if (layer('vite build', process.execPath, [join(ROOT, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--config', 'vite.config.js', '--logLevel', 'warn'])) {
   layer('browser e2e', process.execPath, [join(ROOT, 'tests', 'e2e', 'run.mjs')]);
   layer('browser e2e: embed, offline', process.execPath, [join(ROOT, 'tests', 'e2e', 'embed.mjs')]);

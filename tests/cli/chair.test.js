@@ -1,22 +1,15 @@
 // The chairfit CLI (cli/chairfit.mjs): `chairfit chair` on generated chairs, the corpus, and every
 // malformed input (exit code 2, one line on stderr naming the file and the problem).
 import { describe, it, expect, beforeAll } from 'vitest';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { chairfit, ROOT } from './support/cli.js';
 import { loadChairfitNode } from '../../wasm/js/node.js';
-import { unpackGlb, packGlb } from './support/glb.js';
+import { unpackGlb, packGlb } from '../unit/support/glb.js';
 
-const ROOT = fileURLToPath(new URL('../..', import.meta.url));
-const CLI = join(ROOT, 'cli', 'chairfit.mjs');
 const CORPUS = join(ROOT, '..', 'shared', 'corpus', 'chairs');
 
-function chairfit(...args) {
-  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 60000 });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
 
 let dir;
 let goodGlb;
@@ -70,17 +63,16 @@ describe('chairfit chair', () => {
     expect(r.stdout).not.toMatch(/-0\.0 deg/);
   });
 
-  it('reads a .gltf with its external buffer', () => {
-    const gltf = join(CORPUS, 'kaykit', 'chair_A.gltf');
-    if (!existsSync(gltf)) return console.log(`skipped: ${CORPUS} is absent (the shared corpus is not beside this checkout)`);
+  const gltf = join(CORPUS, 'kaykit', 'chair_A.gltf');
+  it.skipIf(!existsSync(gltf))('reads a .gltf with its external buffer', () => {
     const r = chairfit('chair', gltf, '--json');
     expect(r.code, r.stderr).toBe(0);
     expect(JSON.parse(r.stdout).seats.length).toBe(1);
   });
 
-  it('warns about game-scale models without rescaling them', () => {
-    const f = join(CORPUS, 'kenney_chair.glb');
-    if (!existsSync(f)) return console.log(`skipped: ${CORPUS} is absent`);
+  const kenney = join(CORPUS, 'kenney_chair.glb');
+  it.skipIf(!existsSync(kenney))('warns about game-scale models without rescaling them', () => {
+    const f = kenney;
     const j = JSON.parse(chairfit('chair', f, '--json').stdout);
     const w = j.warnings.find((x) => x.code === 'suspectScale');
     expect(w).toBeTruthy();

@@ -2,21 +2,15 @@
 // chairs, a family on one chair) and `chairfit kendall`: names fixed by the issue, bad input
 // exits 2 with one line.
 import { describe, it, expect, beforeAll } from 'vitest';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { chairfit, ROOT } from './support/cli.js';
 import { loadChairfitNode } from '../../wasm/js/node.js';
+import { unpackGlb, packGlb } from '../unit/support/glb.js';
 
-const ROOT = fileURLToPath(new URL('../..', import.meta.url));
-const CLI = join(ROOT, 'cli', 'chairfit.mjs');
 const MAN = ['--sex', 'male', '--stature-cm', '175.6', '--mass-kg', '85.5'];
 
-function chairfit(...args) {
-  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 180000 });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
 
 let dir;
 beforeAll(async () => {
@@ -92,6 +86,29 @@ describe('chairfit rank and kendall', () => {
     expect(tau.tau).toBeLessThanOrEqual(1);
     const self = JSON.parse(chairfit('kendall', join(dir, 'a.json'), join(dir, 'a.json'), '--json').stdout);
     expect(self.tau).toBeCloseTo(1, 9);
+  });
+
+  it('ranks a chair without a seat, and a missing file, last with their reasons instead of stopping', () => {
+    const { json, bin } = unpackGlb(readFileSync(join(dir, 'dining.glb')));
+    const leg = json.nodes.findIndex((n) => /leg/.test(n.name || ''));
+    json.scenes[0].nodes = [leg >= 0 ? leg : 0];
+    for (const n of json.nodes) delete n.children;
+    const pole = join(dir, 'pole.glb');
+    writeFileSync(pole, packGlb(json, bin));
+    const missing = join(dir, 'missing.glb');
+    const r = chairfit('rank', ...MAN, pole, join(dir, 'stool.glb'), missing, '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const rows = JSON.parse(r.stdout).ranking;
+    expect(rows.map((x) => x.name)).toEqual([join(dir, 'stool.glb'), pole, missing]);
+    expect(rows[0].total).toBeGreaterThan(0);
+    expect(rows[1]).toMatchObject({ total: null, error: { code: 'no-seat' } });
+    expect(rows[1].error.message).toMatch(/pole\.glb: .*sit on/);
+    expect(rows[2]).toMatchObject({ total: null, error: { code: 'file-not-found' } });
+    // Nothing that can be fitted: exit 2 with the first reason.
+    const none = chairfit('rank', ...MAN, pole, missing);
+    expect(none.code).toBe(2);
+    expect(none.stderr.trim().split('\n')).toHaveLength(1);
+    expect(none.stderr).toMatch(/pole\.glb: .*sit on/);
   });
 
   it('ranks a family on one chair', () => {

@@ -1,21 +1,14 @@
 // `chairfit fit` and `chairfit mpjpe`: the JSON names the README documents, the posed GLB, seats of
 // a sofa, avatars from files, and bad input (exit 2, one stderr line naming the problem).
 import { describe, it, expect, beforeAll } from 'vitest';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, readFileSync, existsSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { chairfit, ROOT } from './support/cli.js';
 import { loadChairfitWithBodies } from '../../wasm/js/node.js';
 
-const ROOT = fileURLToPath(new URL('../..', import.meta.url));
-const CLI = join(ROOT, 'cli', 'chairfit.mjs');
 const CORPUS_AVATAR = join(ROOT, '..', 'shared', 'corpus', 'avatars', 'RiggedFigure.glb');
 
-function chairfit(...args) {
-  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 120000 });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
 
 let dir;
 let core;
@@ -87,11 +80,7 @@ describe('chairfit fit', () => {
     expect(pattern.pose.maxPenetration_m).toBeLessThan(0.01);
   });
 
-  it('fits an avatar file', () => {
-    if (!existsSync(CORPUS_AVATAR)) {
-      console.log(`skipped: ${CORPUS_AVATAR} is absent (../shared/corpus)`);
-      return;
-    }
+  it.skipIf(!existsSync(CORPUS_AVATAR))('fits an avatar file', () => {
     const r = chairfit('fit', '--chair', join(dir, 'office.glb'), '--avatar', CORPUS_AVATAR, '--stature-cm', '175', '--json');
     expect(r.code, r.stderr).toBe(0);
     const j = JSON.parse(r.stdout);
@@ -102,7 +91,8 @@ describe('chairfit fit', () => {
   it.each([
     [['--sex', 'male', '--stature-cm', '175', '--mass-kg', '80'], /--chair/],
     [['--chair', 'CHAIR', '--seat', '5', ...MAN], /seat 5 does not exist/],
-    [['--chair', 'CHAIR', '--seat', '-1', ...MAN], /--seat must be a seat number/],
+    [['--chair', 'CHAIR', '--seat=-1', ...MAN], /--seat must be a seat number/],
+    [['--chair', 'CHAIR', '--seat', '-1', ...MAN], /--seat needs a value.*--seat=-1/],
     [['--chair', 'CHAIR', '--optimizer', 'newton', ...MAN], /--optimizer must be hill-climbing or pattern-search/],
     [['--chair', 'CHAIR'], /--sex/],
     [['--chair', 'CHAIR', '--sex', 'male', '--stature-cm', 'abc', '--mass-kg', '80'], /stature-cm/],

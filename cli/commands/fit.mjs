@@ -1,0 +1,40 @@
+// chairfit fit: sit a body on a chair (paper Sec 5.2), deform the seat under it (Sec 5.3) and rate the
+// chair for it (Sec 5.4).
+import { Session } from '../../lib/session.js';
+import { formatFitReport } from '../format.mjs';
+import { BODY_OPTIONS, FIT_OPTIONS, bodyRequestFrom, fitOptionsFrom, printJson, writeOutput } from '../common.mjs';
+import { UsageError } from '../args.mjs';
+
+export default {
+  name: 'fit',
+  order: 3,
+  summary: 'sit the body on the chair, deform the seat and rate the chair (paper Sec 5.2-5.4)',
+  usage: [
+    'fit --chair C.glb (--avatar A.glb [--stature-cm N] | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]',
+    '    [--material M] [--optimizer hill-climbing|pattern-search] [--posed out.glb] [--pressure-map p.json] [--json]',
+  ],
+  options: {
+    chair: { type: 'string', value: 'FILE', help: 'the chair (.glb or .gltf)' },
+    avatar: { type: 'string', value: 'FILE', help: 'your own avatar file instead of a body from numbers' },
+    ...BODY_OPTIONS,
+    ...FIT_OPTIONS,
+    posed: { type: 'string', value: 'FILE.glb', help: 'write the seated, skinned body as GLB' },
+    'pressure-map': { type: 'string', value: 'FILE.json', help: 'write kPa per chair vertex and per body vertex' },
+    json: { type: 'boolean', help: 'one JSON object on stdout instead of text' },
+  },
+  async run({ values }) {
+    if (values.chair === undefined) throw new UsageError('fit: give --chair C.glb (see chairfit fit --help)');
+    const request = { chair: values.chair, ...bodyRequestFrom(values, 'fit'), options: fitOptionsFrom(values, 'fit') };
+    const t0 = performance.now();
+    const { report, pressureMap, glb } = await new Session().fitRequest(request,
+      { pressureMap: values['pressure-map'] !== undefined, posed: values.posed !== undefined });
+    if (values['pressure-map'] !== undefined) {
+      if (!pressureMap) throw new UsageError(`fit: ${values.chair}: no pressure map: the seat was not deformed`);
+      writeOutput(values['pressure-map'], JSON.stringify(pressureMap));
+    }
+    report.timings_ms.cli = Math.round((performance.now() - t0) * 100) / 100;
+    if (values.posed !== undefined) writeOutput(values.posed, glb);
+    if (values.json) printJson(report);
+    else process.stdout.write(formatFitReport(report, values.posed));
+  },
+};

@@ -1,0 +1,65 @@
+// chairfit rank: one body on many chairs, or a family on one chair, best first. A chair that cannot be
+// fitted is ranked last with its reason; the run fails (exit 2) only when nothing could be fitted.
+import { Session } from '../../lib/session.js';
+import { rankChairs, rankFamily, familyMembers } from '../../lib/rank.js';
+import { readJsonFile } from '../../lib/json-files.js';
+import { BODY_OPTIONS, FIT_OPTIONS, bodyRequestFrom, fitOptionsFrom, numberOption, printJson } from '../common.mjs';
+import { UsageError } from '../args.mjs';
+import { inputError } from '../../lib/errors.js';
+
+export default {
+  name: 'rank',
+  order: 4,
+  summary: 'one body on many chairs, or many bodies on one chair, best first',
+  usage: [
+    'rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] CHAIR... [--json]',
+    'rank --chair C.glb --family family.json [--json]',
+  ],
+  notes: ['family.json: [{"name", "sex", "stature_cm", "mass_kg", "age"?} | {"name", "avatar": path}]'],
+  positionals: { max: Infinity },
+  options: {
+    chair: { type: 'string', value: 'FILE', help: 'with --family: the one chair' },
+    family: { type: 'string', value: 'FILE.json', help: 'the people to rank on --chair' },
+    avatar: { type: 'string', value: 'FILE', help: 'your own avatar file instead of a body from numbers' },
+    ...BODY_OPTIONS,
+    ...FIT_OPTIONS,
+    top: { type: 'string', value: 'k', help: 'print only the best k' },
+    json: { type: 'boolean', help: 'one JSON object {"title", "ranking"} on stdout instead of text' },
+  },
+  async run({ values, positionals }) {
+    const options = fitOptionsFrom(values, 'rank');
+    const top = numberOption(values, 'top', { command: 'rank', integer: true });
+    const session = new Session();
+    let rows, title;
+    if (values.family !== undefined) {
+      if (values.chair === undefined) throw new UsageError('rank: --family needs --chair C.glb');
+      const members = familyMembers(readJsonFile(values.family, 'rank'), values.family);
+      rows = await rankFamily(session, { chair: values.chair, members, options });
+      title = `${values.chair} for ${rows.length} people`;
+    } else {
+      if (positionals.length === 0) throw new UsageError('rank: give the chairs to compare (or --chair C.glb --family family.json)');
+      const body = bodyRequestFrom(values, 'rank');
+      rows = await rankChairs(session, { chairs: positionals, ...body, options });
+      title = `${rows.length} chairs for ${body.avatar ? body.avatar.file
+        : `${body.body.sex}, ${(body.body.stature_m * 100).toFixed(0)} cm, ${body.body.mass_kg} kg`}`;
+    }
+    if (rows.every((r) => r.error)) throw inputError(rows[0].error.code, rows[0].error.message);
+    printRanking(rows.slice(0, top ?? rows.length), title, values.json);
+  },
+};
+
+function printRanking(rows, title, json) {
+  if (json) {
+    printJson({ title, ranking: rows });
+    return;
+  }
+  const out = [title];
+  const w = Math.max(6, ...rows.map((r) => r.name.length));
+  out.push(`  ${'#'.padStart(2)}  ${'name'.padEnd(w)}  total  verdict    position pressure support  main issue`);
+  for (const r of rows) {
+    const f = (v) => (v === null ? '   -' : v.toFixed(0).padStart(4));
+    const issue = r.error ? `not rated: ${r.error.message}` : r.worstIssue ?? '';
+    out.push(`  ${String(r.rank).padStart(2)}  ${r.name.padEnd(w)}  ${f(r.total)}   ${(r.verdict ?? '-').padEnd(9)}  ${f(r.position)}     ${f(r.pressure)}    ${f(r.support)}  ${issue}`);
+  }
+  process.stdout.write(out.join('\n') + '\n');
+}
