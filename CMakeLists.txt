@@ -86,6 +86,9 @@ else()
   # Native driver for `npm run bench` (native column) and debugging.
   add_executable(chairfit_native bench/native_bench.cpp)
   target_link_libraries(chairfit_native PRIVATE chairfit_core)
+  # Runs the chair analysis or avatar import over a list of files: the native half of scripts/fuzz.mjs.
+  add_executable(chairfit_fuzz_driver tools/fuzz_driver.cpp)
+  target_link_libraries(chairfit_fuzz_driver PRIVATE chairfit_core)
   # Fits the body model half of data/body-calibration.json (developer tool, not run by the tests).
   add_executable(chairfit_fit_body_model tools/fit_body_model.cpp)
   target_link_libraries(chairfit_fit_body_model PRIVATE chairfit_core)

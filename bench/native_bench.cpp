@@ -57,6 +57,8 @@ static ExternalFiles externalsFor(const std::string& path, const std::vector<uin
   ExternalFiles ext;
   const std::string dir = path.find('/') == std::string::npos ? "" : path.substr(0, path.find_last_of('/') + 1);
   for (const auto& uri : externalBufferUris(data.data(), data.size())) {
+    // Only files beside the model: a URL, an absolute path or '..' is never read (the loader refuses it).
+    if (!uriProblem(uri).empty()) continue;
     std::vector<uint8_t> bytes;
     if (readFile(dir + uri, &bytes)) ext[uri] = std::move(bytes);
   }

@@ -4,11 +4,45 @@
 // operator names. Draco/meshopt-compressed glTF is decoded here (wasm/js/decompress.js) before the core.
 import { closeSync, fstatSync, openSync, readSync, realpathSync } from 'node:fs';
 import { basename, dirname, isAbsolute, join, relative, resolve, sep } from 'node:path';
-import { needsDecompression, decompressGltf, jsonTextOf, parseJson } from '../wasm/js/decompress.js';
+import { needsDecompression, decompressGltf, parseJson, COMPRESSION_EXTENSIONS } from '../wasm/js/decompress.js';
 import { inputError, describeError } from './errors.js';
 
 /** The largest model file read (the core's own LoadLimits::maxFileBytes is the same 512 MiB). */
 export const MAX_MODEL_BYTES = 512 * 1024 * 1024;
+/** JSON values parsed here at most (the core's LoadLimits::maxJsonValues; it refuses larger JSON itself). */
+export const MAX_JSON_VALUES = 2_000_000;
+
+/** The glTF JSON of a GLB (its first chunk) or of a .gltf, as bytes (a view, no copy); null otherwise. */
+export function jsonBytesOf(bytes) {
+  if (bytes.length >= 20 && bytes[0] === 0x67 && bytes[1] === 0x6c && bytes[2] === 0x54 && bytes[3] === 0x46) {
+    const dv = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+    const length = dv.getUint32(12, true);
+    return dv.getUint32(16, true) === 0x4e4f534a && 20 + length <= bytes.length ? bytes.subarray(20, 20 + length) : null;
+  }
+  let i = 0;
+  while (i < bytes.length && i < 64 && (bytes[i] <= 0x20 || bytes[i] >= 0xef)) ++i;  // whitespace, a UTF-8 BOM
+  return bytes[i] === 0x7b ? bytes : null;
+}
+
+/** True when `needle` (ASCII) occurs in the bytes: a search without decoding them. */
+function mentions(bytes, needle) {
+  return Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength).indexOf(needle) >= 0;
+}
+
+/** The number of JSON values in the bytes, counted without parsing (as the core's countJsonValues). */
+export function countJsonValues(bytes, cap = Infinity) {
+  let n = 1;
+  let inString = false;
+  for (let i = 0; i < bytes.length && n <= cap; ++i) {
+    const c = bytes[i];
+    if (inString) {
+      if (c === 0x5c) ++i;
+      else if (c === 0x22) inString = false;
+    } else if (c === 0x22) inString = true;
+    else if (c === 0x2c || c === 0x5b || c === 0x7b) ++n;
+  }
+  return n;
+}
 
 function megabytes(n) {
   return n >= 2 ** 30 ? `${(n / 2 ** 30).toFixed(1)} GB` : `${(n / 2 ** 20).toFixed(0)} MB`;
@@ -82,18 +116,21 @@ function externalUris(json) {
   return out;
 }
 
-/** The real path of `path`, which must lie inside the real folder `root`; throws naming both otherwise. */
+/**
+ * The real path of `path`, which must lie inside the folder `root`: first as written (so that a path out of
+ * the root is refused whether or not it exists), then after following symbolic links.
+ */
 export function confineToRoot(path, root, shown = path) {
+  const outside = () => inputError('outside-root', `${shown}: outside the folder jobs may read (${root})`);
+  const inside = (p, r) => { const rel = relative(r, p); return rel !== '' && rel !== '..' && !rel.startsWith(`..${sep}`) && !isAbsolute(rel); };
+  if (!inside(resolve(path), resolve(root))) throw outside();
   let real;
   try {
     real = realpathSync(path);
   } catch (e) {
     rethrowFs(e, shown);
   }
-  const realRoot = realpathSync(root);
-  const rel = relative(realRoot, real);
-  if (rel === '' || rel.startsWith('..') || isAbsolute(rel))
-    throw inputError('outside-root', `${shown}: outside the folder jobs may read (${root})`);
+  if (!inside(real, realpathSync(root))) throw outside();
   return real;
 }
 
@@ -108,20 +145,47 @@ export async function readModel(path, { root = null, component = 'chair', maxByt
   let full = root ? resolve(root, path) : path;
   if (root) full = confineToRoot(full, root, shown);
   const raw = readFileLimited(full, shown, maxBytes);
-  const externals = readExternals(full, shown, raw, maxBytes - raw.length);
-  if (!needsDecompression(raw)) return { bytes: raw, externals, fileName: basename(path), path: shown };
-  const bytes = await decompressGltf(raw, externals, { fileName: path, component });
-  return { bytes, externals: {}, fileName: basename(path), path: shown };
+  const json = jsonBytesOf(raw);
+  const externals = json ? readExternals(full, shown, json, maxBytes - raw.length) : {};
+  return { ...(await decompressed(raw, externals, shown, component)), fileName: basename(path), path: shown };
+}
+
+/**
+ * A model given as bytes (a library caller's upload): {bytes, externals, fileName, path}. Its URIs are
+ * checked like a file's; its external buffers are the caller's `externals` ({uri: bytes}), never files.
+ */
+export async function modelFromBytes({ bytes, fileName = 'model.glb', externals = {} }, component = 'chair') {
+  if (!(bytes instanceof Uint8Array)) {
+    if (bytes instanceof ArrayBuffer) bytes = new Uint8Array(bytes);
+    else throw inputError('invalid-input', `${fileName}: bytes must be a Uint8Array or an ArrayBuffer`);
+  }
+  if (bytes.length > MAX_MODEL_BYTES) throw inputError('too-large', `${fileName}: ${megabytes(bytes.length)}, over the ${megabytes(MAX_MODEL_BYTES)} limit`);
+  const json = jsonBytesOf(bytes);
+  if (json && mentions(json, '"uri"') && countJsonValues(json, MAX_JSON_VALUES) <= MAX_JSON_VALUES) {
+    const parsed = parseJson(new TextDecoder().decode(json));
+    for (const { uri, what } of parsed ? externalUris(parsed) : []) {
+      const problem = uriProblem(uri);
+      if (problem) throw inputError('unsafe-uri', `${fileName}: ${what} URI '${uri.slice(0, 80)}' ${problem}: refused (only files beside the model, or data: URIs)`);
+    }
+  }
+  return { ...(await decompressed(bytes, externals, fileName, component)), fileName, path: fileName };
+}
+
+/** Plain glTF bytes for the core: Draco/meshopt decoded when the JSON names them (a byte search first). */
+async function decompressed(raw, externals, shown, component) {
+  const json = jsonBytesOf(raw);
+  if (!json || !COMPRESSION_EXTENSIONS.some((e) => mentions(json, e)) || !needsDecompression(raw)) return { bytes: raw, externals };
+  return { bytes: await decompressGltf(raw, externals, { fileName: shown, component }), externals: {} };
 }
 
 /**
  * The external buffers a .gltf (or a GLB) names, read from beside it after checking every buffer and
  * image URI (images are never read: the core ignores them). A missing buffer is left to the core to name.
  */
-function readExternals(full, shown, bytes, budget) {
-  const text = jsonTextOf(bytes);
-  if (text === null || !text.includes('"uri"')) return {};
-  const json = parseJson(text);
+function readExternals(full, shown, jsonBytes, budget) {
+  if (!mentions(jsonBytes, '"uri"')) return {};
+  if (countJsonValues(jsonBytes, MAX_JSON_VALUES) > MAX_JSON_VALUES) return {};  // the core refuses it, naming the size
+  const json = parseJson(new TextDecoder().decode(jsonBytes));
   if (!json) return {};  // the core names the bad JSON
   const externals = {};
   const folder = realpathSync(dirname(full));

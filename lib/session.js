@@ -2,10 +2,16 @@
 // the library functions, each batch worker thread and each queue worker hold one. `fitRequest` is the
 // single place where a request meets the core.
 import { loadChairfitNode, loadChairfitWithBodies } from '../wasm/js/node.js';
-import { readModel } from './files.js';
+import { readModel, modelFromBytes } from './files.js';
 import { describeError, inputError, isCoreFailure } from './errors.js';
 
-const MODEL_CACHE = 8;  // models kept read (a batch usually repeats chairs; each costs its file size)
+const MODEL_CACHE = 8;
+const CORE_MAX_MEMORY = 2 ** 31;  // -sMAXIMUM_MEMORY=2GB in CMakeLists.txt  // models kept read (a batch usually repeats chairs; each costs its file size)
+
+/** How a model is named in messages: its path, or the fileName of bytes. */
+function nameOf(ref) {
+  return ref && typeof ref === 'object' ? String(ref.fileName ?? 'model.glb') : ref;
+}
 
 export class Session {
   /**
@@ -25,7 +31,10 @@ export class Session {
   core({ bodies = true } = {}) {
     if (this.corePromise && (this.coreHasBodies || !bodies)) return this.corePromise;
     this.coreHasBodies = bodies;
-    this.corePromise = bodies ? loadChairfitWithBodies() : loadChairfitNode();
+    // The module's own messages (an abort's "Aborted()") are kept, not printed: the error says it in one line.
+    const moduleOptions = { print: () => {}, printErr: (m) => { this.lastCoreMessage = String(m); } };
+    this.corePromise = bodies ? loadChairfitWithBodies(moduleOptions) : loadChairfitNode(moduleOptions);
+    this.corePromise.then((c) => { this.loadedCore = c; }, () => {});
     this.corePromise.catch(() => { this.corePromise = null; });
     return this.corePromise;
   }
@@ -33,6 +42,7 @@ export class Session {
   /** Drops the core after a wasm trap or out-of-memory: the next request loads a fresh instance. */
   reset() {
     this.corePromise = null;
+    this.loadedCore = null;
   }
 
   /** Runs `fn`, turning whatever it throws into a one-line ChairfitError naming `files`. */
@@ -40,30 +50,35 @@ export class Session {
     try {
       return await fn();
     } catch (e) {
-      if (isCoreFailure(e)) this.reset();
+      if (isCoreFailure(e)) {
+        // An abort with the heap at the module's 2 GB limit is an allocation that failed.
+        const heap = this.loadedCore?.core?.HEAPU8?.length ?? 0;
+        if (heap > 0.9 * CORE_MAX_MEMORY) e = new RangeError(`out of memory (${(heap / 2 ** 30).toFixed(1)} GB wasm heap)`);
+        this.reset();
+      }
       const d = describeError(e, files);
       throw inputError(d.code, d.message);
     }
   }
 
   /** `chairfit chair`: the chair report of one model file (report.file is the path given). */
-  analyse(path) {
-    return this.guard([path], async () => {
+  analyse(chair) {
+    return this.guard([nameOf(chair)], async () => {
       const core = await this.core({ bodies: false });
-      const m = await this.model(path, 'chair');
-      const { report } = core.analyseChair(m.bytes, path, m.externals);
-      report.file = path;
+      const m = await this.model(chair, 'chair');
+      const { report } = core.analyseChair(m.bytes, m.path, m.externals);
+      report.file = m.path;
       return report;
     });
   }
 
   /** `chairfit avatar FILE`: {report, glb} of the user's own avatar (stature_m 0 = unknown). */
-  importAvatar(path, stature_m = 0) {
-    return this.guard([path], async () => {
+  importAvatar(avatar, stature_m = 0) {
+    return this.guard([nameOf(avatar)], async () => {
       const core = await this.core({ bodies: false });
-      const m = await this.model(path, 'avatar');
-      const out = core.importAvatar(m.bytes, path, m.externals, stature_m);
-      out.report.file = path;
+      const m = await this.model(avatar, 'avatar');
+      const out = core.importAvatar(m.bytes, m.path, m.externals, stature_m);
+      out.report.file = m.path;
       return out;
     });
   }
@@ -73,8 +88,9 @@ export class Session {
     return this.guard([], async () => (await this.core()).buildBody(params));
   }
 
-  /** A model file read, checked and kept (most recently used last). */
+  /** A model: a path (read, checked and kept, most recently used last) or {bytes, fileName, externals}. */
   async model(path, component) {
+    if (path && typeof path === 'object') return modelFromBytes(path, component);
     const key = `${component}\0${path}`;
     const hit = this.models.get(key);
     if (hit) {
@@ -96,13 +112,13 @@ export class Session {
    * Any failure is thrown as a ChairfitError whose message is one line naming the file.
    */
   fitRequest(request, { pressureMap = false, posed = false } = {}) {
-    return this.guard([request.chair, request.avatar?.file], async () => {
+    return this.guard([nameOf(request.chair), nameOf(request.avatar?.file)], async () => {
       const core = await this.core();
       const chair = await this.model(request.chair, 'chair');
       let body;
       if (request.avatar) {
         const a = await this.model(request.avatar.file, 'avatar');
-        body = { bytes: a.bytes, fileName: request.avatar.file, externals: a.externals, stature_m: request.avatar.stature_m || 0 };
+        body = { bytes: a.bytes, fileName: a.path, externals: a.externals, stature_m: request.avatar.stature_m || 0 };
       } else {
         body = { params: request.body };
       }
@@ -112,9 +128,9 @@ export class Session {
       delete options.scale;
       if (pressureMap) options.pressureMap = true;
       // The paths as given name the files in the report and in the core's messages.
-      const out = core.fitChair(chair.bytes, request.chair, chair.externals, body, options);
-      out.report.chair.file = request.chair;
-      if (request.avatar) out.report.avatar.file = request.avatar.file;
+      const out = core.fitChair(chair.bytes, chair.path, chair.externals, body, options);
+      out.report.chair.file = chair.path;
+      if (request.avatar) out.report.avatar.file = body.fileName;
       return { report: out.report, pressureMap: out.pressureMap, glb: posed ? out.glb : null };
     });
   }

@@ -155,10 +155,20 @@ class SceneBuilder {
       Status s = viewAccessor(model_, posIt->second, "POSITION of " + meshLabel, &pos);
       if (!s.ok()) return s;
       if (pos.components != 3) return invalid("POSITION of " + meshLabel + " is not a VEC3");
+      // The triangle count follows from the accessors' counts: refuse an oversized scene before reading it.
+      const uint64_t corners = prim.indices >= 0 && prim.indices < static_cast<int>(model_.accessors.size())
+                                   ? model_.accessors[prim.indices].count : pos.count;
+      const uint64_t primTriangles = mode == TINYGLTF_MODE_TRIANGLES ? corners / 3 : (corners >= 2 ? corners - 2 : 0);
+      if (out_->mesh.indices.size() / 3 + primTriangles > limits_.maxTriangles)
+        return Status::error(StatusCode::TooLarge, "more than " + std::to_string(limits_.maxTriangles) + " triangles");
 
       const uint32_t base = static_cast<uint32_t>(out_->mesh.positions.size());
       if (out_->mesh.positions.size() + pos.count > limits_.maxTriangles * 3)
         return Status::error(StatusCode::TooLarge, "more than " + std::to_string(limits_.maxTriangles * 3) + " vertices");
+      // Grow once per primitive, geometrically (a large primitive is not held twice while a vector doubles).
+      auto& positions = out_->mesh.positions;
+      if (positions.size() + pos.count > positions.capacity())
+        positions.reserve(std::max(positions.size() + pos.count, positions.capacity() + positions.capacity() / 2));
       for (size_t i = 0; i < pos.count; ++i) {
         const glm::vec3 local(pos.get(i, 0), pos.get(i, 1), pos.get(i, 2));
         if (!std::isfinite(local.x) || !std::isfinite(local.y) || !std::isfinite(local.z))

@@ -53,12 +53,35 @@ bool isZip(const uint8_t* data, size_t size) {
   return size >= 4 && data[0] == 'P' && data[1] == 'K' && (data[2] == 3 || data[2] == 5) && (data[3] == 4 || data[3] == 6);
 }
 
-// Checks JSON syntax with nlohmann (no-throw) so that the message can say where it broke.
-Status checkJson(const char* text, size_t length) {
-  auto j = nlohmann::json::parse(text, text + length, nullptr, false);
-  if (j.is_discarded()) return invalid("bad JSON: the glTF text does not parse");
-  if (!j.is_object()) return invalid("bad JSON: the glTF top level is not an object");
-  if (!j.contains("asset")) return invalid("not glTF: the JSON has no \"asset\" object");
+// Counts the values of a JSON text without parsing it (one pass, strings skipped): every element and member
+// after the first of its container follows a comma, and each container adds one. Stops counting at `cap`.
+uint64_t countJsonValues(const char* text, size_t length, uint64_t cap) {
+  uint64_t n = 1;
+  bool inString = false;
+  for (size_t i = 0; i < length && n <= cap; ++i) {
+    const char c = text[i];
+    if (inString) {
+      if (c == '\\') ++i;
+      else if (c == '"') inString = false;
+    } else if (c == '"') {
+      inString = true;
+    } else if (c == ',' || c == '[' || c == '{') {
+      ++n;
+    }
+  }
+  return n;
+}
+
+// Checks JSON syntax with nlohmann (no-throw) so that the message can say where it broke; *out keeps the
+// parsed document for the checks that follow.
+Status checkJson(const char* text, size_t length, const LoadLimits& limits, nlohmann::json* out) {
+  if (countJsonValues(text, length, limits.maxJsonValues) > limits.maxJsonValues)
+    return Status::error(StatusCode::TooLarge, "the glTF JSON (" + humanBytes(length) + ") has more than " +
+                                                   std::to_string(limits.maxJsonValues) + " values: refused before parsing");
+  *out = nlohmann::json::parse(text, text + length, nullptr, false);
+  if (out->is_discarded()) return invalid("bad JSON: the glTF text does not parse");
+  if (!out->is_object()) return invalid("bad JSON: the glTF top level is not an object");
+  if (!out->contains("asset")) return invalid("not glTF: the JSON has no \"asset\" object");
   return Status::success();
 }
 
@@ -216,6 +239,34 @@ glm::mat4 nodeLocalMatrix(const tinygltf::Node& node) {
 }
 
 
+std::string uriProblem(const std::string& uri) {
+  if (uri.empty()) return "is empty";
+  auto lower = [](std::string t) { for (auto& c : t) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c))); return t; };
+  if (lower(uri.substr(0, 5)) == "data:") return "";
+  auto absolute = [](const std::string& t) {
+    return (!t.empty() && (t[0] == '/' || t[0] == '\\')) ||
+           (t.size() >= 3 && std::isalpha(static_cast<unsigned char>(t[0])) && t[1] == ':' && (t[2] == '/' || t[2] == '\\'));
+  };
+  if (absolute(uri)) return "is an absolute path";
+  // RFC 3986 scheme: a letter, then letters, digits, '+', '-' or '.', then ':'.
+  size_t i = 0;
+  if (std::isalpha(static_cast<unsigned char>(uri[0]))) {
+    while (i < uri.size() && (std::isalnum(static_cast<unsigned char>(uri[i])) || uri[i] == '+' || uri[i] == '-' || uri[i] == '.')) ++i;
+    if (i < uri.size() && uri[i] == ':') return "is a URL (chairfit never fetches)";
+  }
+  const std::string decoded = decodeUri(uri);
+  if (decoded.find('\0') != std::string::npos) return "contains a NUL byte";
+  if (absolute(decoded)) return "is an absolute path";
+  size_t start = 0;
+  while (start <= decoded.size()) {
+    size_t end = decoded.find_first_of("/\\", start);
+    if (end == std::string::npos) end = decoded.size();
+    if (decoded.compare(start, end - start, "..") == 0 && end - start == 2) return "climbs out of the model's folder ('..')";
+    start = end + 1;
+  }
+  return "";
+}
+
 std::vector<std::string> externalBufferUris(const uint8_t* data, size_t size) {
   std::vector<std::string> uris;
   if (size >= 4 && readU32(data) == kGlbMagic) return uris;
@@ -238,25 +289,26 @@ Status parseGltfModel(const uint8_t* data, size_t size, const ExternalFiles& ext
   if (isZip(data, size)) return invalid("a zip archive, not glTF: unzip it and give the .glb or .gltf inside");
 
   const bool glb = size >= 4 && readU32(data) == kGlbMagic;
-  std::string jsonText;
+  // The JSON is read where it lies (no copy: a large file costs its own size once).
+  const char* jsonText = reinterpret_cast<const char*>(data);
+  size_t jsonLength = size;
   if (glb) {
     Status s = checkGlbHeader(data, size, limits);
     if (!s.ok()) return s;
-    const uint32_t jsonLength = readU32(data + 12);
-    jsonText.assign(reinterpret_cast<const char*>(data + 20), jsonLength);
+    jsonText = reinterpret_cast<const char*>(data + 20);
+    jsonLength = readU32(data + 12);
   } else {
     size_t i = 0;
     if (size >= 3 && data[0] == 0xEF && data[1] == 0xBB && data[2] == 0xBF) i = 3;  // UTF-8 BOM
     while (i < size && std::isspace(data[i])) ++i;
     if (i == size || data[i] != '{') return invalid("not a glTF file: neither GLB (no 'glTF' magic) nor JSON");
-    jsonText.assign(reinterpret_cast<const char*>(data), size);
   }
-  Status s = checkJson(jsonText.data(), jsonText.size());
+  nlohmann::json j;
+  Status s = checkJson(jsonText, jsonLength, limits, &j);
   if (!s.ok()) return s;
 
-  // Refuse compressed geometry up front, naming the extension.
+  // Refuse compressed geometry up front, naming the extension; then URIs that leave the model's folder.
   {
-    auto j = nlohmann::json::parse(jsonText, nullptr, false);
     for (const char* key : {"extensionsRequired", "extensionsUsed"}) {
       if (j.contains(key) && j[key].is_array()) {
         for (const auto& e : j[key]) {
@@ -267,6 +319,18 @@ Status parseGltfModel(const uint8_t* data, size_t size, const ExternalFiles& ext
         }
       }
     }
+    for (const char* list : {"buffers", "images"}) {
+      if (!j.contains(list) || !j[list].is_array()) continue;
+      for (size_t i = 0; i < j[list].size(); ++i) {
+        const auto& b = j[list][i];
+        if (!b.is_object() || !b.contains("uri") || !b["uri"].is_string()) continue;
+        const std::string uri = b["uri"].get<std::string>();
+        const std::string problem = uriProblem(uri);
+        if (!problem.empty())
+          return invalid(std::string(list[0] == 'b' ? "buffer " : "image ") + std::to_string(i) + " URI '" + uri.substr(0, 80) + "' " +
+                         problem + ": refused (only files beside the model, or data: URIs)");
+      }
+    }
     if (j.contains("buffers") && j["buffers"].is_array()) {
       for (const auto& b : j["buffers"]) {
         if (!b.is_object() || !b.contains("uri") || !b["uri"].is_string()) continue;
@@ -275,6 +339,7 @@ Status parseGltfModel(const uint8_t* data, size_t size, const ExternalFiles& ext
           return invalid("missing buffer file '" + uri + "' named by the .gltf");
       }
     }
+    j = nlohmann::json();  // free the document before tinygltf parses its own
   }
 
   tinygltf::TinyGLTF loader;
@@ -283,7 +348,7 @@ Status parseGltfModel(const uint8_t* data, size_t size, const ExternalFiles& ext
   loader.SetImageLoader(&ignoreImage, nullptr);
   std::string err, warn;
   bool ok = glb ? loader.LoadBinaryFromMemory(model, &err, &warn, data, static_cast<unsigned int>(size), "")
-                : loader.LoadASCIIFromString(model, &err, &warn, jsonText.data(), static_cast<unsigned int>(jsonText.size()), "");
+                : loader.LoadASCIIFromString(model, &err, &warn, jsonText, static_cast<unsigned int>(jsonLength), "");
   if (!ok) return invalid("glTF parse error: " + (err.empty() ? std::string("unknown") : firstLine(err)));
 
   return Status::success();
@@ -316,7 +381,8 @@ Status primitiveTriangles(const tinygltf::Model& model, const tinygltf::Primitiv
   std::vector<uint32_t>& tris = *triangles;
   tris.clear();
   if (mode == TINYGLTF_MODE_TRIANGLES) {
-    tris.assign(idx.begin(), idx.begin() + (idx.size() / 3) * 3);
+    idx.resize((idx.size() / 3) * 3);
+    tris = std::move(idx);  // no second copy of a large index list
   } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
     for (size_t i = 2; i < idx.size(); ++i) {
       if (i % 2 == 0) tris.insert(tris.end(), {idx[i - 2], idx[i - 1], idx[i]});

@@ -24,6 +24,11 @@ struct LoadLimits {
   uint64_t maxFileBytes = 512ull << 20;   // refuse inputs (and GLB headers claiming) more than this
   uint64_t maxTriangles = 4'000'000;      // refuse scenes with more triangles than this
   int maxNodeDepth = 256;                 // deeper hierarchies are treated as malformed
+  // Refuse a glTF JSON with more values (numbers, strings, arrays, objects) than this before parsing it:
+  // a parsed value costs about 40-80 bytes, so a 150 MB JSON of small values would need several GB. Real
+  // models keep their bulk in buffers: a chair's JSON holds thousands of values, a 50,000-node scene about
+  // a million.
+  uint64_t maxJsonValues = 2'000'000;
 };
 
 // The OMI_seat node extension (omigroup/gltf-extensions, extensions/2.0/OMI_seat), in world space.
@@ -57,6 +62,12 @@ struct LoadedScene {
 // Loads a .glb or .gltf held in memory. `fileName` is used in messages only.
 Status loadGltf(const uint8_t* data, size_t size, const ExternalFiles& externals, const LoadLimits& limits,
                 LoadedScene* out);
+
+// Why a buffer or image URI may not be followed, or "" when it names a file inside the model's own folder
+// (or is a data: URI): a URL (any other scheme: chairfit never fetches), an absolute path, or a '..'
+// segment, also percent-encoded. The loader refuses such files; callers reading external files use this
+// to decide what to read.
+std::string uriProblem(const std::string& uri);
 
 // URIs of the external (non data:) buffers a .gltf JSON names, so a caller can supply them.
 // Returns an empty list for GLB or unparsable input.
