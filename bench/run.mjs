@@ -7,6 +7,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { ROOT } from '../scripts/lib.mjs';
 import { loadChairfitNode, loadChairfitWithBodies } from '../wasm/js/node.js';
+import { benchBatch } from './batch.mjs';
 
 const RUNS = Number(process.env.BENCH_RUNS || 15);
 const median = (xs) => [...xs].sort((a, b) => a - b)[Math.floor(xs.length / 2)];
@@ -113,6 +114,9 @@ const tmp = mkdtempSync(join(tmpdir(), 'chairfit-bench-'));
     }
   }
 }
+
+// Batch throughput at 1 and 2 worker threads (bench/batch.mjs).
+await benchBatch(core, emit);
 
 // A body from four numbers: the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).

@@ -5,7 +5,7 @@
 //   {"id", "ok": true, "scores", "pressure", "pose": {...summary}} | {"id", "ok": false, "error": {"code", "message"}}.
 // `chairfit fit` builds the same request from its flags, so a job and a single fit run the same code.
 import { nearest } from './text.js';
-import { inputError } from './errors.js';
+import { inputError, describeError } from './errors.js';
 
 /** The body fields a job (or bodies.json) may give: BodyParams in metres, kilograms and years. */
 export const BODY_FIELDS = ['sex', 'stature_m', 'mass_kg', 'age_years', 'poplitealHeight_m', 'buttockPoplitealLength_m',
@@ -95,19 +95,16 @@ export function failedResult(id, error) {
 }
 
 /**
- * Jobs from NDJSON text: [{line, job} | {line, error}] (a line that is not JSON is a failed job, id
- * "line N", so that it shows in the results instead of stopping the run). Blank lines are skipped.
+ * Runs one job on a session: its result line, never a throw (a bad job, a broken file, a wasm failure are
+ * all `ok: false` with the reason). The one function batch workers and queue workers call per job.
  */
-export function parseJobLines(text, source = 'jobs') {
-  const out = [];
-  text.split('\n').forEach((raw, i) => {
-    const line = raw.trim();
-    if (line === '') return;
-    try {
-      out.push({ line: i + 1, job: JSON.parse(line) });
-    } catch {
-      out.push({ line: i + 1, error: { code: 'bad-job', message: `${source} line ${i + 1}: not JSON` } });
-    }
-  });
-  return out;
+export async function runJob(session, job) {
+  const id = job && typeof job === 'object' && !Array.isArray(job) ? job.id ?? null : null;
+  try {
+    const request = jobRequest(job);
+    const { report } = await session.fitRequest(request);
+    return okResult(request.id, report);
+  } catch (e) {
+    return failedResult(id, describeError(e));
+  }
 }

@@ -1,0 +1,193 @@
+// Batch fitting on one machine: jobs spread over worker threads, each holding one wasm core (lib/session.js),
+// results handed back as they finish (in any order). A bad job is an ok: false result; a worker thread that
+// dies fails only the job it was running and is replaced.
+import { Worker } from 'node:worker_threads';
+import { createReadStream, readdirSync, statSync } from 'node:fs';
+import { createInterface } from 'node:readline';
+import { createHash } from 'node:crypto';
+import { join, relative, resolve, isAbsolute, extname, sep } from 'node:path';
+import { availableParallelism } from 'node:os';
+import { checkBody } from './jobs.js';
+import { inputError } from './errors.js';
+import { readJsonFile } from './json-files.js';
+
+const WORKER_URL = new URL('./worker.js', import.meta.url);
+
+/** A sensible default: one worker per core, at most 8 (each holds a wasm instance of up to 2 GB). */
+export function defaultWorkers() {
+  return Math.max(1, Math.min(8, availableParallelism()));
+}
+
+/**
+ * Runs jobs ({id, chair, body | avatar, ...} objects, or {line, error} placeholders for unparsable lines)
+ * on `workers` threads; calls onResult(result) as each finishes. `root`: the folder jobs may read.
+ * Resolves when all are done.
+ */
+export async function runJobs(jobs, { workers = defaultWorkers(), root = process.cwd(), onResult = () => {} } = {}) {
+  const queue = [...jobs];
+  const pool = [];
+  let active = 0;
+  await new Promise((resolveAll, rejectAll) => {
+    if (queue.length === 0) return resolveAll();
+    const finish = (worker, result) => {
+      worker.current = null;
+      onResult(result);
+      next(worker);
+    };
+    const next = (worker) => {
+      if (queue.length === 0) {
+        worker.idle = true;
+        worker.terminate();
+        if (--active === 0) resolveAll();
+        return;
+      }
+      const item = queue.shift();
+      if (item.error) {  // a line that was not JSON: its failed result, no work
+        onResult({ id: `line ${item.line}`, ok: false, error: item.error });
+        next(worker);
+        return;
+      }
+      worker.current = item.job ?? item;
+      worker.postMessage({ rid: 0, op: 'job', args: [worker.current] });
+    };
+    const spawn = () => {
+      const worker = new Worker(WORKER_URL, { workerData: { root } });
+      worker.on('message', (reply) => finish(worker, reply.value));
+      worker.on('error', (err) => {
+        // The thread died (a V8 heap limit, a crash in the runtime): fail its job, replace the thread.
+        const job = worker.current;
+        if (job) onResult({ id: job?.id ?? null, ok: false, error: { code: 'worker-died', message: `the worker running this job died: ${String(err?.message ?? err).split('\n')[0]}` } });
+        worker.current = null;
+        worker.removeAllListeners();
+        const i = pool.indexOf(worker);
+        if (i >= 0) pool.splice(i, 1);
+        try {
+          const replacement = spawn();
+          pool.push(replacement);
+          next(replacement);
+        } catch (e) {
+          rejectAll(e);
+        }
+      });
+      return worker;
+    };
+    const n = Math.max(1, Math.min(workers, queue.length));
+    active = n;
+    for (let i = 0; i < n; ++i) {
+      const w = spawn();
+      pool.push(w);
+      next(w);
+    }
+  });
+}
+
+/** Jobs from an NDJSON file ('-' = stdin): [{line, job} | {line, error}], blank lines skipped. */
+export async function readJobLines(path) {
+  const input = path === '-' ? process.stdin : createReadStream(path);
+  const out = [];
+  const opened = new Promise((res, rej) => { input.once('error', rej); if (path === '-') res(); else input.once('open', res); });
+  try {
+    await opened;
+  } catch (e) {
+    throw inputError(e.code === 'ENOENT' ? 'file-not-found' : 'file-error', `batch: ${path}: ${e.code === 'ENOENT' ? 'no such file' : e.code === 'EISDIR' ? 'is a directory' : `cannot read it (${e.code})`}`);
+  }
+  let n = 0;
+  for await (const raw of createInterface({ input, crlfDelay: Infinity })) {
+    ++n;
+    const line = raw.trim();
+    if (line === '') continue;
+    try {
+      out.push({ line: n, job: JSON.parse(line) });
+    } catch {
+      out.push({ line: n, error: { code: 'bad-job', message: `${path} line ${n}: not JSON` } });
+    }
+  }
+  return out;
+}
+
+/** The ids already in an earlier output (for --resume): every parsable line's id. */
+export async function idsIn(path) {
+  const ids = new Set();
+  let stream;
+  try {
+    statSync(path);
+  } catch {
+    return ids;  // nothing done yet
+  }
+  stream = createReadStream(path);
+  for await (const raw of createInterface({ input: stream, crlfDelay: Infinity })) {
+    try {
+      const r = JSON.parse(raw);
+      if (r && r.id !== undefined && r.id !== null) ids.add(typeof r.id === 'string' ? `s:${r.id}` : `n:${r.id}`);
+    } catch {
+      // a line cut short by an interrupted run: that job runs again
+    }
+  }
+  return ids;
+}
+
+export const idKey = (id) => (typeof id === 'string' ? `s:${id}` : `n:${id}`);
+
+/** Parses "i/N" (1 <= i <= N): {index: i - 1, count: N}. */
+export function parseShard(text) {
+  const m = /^(\d+)\/(\d+)$/.exec(String(text));
+  const i = m ? Number(m[1]) : NaN, n = m ? Number(m[2]) : NaN;
+  if (!m || n < 1 || i < 1 || i > n) throw inputError('invalid-input', `batch: --shard must be i/N with 1 <= i <= N (e.g. 2/4), not '${text}'`);
+  return { index: i - 1, count: n };
+}
+
+/** Whether a job id falls in a shard: a stable hash of the id, so shards do not change when lines move. */
+export function inShard(id, shard) {
+  if (!shard || shard.count === 1) return true;
+  const h = createHash('sha1').update(String(id)).digest();
+  return h.readUInt32BE(0) % shard.count === shard.index;
+}
+
+const MODEL_EXTENSIONS = new Set(['.glb', '.gltf']);
+
+/**
+ * The full matrix: every .glb/.gltf under `chairsDir` (sorted, subfolders included) times every body of
+ * bodies.json ([{name, sex, stature_m, mass_kg, ...} | {name, avatar, stature_m?}]); chair paths relative
+ * to `root`, job ids "chair|body". `extra` is merged into each job (e.g. {material}).
+ */
+export function matrixJobs(chairsDir, bodiesFile, root, extra = {}) {
+  const bodies = readJsonFile(bodiesFile, 'batch');
+  if (!Array.isArray(bodies) || bodies.length === 0) throw inputError('invalid-input', `batch: ${bodiesFile}: give a list of bodies`);
+  const named = bodies.map((b, i) => {
+    const where = `batch: ${bodiesFile}: body ${i + 1}`;
+    if (!b || typeof b !== 'object') throw inputError('invalid-input', `${where}: not an object`);
+    const { name, avatar, ...rest } = b;
+    if (typeof name !== 'string' || name === '') throw inputError('invalid-input', `${where}: needs a "name"`);
+    if (avatar !== undefined) return { name, avatar: rest.stature_m ? { file: avatar, stature_m: rest.stature_m } : avatar };
+    return { name, body: checkBody(rest, `${where} (${name})`) };
+  });
+  const names = new Set();
+  for (const b of named) {
+    if (names.has(b.name)) throw inputError('invalid-input', `batch: ${bodiesFile}: two bodies are named "${b.name}"`);
+    names.add(b.name);
+  }
+  const chairs = [];
+  const walk = (dir) => {
+    let entries;
+    try {
+      entries = readdirSync(dir, { withFileTypes: true });
+    } catch (e) {
+      throw inputError('file-error', `batch: ${dir}: ${e.code === 'ENOENT' ? 'no such folder' : `cannot read it (${e.code})`}`);
+    }
+    for (const e of entries.sort((a, b) => a.name.localeCompare(b.name))) {
+      const p = join(dir, e.name);
+      if (e.isDirectory()) walk(p);
+      else if (MODEL_EXTENSIONS.has(extname(e.name).toLowerCase())) chairs.push(p);
+    }
+  };
+  walk(chairsDir);
+  if (chairs.length === 0) throw inputError('invalid-input', `batch: ${chairsDir}: no .glb or .gltf files`);
+  const jobs = [];
+  for (const chairPath of chairs) {
+    const rel = relative(resolve(root), resolve(chairPath));
+    if (rel.startsWith('..') || isAbsolute(rel)) throw inputError('outside-root', `batch: ${chairsDir}: outside the folder jobs may read (${root})`);
+    const chair = rel.split(sep).join('/');
+    for (const b of named) jobs.push({ line: null, job: { id: `${chair}|${b.name}`, chair, ...(b.body ? { body: b.body } : { avatar: b.avatar }), ...extra } });
+  }
+  return jobs;
+}
