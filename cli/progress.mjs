@@ -27,8 +27,10 @@ export class Progress {
     const s = (now - this.t0) / 1000;
     const rate = s > 0 ? this.done / s : 0;
     const left = rate > 0 ? (this.total - this.done) / rate : NaN;
-    return `${this.done}/${this.total} ${this.label}${this.failed ? ` (${this.failed} failed)` : ''}, ` +
-      `${rate >= 1 ? `${rate.toFixed(1)}/s` : `${(rate * 60).toFixed(1)}/min`}, ${Number.isFinite(left) ? `${duration(left)} left` : 'starting'}`;
+    const count = Number.isFinite(this.total) ? `${this.done}/${this.total}` : `${this.done}`;
+    const rateText = rate >= 1 ? `${rate.toFixed(1)}/s` : `${(rate * 60).toFixed(1)}/min`;
+    const tail = !Number.isFinite(this.total) ? '' : `, ${Number.isFinite(left) ? `${duration(left)} left` : 'starting'}`;
+    return `${count} ${this.label}${this.failed ? ` (${this.failed} failed)` : ''}, ${rateText}${tail}`;
   }
 
   end() {

@@ -1,84 +1,43 @@
 // Batch fitting on one machine: jobs spread over worker threads, each holding one wasm core (lib/session.js),
 // results handed back as they finish (in any order). A bad job is an ok: false result; a worker thread that
 // dies fails only the job it was running and is replaced.
-import { Worker } from 'node:worker_threads';
 import { createReadStream, readdirSync, statSync } from 'node:fs';
 import { createInterface } from 'node:readline';
 import { createHash } from 'node:crypto';
 import { join, relative, resolve, isAbsolute, extname, sep } from 'node:path';
-import { availableParallelism } from 'node:os';
-import { checkBody } from './jobs.js';
-import { inputError } from './errors.js';
+import { checkBody, failedResult } from './jobs.js';
+import { inputError, describeError } from './errors.js';
+import { ThreadPool, defaultWorkers } from './pool.js';
 import { readJsonFile } from './json-files.js';
 
-const WORKER_URL = new URL('./worker.js', import.meta.url);
-
-/** A sensible default: one worker per core, at most 8 (each holds a wasm instance of up to 2 GB). */
-export function defaultWorkers() {
-  return Math.max(1, Math.min(8, availableParallelism()));
-}
+export { defaultWorkers };
 
 /**
- * Runs jobs ({id, chair, body | avatar, ...} objects, or {line, error} placeholders for unparsable lines)
- * on `workers` threads; calls onResult(result) as each finishes. `root`: the folder jobs may read.
- * Resolves when all are done.
+ * Runs jobs ({job} items as readJobLines gives them, or {line, error} placeholders for unparsable lines) on
+ * `workers` threads; calls onResult(result) as each finishes (in any order). `root`: the folder jobs may
+ * read. Resolves when all are done; never rejects for a job's sake.
  */
-export async function runJobs(jobs, { workers = defaultWorkers(), root = process.cwd(), onResult = () => {} } = {}) {
-  const queue = [...jobs];
-  const pool = [];
-  let active = 0;
-  await new Promise((resolveAll, rejectAll) => {
-    if (queue.length === 0) return resolveAll();
-    const finish = (worker, result) => {
-      worker.current = null;
-      onResult(result);
-      next(worker);
-    };
-    const next = (worker) => {
-      if (queue.length === 0) {
-        worker.idle = true;
-        worker.terminate();
-        if (--active === 0) resolveAll();
-        return;
-      }
-      const item = queue.shift();
-      if (item.error) {  // a line that was not JSON: its failed result, no work
+export async function runJobs(items, { workers = defaultWorkers(), root = process.cwd(), onResult = () => {} } = {}) {
+  const real = items.filter((it) => !it.error).length;
+  const pool = new ThreadPool(Math.max(1, Math.min(workers, real)), { root });
+  try {
+    await Promise.all(items.map(async (item) => {
+      if (item.error) {
         onResult({ id: `line ${item.line}`, ok: false, error: item.error });
-        next(worker);
         return;
       }
-      worker.current = item.job ?? item;
-      worker.postMessage({ rid: 0, op: 'job', args: [worker.current] });
-    };
-    const spawn = () => {
-      const worker = new Worker(WORKER_URL, { workerData: { root } });
-      worker.on('message', (reply) => finish(worker, reply.value));
-      worker.on('error', (err) => {
-        // The thread died (a V8 heap limit, a crash in the runtime): fail its job, replace the thread.
-        const job = worker.current;
-        if (job) onResult({ id: job?.id ?? null, ok: false, error: { code: 'worker-died', message: `the worker running this job died: ${String(err?.message ?? err).split('\n')[0]}` } });
-        worker.current = null;
-        worker.removeAllListeners();
-        const i = pool.indexOf(worker);
-        if (i >= 0) pool.splice(i, 1);
-        try {
-          const replacement = spawn();
-          pool.push(replacement);
-          next(replacement);
-        } catch (e) {
-          rejectAll(e);
-        }
-      });
-      return worker;
-    };
-    const n = Math.max(1, Math.min(workers, queue.length));
-    active = n;
-    for (let i = 0; i < n; ++i) {
-      const w = spawn();
-      pool.push(w);
-      next(w);
-    }
-  });
+      const job = item.job;
+      let result;
+      try {
+        result = await pool.run('job', job);
+      } catch (e) {
+        result = failedResult(job && typeof job === 'object' ? job.id ?? null : null, describeError(e));
+      }
+      onResult(result);
+    }));
+  } finally {
+    await pool.close();
+  }
 }
 
 /** Jobs from an NDJSON file ('-' = stdin): [{line, job} | {line, error}], blank lines skipped. */

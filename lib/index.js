@@ -7,60 +7,12 @@
 //   const report = await fit({ chair: 'office.glb', body: { sex: 'female', stature_m: 1.63, mass_kg: 68 } });
 //
 // Units: metres, kilograms, seconds, kilopascals. Models are paths or {bytes, fileName, externals?}.
-import { Worker } from 'node:worker_threads';
 import { ChairfitError } from './errors.js';
 import { jobRequest, checkBody, okResult } from './jobs.js';
-import { runJobs, defaultWorkers } from './batch.js';
+import { runJobs } from './batch.js';
+import { ThreadPool, defaultWorkers } from './pool.js';
 
 export { ChairfitError };
-
-const WORKER_URL = new URL('./worker.js', import.meta.url);
-
-/** One worker thread with one session; requests answered in order. */
-class CoreThread {
-  constructor({ root = null } = {}) {
-    this.root = root;
-    this.worker = null;
-    this.pending = new Map();
-    this.nextId = 1;
-  }
-
-  call(op, ...args) {
-    if (!this.worker) this.start();
-    const rid = this.nextId++;
-    return new Promise((resolve, reject) => {
-      this.pending.set(rid, { resolve, reject });
-      this.worker.ref();
-      this.worker.postMessage({ rid, op, args });
-    });
-  }
-
-  start() {
-    this.worker = new Worker(WORKER_URL, { workerData: { root: this.root } });
-    this.worker.unref();
-    this.worker.on('message', ({ rid, ok, value, error }) => {
-      const p = this.pending.get(rid);
-      this.pending.delete(rid);
-      if (this.pending.size === 0) this.worker?.unref();
-      if (!p) return;
-      if (ok) p.resolve(value);
-      else p.reject(new ChairfitError(error.code, error.message));
-    });
-    this.worker.on('error', (err) => {
-      // The thread died: fail what it held; the next call starts a new one.
-      const waiting = [...this.pending.values()];
-      this.pending.clear();
-      this.worker = null;
-      for (const p of waiting) p.reject(new ChairfitError('worker-died', `the chairfit core thread died: ${String(err?.message ?? err).split('\n')[0]}`));
-    });
-  }
-
-  async close() {
-    const w = this.worker;
-    this.worker = null;
-    if (w) await w.terminate();
-  }
-}
 
 /** The body part of a request: {body} (BodyParams, checked) or {avatar: path | bytes model, stature_m?}. */
 function bodyOf({ body, avatar, stature_m }) {
@@ -80,10 +32,10 @@ function optionsOf(request) {
  * batch pool size. The module's own functions use one shared default instance.
  */
 export function createChairfit({ root = null, workers = defaultWorkers() } = {}) {
-  const thread = new CoreThread({ root });
+  const thread = new ThreadPool(1, { root });  // the shared core: one thread, calls in order
   return {
     /** The chair report of `chairfit chair --json`. */
-    analyse: (chair) => thread.call('analyse', chair),
+    analyse: (chair) => thread.run('analyse', chair),
 
     /**
      * Sits a body on a chair: the report of `chairfit fit --json` ({chair, avatar, pose, pressure, scores,
@@ -91,7 +43,7 @@ export function createChairfit({ root = null, workers = defaultWorkers() } = {})
      */
     async fit(request) {
       const { chair, posed = false, pressureMap = false } = request;
-      const r = await thread.call('fit', { chair, ...bodyOf(request), options: optionsOf(request) }, { posed, pressureMap });
+      const r = await thread.run('fit', { chair, ...bodyOf(request), options: optionsOf(request) }, { posed, pressureMap });
       return Object.assign(r.report, posed ? { glb: r.glb } : {}, pressureMap ? { pressureMap: r.pressureMap } : {});
     },
 
@@ -104,9 +56,9 @@ export function createChairfit({ root = null, workers = defaultWorkers() } = {})
       const options = optionsOf(request);
       if (request.family) {
         const members = request.family.map((m, i) => ({ name: String(m.name ?? `person ${i + 1}`), ...bodyOf(m) }));
-        return thread.call('rankFamily', { chair: request.chair, members, options });
+        return thread.run('rankFamily', { chair: request.chair, members, options });
       }
-      return thread.call('rankChairs', { chairs: request.chairs, ...bodyOf(request), options });
+      return thread.run('rankChairs', { chairs: request.chairs, ...bodyOf(request), options });
     },
 
     /**
@@ -120,7 +72,7 @@ export function createChairfit({ root = null, workers = defaultWorkers() } = {})
       return results;
     },
 
-    /** Ends the shared core's thread (the next call starts a new one). */
+    /** Ends the core's thread; later calls are refused. */
     close: () => thread.close(),
   };
 }
@@ -132,7 +84,12 @@ export const analyse = (chair) => instance().analyse(chair);
 export const fit = (request) => instance().fit(request);
 export const rank = (request) => instance().rank(request);
 export const batch = (jobs, options) => instance().batch(jobs, options);
-export const close = () => (shared ? shared.close() : Promise.resolve());
+/** Ends the shared core's thread (a later call starts a new one). */
+export function close() {
+  const s = shared;
+  shared = null;
+  return s ? s.close() : Promise.resolve();
+}
 
 /** The result line a batch writes for a fit report (for callers that fit one by one). */
 export const resultOf = okResult;

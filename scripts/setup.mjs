@@ -15,9 +15,10 @@ const quiet = process.argv.includes('--quiet');
 const log = (m) => { if (!quiet) console.log(`setup: ${m}`); };
 const t0 = Date.now();
 
-// Debian 12 packages: the C++ toolchain and libraries, emscripten, and chromium for the browser tests.
+// Debian 12 packages: the C++ toolchain and libraries, emscripten, chromium for the browser tests, and
+// redis-server for the job queue (`chairfit queue`; its tests start their own on a free port).
 const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'googletest', 'emscripten', 'libglm-dev',
-  'libtinygltf-dev', 'nlohmann-json3-dev', 'chromium', 'python3', 'python3-pip'];
+  'libtinygltf-dev', 'nlohmann-json3-dev', 'chromium', 'python3', 'python3-pip', 'redis-server'];
 
 function missingAptPackages() {
   const r = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...APT_PACKAGES], { encoding: 'utf8' });
