@@ -64,6 +64,11 @@ export function formatFitReport(r, glbPath) {
     `  deepest penetration ${(p.maxPenetration_m * 1000).toFixed(1)} mm; energy ${p.energy.total.toExponential(2)}; ` +
       `${p.iterations} iterations, ${p.converged ? 'converged' : 'NOT converged'}; ${r.timings_ms.total.toFixed(0)} ms`,
   ];
+  if (r.setting?.range_m) {
+    const cm = (m) => (m * 100).toFixed(1);
+    lines.push(`  adjustable seat ${cm(r.setting.range_m[0])}-${cm(r.setting.range_m[1])} cm, rated at ${cm(r.setting.seatHeight_m)} cm: ` +
+      'the setting best for this body (popliteal height + shoe, Parcells et al. 1999)');
+  }
   if (glbPath) lines.push(`  posed body written to ${glbPath}`);
   return lines.join('\n') + '\n';
 }

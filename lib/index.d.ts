@@ -20,6 +20,8 @@ export interface FitOptions {
   material?: string;
   /** 'hill-climbing' (the paper's solver, default) or 'pattern-search' (Hooke-Jeeves) */
   optimizer?: 'hill-climbing' | 'pattern-search';
+  /** an adjustable seat [low, high] in metres: rated at the setting best for the body (the report's `setting`) */
+  seatHeightRange_m?: [number, number];
 }
 
 /** A body from numbers, or the user's own avatar file (with their stature in metres when known). */
@@ -59,6 +61,8 @@ export interface Job extends FitOptions {
   body?: BodyParams;
   avatar?: string | { file: string; stature_m?: number };
   scale?: number;
+  seatHeight_m?: number;
+  seatHeightRange_m?: [number, number];
 }
 
 /** One result line: scores, pressure and the pose (without per-step timings) as `chairfit fit --json` gives them. */
@@ -75,11 +79,46 @@ export interface BatchOptions {
   root?: string;
 }
 
+export interface AccommodateRequest {
+  /** the chair: a path */
+  chair: string;
+  /** 'ansur-women', 'ansur-men' or 'ansur' (half and half; default) */
+  population?: string;
+  /** bodies drawn (default 100) */
+  sample?: number;
+  /** the sample's seed (default 1): the same seed, the same answer */
+  seed?: number;
+  seatHeightRange_m?: [number, number];
+  material?: string;
+  seat?: number;
+  workers?: number;
+  onProgress?: (done: number, total: number) => void;
+}
+
+export interface Accommodation {
+  population: string;
+  sample: number;
+  seed: number;
+  chair: string;
+  /** share of the bodies fitted with a verdict of good or excellent */
+  accommodated: number;
+  /** per checklist id: share of the bodies fitted that fail it (score -10) */
+  items: Record<string, number>;
+  /** lowest and highest stature accommodated, null when nobody is */
+  statureRange_m: [number, number] | null;
+  fitted: number;
+  notFitted: { code: string; message: string; bodies: number }[];
+  seatHeightRange_m?: [number, number];
+  /** the settings an adjustable seat was rated at */
+  settings_m?: { low: number; median: number; high: number };
+}
+
 export interface Chairfit {
   analyse(chair: Model): Promise<ChairReport>;
   fit(request: FitRequest): Promise<FitResult>;
   rank(request: RankRequest): Promise<RankRow[]>;
   batch(jobs: Job[], options?: BatchOptions): Promise<JobResult[]>;
+  accommodate(request: AccommodateRequest): Promise<Accommodation>;
   close(): Promise<void>;
 }
 
@@ -90,6 +129,7 @@ export function analyse(chair: Model): Promise<ChairReport>;
 export function fit(request: FitRequest): Promise<FitResult>;
 export function rank(request: RankRequest): Promise<RankRow[]>;
 export function batch(jobs: Job[], options?: BatchOptions): Promise<JobResult[]>;
+export function accommodate(request: AccommodateRequest): Promise<Accommodation>;
 /** Ends the shared core's thread. */
 export function close(): Promise<void>;
 /** The result line a batch writes for a fit report. */

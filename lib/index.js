@@ -11,6 +11,7 @@ import { ChairfitError } from './errors.js';
 import { jobRequest, checkBody, okResult } from './jobs.js';
 import { runJobs } from './batch.js';
 import { ThreadPool, defaultWorkers } from './pool.js';
+import { accommodate as accommodateChair } from './accommodate.js';
 
 export { ChairfitError };
 
@@ -23,8 +24,8 @@ function bodyOf({ body, avatar, stature_m }) {
 
 /** The fit options of a request (checked as a job's are). */
 function optionsOf(request) {
-  const { seat, material, optimizer, scale } = request;
-  return jobRequest({ id: 0, chair: 'x', body: { sex: 'female', stature_m: 1, mass_kg: 1 }, seat, material, optimizer, scale }).options;
+  const { seat, material, optimizer, scale, seatHeightRange_m } = request;
+  return jobRequest({ id: 0, chair: 'x', body: { sex: 'female', stature_m: 1, mass_kg: 1 }, seat, material, optimizer, scale, seatHeightRange_m }).options;
 }
 
 /**
@@ -72,6 +73,12 @@ export function createChairfit({ root = null, workers = defaultWorkers() } = {})
       return results;
     },
 
+    /**
+     * The share of a population a chair fits: {population, sample, seed, accommodated, items, statureRange_m,
+     * fitted, notFitted, settings_m?} as `chairfit accommodate --json` (a seeded sample of ANSUR II bodies).
+     */
+    accommodate: (request) => accommodateChair({ workers, ...request }),
+
     /** Ends the core's thread; later calls are refused. */
     close: () => thread.close(),
   };
@@ -84,6 +91,7 @@ export const analyse = (chair) => instance().analyse(chair);
 export const fit = (request) => instance().fit(request);
 export const rank = (request) => instance().rank(request);
 export const batch = (jobs, options) => instance().batch(jobs, options);
+export const accommodate = (request) => instance().accommodate(request);
 /** Ends the shared core's thread (a later call starts a new one). */
 export function close() {
   const s = shared;

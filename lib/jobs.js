@@ -1,6 +1,6 @@
 // Fit jobs: the NDJSON a batch or a queue reads, one job a line,
 //   {"id", "chair", "body": {"sex", "stature_m", "mass_kg", ...} | "avatar": "me.glb" | {"file", "stature_m"},
-//    "seat"?, "material"?, "optimizer"?, "scale"?, "seatHeight_m"?}
+//    "seat"?, "material"?, "optimizer"?, "scale"?, "seatHeight_m"?, "seatHeightRange_m"?: [lo, hi]}
 // and their results, one a line, in any order:
 //   {"id", "ok": true, "scores", "pressure", "pose": {...summary}} | {"id", "ok": false, "error": {"code", "message"}}.
 // `chairfit fit` builds the same request from its flags, so a job and a single fit run the same code.
@@ -10,7 +10,7 @@ import { inputError, describeError } from './errors.js';
 /** The body fields a job (or bodies.json) may give: BodyParams in metres, kilograms and years. */
 export const BODY_FIELDS = ['sex', 'stature_m', 'mass_kg', 'age_years', 'poplitealHeight_m', 'buttockPoplitealLength_m',
   'hipBreadthSitting_m', 'elbowRestHeight_m'];
-const JOB_FIELDS = ['id', 'chair', 'body', 'avatar', 'seat', 'material', 'optimizer', 'scale', 'seatHeight_m'];
+const JOB_FIELDS = ['id', 'chair', 'body', 'avatar', 'seat', 'material', 'optimizer', 'scale', 'seatHeight_m', 'seatHeightRange_m'];
 
 function unknownField(where, key, known) {
   return inputError('bad-job', `${where}: unknown field "${key}" (did you mean "${nearest(key, known)}"?)`);
@@ -68,6 +68,13 @@ export function jobRequest(job) {
   if (job.seatHeight_m !== undefined) {
     if (!(typeof job.seatHeight_m === 'number' && job.seatHeight_m > 0)) throw inputError('bad-job', `${where}: "seatHeight_m" must be a positive number`);
     options.seatHeight_m = job.seatHeight_m;
+  }
+  if (job.seatHeightRange_m !== undefined) {
+    const r = job.seatHeightRange_m;
+    if (!Array.isArray(r) || r.length !== 2 || !r.every((v) => typeof v === 'number' && v > 0) || r[0] > r[1])
+      throw inputError('bad-job', `${where}: "seatHeightRange_m" must be [low, high] in metres`);
+    if (job.seatHeight_m !== undefined) throw inputError('bad-job', `${where}: give "seatHeight_m" or "seatHeightRange_m", not both`);
+    options.seatHeightRange_m = r;
   }
   return { id: job.id, chair: job.chair, body, avatar, options };
 }

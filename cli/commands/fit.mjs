@@ -4,6 +4,7 @@ import { Session } from '../../lib/session.js';
 import { formatFitReport } from '../format.mjs';
 import { BODY_OPTIONS, FIT_OPTIONS, bodyRequestFrom, fitOptionsFrom, printJson, writeOutput } from '../common.mjs';
 import { UsageError } from '../args.mjs';
+import { SEAT_HEIGHT_RANGE_OPTION, seatHeightRangeFrom } from '../adjustable.mjs';
 
 export default {
   name: 'fit',
@@ -11,13 +12,15 @@ export default {
   summary: 'sit the body on the chair, deform the seat and rate the chair (paper Sec 5.2-5.4)',
   usage: [
     'fit --chair C.glb (--avatar A.glb [--stature-cm N] | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]',
-    '    [--material M] [--optimizer hill-climbing|pattern-search] [--posed out.glb] [--pressure-map p.json] [--json]',
+    '    [--material M] [--optimizer hill-climbing|pattern-search] [--seat-height-range-cm LO-HI] [--posed out.glb]',
+    '    [--pressure-map p.json] [--json]',
   ],
   options: {
     chair: { type: 'string', value: 'FILE', help: 'the chair (.glb or .gltf)' },
     avatar: { type: 'string', value: 'FILE', help: 'your own avatar file instead of a body from numbers' },
     ...BODY_OPTIONS,
     ...FIT_OPTIONS,
+    ...SEAT_HEIGHT_RANGE_OPTION,
     posed: { type: 'string', value: 'FILE.glb', help: 'write the seated, skinned body as GLB' },
     'pressure-map': { type: 'string', value: 'FILE.json', help: 'write kPa per chair vertex and per body vertex' },
     json: { type: 'boolean', help: 'one JSON object on stdout instead of text' },
@@ -25,6 +28,8 @@ export default {
   async run({ values }) {
     if (values.chair === undefined) throw new UsageError('fit: give --chair C.glb (see chairfit fit --help)');
     const request = { chair: values.chair, ...bodyRequestFrom(values, 'fit'), options: fitOptionsFrom(values, 'fit') };
+    const range = seatHeightRangeFrom(values, 'fit');
+    if (range) request.options.seatHeightRange_m = range;
     const t0 = performance.now();
     const { report, pressureMap, glb } = await new Session().fitRequest(request,
       { pressureMap: values['pressure-map'] !== undefined, posed: values.posed !== undefined });

@@ -18,6 +18,8 @@
 #include "chairfit/body/body_calibration.h"
 #include "chairfit/chair/chair_analysis.h"
 #include "chairfit/chair/chair_generator.h"
+#include "chairfit/chair/seat_height.h"
+#include "chairfit/rating/adjustable_seat.h"
 #include "chairfit/rating/chair_trial.h"
 #include "chairfit/rating/design_search.h"
 #include "chairfit/rating/ergonomic_rating.h"
@@ -250,6 +252,30 @@ Status trialOptionsFromJson(const nlohmann::json& oj, TrialOptions* options) {
   return Status::success();
 }
 
+// An adjustable seat: a given setting ("seatHeight_m"), or the setting best for this body within the product's
+// range ("seatHeightRange_m": [lo, hi], rated as bestSeatHeight chooses), applied to *chair; *setting says which
+// ({seatHeight_m, range_m, chosen}) and stays null when the options ask for neither.
+Status seatSettingFromJson(const nlohmann::json& oj, const Avatar& avatar, size_t seatIndex, const std::string& chairFile,
+                           ChairAnalysis* chair, nlohmann::json* setting) {
+  if (!oj.contains("seatHeight_m") && !oj.contains("seatHeightRange_m")) return Status::success();
+  float height = 0;
+  if (oj.contains("seatHeightRange_m")) {
+    const auto& r = oj["seatHeightRange_m"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() || !(r[0].get<double>() > 0) ||
+        !(r[1].get<double>() >= r[0].get<double>()))
+      return Status::error(StatusCode::InvalidInput, "seatHeightRange_m must be two heights in metres, low to high");
+    height = bestSeatHeight(avatar, r[0].get<float>(), r[1].get<float>());
+    *setting = {{"seatHeight_m", std::round(double(height) * 1e4) / 1e4}, {"range_m", {r[0].get<double>(), r[1].get<double>()}},
+                {"chosen", "best for the body: (popliteal height + 2.5 cm) x (cos 30 + cos 5) / 2, within the range (Parcells et al. 1999)"}};
+  } else {
+    if (!oj["seatHeight_m"].is_number()) return Status::error(StatusCode::InvalidInput, "seatHeight_m must be a number");
+    height = oj["seatHeight_m"].get<float>();
+    *setting = {{"seatHeight_m", oj["seatHeight_m"].get<double>()}, {"range_m", nullptr}, {"chosen", "given"}};
+  }
+  Status s = setSeatHeight(chair, seatIndex, height);
+  return s.ok() ? s : Status::error(s.code, chairFile + ": " + s.message);
+}
+
 // What a try-on hands back besides its report; each costs a copy (or a GLB write), so only on request.
 struct TrialOutputs {
   bool posedGlb = false;       // the seated, skinned body as GLB
@@ -264,7 +290,8 @@ double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_cl
 
 // {ok, report, glb?, positions?/indices?/parts?/chairPressure?, bodyPressure?, pressureMap?} for a trial.
 val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const Avatar& avatar, const ChairTrial& trial,
-                const TrialOptions& options, const TrialOutputs& outputs, nlohmann::json timings) {
+                const TrialOptions& options, const TrialOutputs& outputs, nlohmann::json timings,
+                const nlohmann::json& setting = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   val r = val::object();
   r.set("ok", true);
@@ -293,6 +320,7 @@ val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const 
   }
   if (outputs.pressureMap && trial.deformed) r.set("pressureMap", pressureMapJson(trial).dump());
   nlohmann::json report = trialReportJson(chair, chairFile, avatar, trial, options);
+  if (!setting.is_null()) report["setting"] = setting;
   for (const auto& [k, v] : timings.items()) report["timings_ms"][k] = v;
   report["timings_ms"]["all"] = timings.value("all", 0.0) + msBetween(t0, std::chrono::steady_clock::now());
   r.set("report", report.dump());
@@ -301,7 +329,8 @@ val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const 
 
 // fitChair(chairBytes, chairFile, chairExternals, body, optionsJson)
 //   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
-//   for the user's avatar file; options: trialOptionsFromJson's, and pressureMap? (default false)
+//   for the user's avatar file; options: trialOptionsFromJson's, seatSettingFromJson's and pressureMap?
+//   (default false)
 //   -> {ok, report: string(JSON: chair, avatar, pose, pressure, scores, timings_ms), glb: Uint8Array (posed,
 //       skinned), positions/indices/parts of the (deformed) chair, chairPressure: Float32Array (kPa per
 //       chair vertex), bodyPressure: Float32Array (kPa per body vertex), pressureMap?: string(JSON)}
@@ -333,6 +362,9 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
     s = importAvatar(bytes.data(), bytes.size(), externalsFrom(body["externals"]), ao, &avatar);
     if (!s.ok()) return errorResult(Status::error(s.code, name + ": " + s.message));
   }
+  nlohmann::json setting;
+  s = seatSettingFromJson(oj, avatar, options.fit.seatIndex, chairFile, &chair, &setting);
+  if (!s.ok()) return errorResult(s);
   const auto t1 = std::chrono::steady_clock::now();
   ChairTrial trial;
   s = tryChair(chair, avatar, nullptr, options, &trial);
@@ -341,7 +373,7 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   outputs.posedGlb = outputs.chairMesh = outputs.bodyPressure = true;
   outputs.pressureMap = oj.value("pressureMap", false);
   return trialResult(chair, chairFile, avatar, trial, options, outputs,
-                     {{"chairAndBody", msBetween(t0, t1)}, {"all", msBetween(t0, std::chrono::steady_clock::now())}});
+                     {{"chairAndBody", msBetween(t0, t1)}, {"all", msBetween(t0, std::chrono::steady_clock::now())}}, setting);
 }
 
 // ---- Handles: an analysed chair and a built body kept in the wasm heap (analyse once, fit many). JS owns
@@ -457,8 +489,8 @@ val importAvatarHandleJs(val bytes, std::string fileName, val externals, double 
 }
 
 // tryOn(chair: ChairHandle, body: BodyHandle, optionsJson): the try-on of fitChair on handles. options:
-// trialOptionsFromJson's and the outputs wanted, each default false: posedGlb, chairMesh, bodyPressure,
-// pressureMap -> {ok, report, ...the outputs asked for} | {ok: false, code, error}
+// trialOptionsFromJson's, seatSettingFromJson's and the outputs wanted, each default false: posedGlb, chairMesh,
+// bodyPressure, pressureMap -> {ok, report, ...the outputs asked for} | {ok: false, code, error}
 val tryOnJs(const ChairHandle& chair, BodyHandle& body, std::string optionsJson) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
@@ -474,11 +506,20 @@ val tryOnJs(const ChairHandle& chair, BodyHandle& body, std::string optionsJson)
   const Skinner* skinner = nullptr;
   s = body.skinner(&skinner);
   if (!s.ok()) return errorResult(s);
+  // An adjustable seat moves the chair's parts: that try-on works on a copy (the handle stays as analysed).
+  std::unique_ptr<ChairAnalysis> adjusted;
+  nlohmann::json setting;
+  if (oj.contains("seatHeight_m") || oj.contains("seatHeightRange_m")) {
+    adjusted = std::make_unique<ChairAnalysis>(chair.analysis());
+    s = seatSettingFromJson(oj, body.avatar(), options.fit.seatIndex, chair.fileName(), adjusted.get(), &setting);
+    if (!s.ok()) return errorResult(s);
+  }
+  const ChairAnalysis& analysis = adjusted ? *adjusted : chair.analysis();
   ChairTrial trial;
-  s = tryChair(chair.analysis(), body.avatar(), skinner, options, &trial);
+  s = tryChair(analysis, body.avatar(), skinner, options, &trial);
   if (!s.ok()) return errorResult(s);
-  return trialResult(chair.analysis(), chair.fileName(), body.avatar(), trial, options, outputs,
-                     {{"all", msBetween(t0, std::chrono::steady_clock::now())}});
+  return trialResult(analysis, chair.fileName(), body.avatar(), trial, options, outputs,
+                     {{"all", msBetween(t0, std::chrono::steady_clock::now())}}, setting);
 }
 
 // heapStats() -> {usedBytes: bytes malloc holds now, heapBytes: the wasm memory's size}: for the tests that
