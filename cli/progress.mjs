@@ -1,7 +1,8 @@
 // Progress of a long run on stderr, only when stderr is a terminal: count, rate and time left on one line
 // rewritten in place (at most five times a second), and a summary line at the end.
 export class Progress {
-  constructor(total, { skipped = 0, stream = process.stderr, label = 'jobs' } = {}) {
+  constructor(total, { skipped = 0, stream = process.stderr, label = 'jobs', one = label.replace(/s\b/, '') } = {}) {
+    this.one = one;
     this.total = total;
     this.skipped = skipped;
     this.stream = stream;
@@ -30,13 +31,13 @@ export class Progress {
     const count = Number.isFinite(this.total) ? `${this.done}/${this.total}` : `${this.done}`;
     const rateText = rate >= 1 ? `${rate.toFixed(1)}/s` : `${(rate * 60).toFixed(1)}/min`;
     const tail = !Number.isFinite(this.total) ? '' : `, ${Number.isFinite(left) ? `${duration(left)} left` : 'starting'}`;
-    return `${count} ${this.label}${this.failed ? ` (${this.failed} failed)` : ''}, ${rateText}${tail}`;
+    return `${count} ${this.done === 1 && !Number.isFinite(this.total) ? this.one : this.label}${this.failed ? ` (${this.failed} failed)` : ''}, ${rateText}${tail}`;
   }
 
   end() {
     if (!this.enabled) return;
     const s = (Date.now() - this.t0) / 1000;
-    this.stream.write(`\r\x1b[K${this.done} ${this.label} in ${duration(s)}${this.failed ? `, ${this.failed} failed` : ''}` +
+    this.stream.write(`\r\x1b[K${this.done} ${this.done === 1 ? this.one : this.label} in ${duration(s)}${this.failed ? `, ${this.failed} failed` : ''}` +
       `${this.skipped ? `, ${this.skipped} skipped (already done or in another shard)` : ''}\n`);
   }
 }

@@ -1,16 +1,52 @@
-// A session: one wasm core (with the body data) and the models it has read, running fit requests. The CLI,
-// the library functions, each batch worker thread and each queue worker hold one. `fitRequest` is the
-// single place where a request meets the core.
-import { loadChairfitNode, loadChairfitWithBodies } from '../wasm/js/node.js';
+// A session: one wasm core (with the body data) and what it has analysed and built, running fit requests. The
+// CLI, the library's shared core, each batch worker thread and each queue worker hold one. `fitRequest` is the
+// single place where a request meets the core: a chair is analysed once and a body built once (core handles,
+// kept most-recently-used), then tried on as often as asked; nothing is built that the caller did not ask for
+// (no posed GLB, no pressure map unless requested).
+import { readFileSync, statSync } from 'node:fs';
+import { resolve } from 'node:path';
+import { loadChairfitNode, BODY_PACK_URL, BODY_CALIBRATION_URL } from '../wasm/js/node.js';
 import { readModel, modelFromBytes } from './files.js';
 import { describeError, inputError, isCoreFailure } from './errors.js';
 
-const MODEL_CACHE = 8;
-const CORE_MAX_MEMORY = 2 ** 31;  // -sMAXIMUM_MEMORY=2GB in CMakeLists.txt  // models kept read (a batch usually repeats chairs; each costs its file size)
+const CHAIRS_KEPT = 4;    // analysed chairs (a large chair holds tens of MB of the 2 GB wasm heap)
+const BODIES_KEPT = 16;   // built bodies (a few MB each)
+const CORE_MAX_MEMORY = 2 ** 31;  // -sMAXIMUM_MEMORY=2GB in CMakeLists.txt
 
 /** How a model is named in messages: its path, or the fileName of bytes. */
 function nameOf(ref) {
   return ref && typeof ref === 'object' ? String(ref.fileName ?? 'model.glb') : ref;
+}
+
+/** A small most-recently-used map whose evicted values are disposed. */
+class Kept {
+  constructor(size) {
+    this.size = size;
+    this.map = new Map();
+  }
+
+  get(key) {
+    const v = this.map.get(key);
+    if (v !== undefined) {
+      this.map.delete(key);
+      this.map.set(key, v);
+    }
+    return v;
+  }
+
+  set(key, value) {
+    this.map.set(key, value);
+    while (this.map.size > this.size) {
+      const [k, old] = this.map.entries().next().value;
+      this.map.delete(k);
+      old?.handle?.dispose();
+    }
+  }
+
+  /** Forgets everything without disposing (after the core died, its handles died with it). */
+  clear() {
+    this.map.clear();
+  }
 }
 
 export class Session {
@@ -20,29 +56,38 @@ export class Session {
    */
   constructor({ root = null } = {}) {
     this.root = root;
-    this.models = new Map();
+    this.chairs = new Kept(CHAIRS_KEPT);
+    this.bodies = new Kept(BODIES_KEPT);
     this.corePromise = null;
+    this.bodyDataLoaded = false;
   }
 
   /**
-   * The core, loaded once (and again after a wasm failure); with the body data unless `bodies` is false
-   * (commands that never build a body skip reading the 6 MB pack).
+   * The core, loaded once (and again after a wasm failure); the body data is loaded into it when first
+   * needed (commands that never build a body skip reading the pack).
    */
-  core({ bodies = true } = {}) {
-    if (this.corePromise && (this.coreHasBodies || !bodies)) return this.corePromise;
-    this.coreHasBodies = bodies;
-    // The module's own messages (an abort's "Aborted()") are kept, not printed: the error says it in one line.
-    const moduleOptions = { print: () => {}, printErr: (m) => { this.lastCoreMessage = String(m); } };
-    this.corePromise = bodies ? loadChairfitWithBodies(moduleOptions) : loadChairfitNode(moduleOptions);
-    this.corePromise.then((c) => { this.loadedCore = c; }, () => {});
-    this.corePromise.catch(() => { this.corePromise = null; });
-    return this.corePromise;
+  async core({ bodies = true } = {}) {
+    if (!this.corePromise) {
+      // The module's own messages (an abort's "Aborted()") are kept, not printed: the error says it in one line.
+      const moduleOptions = { print: () => {}, printErr: (m) => { this.lastCoreMessage = String(m); } };
+      this.corePromise = loadChairfitNode(moduleOptions);
+      this.corePromise.then((c) => { this.loadedCore = c; }, () => { this.corePromise = null; });
+      this.bodyDataLoaded = false;
+    }
+    const core = await this.corePromise;
+    if (bodies && !this.bodyDataLoaded) {
+      core.loadBodyData(readFileSync(BODY_PACK_URL), readFileSync(BODY_CALIBRATION_URL, 'utf8'));
+      this.bodyDataLoaded = true;
+    }
+    return core;
   }
 
-  /** Drops the core after a wasm trap or out-of-memory: the next request loads a fresh instance. */
+  /** Drops the core after a wasm trap or out-of-memory (and the handles it held): the next request loads a fresh one. */
   reset() {
     this.corePromise = null;
     this.loadedCore = null;
+    this.chairs.clear();
+    this.bodies.clear();
   }
 
   /** Runs `fn`, turning whatever it throws into a one-line ChairfitError naming `files`. */
@@ -61,7 +106,23 @@ export class Session {
     }
   }
 
-  /** `chairfit chair`: the chair report of one model file (report.file is the path given). */
+  /** A model read and checked: a path (resolved against the root, if any) or {bytes, fileName, externals}. */
+  model(ref, component) {
+    if (ref && typeof ref === 'object') return modelFromBytes(ref, component);
+    return readModel(ref, { root: this.root, component });
+  }
+
+  /** What identifies a file's contents for the handles kept: its path, size and modification time. */
+  fileKey(path) {
+    try {
+      const st = statSync(this.root ? resolve(this.root, path) : path);
+      return `${path}\0${st.size}\0${st.mtimeMs}`;
+    } catch {
+      return null;  // not there (or not readable): read it, and let the read say why
+    }
+  }
+
+  /** `chairfit chair`: the chair report of one model (report.file is the path given). */
   analyse(chair) {
     return this.guard([nameOf(chair)], async () => {
       const core = await this.core({ bodies: false });
@@ -88,49 +149,65 @@ export class Session {
     return this.guard([], async () => (await this.core()).buildBody(params));
   }
 
-  /** A model: a path (read, checked and kept, most recently used last) or {bytes, fileName, externals}. */
-  async model(path, component) {
-    if (path && typeof path === 'object') return modelFromBytes(path, component);
-    const key = `${component}\0${path}`;
-    const hit = this.models.get(key);
-    if (hit) {
-      this.models.delete(key);
-      this.models.set(key, hit);
-      return hit;
+  /** The chair analysed once (a ChairHandle), or the reason it cannot be, kept by its file's contents. */
+  async chairHandle(core, chair) {
+    const key = typeof chair === 'string' ? this.fileKey(chair) : null;
+    const kept = key && this.chairs.get(key);
+    if (kept) {
+      if (kept.error) throw kept.error;
+      return kept.handle;
     }
-    const model = await readModel(path, { root: this.root, component });
-    this.models.set(key, model);
-    while (this.models.size > MODEL_CACHE) this.models.delete(this.models.keys().next().value);
-    return model;
+    try {
+      const m = await this.model(chair, 'chair');
+      const handle = core.analyseChairHandle(m.bytes, m.path, m.externals);
+      if (key) this.chairs.set(key, { handle });
+      return handle;
+    } catch (e) {
+      // What the file's contents decide (no seat, bad geometry) stays so until the file changes.
+      if (key && e?.name === 'ChairfitError' && !['file-error', 'file-not-found'].includes(e.code)) this.chairs.set(key, { error: e });
+      throw e;
+    }
+  }
+
+  /** The body built once (a BodyHandle): from numbers, or the user's avatar file. */
+  async bodyHandle(core, request) {
+    if (request.avatar) {
+      const a = request.avatar;
+      const key = typeof a.file === 'string' ? `avatar\0${this.fileKey(a.file)}\0${a.stature_m || 0}` : null;
+      const kept = key && this.bodies.get(key);
+      if (kept) return kept.handle;
+      const m = await this.model(a.file, 'avatar');
+      const handle = core.importAvatarHandle(m.bytes, m.path, m.externals, a.stature_m || 0);
+      if (key) this.bodies.set(key, { handle });
+      return handle;
+    }
+    const key = `params\0${JSON.stringify(request.body)}`;
+    const kept = this.bodies.get(key);
+    if (kept) return kept.handle;
+    const handle = core.buildBodyHandle(request.body);
+    this.bodies.set(key, { handle });
+    return handle;
   }
 
   /**
-   * Sits one body on one chair: request {chair: path, body?: BodyParams, avatar?: {file, stature_m},
-   * options: {seat?, material?, optimizer?, scale?, pressureMap?}} -> the fit report (as `chairfit fit
-   * --json` prints it: chair.file and avatar.file are the paths given) and, when asked, the pressure map
-   * and the posed body (GLB).
-   * Any failure is thrown as a ChairfitError whose message is one line naming the file.
+   * Sits one body on one chair: request {chair: path | bytes model, body?: BodyParams, avatar?: {file,
+   * stature_m}, options: {seat?, material?, optimizer?, scale?, seatHeight_m?, seatHeightRange_m?}} -> the fit
+   * report (as `chairfit fit --json` prints it: chair.file and avatar.file are the paths given) and, when
+   * asked, the pressure map and the posed body (GLB). Any failure is thrown as a ChairfitError whose message
+   * is one line naming the file.
    */
   fitRequest(request, { pressureMap = false, posed = false } = {}) {
     return this.guard([nameOf(request.chair), nameOf(request.avatar?.file)], async () => {
-      const core = await this.core();
-      const chair = await this.model(request.chair, 'chair');
-      let body;
-      if (request.avatar) {
-        const a = await this.model(request.avatar.file, 'avatar');
-        body = { bytes: a.bytes, fileName: a.path, externals: a.externals, stature_m: request.avatar.stature_m || 0 };
-      } else {
-        body = { params: request.body };
-      }
       const options = { ...request.options };
       if (options.scale !== undefined && options.scale !== 1)
-        throw inputError('unsupported', `${request.chair}: scale ${options.scale}: this core cannot rescale a chair yet`);
+        throw inputError('unsupported', `${nameOf(request.chair)}: scale ${options.scale}: this core cannot rescale a chair yet`);
       delete options.scale;
-      if (pressureMap) options.pressureMap = true;
-      // The paths as given name the files in the report and in the core's messages.
-      const out = core.fitChair(chair.bytes, chair.path, chair.externals, body, options);
-      out.report.chair.file = chair.path;
-      if (request.avatar) out.report.avatar.file = body.fileName;
+      const core = await this.core();
+      const chair = await this.chairHandle(core, request.chair);
+      const body = await this.bodyHandle(core, request);
+      const out = core.tryOn(chair, body, { ...options, posedGlb: posed, pressureMap });
+      out.report.chair.file = nameOf(request.chair);
+      if (request.avatar) out.report.avatar.file = nameOf(request.avatar.file);
       return { report: out.report, pressureMap: out.pressureMap, glb: posed ? out.glb : null };
     });
   }

@@ -42,7 +42,7 @@ export default {
     const seed = Number(seedText);
     if (!Number.isInteger(seed) || seed < 0) throw new UsageError(`accommodate: --seed must be a whole number from 0, not '${seedText}'`);
     const workers = numberOption(values, 'workers', { command: 'accommodate', integer: true }) ?? defaultWorkers();
-    const progress = new Progress(sample, { label: 'bodies' });
+    const progress = new Progress(sample, { label: 'bodies', one: 'body' });
     const r = await accommodate({
       chair, population: values.population ?? 'ansur', sample, seed, workers, ...fitOptionsFrom(values, 'accommodate'),
       seatHeightRange_m: seatHeightRangeFrom(values, 'accommodate'), onProgress: () => progress.tick(),

@@ -3,7 +3,7 @@
 // others finish; --resume skips the ids already written (mending a line cut short); --shard i/N splits the
 // jobs without overlap; --chairs DIR --bodies bodies.json makes the full matrix.
 import { describe, it, expect, beforeAll } from 'vitest';
-import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, openSync, closeSync } from 'node:fs';
+import { mkdtempSync, mkdirSync, writeFileSync, readFileSync, openSync, closeSync, existsSync } from 'node:fs';
 import { spawnSync } from 'node:child_process';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -102,12 +102,25 @@ describe('chairfit batch', () => {
     expect(ids.sort()).toEqual(results.map((x) => x.id).sort());
   });
 
-  it('--shard 1/2 and 2/2 split the jobs without overlap', () => {
-    const a = lines(chairfit('batch', 'jobs.ndjson', '--shard', '1/2', '--workers', '2', { cwd: root }).stdout).map((x) => x.id);
-    const b = lines(chairfit('batch', 'jobs.ndjson', '--shard=2/2', '--workers', '2', { cwd: root }).stdout).map((x) => x.id);
-    expect(a.filter((id) => b.includes(id))).toEqual([]);
-    expect([...a, ...b].map(String).sort()).toEqual(results.map((x) => String(x.id)).sort());
+  it('--shard 1/3, 2/3 and 3/3 split the jobs without overlap', () => {
+    // Jobs that fail at once (no such chair): the shards are about which ids run, not the fits.
+    const ids = Array.from({ length: 12 }, (_, i) => `shard-job-${i}`);
+    writeFileSync(join(root, 'shards.ndjson'), ids.map((id) => JSON.stringify({ id, chair: 'none.glb', body: GOOD[0].body })).join('\n'));
+    const shards = ['1/3', '2/3', '3/3'].map((s) => lines(chairfit('batch', 'shards.ndjson', `--shard=${s}`, { cwd: root }).stdout).map((x) => x.id));
+    expect(shards.flat().sort()).toEqual([...ids].sort());         // every id once
+    for (const s of shards) expect(s.length).toBeGreaterThan(0);
     expect(chairfit('batch', 'jobs.ndjson', '--shard', '3/2', { cwd: root }).code).toBe(2);
+  });
+
+  it.skipIf(!existsSync('/usr/bin/script'))('shows progress (count, rate, time left) on stderr when it is a terminal', () => {
+    // util-linux script(1) gives the command a terminal; stdout goes to a file, so the terminal sees stderr alone.
+    writeFileSync(join(root, 'one.ndjson'), JSON.stringify(GOOD[0]) + '\n');
+    const r = spawnSync('/usr/bin/script', ['-qec', `${process.execPath} ${CLI} batch one.ndjson --workers 1 > progress-out.ndjson`, '/dev/null'],
+      { cwd: root, encoding: 'utf8', timeout: 600000 });
+    expect(r.status, r.stdout).toBe(0);
+    expect(r.stdout).toMatch(/1\/1 jobs, [\d.]+\/(s|min)/);
+    expect(r.stdout).toMatch(/1 job in \d+ s/);
+    expect(lines(readFileSync(join(root, 'progress-out.ndjson'), 'utf8'))).toHaveLength(1);
   });
 
   it('--chairs DIR --bodies bodies.json is every chair times every body', () => {

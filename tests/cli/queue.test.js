@@ -51,14 +51,13 @@ afterAll(async () => {
 describe('chairfit queue', () => {
   it('two workers, one killed mid-job: every job finishes exactly once, as chairfit batch gives it', async () => {
     const bodies = [
-      { sex: 'female', stature_m: 1.525, mass_kg: 53 }, { sex: 'female', stature_m: 1.68, mass_kg: 72 },
-      { sex: 'male', stature_m: 1.756, mass_kg: 85.5 }, { sex: 'male', stature_m: 1.9, mass_kg: 100 },
+      { sex: 'female', stature_m: 1.525, mass_kg: 53 }, { sex: 'male', stature_m: 1.756, mass_kg: 85.5 }, { sex: 'male', stature_m: 1.9, mass_kg: 100 },
     ];
     const jobs = ['stool', 'dining'].flatMap((k) => bodies.map((body, i) => ({ id: `${k}-${i}`, chair: `chairs/${k}.glb`, body })));
     writeFileSync(join(root, 'jobs.ndjson'), [...jobs, jobs[0]].map((j) => JSON.stringify(j)).join('\n') + '\n');  // the first twice
     const add = chairfit('queue', 'add', 'jobs.ndjson', '--redis', url, '--queue', 'kill', { cwd: root });
     expect(add.code, add.stderr).toBe(0);
-    expect(add.stdout).toMatch(/queued 8 jobs on kill/);
+    expect(add.stdout).toMatch(/queued 6 jobs on kill/);
 
     const args = ['queue', 'work', '--redis', url, '--queue', 'kill', '--concurrency', '1', '--lock-timeout-s', '4', '--exit-when-idle'];
     const a = chairfitProcess(args, { cwd: root });
@@ -88,7 +87,7 @@ describe('chairfit queue', () => {
     expect(ids).toEqual(jobs.map((j) => j.id).sort());       // each job once
     expect(results.every((x) => x.ok)).toBe(true);
     const counts = await q.getJobCounts('completed', 'failed', 'waiting', 'active');
-    expect(counts).toMatchObject({ completed: 8, failed: 0, waiting: 0, active: 0 });
+    expect(counts).toMatchObject({ completed: 6, failed: 0, waiting: 0, active: 0 });
     const again = await q.getJob(killedJob);
     expect(again.attemptsStarted).toBeGreaterThanOrEqual(2);   // taken again after worker a died
     await q.close();

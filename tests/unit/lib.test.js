@@ -78,8 +78,11 @@ describe('describeError', () => {
   it('a wasm trap in a job is an ok: false result, and the session loads a fresh core', async () => {
     const session = new Session();
     let loads = 0;
-    session.core = async () => { ++loads; return { fitChair: () => { throw new WebAssembly.RuntimeError('memory access out of bounds'); } }; };
-    session.model = async (path) => ({ bytes: new Uint8Array(4), externals: {}, fileName: path });
+    session.core = async () => {
+      ++loads;
+      return { analyseChairHandle: () => ({}), buildBodyHandle: () => ({}), tryOn: () => { throw new WebAssembly.RuntimeError('memory access out of bounds'); } };
+    };
+    session.model = async (path) => ({ bytes: new Uint8Array(4), externals: {}, fileName: path, path });
     const reset = [];
     const realReset = session.reset.bind(session);
     session.reset = () => { reset.push(true); realReset(); };
