@@ -8,6 +8,7 @@ import { loadavg, tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { ROOT } from '../scripts/lib.mjs';
 import { loadChairfitNode, loadChairfitWithBodies } from '../wasm/js/node.js';
+import { benchBatch } from './batch.mjs';
 
 const RUNS = Number(process.env.BENCH_RUNS || 15);
 // `npm run bench -- try-on bvh` runs only those groups (chair-analysis, fit, try-on, bvh, body, avatar).
@@ -197,6 +198,9 @@ if (want('bvh')) {
     emit({ name: 'bvh-closest-point', compare: 'wasm/native', ratio: +(coreMs / nativeQuery.median_ms).toFixed(2) });
   }
 }
+
+// Batch throughput at 1 and 2 worker threads (bench/batch.mjs).
+await benchBatch(core, emit);
 
 // A body from four numbers: the MakeHuman blend with the stature/mass solve (the 50 ms goal),
 // and the whole calibrated body (calibration Newton steps with seated measurement, GLB written).
