@@ -145,7 +145,9 @@ Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& exter
   SegmentationResult seg;
   SegmentationOptions so;
   so.personWidth_m = options.personWidth_m;
-  s = segmentChair(scene.mesh, prior, scene.omiSeats, so, &seg);
+  PriorLabels priorLabels;
+  priorLabels.parts = prior;
+  s = segmentChair(scene.mesh, priorLabels, scene.omiSeats, so, &seg);
   if (!s.ok()) return s;
   out->triangleParts = seg.labels;
   out->forward = seg.frame.forward;

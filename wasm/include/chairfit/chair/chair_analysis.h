@@ -9,33 +9,12 @@
 #include <glm/glm.hpp>
 #include <nlohmann/json.hpp>
 
+#include "chairfit/chair/design_parameters.h"
 #include "chairfit/io/gltf_loader.h"
 #include "chairfit/core/mesh.h"
 #include "chairfit/core/status.h"
 
 namespace chairfit {
-
-// The seven design parameters of the paper (Sec 5.1), in metres and degrees. Heights of the backrest,
-// the lumbar point and the armrests are measured above the seat reference point (SRP): the seat surface at
-// its rear edge, where the buttocks rest and the backrest meets the seat.
-struct DesignParameters {
-  float seatHeight_m = 0;          // h_s: foremost top point of the seat pan above the floor
-  float seatWidth_m = 0;           // l_sw: maximum width; between the armrests when there are armrests
-  float seatDepth_m = 0;           // l_sd: front edge to the backrest's front face (or the rear edge)
-  float seatAngle_deg = 0;         // theta_s: seat-pan tilt, positive when the front is higher
-  std::optional<float> seatToBackAngle_deg;  // theta_b: 90 for an upright back, larger when reclined; none without a back
-  std::optional<float> backrestTop_m;    // h_b (upper): top of the backrest above the SRP; none without a back
-  std::optional<float> lumbarHeight_m;   // lumbar point above the SRP; none when the back has no lumbar bulge
-  std::optional<float> armrestHeight_m;  // h_r: armrest top above the SRP; none without armrests
-};
-
-struct SeatMeasurement {
-  glm::vec3 centre{0};           // centre of the seat's top surface (world)
-  glm::vec3 frontPoint{0};       // foremost top point of the seat pan (world)
-  glm::vec3 referencePoint{0};   // SRP (world)
-  float lateralMin_m = 0, lateralMax_m = 0;  // extent along the sitter's right axis, seat frame
-  DesignParameters parameters;
-};
 
 enum class LabelSource { Extras, OmiSeat, Names, Auto };
 const char* labelSourceName(LabelSource s);  // "extras", "OMI_seat", "names", "auto"

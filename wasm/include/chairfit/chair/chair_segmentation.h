@@ -28,12 +28,22 @@ struct SeatPiece {
   float uMin = 0, uMax = 0;
   int leftArm = -1, rightArm = -1;  // indices into SegmentationResult::arms, -1 when none beside this seat
   bool splitBelow = false, splitAbove = false;  // the uMin / uMax edge divides one surface between people
+  int32_t labelledSeat = -1;  // the file's own seat this piece is (PriorLabels::seatOf), -1 when found from geometry
 };
 
 struct ArmInfo {
   float topY = 0;     // armrest top surface height (world y)
   float innerU = 0;   // inner face position along u
   float side = 0;     // +1: on the sitter's right (larger u), -1: left
+};
+
+// What the file already says about its triangles (from extras or names; see chair_analysis.h).
+struct PriorLabels {
+  std::vector<Part> parts;      // one per triangle; Part::Unknown where the file says nothing
+  // One per triangle, or empty: which of the file's own seats (a node labelled or named as a seat:
+  // seat_1, seat_2, ...) the triangle belongs to, -1 for none. Separate labelled seats are separate
+  // places to sit even where their cushions touch.
+  std::vector<int32_t> seatOf;
 };
 
 struct SegmentationOptions {
@@ -45,14 +55,15 @@ struct SegmentationResult {
   std::vector<SeatPiece> seats;     // ordered from the sitter's left to right
   std::vector<ArmInfo> arms;
   std::vector<Part> labels;         // one per triangle (prior labels kept)
+  std::vector<int32_t> seatOf;      // PriorLabels::seatOf, one per triangle (-1 everywhere when the file has none)
   bool hasBack = false;
   float seatThickness_m = 0;        // median thickness of the seat slab
   float cellSize_m = 0;
 };
 
-// Finds seats, facing direction and part labels. `prior` holds labels already known (Unknown elsewhere).
-// Returns NoSeat when no upward-facing area big enough for a person exists above the floor.
-Status segmentChair(const TriangleMesh& mesh, const std::vector<Part>& prior, const std::vector<OmiSeat>& omiSeats,
+// Finds seats, facing direction and part labels. `prior` holds what the file already says (Unknown
+// elsewhere). Returns NoSeat when no upward-facing area big enough for a person exists above the floor.
+Status segmentChair(const TriangleMesh& mesh, const PriorLabels& prior, const std::vector<OmiSeat>& omiSeats,
                     const SegmentationOptions& options, SegmentationResult* out);
 
 // Evenly spaced sample points on a triangle, at most about `spacing` apart (vertices included).
