@@ -221,3 +221,124 @@ TEST(ChairWarnings, SuspectScaleWithAFactorButNoRescaling) {
   const ChairAnalysis real = analyse(generatedGlb(ChairKind::Dining, false));
   EXPECT_TRUE(real.warnings.empty());
 }
+
+// ---- labelled seats ----
+
+namespace {
+
+// A three-seat sofa whose seat cushions are pressed together (no crease between them), written labelled.
+std::vector<uint8_t> touchingCushionSofa(ChairKind kind) {
+  ChairDesign d = defaultDesign(kind);
+  d.cushionGap_m = 0;
+  GeneratedChair chair;
+  EXPECT_TRUE(generateChair(d, &chair).ok());
+  std::vector<uint8_t> glb;
+  EXPECT_TRUE(writeChairGlb(chair, GlbWriteOptions{}, &glb).ok());
+  return glb;
+}
+
+// The same file with its extras removed and the seat cushions' nodes renamed seat_1, seat_2, ...
+std::vector<uint8_t> seatsNamedByNumber(const std::vector<uint8_t>& glb) {
+  return chairfit::testing::editGlbJson(glb, [](nlohmann::json& d) {
+    int k = 0;
+    for (auto& n : d["nodes"]) {
+      n.erase("extras");
+      if (n.value("name", "").rfind("seat_cushion", 0) == 0) n["name"] = "seat_" + std::to_string(++k);
+    }
+    for (auto& m : d["meshes"]) {
+      m.erase("extras");
+      m.erase("name");
+    }
+  });
+}
+
+void expectSeatsOfDesign(const ChairAnalysis& a, const ChairDesign& d) {
+  const ExpectedParameters e = expectedParameters(d);
+  ASSERT_EQ(int(a.seats.size()), e.seatCount);
+  for (size_t i = 0; i < a.seats.size(); ++i) {
+    SCOPED_TRACE("seat " + std::to_string(i));
+    float nearest = 1e30f;
+    for (const auto& c : e.seatCentres) nearest = std::min(nearest, std::fabs(a.seats[i].centre.x - c.x));
+    EXPECT_LT(nearest, 0.02f);
+    EXPECT_NEAR(a.seats[i].parameters.seatHeight_m, e.seatHeight_m, 0.01);
+    EXPECT_NEAR(a.seats[i].parameters.seatDepth_m, e.seatDepth_m, 0.01);
+    // Between the arms on a one-seat piece; otherwise each cushion's own width.
+    if (e.seatCount > 1 && i > 0 && i + 1 < a.seats.size()) EXPECT_NEAR(a.seats[i].parameters.seatWidth_m, e.seatWidth_m, 0.01);
+  }
+}
+
+}  // namespace
+
+TEST(LabelledSeats, TouchingCushionsNamedSeat1To3AreThreeSeats) {
+  ChairDesign d = defaultDesign(ChairKind::Sofa3);
+  d.cushionGap_m = 0;
+  const ChairAnalysis a = analyse(seatsNamedByNumber(touchingCushionSofa(ChairKind::Sofa3)));
+  EXPECT_EQ(a.labelsFrom, LabelSource::Names);
+  expectSeatsOfDesign(a, d);
+}
+
+TEST(LabelledSeats, TouchingCushionsLabelledInExtrasAreThreeSeats) {
+  ChairDesign d = defaultDesign(ChairKind::Sofa3);
+  d.cushionGap_m = 0;
+  const ChairAnalysis a = analyse(touchingCushionSofa(ChairKind::Sofa3));
+  EXPECT_EQ(a.labelsFrom, LabelSource::Extras);
+  expectSeatsOfDesign(a, d);
+}
+
+TEST(LabelledSeats, TwoSeatSofaWithTouchingCushions) {
+  ChairDesign d = defaultDesign(ChairKind::Sofa2);
+  d.cushionGap_m = 0;
+  expectSeatsOfDesign(analyse(seatsNamedByNumber(touchingCushionSofa(ChairKind::Sofa2))), d);
+}
+
+namespace {
+
+// A closed box [lo, hi] (12 triangles, counter-clockwise seen from outside) appended to a builder.
+int addBox(chairfit::testing::GltfBuilder& b, glm::vec3 lo, glm::vec3 hi, const std::string& name) {
+  std::vector<glm::vec3> v;
+  for (int i = 0; i < 8; ++i) v.push_back({i & 1 ? hi.x : lo.x, i & 2 ? hi.y : lo.y, i & 4 ? hi.z : lo.z});
+  const std::vector<uint32_t> idx = {0, 2, 1, 1, 2, 3,  4, 5, 6, 5, 7, 6,  0, 1, 4, 1, 5, 4,
+                                     2, 6, 3, 3, 6, 7,  0, 4, 2, 2, 4, 6,  1, 3, 5, 3, 7, 5};
+  return b.addMesh(v, idx, name);
+}
+
+// A box sofa, sitter facing +Z:
+//
+//     +------+--------+--------+--------+------+   back: z -0.45..-0.27, top 0.85
+//     | arm  | seat_1 | seat_2 | seat_3 | arm  |   cushions 0.50 x 0.55 m, tops 0.44, flat and
+//     +------+--------+--------+--------+------+   pressed together (no crease between them)
+//   x -0.95 -0.75    -0.25    0.25     0.75   0.95
+//
+// With the cushions' names the file says it has three seats; its 1.5 m of flat width alone would say two
+// (one person per 0.55 m).
+std::vector<uint8_t> boxSofa(bool named) {
+  chairfit::testing::GltfBuilder b;
+  addBox(b, {-0.95f, 0.0f, -0.45f}, {0.95f, 0.30f, 0.28f}, named ? "base" : "");
+  for (int i = 0; i < 3; ++i)
+    addBox(b, {-0.75f + 0.5f * i, 0.30f, -0.27f}, {-0.25f + 0.5f * i, 0.44f, 0.28f}, named ? "seat_" + std::to_string(i + 1) : "");
+  addBox(b, {-0.95f, 0.30f, -0.45f}, {0.95f, 0.85f, -0.27f}, named ? "back" : "");
+  addBox(b, {-0.95f, 0.30f, -0.27f}, {-0.75f, 0.62f, 0.28f}, named ? "arm_left" : "");
+  addBox(b, {0.75f, 0.30f, -0.27f}, {0.95f, 0.62f, 0.28f}, named ? "arm_right" : "");
+  return b.glb();
+}
+
+}  // namespace
+
+TEST(LabelledSeats, FlatBoxCushionsThatTouchCountByTheirNames) {
+  const ChairAnalysis named = analyse(boxSofa(true));
+  EXPECT_EQ(named.labelsFrom, LabelSource::Names);
+  ASSERT_EQ(named.seats.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    SCOPED_TRACE("seat " + std::to_string(i));
+    const auto& p = named.seats[i].parameters;
+    // Ordered from the sitter's left (+X) to right.
+    EXPECT_NEAR(named.seats[i].centre.x, 0.5f * (1.0f - float(i)), 0.01f);
+    EXPECT_NEAR(p.seatHeight_m, 0.44f, 0.005f);
+    EXPECT_NEAR(p.seatDepth_m, 0.55f, 0.01f);
+    if (i == 1) EXPECT_NEAR(p.seatWidth_m, 0.50f, 0.01f);  // the end seats measure between an arm and a cushion
+  }
+  // The same geometry without names: one flat 1.5 m seat, split by the width one person needs.
+  const ChairAnalysis unnamed = analyse(boxSofa(false));
+  EXPECT_EQ(unnamed.labelsFrom, LabelSource::Auto);
+  EXPECT_EQ(unnamed.seats.size(), 2u);
+}

@@ -21,23 +21,30 @@ double nowMs() {
 
 float round2(float v) { return std::round(v * 100.0f) / 100.0f; }
 
+// A label and the node it belongs to: the node whose extras or name gave it (a labelled seat's
+// child meshes are the same seat), or the triangle's own node for a mesh or material name.
+struct NodeLabel {
+  Part part = Part::Unknown;
+  int node = -1;
+};
+
 // Name labels: node name, then its mesh's name, then the triangle's material name; walking up to the
 // parents' names when a node has none of its own ("chair/seat/mesh_0").
-Part nameLabel(const LoadedScene& scene, uint32_t node, int material) {
+NodeLabel nameLabel(const LoadedScene& scene, uint32_t node, int material) {
   for (int n = int(node); n >= 0; n = scene.nodes[n].parent) {
     const auto& sn = scene.nodes[n];
     Part p = partFromName(sn.name);
     if (p == Part::Unknown && n == int(node)) p = partFromName(sn.meshName);
-    if (p != Part::Unknown) return p;
+    if (p != Part::Unknown) return {p, n};
   }
-  if (material >= 0 && material < int(scene.materialNames.size())) return partFromName(scene.materialNames[material]);
-  return Part::Unknown;
+  if (material >= 0 && material < int(scene.materialNames.size())) return {partFromName(scene.materialNames[material]), int(node)};
+  return {};
 }
 
-Part extrasLabel(const LoadedScene& scene, uint32_t node) {
+NodeLabel extrasLabel(const LoadedScene& scene, uint32_t node) {
   for (int n = int(node); n >= 0; n = scene.nodes[n].parent)
-    if (scene.nodes[n].extrasPart != Part::Unknown) return scene.nodes[n].extrasPart;
-  return Part::Unknown;
+    if (scene.nodes[n].extrasPart != Part::Unknown) return {scene.nodes[n].extrasPart, n};
+  return {};
 }
 
 // Size plausibility (never rescales; reports a factor). Real seats: 0.25-0.85 m high (bar stools up to
@@ -113,31 +120,39 @@ Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& exter
   out->loadMs = t1 - t0;
 
   // Prior labels: extras first; names where no extras; OMI_seat only supplies the seat frame.
-  // Labels are per node (and material): computed once each, not per triangle.
-  std::vector<Part> prior(nt, Part::Unknown);
+  // Labels are per node (and material): computed once each, not per triangle. Each seat-labelled node
+  // is one of the file's own seats (PriorLabels::seatOf).
+  PriorLabels prior;
+  prior.parts.assign(nt, Part::Unknown);
+  prior.seatOf.assign(nt, -1);
+  auto take = [&](size_t t, const NodeLabel& l) {
+    prior.parts[t] = l.part;
+    prior.seatOf[t] = l.part == Part::Seat ? l.node : -1;
+  };
   size_t fromExtras = 0, fromNames = 0;
-  std::vector<Part> nodeExtras(scene.nodes.size());
+  std::vector<NodeLabel> nodeExtras(scene.nodes.size());
   for (size_t n = 0; n < scene.nodes.size(); ++n) nodeExtras[n] = extrasLabel(scene, uint32_t(n));
   for (size_t t = 0; t < nt; ++t) {
-    prior[t] = nodeExtras[scene.triangleNode[t]];
-    if (prior[t] != Part::Unknown) ++fromExtras;
+    take(t, nodeExtras[scene.triangleNode[t]]);
+    if (prior.parts[t] != Part::Unknown) ++fromExtras;
   }
   if (fromExtras == 0) {
     size_t perPart[8] = {0};
-    std::map<std::pair<uint32_t, int32_t>, Part> byNodeMaterial;
+    std::map<std::pair<uint32_t, int32_t>, NodeLabel> byNodeMaterial;
     for (size_t t = 0; t < nt; ++t) {
       const auto key = std::make_pair(scene.triangleNode[t], scene.triangleMaterial[t]);
       auto it = byNodeMaterial.find(key);
       if (it == byNodeMaterial.end()) it = byNodeMaterial.emplace(key, nameLabel(scene, key.first, key.second)).first;
-      prior[t] = it->second;
-      if (prior[t] != Part::Unknown) ++fromNames;
-      perPart[size_t(prior[t])]++;
+      take(t, it->second);
+      if (prior.parts[t] != Part::Unknown) ++fromNames;
+      perPart[size_t(prior.parts[t])]++;
     }
     // A name that labels (nearly) the whole model names the object, not a part ("desk_chairArms",
     // "seat_01" for a one-mesh stool): segment it from geometry instead.
     for (size_t p = 1; p < 8; ++p)
       if (perPart[p] >= 0.85 * double(nt)) {
-        std::fill(prior.begin(), prior.end(), Part::Unknown);
+        std::fill(prior.parts.begin(), prior.parts.end(), Part::Unknown);
+        std::fill(prior.seatOf.begin(), prior.seatOf.end(), -1);
         fromNames = 0;
       }
   }
@@ -145,13 +160,11 @@ Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& exter
   SegmentationResult seg;
   SegmentationOptions so;
   so.personWidth_m = options.personWidth_m;
-  PriorLabels priorLabels;
-  priorLabels.parts = prior;
-  s = segmentChair(scene.mesh, priorLabels, scene.omiSeats, so, &seg);
+  s = segmentChair(scene.mesh, prior, scene.omiSeats, so, &seg);
   if (!s.ok()) return s;
   out->triangleParts = seg.labels;
   out->forward = seg.frame.forward;
-  const bool seatNamed = std::find(prior.begin(), prior.end(), Part::Seat) != prior.end();
+  const bool seatNamed = std::find(prior.parts.begin(), prior.parts.end(), Part::Seat) != prior.parts.end();
   if (fromExtras > 0) out->labelsFrom = LabelSource::Extras;
   else if (!scene.omiSeats.empty()) out->labelsFrom = LabelSource::OmiSeat;
   else if (fromNames > 0 && seatNamed) out->labelsFrom = LabelSource::Names;

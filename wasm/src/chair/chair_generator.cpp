@@ -947,7 +947,7 @@ Status validateChairDesign(const ChairDesign& d) {
       {"lumbarDepth_m", d.lumbarDepth_m, 0.005f, 0.05f},
       {"armrestHeight_m", d.armrestHeight_m, -1.0f, 0.5f},
       {"cushionThickness_m", d.cushionThickness_m, 0.01f, 0.3f},
-      {"cushionGap_m", d.cushionGap_m, 0.005f, 0.04f},
+      {"cushionGap_m", d.cushionGap_m, 0.0f, 0.04f},  // 0: cushions pressed together
       {"backWrap_m", d.backWrap_m, 0.0f, 0.06f},
       {"detail", d.detail, 0.25f, 8.0f},
   };

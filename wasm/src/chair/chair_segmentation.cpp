@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numeric>
 
@@ -25,6 +26,10 @@ namespace {
 constexpr float kPi = 3.14159265358979f;
 constexpr float kMinSeatSide = 0.12f;   // a seat must be at least 12 cm in both directions
 constexpr float kMinSeatArea = 0.015f;  // m^2 (a 14 cm disc stool top is 0.015 m^2)
+// A seat the file labels on its own (seat_1, seat_2, ...) is a place for one person when it is at least
+// 0.30 m each way: a little under the sitting hip breadth of 5th-percentile men and women (0.333 and
+// 0.348 m, ANSUR II 2012), and far more than a seat slat (5-12 cm deep), which is labelled on its own too.
+constexpr float kLabelledSeatSide = 0.30f;
 
 struct Region {
   std::vector<int> cells;  // height-map cell indices
@@ -177,6 +182,32 @@ void buildSeatMap(SegmentationState& st) {
   st.cell = st.seatMap->cellSize();
 }
 
+// A region over several of the file's own seats (cushions that touch leave no crease) becomes one
+// region per seat when at least two of them hold a person (kLabelledSeatSide); the rest of its cells
+// (piping, a frame strip) stay together as a region of their own.
+std::vector<Region> splitByLabelledSeat(const SegmentationState& st, Region region) {
+  const HeightMap& map = *st.seatMap;
+  std::map<int32_t, std::vector<int>> cellsOfSeat;
+  for (int id : region.cells) {
+    const uint32_t t = map.triangle(id % map.width(), id / map.width());
+    cellsOfSeat[t < st.out.seatOf.size() ? st.out.seatOf[t] : -1].push_back(id);
+  }
+  std::vector<Region> seats;
+  std::vector<int> rest;
+  for (auto& [seat, cells] : cellsOfSeat) {
+    Region r = describeRegion(map, cells);
+    if (seat >= 0 && r.extent0 >= kLabelledSeatSide && r.extent1 >= kLabelledSeatSide) {
+      r.labelledSeat = seat;
+      seats.push_back(std::move(r));
+    } else {
+      rest.insert(rest.end(), cells.begin(), cells.end());
+    }
+  }
+  if (seats.size() < 2) return {std::move(region)};
+  if (float(rest.size()) * st.cell * st.cell >= kMinSeatArea * 0.25f) seats.push_back(describeRegion(map, std::move(rest)));
+  return seats;
+}
+
 // 2a. The smooth regions of the seat map above the floor, big enough to matter.
 void findSurfaceRegions(SegmentationState& st) {
   const HeightMap& map = *st.seatMap;
@@ -188,7 +219,7 @@ void findSurfaceRegions(SegmentationState& st) {
     if (labels[id] >= 0) cellsOf[labels[id]].push_back(int(id));
   for (auto& cells : cellsOf) {
     if (float(cells.size()) * st.cell * st.cell < kMinSeatArea * 0.25f) continue;
-    st.regions.push_back(describeRegion(map, std::move(cells)));
+    for (auto& r : splitByLabelledSeat(st, describeRegion(map, std::move(cells)))) st.regions.push_back(std::move(r));
   }
 }
 

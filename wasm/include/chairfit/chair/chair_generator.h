@@ -103,7 +103,7 @@ struct ChairDesign {
   int armSides = 2;                    // with arms: 2 = both sides, 1 = only the +X side (the sitter's left)
   int seatCount = 1;                   // people side by side (bench 1-8, sofa2 2, sofa3 3, others 1)
   float cushionThickness_m = 0.03f;    // seat cushion thickness, or the board thickness of a hard seat
-  float cushionGap_m = 0.015f;         // crease between sofa seat cushions (and back cushions)
+  float cushionGap_m = 0.015f;         // crease between sofa seat cushions (and back cushions); 0: they touch
   float backWrap_m = 0.015f;           // plan curvature: how far the back's sides are ahead of its middle
   BackStyle backStyle = BackStyle::VerticalSlats;  // framed backs only (see BackStyle)
   int backSlats = 3;                   // slat count for slatted backs
