@@ -4,6 +4,7 @@
 // the right number of seats.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -341,4 +342,140 @@ TEST(LabelledSeats, FlatBoxCushionsThatTouchCountByTheirNames) {
   const ChairAnalysis unnamed = analyse(boxSofa(false));
   EXPECT_EQ(unnamed.labelsFrom, LabelSource::Auto);
   EXPECT_EQ(unnamed.seats.size(), 2u);
+}
+
+// ---- scale ----
+
+namespace {
+
+// The dining chair drawn `factor` times too big (as a game asset is): its roots under one scaled node.
+std::vector<uint8_t> scaledDining(float factor) {
+  return chairfit::testing::editGlbJson(generatedGlb(ChairKind::Dining, false), [&](nlohmann::json& d) {
+    const int root = int(d["nodes"].size());
+    d["nodes"].push_back({{"scale", {factor, factor, factor}}, {"children", d["scenes"][0]["nodes"]}});
+    d["scenes"][0]["nodes"] = {root};
+  });
+}
+
+Status analyseWith(const std::vector<uint8_t>& glb, const ScaleOptions& scale, ChairAnalysis* a) {
+  ChairAnalysisOptions o;
+  o.scale = scale;
+  return analyseChair(glb.data(), glb.size(), {}, o, a);
+}
+
+bool hasSuspectScale(const ChairAnalysis& a) {
+  return std::any_of(a.warnings.begin(), a.warnings.end(), [](const ChairWarning& w) { return w.code == "suspectScale"; });
+}
+
+// Every measured parameter of seat 0 within 1 cm / 2 degrees of the dining design.
+void expectDiningDesign(const ChairAnalysis& a, float tol_m) {
+  const ExpectedParameters e = expectedParameters(defaultDesign(ChairKind::Dining));
+  ASSERT_EQ(a.seats.size(), 1u);
+  const auto& p = a.seats[0].parameters;
+  EXPECT_NEAR(p.seatHeight_m, e.seatHeight_m, tol_m);
+  EXPECT_NEAR(p.seatWidth_m, e.seatWidth_m, tol_m);
+  EXPECT_NEAR(p.seatDepth_m, e.seatDepth_m, tol_m);
+  EXPECT_NEAR(p.seatAngle_deg, e.seatAngle_deg, 2.0);
+  ASSERT_TRUE(p.backrestTop_m.has_value());
+  EXPECT_NEAR(*p.backrestTop_m, e.backrestTop_m, tol_m);
+}
+
+}  // namespace
+
+TEST(ChairScale, AStatedFactorScalesBeforeTheAnalysis) {
+  ScaleOptions o;
+  o.choice = ScaleChoice::Factor;
+  o.factor = 1 / 1.5f;
+  ChairAnalysis a;
+  ASSERT_TRUE(analyseWith(scaledDining(1.5f), o, &a).ok());
+  EXPECT_FALSE(hasSuspectScale(a));
+  EXPECT_FLOAT_EQ(a.scale.factor, 1 / 1.5f);
+  EXPECT_EQ(a.scale.from, ScaleChoice::Factor);
+  EXPECT_NEAR(a.scale.seatHeightAsDrawn_m, 1.5f * 0.46f, 0.015f);
+  expectDiningDesign(a, 0.01f);
+}
+
+TEST(ChairScale, ARealSeatHeightGivesTheFactor) {
+  const ExpectedParameters e = expectedParameters(defaultDesign(ChairKind::Dining));
+  ScaleOptions o;
+  o.choice = ScaleChoice::RealSeatHeight;
+  o.realSeatHeight_m = e.seatHeight_m;
+  ChairAnalysis a;
+  ASSERT_TRUE(analyseWith(scaledDining(1.5f), o, &a).ok());
+  EXPECT_NEAR(a.scale.factor, 1 / 1.5f, 0.01f);
+  EXPECT_EQ(a.scale.from, ScaleChoice::RealSeatHeight);
+  EXPECT_FALSE(hasSuspectScale(a));
+  expectDiningDesign(a, 0.01f);
+}
+
+TEST(ChairScale, AutoTakesTheSuggestedFactorAndIsOneForARealChair) {
+  ChairAnalysis drawn;
+  ASSERT_TRUE(analyseWith(scaledDining(1.5f), ScaleOptions{}, &drawn).ok());
+  ASSERT_TRUE(hasSuspectScale(drawn));
+  EXPECT_EQ(drawn.scale.from, ScaleChoice::AsDrawn);
+  EXPECT_EQ(drawn.scale.factor, 1.0f);
+  const float suggested = *drawn.warnings[0].suggestedFactor;
+  ScaleOptions o;
+  o.choice = ScaleChoice::Suggested;
+  ChairAnalysis a;
+  ASSERT_TRUE(analyseWith(scaledDining(1.5f), o, &a).ok());
+  EXPECT_FLOAT_EQ(a.scale.factor, suggested);
+  EXPECT_FALSE(hasSuspectScale(a));
+  // The suggested factor is a guess from typical sizes (a 0.45 m seat), so 2.5 cm rather than 1 cm.
+  expectDiningDesign(a, 0.025f);
+  ChairAnalysis real;
+  ASSERT_TRUE(analyseWith(generatedGlb(ChairKind::Dining, false), o, &real).ok());
+  EXPECT_EQ(real.scale.factor, 1.0f);
+  expectDiningDesign(real, 0.01f);
+}
+
+TEST(ChairScale, RefusedAsDrawnWhenAskedWithTheFactorInTheMessage) {
+  ScaleOptions o;
+  o.refuseSuspect = true;
+  ChairAnalysis a;
+  const Status s = analyseWith(scaledDining(1.5f), o, &a);
+  EXPECT_EQ(s.code, StatusCode::SuspectScale);
+  EXPECT_NE(s.message.find("suggested scale factor 0.6"), std::string::npos) << s.message;
+  EXPECT_EQ(s.message.find('\n'), std::string::npos);
+  ASSERT_TRUE(analyseWith(generatedGlb(ChairKind::Dining, false), o, &a).ok());  // a real chair is not refused
+}
+
+TEST(ChairScale, BadScaleOptionsAreRefusedByName) {
+  ChairAnalysis a;
+  const auto glb = generatedGlb(ChairKind::Dining, false);
+  ScaleOptions f;
+  f.choice = ScaleChoice::Factor;
+  for (float bad : {0.0f, -1.0f, std::nanf(""), 1e6f}) {
+    f.factor = bad;
+    const Status s = analyseWith(glb, f, &a);
+    EXPECT_EQ(s.code, StatusCode::InvalidInput);
+    EXPECT_NE(s.message.find("scale factor"), std::string::npos);
+  }
+  ScaleOptions h;
+  h.choice = ScaleChoice::RealSeatHeight;
+  h.realSeatHeight_m = 4.6f;  // centimetres given as metres
+  EXPECT_EQ(analyseWith(glb, h, &a).code, StatusCode::InvalidInput);
+  ScaleOptions parsed;
+  EXPECT_TRUE(scaleOptionsFromJson({{"scale", "auto"}}, &parsed).ok());
+  EXPECT_EQ(parsed.choice, ScaleChoice::Suggested);
+  EXPECT_TRUE(scaleOptionsFromJson({{"realSeatHeight_m", 0.45}, {"requireScale", true}}, &parsed).ok());
+  EXPECT_EQ(parsed.choice, ScaleChoice::RealSeatHeight);
+  EXPECT_TRUE(parsed.refuseSuspect);
+  EXPECT_EQ(scaleOptionsFromJson({{"scale", "big"}}, &parsed).code, StatusCode::InvalidInput);
+  EXPECT_EQ(scaleOptionsFromJson({{"scale", 0.5}, {"realSeatHeight_m", 0.45}}, &parsed).code, StatusCode::InvalidInput);
+}
+
+TEST(ChairScale, TheReportSaysWhichScaleWasApplied) {
+  ScaleOptions o;
+  o.choice = ScaleChoice::Factor;
+  o.factor = 0.5f;
+  ChairAnalysis a;
+  ASSERT_TRUE(analyseWith(scaledDining(2.0f), o, &a).ok());
+  const auto j = chairReportJson(a, "x.glb");
+  EXPECT_EQ(j["scale"]["from"], "factor");
+  EXPECT_NEAR(j["scale"]["factor"].get<double>(), 0.5, 1e-6);
+  // Positions are the file's times the factor: the same size as the chair drawn at real scale.
+  const auto real = chairReportJson(analyse(generatedGlb(ChairKind::Dining, false)), "y.glb");
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(j["size_m"][k].get<double>(), real["size_m"][k].get<double>(), 2e-4);
+  EXPECT_NEAR(j["scale"]["seatHeightAsDrawn_m"].get<double>(), 2.0 * 0.46, 0.02);
 }

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include "chairfit/chair/chair_segmentation.h"
@@ -106,22 +107,13 @@ const char* labelSourceName(LabelSource s) {
   return "auto";
 }
 
-Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& externals, const ChairAnalysisOptions& options,
-                    ChairAnalysis* out) {
-  *out = ChairAnalysis{};
-  double t0 = nowMs();
-  Status s = loadGltf(data, size, externals, options.limits, &out->scene);
-  if (!s.ok()) return s;
-  const LoadedScene& scene = out->scene;
-  const size_t nt = scene.mesh.triangleCount();
-  out->bounds = boundsOf(scene.mesh.positions);
-  out->floorY = out->bounds.min.y;
-  double t1 = nowMs();
-  out->loadMs = t1 - t0;
+namespace {
 
-  // Prior labels: extras first; names where no extras; OMI_seat only supplies the seat frame.
-  // Labels are per node (and material): computed once each, not per triangle. Each seat-labelled node
-  // is one of the file's own seats (PriorLabels::seatOf).
+// Prior labels: extras first; names where no extras; OMI_seat only supplies the seat frame. Labels are
+// per node (and material): computed once each, not per triangle. Each seat-labelled node is one of the
+// file's own seats (PriorLabels::seatOf). Sets the label source.
+PriorLabels priorLabelsOf(const LoadedScene& scene, LabelSource* labelsFrom) {
+  const size_t nt = scene.mesh.triangleCount();
   PriorLabels prior;
   prior.parts.assign(nt, Part::Unknown);
   prior.seatOf.assign(nt, -1);
@@ -156,21 +148,44 @@ Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& exter
         fromNames = 0;
       }
   }
+  const bool seatNamed = std::find(prior.parts.begin(), prior.parts.end(), Part::Seat) != prior.parts.end();
+  if (fromExtras > 0) *labelsFrom = LabelSource::Extras;
+  else if (!scene.omiSeats.empty()) *labelsFrom = LabelSource::OmiSeat;
+  else if (fromNames > 0 && seatNamed) *labelsFrom = LabelSource::Names;
+  else *labelsFrom = LabelSource::Auto;
+  return prior;
+}
 
+// Upholstery: material and node names first, then a thick seat slab (>= 6 cm: foam cushions are 5-15 cm;
+// wooden and plastic seats 1-4 cm).
+void findUpholstery(const LoadedScene& scene, float seatThickness_m, ChairAnalysis* out) {
+  for (const auto& m : scene.materialNames)
+    if (nameSuggestsUpholstery(m)) { out->upholstered = true; out->upholsteredFrom = "names"; }
+  for (const auto& n : scene.nodes)
+    if (nameSuggestsUpholstery(n.name) || nameSuggestsUpholstery(n.meshName)) { out->upholstered = true; out->upholsteredFrom = "names"; }
+  if (!out->upholstered && seatThickness_m >= 0.06f) { out->upholstered = true; out->upholsteredFrom = "geometry"; }
+}
+
+// Segments and measures the loaded scene (as it stands: scaled or not), then checks its size and adds
+// the loader's warnings. Replaces any earlier results in *out.
+Status segmentAndMeasure(const PriorLabels& prior, const ChairAnalysisOptions& options, ChairAnalysis* out) {
+  const LoadedScene& scene = out->scene;
+  out->bounds = boundsOf(scene.mesh.positions);
+  out->floorY = out->bounds.min.y;
+  out->seats.clear();
+  out->warnings.clear();
+  out->upholstered = false;
+  out->upholsteredFrom.clear();
+  const double t1 = nowMs();
   SegmentationResult seg;
   SegmentationOptions so;
   so.personWidth_m = options.personWidth_m;
-  s = segmentChair(scene.mesh, prior, scene.omiSeats, so, &seg);
+  Status s = segmentChair(scene.mesh, prior, scene.omiSeats, so, &seg);
   if (!s.ok()) return s;
   out->triangleParts = seg.labels;
   out->forward = seg.frame.forward;
-  const bool seatNamed = std::find(prior.parts.begin(), prior.parts.end(), Part::Seat) != prior.parts.end();
-  if (fromExtras > 0) out->labelsFrom = LabelSource::Extras;
-  else if (!scene.omiSeats.empty()) out->labelsFrom = LabelSource::OmiSeat;
-  else if (fromNames > 0 && seatNamed) out->labelsFrom = LabelSource::Names;
-  else out->labelsFrom = LabelSource::Auto;
-  double t2 = nowMs();
-  out->segmentMs = t2 - t1;
+  const double t2 = nowMs();
+  out->segmentMs += t2 - t1;
 
   for (size_t i = 0; i < seg.seats.size(); ++i) out->seats.push_back(measureSeat(scene.mesh, seg, i));
   // An OMI_seat's knee point is the seat's foremost top point (OMI_seat README: "base position of the knees").
@@ -182,22 +197,135 @@ Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& exter
     p.seatDepth_m = glm::length(glm::vec2(d.x, d.z));
     p.seatAngle_deg = std::atan2(d.y, std::max(1e-6f, p.seatDepth_m)) * 57.2957795f;
   }
-
-  // Upholstery: material and node names first, then a thick seat slab (>= 6 cm: foam cushions are
-  // 5-15 cm; wooden and plastic seats 1-4 cm).
-  for (const auto& m : scene.materialNames)
-    if (nameSuggestsUpholstery(m)) { out->upholstered = true; out->upholsteredFrom = "names"; }
-  for (const auto& n : scene.nodes)
-    if (nameSuggestsUpholstery(n.name) || nameSuggestsUpholstery(n.meshName)) { out->upholstered = true; out->upholsteredFrom = "names"; }
-  if (!out->upholstered && seg.seatThickness_m >= 0.06f) { out->upholstered = true; out->upholsteredFrom = "geometry"; }
-
+  findUpholstery(scene, seg.seatThickness_m, out);
   checkScale(out);
   for (const auto& w : scene.warnings) {
     std::string m = w;
     if (!m.empty()) m[0] = char(std::toupper(static_cast<unsigned char>(m[0])));
     out->warnings.push_back({"load", m + ".", std::nullopt});
   }
-  out->measureMs = nowMs() - t2;
+  out->measureMs += nowMs() - t2;
+  return Status::success();
+}
+
+// Every position of the scene multiplied by `factor` (about the glTF origin), OMI_seat points included.
+void scaleScene(LoadedScene* scene, float factor) {
+  for (auto& p : scene->mesh.positions) p *= factor;
+  for (auto& seat : scene->omiSeats) {
+    seat.back *= factor;
+    seat.knee *= factor;
+    seat.foot *= factor;
+  }
+}
+
+const ChairWarning* suspectScaleWarning(const ChairAnalysis& a) {
+  for (const auto& w : a.warnings)
+    if (w.code == "suspectScale") return &w;
+  return nullptr;
+}
+
+Status checkScaleOptions(const ScaleOptions& o) {
+  if (o.choice == ScaleChoice::Factor && !(o.factor >= 0.001f && o.factor <= 1000.0f))
+    return Status::error(StatusCode::InvalidInput, "the scale factor must be a number from 0.001 to 1000");
+  if (o.choice == ScaleChoice::RealSeatHeight && !(o.realSeatHeight_m >= 0.1f && o.realSeatHeight_m <= 1.5f))
+    return Status::error(StatusCode::InvalidInput, "the real seat height must be from 10 to 150 cm");
+  return Status::success();
+}
+
+// The factor a choice asks for, from the analysis as drawn: the suggested factor, or the stated seat
+// height over the measured one.
+float factorFor(const ScaleOptions& o, const ChairAnalysis& asDrawn) {
+  switch (o.choice) {
+    case ScaleChoice::AsDrawn: return 1.0f;
+    case ScaleChoice::Factor: return o.factor;
+    case ScaleChoice::Suggested: {
+      const ChairWarning* w = suspectScaleWarning(asDrawn);
+      return w && w->suggestedFactor ? *w->suggestedFactor : 1.0f;
+    }
+    case ScaleChoice::RealSeatHeight: {
+      const float h = asDrawn.seats.empty() ? 0.0f : asDrawn.seats[0].parameters.seatHeight_m;
+      return h > 1e-4f ? o.realSeatHeight_m / h : 1.0f;
+    }
+  }
+  return 1.0f;
+}
+
+}  // namespace
+
+const char* scaleChoiceName(ScaleChoice choice) {
+  switch (choice) {
+    case ScaleChoice::AsDrawn: return "as-drawn";
+    case ScaleChoice::Factor: return "factor";
+    case ScaleChoice::Suggested: return "auto";
+    case ScaleChoice::RealSeatHeight: return "real-seat-height";
+  }
+  return "as-drawn";
+}
+
+Status scaleOptionsFromJson(const nlohmann::json& j, ScaleOptions* out) {
+  *out = ScaleOptions{};
+  if (!j.is_object()) return Status::success();
+  const bool hasScale = j.contains("scale") && !j["scale"].is_null();
+  const bool hasHeight = j.contains("realSeatHeight_m") && !j["realSeatHeight_m"].is_null();
+  if (hasScale && hasHeight) return Status::error(StatusCode::InvalidInput, "give a scale or a real seat height, not both");
+  if (hasScale) {
+    const auto& v = j["scale"];
+    if (v.is_string() && v.get<std::string>() == "auto") {
+      out->choice = ScaleChoice::Suggested;
+    } else if (v.is_number()) {
+      out->choice = ScaleChoice::Factor;
+      out->factor = v.get<float>();
+    } else {
+      return Status::error(StatusCode::InvalidInput, "the scale must be \"auto\" or a number");
+    }
+  }
+  if (hasHeight) {
+    if (!j["realSeatHeight_m"].is_number()) return Status::error(StatusCode::InvalidInput, "the real seat height must be a number of metres");
+    out->choice = ScaleChoice::RealSeatHeight;
+    out->realSeatHeight_m = j["realSeatHeight_m"].get<float>();
+  }
+  if (j.contains("requireScale")) {
+    if (!j["requireScale"].is_boolean()) return Status::error(StatusCode::InvalidInput, "requireScale must be true or false");
+    out->refuseSuspect = j["requireScale"].get<bool>();
+  }
+  return checkScaleOptions(*out);
+}
+
+Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& externals, const ChairAnalysisOptions& options,
+                    ChairAnalysis* out) {
+  *out = ChairAnalysis{};
+  Status s = checkScaleOptions(options.scale);
+  if (!s.ok()) return s;
+  const double t0 = nowMs();
+  s = loadGltf(data, size, externals, options.limits, &out->scene);
+  if (!s.ok()) return s;
+  out->loadMs = nowMs() - t0;
+  const PriorLabels prior = priorLabelsOf(out->scene, &out->labelsFrom);
+  // A stated factor scales before the analysis; the suggested factor and a stated seat height need the
+  // analysis as drawn first.
+  const ScaleOptions& so = options.scale;
+  out->scale.from = so.choice;
+  if (so.choice == ScaleChoice::Factor) scaleScene(&out->scene, so.factor);
+  s = segmentAndMeasure(prior, options, out);
+  if (!s.ok()) return s;
+  const float seatHeight = out->seats.empty() ? 0.0f : out->seats[0].parameters.seatHeight_m;
+  out->scale.factor = so.choice == ScaleChoice::Factor ? so.factor : factorFor(so, *out);
+  out->scale.seatHeightAsDrawn_m = so.choice == ScaleChoice::Factor ? seatHeight / so.factor : seatHeight;
+  if (so.choice == ScaleChoice::Suggested || so.choice == ScaleChoice::RealSeatHeight) {
+    if (out->scale.factor != 1.0f) {
+      scaleScene(&out->scene, out->scale.factor);
+      s = segmentAndMeasure(prior, options, out);
+      if (!s.ok()) return s;
+    }
+  }
+  const ChairWarning* suspect = suspectScaleWarning(*out);
+  if (so.choice == ScaleChoice::AsDrawn && so.refuseSuspect && suspect) {
+    char factor[32] = "";
+    if (suspect->suggestedFactor) snprintf(factor, sizeof factor, " (suggested scale factor %.2f)", *suspect->suggestedFactor);
+    std::string m = suspect->message;
+    if (!m.empty() && m.back() == '.') m.pop_back();
+    return Status::error(StatusCode::SuspectScale, m + factor + "; choose a scale to fit it");
+  }
   return Status::success();
 }
 
@@ -243,6 +371,9 @@ nlohmann::json chairReportJson(const ChairAnalysis& a, const std::string& fileNa
     warnings.push_back(wj);
   }
   j["warnings"] = warnings;
+  j["scale"] = {{"factor", std::round(double(a.scale.factor) * 1e4) / 1e4},
+                {"from", scaleChoiceName(a.scale.from)},
+                {"seatHeightAsDrawn_m", std::round(double(a.scale.seatHeightAsDrawn_m) * 1e4) / 1e4}};
   auto ms = [](double v) { return std::round(v * 100) / 100; };
   j["timings_ms"] = {{"load", ms(a.loadMs)}, {"segment", ms(a.segmentMs)}, {"measure", ms(a.measureMs)},
                      {"total", ms(a.loadMs + a.segmentMs + a.measureMs)}};

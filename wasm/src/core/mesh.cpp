@@ -13,6 +13,7 @@ const char* statusCodeName(StatusCode code) {
     case StatusCode::Unsupported: return "unsupported";
     case StatusCode::NoSeat: return "no-seat";
     case StatusCode::TooLarge: return "too-large";
+    case StatusCode::SuspectScale: return "suspect-scale";
   }
   return "unknown";
 }

@@ -25,11 +25,43 @@ struct ChairWarning {
   std::optional<float> suggestedFactor;  // for suspectScale
 };
 
+// How the model's size is taken. Models from game and web asset packs are often drawn at another
+// scale (the Kenney and KayKit chairs about 1.5x real): the analysis never rescales unless asked, warns
+// (suspectScale, with a suggested factor) and reports the factor it applied.
+enum class ScaleChoice : uint8_t {
+  AsDrawn,         // the file's metres as they are
+  Factor,          // ScaleOptions::factor
+  Suggested,       // the suspectScale warning's suggested factor (1 when there is no such warning)
+  RealSeatHeight,  // the factor that gives the first seat ScaleOptions::realSeatHeight_m
+};
+// "as-drawn", "factor", "auto", "real-seat-height" (the JSON report's scale.from).
+const char* scaleChoiceName(ScaleChoice choice);
+
+struct ScaleOptions {
+  ScaleChoice choice = ScaleChoice::AsDrawn;
+  float factor = 1;             // Factor: multiplies every position (about the glTF origin), 0.001-1000
+  float realSeatHeight_m = 0;   // RealSeatHeight: the seat height a product page states (0.1-1.5 m),
+                                // as the design parameter seatHeight_m (the seat's front edge above the floor)
+  bool refuseSuspect = false;   // AsDrawn: fail with SuspectScale instead of returning a suspect-scale analysis
+};
+
+// Reads {"scale": number | "auto", "realSeatHeight_m": number, "requireScale": bool} (every key
+// optional; "requireScale" sets refuseSuspect). InvalidInput names a bad value.
+Status scaleOptionsFromJson(const nlohmann::json& json, ScaleOptions* out);
+
 struct ChairAnalysisOptions {
   LoadLimits limits;        // file and triangle limits
   // Width one person needs on a bench or sofa without separate cushions: 95th-percentile male sitting
   // hip breadth 0.43 m (ANSUR II, ERGONOMICS.md) plus elbow room, ~0.55 m.
   float personWidth_m = 0.55f;
+  ScaleOptions scale;       // the model's scale (as drawn unless asked)
+};
+
+// The scale an analysis applied: every position of the loaded scene multiplied by `factor`.
+struct AppliedScale {
+  float factor = 1;
+  ScaleChoice from = ScaleChoice::AsDrawn;
+  float seatHeightAsDrawn_m = 0;  // the first seat's height before scaling
 };
 
 struct ChairAnalysis {
@@ -42,11 +74,14 @@ struct ChairAnalysis {
   std::vector<SeatMeasurement> seats;
   bool upholstered = false;
   std::string upholsteredFrom;       // "names", "geometry" or ""
-  std::vector<ChairWarning> warnings;
+  std::vector<ChairWarning> warnings;   // of the model as analysed (after scaling)
+  AppliedScale scale;
   double loadMs = 0, segmentMs = 0, measureMs = 0;
 };
 
-// Loads, labels and measures a chair. Fails with NoSeat when no surface a person could sit on exists.
+// Loads, labels and measures a chair, at the scale options.scale chooses. Fails with NoSeat when no
+// surface a person could sit on exists, and with SuspectScale (its message naming the suggested factor;
+// `out` filled as drawn) when options.scale.refuseSuspect is set and the model looks drawn at another scale.
 Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& externals,
                     const ChairAnalysisOptions& options, ChairAnalysis* out);
 

@@ -13,6 +13,7 @@ enum class StatusCode {
   Unsupported,       // a required extension or feature the core cannot handle
   NoSeat,            // a valid model with no surface a person could sit on
   TooLarge,          // over the size limits in LoadLimits
+  SuspectScale,      // a model that looks drawn at another scale, refused until the caller chooses one
 };
 
 struct Status {
