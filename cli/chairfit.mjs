@@ -11,6 +11,7 @@ import { formatChairReport, formatAvatarReport, formatFitReport } from './format
 
 const USAGE = `usage:
   chairfit chair <file.glb|file.gltf> [--json]   find seats, back, arms; measure the design parameters
+                 [--scale auto|F | --real-seat-height-cm N]   the model's scale (as drawn unless given)
   chairfit avatar --sex female|male --stature-cm N --mass-kg N [--age N] [-o body.glb] [--json]
                   [--popliteal-cm N] [--buttock-popliteal-cm N] [--hip-breadth-cm N] [--elbow-rest-cm N]
                                                  a body from your numbers (and measurements, if you know them)
@@ -19,10 +20,14 @@ const USAGE = `usage:
   chairfit fit --chair C.glb (--avatar A.glb | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]
                [--posed out.glb] [--json]        sit the body on the chair (paper Sec 5.2)
                [--optimizer hill-climbing|pattern-search]   the paper's solver (default) or Hooke-Jeeves
+               [--scale auto|F | --real-seat-height-cm N]   a model drawn at another scale (game assets):
+                                                 the suggested factor, a factor, or the seat height the
+                                                 product states; without one such a chair is refused
   chairfit mpjpe A.json B.json                   mean per-joint position error (paper eq. 8) between two
                                                  poses: fit JSON files, or {joint: [x, y, z]} maps
   chairfit rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] chairs... [--json]
-                                                 one body on many chairs, best first
+                                                 one body on many chairs, best first ([--scale auto|F]
+                                                 applies to every chair)
   chairfit rank --chair C.glb --family family.json [--json]
                                                  many bodies on one chair (family.json: [{"name", "sex",
                                                  "stature_cm", "mass_kg", "age"?} | {"name", "avatar": path}])
@@ -31,7 +36,7 @@ const USAGE = `usage:
 // Options that take a value.
 const VALUED = new Set(['sex', 'stature-cm', 'mass-kg', 'age', 'popliteal-cm', 'buttock-popliteal-cm', 'hip-breadth-cm',
   'elbow-rest-cm', 'o', 'out', 'chair', 'avatar', 'seat', 'posed', 'material', 'pressure-map', 'family', 'top',
-  'optimizer']);
+  'optimizer', 'scale', 'real-seat-height-cm']);
 
 const MAX_BYTES = 512 * 1024 * 1024;
 
@@ -125,13 +130,44 @@ async function forCore(core, path, bytes, component) {
   return { bytes: await decompressGltf(bytes, externals, { fileName: basename(path), component }), externals: {} };
 }
 
+/**
+ * The chair's scale from --scale auto|F or --real-seat-height-cm N, as the core's options. `fit` and
+ * `rank` refuse a suspect-scale chair given neither (requireScale); `chair` only reports the warning.
+ */
+function scaleOptions(args, command, { require = false } = {}) {
+  const hasScale = args.values.has('scale'), hasHeight = args.values.has('real-seat-height-cm');
+  if (hasScale && hasHeight) throw new InputError(`${command}: give --scale or --real-seat-height-cm, not both`);
+  if (hasScale) {
+    const text = args.values.get('scale');
+    if (text === 'auto') return { scale: 'auto' };
+    const f = Number(text);
+    if (!Number.isFinite(f) || f <= 0) throw new InputError(`${command}: --scale must be auto or a positive number, not '${text}'`);
+    return { scale: f };
+  }
+  if (hasHeight) {
+    const text = args.values.get('real-seat-height-cm');
+    const h = Number(text);
+    if (!Number.isFinite(h) || h <= 0) throw new InputError(`${command}: --real-seat-height-cm must be a positive number, not '${text}'`);
+    return { realSeatHeight_m: h / 100 };
+  }
+  return require ? { requireScale: true } : {};
+}
+
+/** The core's one-line refusal of a suspect-scale chair, with the flags that choose a scale. */
+function withScaleFlags(err) {
+  if (err instanceof ChairfitError && err.code === 'suspect-scale')
+    err.message = err.message.replace(/^chairfit fit: /, '').replace(/choose a scale to fit it$/, 'give --scale auto, --scale F or --real-seat-height-cm N');
+  return err;
+}
+
 async function chairCommand(args) {
   const file = args.positional[1];
   if (!file) throw new InputError('chair: no file given\n' + USAGE);
+  const scale = scaleOptions(args, 'chair');
   const raw = readInput(file);
   const core = await loadChairfitNode();
   const { bytes, externals } = await forCore(core, file, raw, 'chair');
-  const { report } = core.analyseChair(bytes, basename(file), externals);
+  const { report } = core.analyseChair(bytes, basename(file), externals, scale);
   report.file = file;
   if (args.flags.has('json')) process.stdout.write(JSON.stringify(report) + '\n');
   else process.stdout.write(formatChairReport(report));
@@ -177,7 +213,7 @@ async function fitCommand(args) {
   const { core, body, avatarFile } = await bodyFrom(args, 'fit');
   const chair = await forCore(core, chairFile, readInput(chairFile), 'chair');
   const t0 = performance.now();
-  const options = fitOptions(args);
+  const options = { ...fitOptions(args), ...scaleOptions(args, 'fit', { require: true }) };
   if (args.values.has('pressure-map')) options.pressureMap = true;
   const { report, glb, pressureMap } = core.fitChair(chair.bytes, basename(chairFile), chair.externals, body, options);
   if (args.values.has('pressure-map')) {
@@ -260,7 +296,9 @@ function printRanking(all, title, json, top = all.length) {
 }
 
 async function rankCommand(args) {
-  const options = fitOptions(args);
+  const options = { ...fitOptions(args), ...scaleOptions(args, 'rank', { require: true }) };
+  if (options.realSeatHeight_m !== undefined && !args.values.has('family') && args.positional.length > 2)
+    throw new InputError('rank: --real-seat-height-cm is one chair\'s seat height: rank several chairs with --scale auto or --scale F');
   if (args.values.has('family')) {
     const chairFile = args.values.get('chair');
     if (!chairFile) throw new InputError('rank: --family needs --chair C.glb');
@@ -353,6 +391,7 @@ async function main() {
 main().then(
   (code) => process.exit(code),
   (err) => {
+    withScaleFlags(err);
     if (err instanceof InputError || err instanceof ChairfitError) {
       process.stderr.write(`chairfit: ${err.message.replace(/^chairfit (chair|avatar|body): /, '').split('\n')[0]}\n`);
       if (err instanceof InputError && err.message.includes('\n')) process.stderr.write(err.message.split('\n').slice(1).join('\n') + '\n');

@@ -14,6 +14,8 @@ export function formatChairReport(r) {
   const n = r.seats.length;
   lines.push(`${r.file}: ${n} seat${n === 1 ? '' : 's'}, parts labelled from ${r.labelsFrom}, sitter faces ${facing(r.forward)}`);
   lines.push(`  size ${r.size_m.map((v) => v.toFixed(2)).join(' x ')} m, ${r.triangles} triangles, ${r.upholstered ? 'upholstered' : 'not upholstered'}`);
+  if (r.scale && r.scale.from !== 'as-drawn')
+    lines.push(`  scaled by ${r.scale.factor} (${r.scale.from}): the seat is ${cm(r.scale.seatHeightAsDrawn_m)} high as drawn`);
   r.seats.forEach((s, i) => {
     const p = s.designParameters;
     lines.push(`  seat ${i + 1} centred at (${s.centre.map((v) => v.toFixed(2)).join(', ')}) m`);
@@ -27,7 +29,8 @@ export function formatChairReport(r) {
     lines.push(`    armrest height    ${above(p.armrestHeight_m)}`);
   });
   lines.push(`  triangles: seat ${r.parts.seat}, back ${r.parts.back}, arm ${r.parts.arm}, other ${r.parts.other}`);
-  for (const w of r.warnings) lines.push(`  warning (${w.code}): ${w.message}${w.suggestedFactor ? `; suggested scale factor ${w.suggestedFactor}` : ''}`);
+  for (const w of r.warnings)
+    lines.push(`  warning (${w.code}): ${w.suggestedFactor ? `${w.message.replace(/\.$/, '')}; suggested scale factor ${w.suggestedFactor} (--scale auto)` : w.message}`);
   return lines.join('\n') + '\n';
 }
 
@@ -54,7 +57,8 @@ export function formatFitReport(r, glbPath) {
   const cm2 = (v) => `${(v * 1e4).toFixed(0)} cm2`;
   const s = p.support;
   const lines = [
-    `${r.chair.file}, seat ${p.seat}: ${r.avatar.source} body, stature ${(r.avatar.anthropometry.stature_m * 100).toFixed(1)} cm`,
+    `${r.chair.file}, seat ${p.seat}: ${r.avatar.source} body, stature ${(r.avatar.anthropometry.stature_m * 100).toFixed(1)} cm` +
+      (r.chair.scale && r.chair.scale.from !== 'as-drawn' ? `; chair scaled by ${r.chair.scale.factor} (${r.chair.scale.from})` : ''),
     `  knees ${a.l_knee.toFixed(0)} / ${a.r_knee.toFixed(0)} deg, hips ${a.l_hipFlexion.toFixed(0)} / ${a.r_hipFlexion.toFixed(0)} deg, ` +
       `elbows ${a.l_elbow.toFixed(0)} / ${a.r_elbow.toFixed(0)} deg, trunk recline ${a.trunkRecline.toFixed(0)} deg, thigh spread ${a.thighSpread.toFixed(0)} deg`,
     `  contact: buttocks-seat ${cm2(c['buttocks-seat'])}, thighs-seat ${cm2(c['thighs-seat'])}, back-backrest ${cm2(c['back-backrest'])}, ` +

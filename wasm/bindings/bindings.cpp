@@ -71,13 +71,25 @@ ExternalFiles externalsFrom(const val& externals) {
   return files;
 }
 
-// analyseChair(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array})
+// The chair analysis options a call's JSON options name: {scale?: number | "auto", realSeatHeight_m?,
+// requireScale?} (see scaleOptionsFromJson).
+Status chairOptionsFrom(const nlohmann::json& oj, ChairAnalysisOptions* out) {
+  *out = ChairAnalysisOptions{};
+  return scaleOptionsFromJson(oj, &out->scale);
+}
+
+// analyseChair(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array}, optionsJson: string)
+//   options: {scale?: number | "auto", realSeatHeight_m?, requireScale?}
 //   -> {ok, report: string(JSON), positions: Float32Array, indices: Uint32Array, parts: Uint8Array}
 //    | {ok: false, code, error}
-val analyseChairJs(val bytes, std::string fileName, val externals) {
+val analyseChairJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  ChairAnalysisOptions options;
+  Status s = oj.is_object() ? chairOptionsFrom(oj, &options) : Status::error(StatusCode::InvalidInput, "chair options: bad JSON");
+  if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(bytes);
   ChairAnalysis analysis;
-  Status s = analyseChair(data.data(), data.size(), externalsFrom(externals), ChairAnalysisOptions{}, &analysis);
+  s = analyseChair(data.data(), data.size(), externalsFrom(externals), options, &analysis);
   if (!s.ok()) return errorResult(s);
   val r = val::object();
   r.set("ok", true);
@@ -226,7 +238,7 @@ double blendBodyOnlyJs(std::string paramsJson) {
 //   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
 //   for the user's avatar file; options: {seat?, material?, deform? (default true), solver? "static" |
 //   "midpoint", load? "contact" | "paper", pressureMap? (default false), optimizer? "hill-climbing" (default)
-//   | "pattern-search"}
+//   | "pattern-search", scale? number | "auto", realSeatHeight_m?, requireScale? (as for analyseChair)}
 //   -> {ok, report: string(JSON: chair, avatar, pose, pressure, scores, timings_ms), glb: Uint8Array (posed,
 //       skinned), positions/indices/parts of the (deformed) chair, chairPressure: Float32Array (kPa per
 //       chair vertex), bodyPressure: Float32Array (kPa per body vertex), pressureMap?: string(JSON)}
@@ -255,9 +267,12 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   options.deform = oj.value("deform", true);
   if (oj.value("solver", std::string("static")) == "midpoint") options.deformation.solver = DeformationSolver::MidpointDynamic;
   if (oj.value("load", std::string("contact")) == "paper") options.deformation.load = LoadModel::Paper;
+  ChairAnalysisOptions chairOptions;
+  Status s = chairOptionsFrom(oj, &chairOptions);
+  if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(chairBytes);
   ChairAnalysis chair;
-  Status s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), ChairAnalysisOptions{}, &chair);
+  s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), chairOptions, &chair);
   if (!s.ok()) return errorResult(Status::error(s.code, chairFile + ": " + s.message));
   Avatar avatar;
   if (body["params"].isString()) {

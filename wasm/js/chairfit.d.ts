@@ -39,7 +39,20 @@ export interface ChairReport {
   upholsteredFrom: 'names' | 'geometry' | null;
   /** e.g. {code: "suspectScale", message, suggestedFactor} */
   warnings: { code: string; message: string; suggestedFactor?: number }[];
+  /** the scale applied: every position of the file times `factor` (about the glTF origin) */
+  scale: { factor: number; from: 'as-drawn' | 'factor' | 'auto' | 'real-seat-height'; seatHeightAsDrawn_m: number };
   timings_ms: { load: number; segment: number; measure: number; total: number };
+}
+
+/**
+ * The model's scale: `scale` a factor or "auto" (the suspectScale warning's suggested factor, 1 without
+ * one), or `realSeatHeight_m` (the seat height a product page states); `requireScale` refuses a
+ * suspect-scale model given neither (ChairfitError code "suspect-scale", its message naming the factor).
+ */
+export interface ChairScaleOptions {
+  scale?: number | 'auto';
+  realSeatHeight_m?: number;
+  requireScale?: boolean;
 }
 
 export interface ChairMesh {
@@ -119,7 +132,7 @@ export interface DesignSuggestion {
 export class Chairfit {
   version(): string;
   externalBufferUris(bytes: Uint8Array | ArrayBuffer): string[];
-  analyseChair(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>): { report: ChairReport; mesh: ChairMesh };
+  analyseChair(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, options?: ChairScaleOptions): { report: ChairReport; mesh: ChairMesh };
   defaultChairDesign(kind: string): ChairDesign;
   generateChair(design: Record<string, unknown>, options?: { labelled?: boolean; zUpRoot?: boolean; centimetres?: boolean; useMatrix?: boolean }): GeneratedChairResult;
 }
@@ -182,7 +195,7 @@ export type FitBody = { params: BodyParams } | { bytes: Uint8Array | ArrayBuffer
 export interface Chairfit {
   fitChair(chairBytes: Uint8Array | ArrayBuffer, chairFile: string, chairExternals: Record<string, Uint8Array>, body: FitBody,
     options?: { seat?: number; material?: string; deform?: boolean; solver?: 'static' | 'midpoint'; load?: 'contact' | 'paper'; pressureMap?: boolean;
-      optimizer?: 'hill-climbing' | 'pattern-search' }): {
+      optimizer?: 'hill-climbing' | 'pattern-search' } & ChairScaleOptions): {
     report: FitReport; glb: Uint8Array;
     /** the chair as the body leaves it (deformed), with kPa per vertex when the seat was deformed */
     chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array; pressure_kPa: Float32Array | null };

@@ -44,13 +44,14 @@ export class Chairfit {
 
   /**
    * Segments and measures a chair. Returns {report, mesh: {positions, indices, parts}}; throws ChairfitError.
-   * `externals` maps a buffer URI (as written in the .gltf) to its bytes.
+   * `externals` maps a buffer URI (as written in the .gltf) to its bytes. options: {scale?: number | 'auto',
+   * realSeatHeight_m?, requireScale?} (the model's scale; positions come back scaled).
    */
-  analyseChair(bytes, fileName = 'chair.glb', externals = {}) {
+  analyseChair(bytes, fileName = 'chair.glb', externals = {}, options = {}) {
     const data = asBytes(bytes, fileName);
     const ext = {};
     for (const [k, v] of Object.entries(externals)) ext[k] = asBytes(v, `${fileName}: buffer '${k}'`);
-    const r = this.core.analyseChair(data, String(fileName), ext);
+    const r = this.core.analyseChair(data, String(fileName), ext, JSON.stringify(options ?? {}));
     if (!r.ok) throw new ChairfitError(r.code, `chairfit chair: ${fileName}: ${r.error}`);
     return {
       report: JSON.parse(r.report),
@@ -107,7 +108,8 @@ export const PART_NAMES = ['unknown', 'seat', 'back', 'arm', 'headrest', 'footre
  * body: {params: {sex, stature_m, mass_kg, ...}} (needs loadBodyData) or {bytes, fileName, externals?, stature_m?}.
  * options: {seat?: number, material?: string (seat material preset), deform?: boolean (default true),
  *           solver?: 'static'|'midpoint', load?: 'contact'|'paper', pressureMap?: boolean,
- *           optimizer?: 'hill-climbing' (the paper's, default) | 'pattern-search' (Hooke-Jeeves)}
+ *           optimizer?: 'hill-climbing' (the paper's, default) | 'pattern-search' (Hooke-Jeeves),
+ *           scale?: number | 'auto', realSeatHeight_m?: number, requireScale?: boolean (as for analyseChair)}
  */
 Chairfit.prototype.fitChair = function fitChair(chairBytes, chairFile = 'chair.glb', chairExternals = {}, body = {}, options = {}) {
   const ext = {};

@@ -5,8 +5,18 @@
 import type { AvatarReport, BodyParams, ChairDesign, ChairReport, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import type { FitResultReport } from './fitReport';
 
+/**
+ * The chair's scale, for a model drawn at another scale (a report's suspectScale warning): `scale` a
+ * factor or "auto" (the warning's suggested factor), or `realSeatHeight_m` (the seat height a product
+ * page states). Neither: the model as drawn. The report's `scale` says what was applied.
+ */
+export interface ChairScaleChoice {
+  scale?: number | 'auto';
+  realSeatHeight_m?: number;
+}
+
 /** Analyse a .glb or .gltf held in memory. `externals` maps a buffer URI, as written in the .gltf, to its bytes. */
-export interface AnalyseChairRequest {
+export interface AnalyseChairRequest extends ChairScaleChoice {
   type: 'analyseChair';
   id: number;
   bytes: Uint8Array;
@@ -58,7 +68,7 @@ export type FitBodyInput =
  * Seat a body on a chair (the core's fitChair): the chair file as for analyseChair, the body, and the seat
  * to sit on (default 0; sofas and benches have several). The chair is analysed again in the same call.
  */
-export interface FitChairRequest {
+export interface FitChairRequest extends ChairScaleChoice {
   type: 'fitChair';
   id: number;
   bytes: Uint8Array;
@@ -210,11 +220,17 @@ const isFitBody = (x: unknown): x is FitBodyInput =>
 const isDesign = (x: unknown): boolean => isObject(x) && typeof x.kind === 'string';
 
 /** True when `data` looks like a request this protocol knows. */
+/** A scale choice's fields, when present, have their types (the core checks the ranges and names a bad value). */
+function isScaleChoice(data: Record<string, unknown>): boolean {
+  return (data.scale === undefined || data.scale === 'auto' || typeof data.scale === 'number') &&
+    (data.realSeatHeight_m === undefined || typeof data.realSeatHeight_m === 'number');
+}
+
 export function isWorkerRequest(data: unknown): data is WorkerRequest {
   if (!isObject(data) || typeof data.id !== 'number') return false;
   switch (data.type) {
     case 'analyseChair':
-      return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals);
+      return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) && isScaleChoice(data);
     case 'loadBodyData':
       return data.pack instanceof Uint8Array && (typeof data.calibration === 'string' || isObject(data.calibration));
     case 'buildBody':
@@ -224,7 +240,8 @@ export function isWorkerRequest(data: unknown): data is WorkerRequest {
         typeof data.stature_m === 'number';
     case 'fitChair':
       return data.bytes instanceof Uint8Array && typeof data.fileName === 'string' && isExternals(data.externals) &&
-        isFitBody(data.body) && (data.seat === undefined || (Number.isInteger(data.seat) && (data.seat as number) >= 0));
+        isFitBody(data.body) && (data.seat === undefined || (Number.isInteger(data.seat) && (data.seat as number) >= 0)) &&
+        isScaleChoice(data);
     case 'defaultChairDesign':
       return typeof data.kind === 'string' && data.kind !== '';
     case 'generateChair':

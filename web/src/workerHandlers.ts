@@ -8,6 +8,7 @@ import {
   ownBuffer,
   type AnalyseChairRequest,
   type BuildBodyRequest,
+  type ChairScaleChoice,
   type DefaultChairDesignRequest,
   type ErrorResponse,
   type FitChairRequest,
@@ -39,10 +40,18 @@ export function errorResponse(id: number, err: unknown, fallbackCode = 'internal
   return { type: 'error', id, code, message };
 }
 
+/** The core's scale options for a request's scale choice (only the fields it sets). */
+function scaleOptions(request: ChairScaleChoice): ChairScaleChoice {
+  const o: ChairScaleChoice = {};
+  if (request.scale !== undefined) o.scale = request.scale;
+  if (request.realSeatHeight_m !== undefined) o.realSeatHeight_m = request.realSeatHeight_m;
+  return o;
+}
+
 /** Analyses one chair. Never throws: a bad file becomes an `error` reply. */
 export function handleAnalyseChair(core: Chairfit, request: AnalyseChairRequest, startedAt = now()): Reply {
   try {
-    const { report, mesh } = core.analyseChair(request.bytes, request.fileName, request.externals);
+    const { report, mesh } = core.analyseChair(request.bytes, request.fileName, request.externals, scaleOptions(request));
     const positions = ownBuffer(mesh.positions);
     const indices = ownBuffer(mesh.indices);
     const parts = ownBuffer(mesh.parts);
@@ -112,7 +121,7 @@ export function handleFitChair(core: Chairfit, request: FitChairRequest, started
   try {
     const b = request.body;
     const body = 'params' in b ? { params: b.params } : { bytes: b.bytes, fileName: b.fileName, externals: b.externals, stature_m: b.stature_m };
-    const options = request.seat !== undefined ? { seat: request.seat } : {};
+    const options = { ...(request.seat !== undefined ? { seat: request.seat } : {}), ...scaleOptions(request) };
     const { report, glb, chairMesh, bodyPressure_kPa } = core.fitChair(request.bytes, request.fileName, request.externals, body, options);
     const own = ownBuffer(glb);
     const positions = ownBuffer(chairMesh.positions);
