@@ -302,24 +302,35 @@ TriangleMesh leg(const ChairFrame& f, const LeggedStyle& s, const glm::vec3& foo
   return tube(t, f.tess);
 }
 
-void buildLegged(Assembler& out, const ChairFrame& f, const LeggedStyle& s) {
+// The legs of a legged chair, front and rear per column along X (a rear leg runs into its back post),
+// and where each meets the seat and the floor.
+struct LegColumns {
+  std::vector<float> xs;
+  float zF = 0, zR = 0, armX = 0, postDepth = 0;
+  std::vector<glm::vec3> frontTops, rearTops, frontFeet, rearFeet;
+};
+
+LegColumns addLegs(Assembler& out, const ChairFrame& f, const LeggedStyle& s) {
   const ChairDesign& d = f.d;
   const std::string& frame = d.frameMaterial;
   const float W = f.innerWidth;
-  addSeatPan(out, f, -0.5f * W, 0.5f * W);
-
+  LegColumns c;
   // Leg columns along X: the outer ones move out beside the seat on a side with an arm.
-  std::vector<float> xs = {-(0.5f * W - s.inset), 0.5f * W - s.inset};
+  std::vector<float>& xs = c.xs;
+  xs = {-(0.5f * W - s.inset), 0.5f * W - s.inset};
   if (W > 1.5f) xs.insert(xs.begin() + 1, 0.0f);
-  const float armX = 0.5f * W + 0.5f * s.armWidth;
+  const float armX = c.armX = 0.5f * W + 0.5f * s.armWidth;
   if (f.armRight) xs.front() = -armX;
   if (f.armLeft) xs.back() = armX;
-  const float zF = f.zFront - s.inset;
-  const float zR = f.zRear + s.inset;
-  const float postDepth = s.upholsteredBack ? -0.035f : -(s.postRadius + 0.002f);
+  const float zF = c.zF = f.zFront - s.inset;
+  const float zR = c.zR = f.zRear + s.inset;
+  const float postDepth = c.postDepth = s.upholsteredBack ? -0.035f : -(s.postRadius + 0.002f);
   const float postTopS = f.sTop - (s.upholsteredBack ? 0.03f : 0.01f);
 
-  std::vector<glm::vec3> frontTops, rearTops, frontFeet, rearFeet;
+  auto& frontTops = c.frontTops;
+  auto& rearTops = c.rearTops;
+  auto& frontFeet = c.frontFeet;
+  auto& rearFeet = c.rearFeet;
   for (size_t i = 0; i < xs.size(); ++i) {
     const float x = xs[i];
     const float sx = x > 0 ? 1.0f : (x < 0 ? -1.0f : 0.0f);
@@ -352,8 +363,18 @@ void buildLegged(Assembler& out, const ChairFrame& f, const LeggedStyle& s) {
       rearFeet.push_back(rFoot);
     }
   }
+  return c;
+}
 
-  // Aprons under the seat: front and back along X, sides along the seat slope.
+// Aprons under the seat (front and back along X, sides along the seat slope) and stretchers between the legs.
+void addApronsAndStretchers(Assembler& out, const ChairFrame& f, const LeggedStyle& s, const LegColumns& c) {
+  const std::string& frame = f.d.frameMaterial;
+  const std::vector<float>& xs = c.xs;
+  const float zF = c.zF;
+  const auto& frontTops = c.frontTops;
+  const auto& rearTops = c.rearTops;
+  const auto& frontFeet = c.frontFeet;
+  const auto& rearFeet = c.rearFeet;
   if (s.apronHeight > 0) {
     const float h = s.apronHeight;
     auto apron = [&](const std::string& name, glm::vec3 a, glm::vec3 b) {
@@ -387,10 +408,12 @@ void buildLegged(Assembler& out, const ChairFrame& f, const LeggedStyle& s) {
     auto mid = [&](size_t i) { return 0.5f * (atHeight(frontFeet[i], frontTops[i], y) + atHeight(rearFeet[i], rearTops[i], y)); };
     stretcher("stretcher_long", mid(0), mid(xs.size() - 1));
   }
+}
 
-  if (f.hasBack) addFramedBackFill(out, f, std::max(std::fabs(xs.front()), std::fabs(xs.back())), s.upholsteredBack);
-
-  // Arms: a rail on a front post above the front leg, its rear end in the back post (or on a rear post).
+// Arms: a rail on a front post above the front leg, its rear end in the back post (or on a rear post).
+void addLeggedArms(Assembler& out, const ChairFrame& f, const LeggedStyle& s, const LegColumns& c) {
+  const std::string& frame = f.d.frameMaterial;
+  const float armX = c.armX, zF = c.zF, zR = c.zR, postDepth = c.postDepth;
   for (float sx : {1.0f, -1.0f}) {
     if (!(sx > 0 ? f.armLeft : f.armRight)) continue;
     const float x = sx * armX, y = f.armTop();
@@ -403,19 +426,26 @@ void buildLegged(Assembler& out, const ChairFrame& f, const LeggedStyle& s) {
     if (!f.hasBack)
       out.add(std::string("arm_post_rear_") + sideName(sx), Part::Arm, frame,
               tube(roundTube({x, f.seatTop(zR), zR}, {x, y - 0.01f, zR}, 0.015f, 0.013f), f.tess));
-  }
+  }}
+
+void buildLegged(Assembler& out, const ChairFrame& f, const LeggedStyle& s) {
+  const float W = f.innerWidth;
+  addSeatPan(out, f, -0.5f * W, 0.5f * W);
+  const LegColumns c = addLegs(out, f, s);
+  addApronsAndStretchers(out, f, s, c);
+  const std::vector<float>& xs = c.xs;
+  if (f.hasBack) addFramedBackFill(out, f, std::max(std::fabs(xs.front()), std::fabs(xs.back())), s.upholsteredBack);
+
+  addLeggedArms(out, f, s, c);
 }
 
 // ---------------------------------------------------------------------------------------------
 // The kinds.
 
-void buildOffice(Assembler& out, const ChairFrame& f) {
-  const ChairDesign& d = f.d;
-  const float w = d.seatWidth_m;
-  const std::string& frame = d.frameMaterial;
-  addSeatPan(out, f, -0.5f * w, 0.5f * w);
-
-  // Tilt mechanism under the seat, gas column, five-star base with twin-wheel casters.
+// The office chair's tilt mechanism under the seat, gas column and five-star base with twin-wheel
+// casters; returns the mechanism's top (the arms and the back spine hang from it).
+float addOfficeBase(Assembler& out, const ChairFrame& f) {
+  const std::string& frame = f.d.frameMaterial;
   const float mechTop = f.seatBottom(0) + 0.005f, mechH = 0.05f;
   out.add("mechanism", Part::Other, frame,
           slab(-0.1f, 0.1f, -0.11f, 0.11f, [&](float z) { return f.seatBottom(z) + 0.005f; },
@@ -457,8 +487,16 @@ void buildOffice(Assembler& out, const ChairFrame& f) {
     }
   }
 
-  if (f.hasBack) {
-    // Upholstered back: wider at mid-height, plan-curved, lumbar bump; a few cm above the seat.
+  return mechTop;
+}
+
+// The office chair's upholstered back (wider at mid-height, plan-curved, lumbar bump; a few cm above the
+// seat) on a spine from the mechanism.
+void addOfficeBack(Assembler& out, const ChairFrame& f, float mechTop) {
+  const ChairDesign& d = f.d;
+  const float w = d.seatWidth_m;
+  const std::string& frame = d.frameMaterial;
+  {
     BackPiece p;
     p.width0 = 0.86f * w;
     p.width1 = 0.82f * w;
@@ -493,7 +531,12 @@ void buildOffice(Assembler& out, const ChairFrame& f) {
     out.add("back_spine_upper", Part::Other, frame, tube(high, f.tess));
   }
 
-  // T-arms: pad on a post, bracket under the seat.
+}
+
+// The office chair's T-arms: a pad on a post, a bracket under the seat.
+void addOfficeArms(Assembler& out, const ChairFrame& f, float mechTop) {
+  const float w = f.d.seatWidth_m;
+  const std::string& frame = f.d.frameMaterial;
   const float padW = 0.075f, y = f.armTop();
   for (float sx : {1.0f, -1.0f}) {
     if (!(sx > 0 ? f.armLeft : f.armRight)) continue;
@@ -515,7 +558,14 @@ void buildOffice(Assembler& out, const ChairFrame& f) {
     bracket.b = {xp + sx * 0.012f, yb, zp};
     bracket.pa = bracket.pb = {0.008f, 0.025f, 0.006f};
     out.add("arm_bracket_" + side, Part::Other, frame, tube(bracket, f.tess));
-  }
+  }}
+
+void buildOffice(Assembler& out, const ChairFrame& f) {
+  const float w = f.d.seatWidth_m;
+  addSeatPan(out, f, -0.5f * w, 0.5f * w);
+  const float mechTop = addOfficeBase(out, f);
+  if (f.hasBack) addOfficeBack(out, f, mechTop);
+  addOfficeArms(out, f, mechTop);
 }
 
 void buildStool(Assembler& out, const ChairFrame& f) {
