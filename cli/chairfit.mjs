@@ -11,6 +11,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { join } from 'node:path';
 import { parseCommand, commandHelp, UsageError } from './args.mjs';
 import { describeError } from '../lib/errors.js';
+import { withScaleFlags } from './common.mjs';
 import { nearest } from '../lib/text.js';
 
 const COMMANDS_DIR = fileURLToPath(new URL('./commands/', import.meta.url));
@@ -65,7 +66,7 @@ async function main(argv) {
 main(process.argv.slice(2)).then(
   (code) => { process.exitCode = code; },
   (err) => {
-    const line = err instanceof UsageError ? err.message : describeError(err).message;
+    const line = err instanceof UsageError ? err.message : describeError(withScaleFlags(err)).message;
     process.stderr.write(`chairfit: ${line}\n`);
     if (process.env.CHAIRFIT_DEBUG) process.stderr.write(`${err?.stack ?? err}\n`);
     process.exitCode = 2;

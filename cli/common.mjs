@@ -24,6 +24,37 @@ export const FIT_OPTIONS = {
   units: { type: 'string', value: 'metric|imperial', help: 'the rating\'s sentences in cm and kg or in inches and pounds (default metric)' },
 };
 
+/** A model drawn at another scale (`fit`, `rank`, `chair`): the suggested factor, a factor, or the real seat height. */
+export const SCALE_OPTIONS = {
+  scale: { type: 'string', value: 'auto|F', help: 'the chair\'s scale: auto (the factor the analysis suggests) or a factor F (every position times F)' },
+  'real-seat-height-cm': { type: 'string', value: 'N', help: 'the seat height the product states (cm, front edge above the floor): the scale that gives it' },
+};
+
+/**
+ * The chair's scale from --scale auto|F or --real-seat-height-cm N, as the core's options ({scale} or
+ * {realSeatHeight_m}). `fit` and `rank` refuse a suspect-scale chair given neither (require: requireScale);
+ * `chair` only reports the warning.
+ */
+export function scaleOptionsFrom(values, command, { require = false } = {}) {
+  const hasScale = values.scale !== undefined, hasHeight = values['real-seat-height-cm'] !== undefined;
+  if (hasScale && hasHeight) throw new UsageError(`${command}: give --scale or --real-seat-height-cm, not both`);
+  if (hasScale) {
+    if (values.scale === 'auto') return { scale: 'auto' };
+    const f = Number(values.scale);
+    if (values.scale.trim() === '' || !Number.isFinite(f) || f <= 0) throw new UsageError(`${command}: --scale must be auto or a positive number, not '${values.scale}'`);
+    return { scale: f };
+  }
+  if (hasHeight) return { realSeatHeight_m: numberOption(values, 'real-seat-height-cm', { command, scale: 0.01 }) };
+  return require ? { requireScale: true } : {};
+}
+
+/** The core's refusal of a suspect-scale chair in the CLI's words: the flags that choose a scale. */
+export function withScaleFlags(err) {
+  if (err?.code === 'suspect-scale' && typeof err.message === 'string')
+    err.message = err.message.replace(/choose a scale to fit it$/, 'give --scale auto, --scale F or --real-seat-height-cm N');
+  return err;
+}
+
 /** A positive number from a flag given in `scale` units (e.g. cm -> m with 0.01); undefined when absent. */
 export function numberOption(values, name, { command, required = false, scale = 1, integer = false, min = 0 } = {}) {
   const text = values[name];

@@ -22,6 +22,11 @@ export interface FitOptions {
   optimizer?: 'hill-climbing' | 'pattern-search';
   /** the rating's sentences in cm and kg ('metric', default) or inches and pounds ('imperial') */
   units?: 'metric' | 'imperial';
+  /** a chair drawn at another scale: 'auto' (the factor the analysis suggests) or a factor; a chair the analysis
+   * flags suspectScale is refused (code 'suspect-scale') without this or realSeatHeight_m */
+  scale?: number | 'auto';
+  /** the seat height the product states, in metres: the scale that gives it */
+  realSeatHeight_m?: number;
   /** an adjustable seat [low, high] in metres: rated at the setting best for the body (the report's `setting`) */
   seatHeightRange_m?: [number, number];
 }
@@ -62,7 +67,6 @@ export interface Job extends FitOptions {
   chair: string;
   body?: BodyParams;
   avatar?: string | { file: string; stature_m?: number };
-  scale?: number;
   seatHeight_m?: number;
   seatHeightRange_m?: [number, number];
 }

@@ -24,8 +24,8 @@ function bodyOf({ body, avatar, stature_m }) {
 
 /** The fit options of a request (checked as a job's are). */
 function optionsOf(request) {
-  const { seat, material, optimizer, units, scale, seatHeightRange_m } = request;
-  return jobRequest({ id: 0, chair: 'x', body: { sex: 'female', stature_m: 1, mass_kg: 1 }, seat, material, optimizer, units, scale, seatHeightRange_m }).options;
+  const { seat, material, optimizer, units, scale, realSeatHeight_m, seatHeightRange_m } = request;
+  return jobRequest({ id: 0, chair: 'x', body: { sex: 'female', stature_m: 1, mass_kg: 1 }, seat, material, optimizer, units, scale, realSeatHeight_m, seatHeightRange_m }).options;
 }
 
 /**

@@ -1,6 +1,8 @@
 // Fit jobs: the NDJSON a batch or a queue reads, one job a line,
 //   {"id", "chair", "body": {"sex", "stature_m", "mass_kg", ...} | "avatar": "me.glb" | {"file", "stature_m"},
-//    "seat"?, "material"?, "optimizer"?, "units"? ("metric" | "imperial": the rating's sentences), "scale"?, "seatHeight_m"?, "seatHeightRange_m"?: [lo, hi]}
+//    "seat"?, "material"?, "optimizer"?, "units"? ("metric" | "imperial": the rating's sentences),
+//    "scale"?: F | "auto", "realSeatHeight_m"? (a chair the analysis finds drawn at another scale is refused
+//    without one of them), "seatHeight_m"?, "seatHeightRange_m"?: [lo, hi]}
 // and their results, one a line, in any order:
 //   {"id", "ok": true, "scores", "pressure", "pose": {...summary}} | {"id", "ok": false, "error": {"code", "message"}}.
 // `chairfit fit` builds the same request from its flags, so a job and a single fit run the same code.
@@ -10,7 +12,7 @@ import { inputError, describeError } from './errors.js';
 /** The body fields a job (or bodies.json) may give: BodyParams in metres, kilograms and years. */
 export const BODY_FIELDS = ['sex', 'stature_m', 'mass_kg', 'age_years', 'poplitealHeight_m', 'buttockPoplitealLength_m',
   'hipBreadthSitting_m', 'elbowRestHeight_m'];
-const JOB_FIELDS = ['id', 'chair', 'body', 'avatar', 'seat', 'material', 'optimizer', 'units', 'scale', 'seatHeight_m', 'seatHeightRange_m'];
+const JOB_FIELDS = ['id', 'chair', 'body', 'avatar', 'seat', 'material', 'optimizer', 'units', 'scale', 'realSeatHeight_m', 'seatHeight_m', 'seatHeightRange_m'];
 
 function unknownField(where, key, known) {
   return inputError('bad-job', `${where}: unknown field "${key}" (did you mean "${nearest(key, known)}"?)`);
@@ -61,9 +63,15 @@ export function jobRequest(job) {
     if (typeof job[key] !== 'string') throw inputError('bad-job', `${where}: "${key}" must be a string`);
     options[key] = job[key];  // the core checks the name and lists the choices
   }
+  if (job.scale !== undefined && job.realSeatHeight_m !== undefined) throw inputError('bad-job', `${where}: give "scale" or "realSeatHeight_m", not both`);
   if (job.scale !== undefined) {
-    if (!(typeof job.scale === 'number' && job.scale > 0)) throw inputError('bad-job', `${where}: "scale" must be a positive number`);
+    if (!(job.scale === 'auto' || (typeof job.scale === 'number' && job.scale > 0))) throw inputError('bad-job', `${where}: "scale" must be "auto" or a positive number`);
     options.scale = job.scale;
+  } else if (job.realSeatHeight_m !== undefined) {
+    if (!(typeof job.realSeatHeight_m === 'number' && job.realSeatHeight_m > 0)) throw inputError('bad-job', `${where}: "realSeatHeight_m" must be a positive number`);
+    options.realSeatHeight_m = job.realSeatHeight_m;
+  } else {
+    options.requireScale = true;  // a suspect-scale chair is refused, never fitted as drawn without saying so
   }
   if (job.seatHeight_m !== undefined) {
     if (!(typeof job.seatHeight_m === 'number' && job.seatHeight_m > 0)) throw inputError('bad-job', `${where}: "seatHeight_m" must be a positive number`);

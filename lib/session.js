@@ -122,12 +122,15 @@ export class Session {
     }
   }
 
-  /** `chairfit chair`: the chair report of one model (report.file is the path given). */
-  analyse(chair) {
+  /**
+   * `chairfit chair`: the chair report of one model (report.file is the path given); scale: {scale?: number |
+   * 'auto', realSeatHeight_m?} (as drawn without one).
+   */
+  analyse(chair, scale = {}) {
     return this.guard([nameOf(chair)], async () => {
       const core = await this.core({ bodies: false });
       const m = await this.model(chair, 'chair');
-      const { report } = core.analyseChair(m.bytes, m.path, m.externals);
+      const { report } = core.analyseChair(m.bytes, m.path, m.externals, scale);
       report.file = m.path;
       return report;
     });
@@ -149,9 +152,13 @@ export class Session {
     return this.guard([], async () => (await this.core()).buildBody(params));
   }
 
-  /** The chair analysed once (a ChairHandle), or the reason it cannot be, kept by its file's contents. */
-  async chairHandle(core, chair) {
-    const key = typeof chair === 'string' ? this.fileKey(chair) : null;
+  /**
+   * The chair analysed once (a ChairHandle) at the scale asked ({scale?, realSeatHeight_m?, requireScale?}),
+   * or the reason it cannot be, kept by its file's contents and that scale.
+   */
+  async chairHandle(core, chair, scale = {}) {
+    const fileKey = typeof chair === 'string' ? this.fileKey(chair) : null;
+    const key = fileKey && `${fileKey}\0${JSON.stringify(scale)}`;
     const kept = key && this.chairs.get(key);
     if (kept) {
       if (kept.error) throw kept.error;
@@ -159,7 +166,7 @@ export class Session {
     }
     try {
       const m = await this.model(chair, 'chair');
-      const handle = core.analyseChairHandle(m.bytes, m.path, m.externals);
+      const handle = core.analyseChairHandle(m.bytes, m.path, m.externals, scale);
       if (key) this.chairs.set(key, { handle });
       return handle;
     } catch (e) {
@@ -191,19 +198,18 @@ export class Session {
 
   /**
    * Sits one body on one chair: request {chair: path | bytes model, body?: BodyParams, avatar?: {file,
-   * stature_m}, options: {seat?, material?, optimizer?, scale?, seatHeight_m?, seatHeightRange_m?}} -> the fit
+   * stature_m}, options: {seat?, material?, optimizer?, units?, scale?: number | 'auto', realSeatHeight_m?, requireScale?,
+   * seatHeight_m?, seatHeightRange_m?}} -> the fit
    * report (as `chairfit fit --json` prints it: chair.file and avatar.file are the paths given) and, when
    * asked, the pressure map and the posed body (GLB). Any failure is thrown as a ChairfitError whose message
    * is one line naming the file.
    */
   fitRequest(request, { pressureMap = false, posed = false } = {}) {
     return this.guard([nameOf(request.chair), nameOf(request.avatar?.file)], async () => {
-      const options = { ...request.options };
-      if (options.scale !== undefined && options.scale !== 1)
-        throw inputError('unsupported', `${nameOf(request.chair)}: scale ${options.scale}: this core cannot rescale a chair yet`);
-      delete options.scale;
+      const { scale, realSeatHeight_m, requireScale, ...options } = request.options;
+      const chairScale = Object.fromEntries(Object.entries({ scale, realSeatHeight_m, requireScale }).filter(([, v]) => v !== undefined));
       const core = await this.core();
-      const chair = await this.chairHandle(core, request.chair);
+      const chair = await this.chairHandle(core, request.chair, chairScale);
       const body = await this.bodyHandle(core, request);
       const out = core.tryOn(chair, body, { ...options, posedGlb: posed, pressureMap });
       out.report.chair.file = nameOf(request.chair);

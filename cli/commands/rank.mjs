@@ -3,7 +3,7 @@
 import { Session } from '../../lib/session.js';
 import { rankChairs, rankFamily, familyMembers } from '../../lib/rank.js';
 import { readJsonFile } from '../../lib/json-files.js';
-import { BODY_OPTIONS, FIT_OPTIONS, bodyRequestFrom, fitOptionsFrom, numberOption, printJson } from '../common.mjs';
+import { BODY_OPTIONS, FIT_OPTIONS, SCALE_OPTIONS, bodyRequestFrom, fitOptionsFrom, numberOption, printJson, scaleOptionsFrom } from '../common.mjs';
 import { UsageError } from '../args.mjs';
 import { inputError } from '../../lib/errors.js';
 
@@ -12,10 +12,10 @@ export default {
   order: 4,
   summary: 'one body on many chairs, or many bodies on one chair, best first',
   usage: [
-    'rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] CHAIR... [--json]',
+    'rank (--sex S --stature-cm N --mass-kg N | --avatar A.glb) [--material M] [--top k] [--scale auto|F] CHAIR... [--json]',
     'rank --chair C.glb --family family.json [--json]',
   ],
-  notes: ['family.json: [{"name", "sex", "stature_cm", "mass_kg", "age"?} | {"name", "avatar": path}]'],
+  notes: ['--scale applies to every chair; --real-seat-height-cm is one chair\'s (with --family, or one chair)', 'family.json: [{"name", "sex", "stature_cm", "mass_kg", "age"?} | {"name", "avatar": path}]'],
   positionals: { max: Infinity },
   options: {
     chair: { type: 'string', value: 'FILE', help: 'with --family: the one chair' },
@@ -23,11 +23,14 @@ export default {
     avatar: { type: 'string', value: 'FILE', help: 'your own avatar file instead of a body from numbers' },
     ...BODY_OPTIONS,
     ...FIT_OPTIONS,
+    ...SCALE_OPTIONS,
     top: { type: 'string', value: 'k', help: 'print only the best k' },
     json: { type: 'boolean', help: 'one JSON object {"title", "ranking"} on stdout instead of text' },
   },
   async run({ values, positionals }) {
-    const options = fitOptionsFrom(values, 'rank');
+    const options = { ...fitOptionsFrom(values, 'rank'), ...scaleOptionsFrom(values, 'rank', { require: true }) };
+    if (options.realSeatHeight_m !== undefined && values.family === undefined && positionals.length > 1)
+      throw new UsageError('rank: --real-seat-height-cm is one chair\'s seat height: rank several chairs with --scale auto or --scale F');
     const top = numberOption(values, 'top', { command: 'rank', integer: true });
     const session = new Session();
     let rows, title;
@@ -42,6 +45,9 @@ export default {
       rows = await rankChairs(session, { chairs: positionals, ...body, options });
       title = `${rows.length} chairs for ${body.avatar ? body.avatar.file : `${body.body.sex}, ${bodySize(body.body, options.units)}`}`;
     }
+    // A chair that looks drawn at another scale is not ranked as drawn: the whole ranking asks for a scale.
+    const unscaled = rows.find((r) => r.error?.code === 'suspect-scale');
+    if (unscaled) throw inputError(unscaled.error.code, unscaled.error.message);
     if (rows.every((r) => r.error)) throw inputError(rows[0].error.code, rows[0].error.message);
     printRanking(rows.slice(0, top ?? rows.length), title, values.json);
   },

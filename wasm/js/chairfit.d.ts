@@ -39,7 +39,20 @@ export interface ChairReport {
   upholsteredFrom: 'names' | 'geometry' | null;
   /** e.g. {code: "suspectScale", message, suggestedFactor} */
   warnings: { code: string; message: string; suggestedFactor?: number }[];
+  /** the scale applied: every position of the file times `factor` (about the glTF origin) */
+  scale: { factor: number; from: 'as-drawn' | 'factor' | 'auto' | 'real-seat-height'; seatHeightAsDrawn_m: number };
   timings_ms: { load: number; segment: number; measure: number; total: number };
+}
+
+/**
+ * The model's scale: `scale` a factor or "auto" (the suspectScale warning's suggested factor, 1 without
+ * one), or `realSeatHeight_m` (the seat height a product page states); `requireScale` refuses a
+ * suspect-scale model given neither (ChairfitError code "suspect-scale", its message naming the factor).
+ */
+export interface ChairScaleOptions {
+  scale?: number | 'auto';
+  realSeatHeight_m?: number;
+  requireScale?: boolean;
 }
 
 export interface ChairMesh {
@@ -119,7 +132,7 @@ export interface DesignSuggestion {
 export class Chairfit {
   version(): string;
   externalBufferUris(bytes: Uint8Array | ArrayBuffer): string[];
-  analyseChair(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>): { report: ChairReport; mesh: ChairMesh };
+  analyseChair(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, options?: ChairScaleOptions): { report: ChairReport; mesh: ChairMesh };
   defaultChairDesign(kind: string): ChairDesign;
   generateChair(design: Record<string, unknown>, options?: { labelled?: boolean; zUpRoot?: boolean; centimetres?: boolean; useMatrix?: boolean }): GeneratedChairResult;
 }
@@ -184,7 +197,7 @@ export interface Chairfit {
     options?: { seat?: number; material?: string; deform?: boolean; solver?: 'static' | 'midpoint'; load?: 'contact' | 'paper'; pressureMap?: boolean;
       optimizer?: 'hill-climbing' | 'pattern-search';
       /** the rating's sentences in cm or in (default 'metric') */
-      units?: 'metric' | 'imperial' }): {
+      units?: 'metric' | 'imperial' } & ChairScaleOptions): {
     report: FitReport; glb: Uint8Array;
     /** the chair as the body leaves it (deformed), with kPa per vertex when the seat was deformed */
     chairMesh: { positions: Float32Array; indices: Uint32Array; parts: Uint8Array; pressure_kPa: Float32Array | null };
@@ -266,7 +279,7 @@ export class BodyHandle {
 
 export interface Chairfit {
   /** Loads, segments and measures a chair once: a handle for tryOn. Throws ChairfitError ("chairfit chair: FILE: ..."). */
-  analyseChairHandle(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>): ChairHandle;
+  analyseChairHandle(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, options?: ChairScaleOptions): ChairHandle;
   /** Builds a body from measurements once (needs loadBodyData): a handle for tryOn. */
   buildBodyHandle(params: BodyParams): BodyHandle;
   /** Reads, rigs and measures an avatar file once: a handle for tryOn. */
