@@ -73,6 +73,7 @@
 #include "chairfit/avatar/scan_rigging.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -448,6 +449,23 @@ float unitMetres(ScanUnit u) {
   }
 }
 
+Status checkScanInput(const TriangleMesh& scan, const ScanRigOptions& options) {
+  const size_t nt = scan.triangleCount();
+  if (nt == 0) return invalid("the mesh has no triangles");
+  if (scan.positions.empty()) return invalid("the mesh has no vertices");
+  for (uint32_t i : scan.indices)
+    if (i >= scan.positions.size()) return invalid("a triangle index is out of range");
+  for (const glm::vec3& p : scan.positions)
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return invalid("a vertex coordinate is NaN or infinite");
+  if (nt < 200) return invalid("too few triangles (" + std::to_string(nt) + ") for a body scan");
+  if (!(options.voxelFraction >= 1.0f / 400 && options.voxelFraction <= 1.0f / 50))
+    return invalid("voxelFraction must be within 1/400-1/50");
+  if (options.stature_m != 0 && !(options.stature_m >= 0.5f && options.stature_m <= 2.6f))
+    return invalid("stature_m must be within 0.5-2.6 m");
+  return Status::success();
+}
+
 // The body in the canonical frame: voxels, slice labels and the tracked legs and trunk.
 struct Body {
   Grid g;
@@ -456,8 +474,17 @@ struct Body {
   std::vector<std::vector<Comp2>> layers;  // per y layer: components (index = label)
   // Per y layer: tracked component label of left leg, right leg, trunk (0 = none).
   std::vector<int> legL, legR, trunk;
-  int crotchLayer = -1;
+  int crotchLayer = -1;  // where the legs first reach one slice component
+  int topLayer = -1;     // the trunk's (the head's) top layer
+  float crotchY = 0;     // the crotch, above touching thighs
+  float midlineX = 0;    // the trunk's centre at the crotch
   std::vector<uint8_t> part;  // per voxel: 0 none, 1 trunk/head, 2 left leg, 3 right leg, 4 left arm, 5 right arm
+
+  int trunkArea(int y) const { return trunk[size_t(y)] ? layers[size_t(y)][size_t(trunk[size_t(y)])].area : 0; }
+  float trunkWidth(int y) const;
+  float trunkZ(float y, float frac) const;
+  float midlineZ(float y, float frac) const;
+  float midlineZAll(float y, float frac) const;
 };
 
 glm::vec2 compCentroid(const Body& b, int layer, int label) {
@@ -469,6 +496,48 @@ int layerOf(const Body& b, float y) {
   return std::clamp(int(std::floor((y - b.g.origin.y) / b.g.h)), 0, b.g.ny - 1);
 }
 float layerY(const Body& b, int layer) { return b.g.origin.y + b.g.h * (float(layer) + 0.5f); }
+
+// The trunk slice's width (x) at layer y, 0 where there is none.
+float Body::trunkWidth(int y) const {
+  const int t = trunk[size_t(y)];
+  return t ? g.h * float(layers[size_t(y)][size_t(t)].umax - layers[size_t(y)][size_t(t)].umin + 1) : 0.0f;
+}
+
+// Depth at fraction `frac` from the back (0) to the front (1) of the trunk slice at height y.
+float Body::trunkZ(float y, float frac) const {
+  const int l = layerOf(*this, y);
+  if (!trunk[size_t(l)]) return 0.0f;
+  const Comp2& c = layers[size_t(l)][size_t(trunk[size_t(l)])];
+  const float z0 = g.origin.z + g.h * float(c.vmin), z1 = g.origin.z + g.h * float(c.vmax + 1);
+  return z0 + frac * (z1 - z0);
+}
+
+// The same on the midline only (the chest's front there is the sternum, not the breasts).
+float Body::midlineZ(float y, float frac) const {
+  const int l = layerOf(*this, y);
+  const int t = trunk[size_t(l)];
+  if (!t) return 0.0f;
+  const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
+  int z0 = 1 << 30, z1 = -1;
+  for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
+    for (int z = 0; z < g.nz; ++z)
+      if (layerLab[g.idx(x, l, z)] == t) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
+  if (z1 < 0) return trunkZ(y, frac);
+  return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
+}
+
+// The same over every voxel of the layer on the midline (at the skull base the chin may be a separate
+// slice component in front of the neck's).
+float Body::midlineZAll(float y, float frac) const {
+  const int l = layerOf(*this, y);
+  const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
+  int z0 = 1 << 30, z1 = -1;
+  for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
+    for (int z = 0; z < g.nz; ++z)
+      if (g.v[g.idx(x, l, z)]) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
+  if (z1 < 0) return midlineZ(y, frac);
+  return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
+}
 
 // Overlap counts between component `label` in layer `from` and components in layer `to`; returns the
 // label with the largest overlap (0 if none).
@@ -521,17 +590,16 @@ std::vector<float> geodesic(const Grid& g, const std::vector<uint8_t>& mask, siz
 }
 
 // Traces one arm from its fingertip by geodesic level sets; `side` +1 = left (+X), -1 = right.
-ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const std::vector<uint8_t>* eroded,
-                   int side, glm::vec3 chestCentre,
-                   const std::vector<float>& topAt) {
-  const std::vector<uint8_t>& mask = fullMask;
-  ArmResult r;
+
+// ------------------------------------------------------------------------------------ one arm's trace
+
+// The fingertip: the body voxel on this side farthest from the shoulder region `anchor` (the arm is the
+// longest limb from there in any of the poses), above 0.3 H, off the legs and outside the head's width.
+// Euclidean, so that an arm touching the trunk does not shorten the way to it. SIZE_MAX when none.
+size_t findFingertip(const Body& b, const std::vector<uint8_t>& mask, int side, glm::vec3 chestCentre,
+                     glm::vec3 anchor) {
   const Grid& g = b.g;
   const float H = b.H;
-  // Fingertip: the body voxel on this side farthest from the shoulder region (the arm is the longest
-  // limb from there in any of the poses), above the knees, off the legs and outside the head. Euclidean, so
-  // that an arm touching the trunk does not shorten the way to it.
-  const glm::vec3 anchor(chestCentre.x + float(side) * 0.10f * H, 0.80f * H, chestCentre.z);
   size_t tip = SIZE_MAX;
   float best = -1;
   for (size_t i = 0; i < g.v.size(); ++i) {
@@ -543,9 +611,256 @@ ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const st
     const float d = glm::length(p - anchor);
     if (d > best) { best = d; tip = i; }
   }
+  return tip;
+}
+
+// The arm's cross-section rings: level sets of the geodesic distance `dt` from the fingertip, one per
+// band of width h, each the band's voxels 26-connected (through the band) to the previous ring (fingers
+// join the ring as they merge at the palm); up to the junction where a ring spills into the trunk.
+struct ArmRings {
+  std::vector<glm::vec3> cen;   // ring centres from the fingertip
+  std::vector<float> area;      // ring voxel counts
+  std::vector<size_t> all;      // every ring voxel (and the tip)
+  std::vector<uint8_t> inRing;  // per voxel
+  int junction = -1;            // the band where the ring spilled into the trunk (-1: never)
+};
+
+// Grows ring k from the previous ring (voxels of band k reached through band k).
+void growRing(const Grid& g, const std::vector<uint8_t>& amask, const std::vector<float>& dt, float maxD, int k,
+              const std::vector<size_t>& prev, std::vector<uint8_t>* mark, std::vector<size_t>* ring) {
+  ring->clear();
+  const size_t sz = size_t(g.nx) * size_t(g.ny);
+  std::vector<size_t> stack(prev.begin(), prev.end());
+  while (!stack.empty()) {
+    const size_t c = stack.back();
+    stack.pop_back();
+    const int x = int(c % size_t(g.nx)), y = int((c / size_t(g.nx)) % size_t(g.ny)), z = int(c / sz);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!g.in(x + dx, y + dy, z + dz)) continue;
+          const size_t q = g.idx(x + dx, y + dy, z + dz);
+          if (!amask[q] || (*mark)[q] || !(dt[q] < maxD) || int(dt[q] / g.h) != k) continue;
+          (*mark)[q] = 1;
+          ring->push_back(q);
+          stack.push_back(q);
+        }
+  }
+}
+
+// Junction: the ring spills into the trunk: much larger than the arm's rings so far, or its centre
+// comes close to the trunk axis.
+bool spillsIntoTrunk(const ArmRings& r, int k, float a, glm::vec3 c, const Grid& g, float H, int side,
+                     glm::vec3 chestCentre) {
+  if (!(k * g.h > 0.2f * H) || r.area.empty()) return false;
+  std::vector<float> recent(r.area.end() - std::min<size_t>(r.area.size(), size_t(0.08f * H / g.h)), r.area.end());
+  std::sort(recent.begin(), recent.end());
+  const float med = recent[recent.size() / 2];
+  const float lateral = float(side) * (c.x - chestCentre.x);
+  return a > 2.2f * med || lateral < 0.07f * H;
+}
+
+ArmRings traceRings(const Grid& g, const std::vector<uint8_t>& amask, const std::vector<float>& dt, size_t tip,
+                    float H, int side, glm::vec3 chestCentre) {
+  ArmRings r;
+  const int nb = int(0.75f * H / g.h);
+  r.inRing.assign(g.v.size(), 0);
+  const size_t sz = size_t(g.nx) * size_t(g.ny);
+  std::vector<size_t> prev{tip}, ring;
+  r.inRing[tip] = 1;
+  r.all.push_back(tip);
+  for (int k = 1; k < nb; ++k) {
+    growRing(g, amask, dt, 0.75f * H, k, prev, &r.inRing, &ring);
+    if (ring.empty()) break;
+    glm::vec3 c(0);
+    for (size_t q : ring) {
+      const int x = int(q % size_t(g.nx)), y = int((q / size_t(g.nx)) % size_t(g.ny)), z = int(q / sz);
+      c += g.centre(x, y, z);
+    }
+    c /= float(ring.size());
+    const float a = float(ring.size());
+    if (spillsIntoTrunk(r, k, a, c, g, H, side, chestCentre)) { r.junction = k; break; }
+    r.cen.push_back(c);
+    r.area.push_back(a);
+    for (size_t q : ring) r.all.push_back(q);
+    prev = ring;
+  }
+  return r;
+}
+
+// The arm's centre line: the ring centres smoothed over +-0.012 H, their arc length from the fingertip,
+// and the smoothed ring areas.
+struct CentreLine {
+  std::vector<glm::vec3> sm;
+  std::vector<float> arc, as;
+  size_t n() const { return sm.size(); }
+  glm::vec3 atArc(float s) const {
+    if (s <= 0) return sm[0];
+    for (size_t i = 1; i < sm.size(); ++i)
+      if (arc[i] >= s) {
+        const float t = (s - arc[i - 1]) / std::max(1e-6f, arc[i] - arc[i - 1]);
+        return sm[i - 1] + (sm[i] - sm[i - 1]) * t;
+      }
+    return sm[sm.size() - 1];
+  }
+  size_t indexAtArc(float s) const {
+    size_t i = 0;
+    while (i + 1 < sm.size() && arc[i] < s) ++i;
+    return i;
+  }
+  // The least-squares line through the centre line between arc lengths s0 and s1, directed toward the
+  // shoulder; false with fewer than 3 points.
+  bool lineThrough(float s0, float s1, glm::vec3* c, glm::vec3* d) const {
+    std::vector<glm::vec3> pts;
+    for (size_t i = 0; i < sm.size(); ++i)
+      if (arc[i] > s0 && arc[i] < s1) pts.push_back(sm[i]);
+    if (pts.size() < 3) return false;
+    fitLine(pts, c, d);
+    if (glm::dot(*d, pts.back() - pts.front()) < 0) *d = -*d;
+    return true;
+  }
+};
+
+template <typename T>
+std::vector<T> movingAverage(const std::vector<T>& v, int win) {
+  const size_t n = v.size();
+  std::vector<T> out(n);
+  for (size_t i = 0; i < n; ++i) {
+    T s(0);
+    int cnt = 0;
+    for (int o = -win; o <= win; ++o) {
+      const long j = long(i) + o;
+      if (j < 0 || j >= long(n)) continue;
+      s += v[size_t(j)];
+      ++cnt;
+    }
+    out[i] = s / float(cnt);
+  }
+  return out;
+}
+
+CentreLine centreLineOf(const ArmRings& r, const Grid& g, float H) {
+  CentreLine L;
+  const int win = std::max(1, int(0.012f * H / g.h));
+  L.sm = movingAverage(r.cen, win);
+  L.arc.assign(L.sm.size(), 0);
+  for (size_t i = 1; i < L.sm.size(); ++i) L.arc[i] = L.arc[i - 1] + glm::length(L.sm[i] - L.sm[i - 1]);
+  L.as = movingAverage(r.area, win);
+  return L;
+}
+
+// Wrist and elbow along the centre line (arc length s from the fingertip).
+struct ArmAxes {
+  float sW = 0, sElbow = 0;  // wrist and elbow arc lengths
+  float bentW = 0;           // 0 straight .. 1 bent elbow (the axes' meeting point is used)
+  glm::vec3 bendN{0};        // the bend's normal: from the upper-arm axis toward the forearm
+  glm::vec3 foreDir{0};      // forearm direction toward the wrist
+};
+
+// Priors (MakeHuman game_engine rig on the 24 training bodies, see the header): wrist 0.1055 H from the
+// fingertip (sd 0.004 H; Drillis hand 0.108 H), forearm 0.139 H along the line (sd 0.005 H; Drillis
+// 0.146 H). Cues: the narrowest slice 0.08-0.15 H from the tip (the wrist), and, for an elbow bent by
+// more than ~15 degrees (MakeHuman's rest pose: ~44), where the lines fitted to the forearm and the upper
+// arm meet. Wrist: the mean of the prior and the narrowest slice less 0.0044 H (sd 0.0029 H). Elbow: the
+// forearm prior past the wrist, averaged, when the elbow is bent, with the meeting point of the two axes
+// less 0.0106 H (sd 0.0040 H against 0.0057 H for either alone).
+ArmAxes wristAndElbow(const CentreLine& L, float H) {
+  const size_t n = L.n();
+  float sWmin = 0.105f * H;
+  {
+    const size_t i0 = L.indexAtArc(0.08f * H), i1 = L.indexAtArc(0.15f * H);
+    float bestA = 1e30f;
+    for (size_t i = i0; i <= i1 && i < n; ++i)
+      if (L.as[i] < bestA) { bestA = L.as[i]; sWmin = L.arc[i]; }
+  }
+  const float sW0 = 0.1055f * H, sE0 = sW0 + 0.139f * H;
+  ArmAxes ax;
+  ax.sW = 0.5f * sW0 + 0.5f * (sWmin - 0.0044f * H);
+  ax.sElbow = ax.sW + 0.139f * H;
+  glm::vec3 c1, d1, c2, d2;
+  if (L.lineThrough(sW0 + 0.02f * H, sE0 - 0.04f * H, &c1, &d1) &&
+      L.lineThrough(sE0 + 0.04f * H, L.arc[n - 1] - 0.02f * H, &c2, &d2)) {
+    ax.foreDir = -d1;  // toward the wrist
+    const float bendDeg = std::acos(std::clamp(glm::dot(d1, d2), -1.0f, 1.0f)) * 57.2957795f;
+    const glm::vec3 w = c1 - c2;
+    const float aa = glm::dot(d1, d1), bb = glm::dot(d1, d2), cc = glm::dot(d2, d2), dd = glm::dot(d1, w), ee = glm::dot(d2, w);
+    const float den = aa * cc - bb * bb;
+    if (den > 1e-4f) {
+      const float t1 = (bb * ee - cc * dd) / den, t2 = (aa * ee - bb * dd) / den;
+      const glm::vec3 X = 0.5f * ((c1 + d1 * t1) + (c2 + d2 * t2));
+      // Arc position of the nearest centre-line point to X.
+      float bestD = 1e30f, sX = sE0;
+      for (size_t i = 0; i < n; ++i) {
+        const float dd2 = glm::dot(L.sm[i] - X, L.sm[i] - X);
+        if (dd2 < bestD) { bestD = dd2; sX = L.arc[i]; }
+      }
+      ax.bentW = smoothstep01((bendDeg - 12.0f) / 13.0f) * (std::fabs(sX - sE0) < 0.06f * H ? 1.0f : 0.0f);
+      ax.sElbow += ax.bentW * 0.5f * (sX - 0.0106f * H - ax.sElbow);
+      ax.bendN = -d1 - d2 * glm::dot(-d1, d2);
+      if (glm::length(ax.bendN) > 1e-3f) ax.bendN = glm::normalize(ax.bendN);
+      else ax.bentW = 0;
+    }
+  }
+  ax.sW = std::clamp(ax.sW, 0.08f * H, 0.15f * H);
+  return ax;
+}
+
+// The joint centres lie off the centre line (it cuts the inside of a bent elbow): offsets in the frame of
+// the upper arm (t = `dir`, toward the shoulder), the bend (n, toward the forearm) and b = t x n, sign by
+// side (training bodies: elbow -0.0064 H n - 0.0028 H t, wrist 0.0009 H along the forearm, -0.0019 H
+// toward the upper arm's side and -0.0026 H b; sd 0.001-0.0035 H).
+void offsetBentJoints(const ArmAxes& ax, glm::vec3 dir, float H, int side, ArmResult* r) {
+  if (!(ax.bentW > 0)) return;
+  const glm::vec3 bAxis = glm::cross(dir, ax.bendN) * float(side);
+  r->elbow += ax.bentW * H * (-0.0064f * ax.bendN - 0.0028f * dir + 0.0004f * bAxis);
+  glm::vec3 n2 = dir - ax.foreDir * glm::dot(dir, ax.foreDir);
+  if (glm::length(n2) > 1e-3f) {
+    n2 = glm::normalize(n2);
+    r->wrist += H * (0.0009f * ax.foreDir + ax.bentW * (-0.0019f * n2 - 0.0026f * glm::cross(ax.foreDir, n2) * float(side)));
+  }
+}
+
+// Shoulder: on the upper-arm axis, at the distance t from the elbow that best fits (least squares) the
+// upper-arm length 0.157 H (sd 0.0119 H), the arm's length past the elbow to the armpit junction (where
+// its rings reach the trunk) plus a pose-dependent offset (below), and the shoulder's height 0.040 H
+// below the front-view silhouette top 0.09 H either side of the midline (the top of the shoulders; sd
+// 0.0034 H; in a T pose the axis is level and this term drops out); then 0.001 H up and 0.0025 H forward
+// (training bodies).
+glm::vec3 shoulderOnAxis(const Body& b, const CentreLine& L, const std::vector<float>& topAt, glm::vec3 chestCentre,
+                         glm::vec3 elbow, glm::vec3 dir, float sElbow, int side) {
+  const Grid& g = b.g;
+  const float H = b.H;
+  auto topAtX = [&](float x) {
+    const float q = (x - g.origin.x) / g.h - 0.5f;
+    const int i0 = std::clamp(int(std::floor(q)), 0, g.nx - 1), i1 = std::min(i0 + 1, g.nx - 1);
+    const float t = std::clamp(q - float(i0), 0.0f, 1.0f);
+    return topAt[size_t(i0)] * (1 - t) + topAt[size_t(i1)] * t;
+  };
+  const float shoulderTop = 0.5f * (topAtX(chestCentre.x + 0.09f * H) + topAtX(chestCentre.x - 0.09f * H));
+  // The upper arm past the last ring: 0.06 H with the arm down, 0 at 60 degrees, -0.03 H in a T
+  // (mannequin and MakeHuman bodies; 0.0185 H at MakeHuman's 43 degrees, sd 0.0056 H).
+  const size_t n = L.n();
+  const float abdDeg0 = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) * 57.2957795f;
+  const float tArc = (L.arc[n - 1] - sElbow) + (0.06f - 0.09f * std::min(abdDeg0, 100.0f) / 90.0f) * H;
+  const float sp = 0.0119f * H, sy = 0.0034f * H, sa = 0.0056f * H;
+  const float num = 0.157f * H / (sp * sp) + dir.y * (shoulderTop - 0.040f * H - elbow.y) / (sy * sy) + tArc / (sa * sa);
+  const float den = 1 / (sp * sp) + dir.y * dir.y / (sy * sy) + 1 / (sa * sa);
+  const float t = std::clamp(num / den, 0.11f * H, 0.20f * H);
+  return elbow + dir * t + H * glm::vec3(0.0007f * float(side), 0.001f, 0.0025f);
+}
+
+// Traces one arm from its fingertip by geodesic level sets; `side` +1 = left (+X), -1 = right. With
+// `eroded`, the arm is traced in that mask (thin arm-trunk contacts broken), the hand kept whole.
+ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const std::vector<uint8_t>* eroded,
+                   int side, glm::vec3 chestCentre, const std::vector<float>& topAt) {
+  ArmResult r;
+  const Grid& g = b.g;
+  const float H = b.H;
+  const glm::vec3 anchor(chestCentre.x + float(side) * 0.10f * H, 0.80f * H, chestCentre.z);
+  const size_t tip = findFingertip(b, fullMask, side, chestCentre, anchor);
   if (tip == SIZE_MAX) return r;
-  // Where the arm touches the trunk, trace it in the eroded body (thin contacts broken), keeping the hand
-  // whole (its fingers would erode away and move the fingertip).
+  // Where the arm touches the trunk, trace it in the eroded body, keeping the hand whole (its fingers
+  // would erode away and move the fingertip).
   std::vector<uint8_t> armMask;
   if (eroded) {
     armMask = *eroded;
@@ -555,325 +870,143 @@ ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const st
   }
   const std::vector<uint8_t>& amask = eroded ? armMask : fullMask;
   const std::vector<float> dt = geodesic(g, amask, tip, 0.75f * H);
-  // Bands of width h from the tip; the arm ring in each band is the set of band voxels 26-adjacent to the
-  // previous ring (fingers join the ring as they merge at the palm).
-  const int nb = int(0.75f * H / g.h);
-  std::vector<uint8_t> inRing(g.v.size(), 0);
-  std::vector<glm::vec3> cen;
-  std::vector<float> area;
-  const size_t sz = size_t(g.nx) * size_t(g.ny);
-  std::vector<size_t> prev{tip}, ring;
-  inRing[tip] = 1;
-  std::vector<size_t> all{tip};
-  int junction = -1;
-  for (int k = 1; k < nb; ++k) {
-    // Grow: voxels of band k connected (through band k) to the previous ring.
-    ring.clear();
-    std::vector<uint8_t>& mark = inRing;
-    std::vector<size_t> stack;
-    for (size_t c : prev) stack.push_back(c);
-    const int K = k;
-    while (!stack.empty()) {
-      const size_t c = stack.back();
-      stack.pop_back();
-      const int x = int(c % size_t(g.nx)), y = int((c / size_t(g.nx)) % size_t(g.ny)), z = int(c / sz);
-      for (int dz = -1; dz <= 1; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            if (!g.in(x + dx, y + dy, z + dz)) continue;
-            const size_t q = g.idx(x + dx, y + dy, z + dz);
-            if (!amask[q] || mark[q] || !(dt[q] < 0.75f * H) || int(dt[q] / g.h) != K) continue;
-            mark[q] = 1;
-            ring.push_back(q);
-            stack.push_back(q);
-          }
-    }
-    if (ring.empty()) break;
-    glm::vec3 c(0);
-    for (size_t q : ring) {
-      const int x = int(q % size_t(g.nx)), y = int((q / size_t(g.nx)) % size_t(g.ny)), z = int(q / sz);
-      c += g.centre(x, y, z);
-    }
-    c /= float(ring.size());
-    // Junction: the ring spills into the trunk: much larger than the arm's rings so far, or its centre
-    // comes close to the trunk axis.
-    const float a = float(ring.size());
-    if (k * g.h > 0.2f * H && !area.empty()) {
-      std::vector<float> recent(area.end() - std::min<size_t>(area.size(), size_t(0.08f * H / g.h)), area.end());
-      std::sort(recent.begin(), recent.end());
-      const float med = recent[recent.size() / 2];
-      const float lateral = float(side) * (c.x - chestCentre.x);
-      if (a > 2.2f * med || lateral < 0.07f * H) { junction = k; break; }
-    }
-    cen.push_back(c);
-    area.push_back(a);
-    for (size_t q : ring) all.push_back(q);
-    prev = ring;
-  }
-  if (junction < 0 || cen.size() < size_t(0.3f * H / g.h)) return r;
-  // Arc length along the smoothed centre line.
-  const size_t n = cen.size();
-  std::vector<glm::vec3> sm(n);
-  const int win = std::max(1, int(0.012f * H / g.h));
-  for (size_t i = 0; i < n; ++i) {
-    glm::vec3 s(0);
-    int cnt = 0;
-    for (int o = -win; o <= win; ++o) {
-      const long j = long(i) + o;
-      if (j < 0 || j >= long(n)) continue;
-      s += cen[size_t(j)];
-      ++cnt;
-    }
-    sm[i] = s / float(cnt);
-  }
-  std::vector<float> arc(n, 0);
-  for (size_t i = 1; i < n; ++i) arc[i] = arc[i - 1] + glm::length(sm[i] - sm[i - 1]);
-  auto atArc = [&](float s) {
-    if (s <= 0) return sm[0];
-    for (size_t i = 1; i < n; ++i)
-      if (arc[i] >= s) {
-        const float t = (s - arc[i - 1]) / std::max(1e-6f, arc[i] - arc[i - 1]);
-        return sm[i - 1] + (sm[i] - sm[i - 1]) * t;
-      }
-    return sm[n - 1];
-  };
-  auto indexAtArc = [&](float s) {
-    size_t i = 0;
-    while (i + 1 < n && arc[i] < s) ++i;
-    return i;
-  };
-  // Smoothed areas.
-  std::vector<float> as(n);
-  for (size_t i = 0; i < n; ++i) {
-    float s = 0;
-    int cnt = 0;
-    for (int o = -win; o <= win; ++o) {
-      const long j = long(i) + o;
-      if (j < 0 || j >= long(n)) continue;
-      s += area[size_t(j)];
-      ++cnt;
-    }
-    as[i] = s / float(cnt);
-  }
-  // Wrist and elbow along the centre line (arc length s from the fingertip). Priors (MakeHuman game_engine
-  // rig on the 24 training bodies, see the header): wrist 0.1055 H from the fingertip (sd 0.004 H; Drillis
-  // hand 0.108 H), forearm 0.139 H along the line (sd 0.005 H; Drillis 0.146 H). Cues: the narrowest slice
-  // 0.08-0.15 H from the tip (the wrist), and, for an elbow bent by more than ~15 degrees (MakeHuman's rest
-  // pose: ~44), where the lines fitted to the forearm and the upper arm meet.
-  float sWmin = 0.105f * H;
-  {
-    const size_t i0 = indexAtArc(0.08f * H), i1 = indexAtArc(0.15f * H);
-    float bestA = 1e30f;
-    for (size_t i = i0; i <= i1 && i < n; ++i)
-      if (as[i] < bestA) { bestA = as[i]; sWmin = arc[i]; }
-  }
-  auto lineThrough = [&](float s0, float s1, glm::vec3* c, glm::vec3* d) {
-    std::vector<glm::vec3> pts;
-    for (size_t i = 0; i < n; ++i)
-      if (arc[i] > s0 && arc[i] < s1) pts.push_back(sm[i]);
-    if (pts.size() < 3) return false;
-    fitLine(pts, c, d);
-    if (glm::dot(*d, pts.back() - pts.front()) < 0) *d = -*d;  // toward the shoulder
-    return true;
-  };
-  const float sW0 = 0.1055f * H, sE0 = sW0 + 0.139f * H;
-  // Wrist: the mean of the prior and the narrowest slice less 0.0044 H (sd 0.0029 H). Elbow: the forearm
-  // prior past the wrist, averaged, when the elbow is bent, with the meeting point of the two axes less
-  // 0.0106 H (sd 0.0040 H against 0.0057 H for either alone).
-  float sW = 0.5f * sW0 + 0.5f * (sWmin - 0.0044f * H), sElbow = sW + 0.139f * H;
-  float bentW = 0;
-  glm::vec3 bendN(0), foreDir(0);
-  {
-    glm::vec3 c1, d1, c2, d2;
-    if (lineThrough(sW0 + 0.02f * H, sE0 - 0.04f * H, &c1, &d1) && lineThrough(sE0 + 0.04f * H, arc[n - 1] - 0.02f * H, &c2, &d2)) {
-      foreDir = -d1;  // toward the wrist
-      const float bendDeg = std::acos(std::clamp(glm::dot(d1, d2), -1.0f, 1.0f)) * 57.2957795f;
-      const glm::vec3 w = c1 - c2;
-      const float aa = glm::dot(d1, d1), bb = glm::dot(d1, d2), cc = glm::dot(d2, d2), dd = glm::dot(d1, w), ee = glm::dot(d2, w);
-      const float den = aa * cc - bb * bb;
-      if (den > 1e-4f) {
-        const float t1 = (bb * ee - cc * dd) / den, t2 = (aa * ee - bb * dd) / den;
-        const glm::vec3 X = 0.5f * ((c1 + d1 * t1) + (c2 + d2 * t2));
-        // Arc position of the nearest centre-line point to X.
-        float bestD = 1e30f, sX = sE0;
-        for (size_t i = 0; i < n; ++i) {
-          const float dd2 = glm::dot(sm[i] - X, sm[i] - X);
-          if (dd2 < bestD) { bestD = dd2; sX = arc[i]; }
-        }
-        bentW = smoothstep01((bendDeg - 12.0f) / 13.0f) * (std::fabs(sX - sE0) < 0.06f * H ? 1.0f : 0.0f);
-        sElbow += bentW * 0.5f * (sX - 0.0106f * H - sElbow);
-        bendN = -d1 - d2 * glm::dot(-d1, d2);
-        if (glm::length(bendN) > 1e-3f) bendN = glm::normalize(bendN);
-        else bentW = 0;
-      }
-    }
-  }
-  sW = std::clamp(sW, 0.08f * H, 0.15f * H);
-  const size_t iw = indexAtArc(sW);
-  r.wrist = atArc(sW);
-  r.elbow = atArc(sElbow);
+  ArmRings rings = traceRings(g, amask, dt, tip, H, side, chestCentre);
+  if (rings.junction < 0 || rings.cen.size() < size_t(0.3f * H / g.h)) return r;
+  const CentreLine L = centreLineOf(rings, g, H);
+  const size_t n = L.n();
+  const ArmAxes ax = wristAndElbow(L, H);
+  const size_t iw = L.indexAtArc(ax.sW);
+  r.wrist = L.atArc(ax.sW);
+  r.elbow = L.atArc(ax.sElbow);
   // Upper-arm axis: centre line from just above the elbow to before the armpit.
-  glm::vec3 dir;
-  {
-    glm::vec3 c;
-    if (!lineThrough(sElbow + 0.04f * H, arc[n - 1] - 0.02f * H, &c, &dir)) dir = glm::normalize(atArc(arc[n - 1]) - r.elbow);
-  }
-  // The joint centres lie off the centre line (it cuts the inside of a bent elbow): offsets in the frame of
-  // the upper arm (t, toward the shoulder), the bend (n, toward the forearm) and b = t x n, sign by side
-  // (training bodies: elbow -0.0064 H n - 0.0028 H t, wrist 0.0009 H along the forearm, -0.0019 H toward
-  // the upper arm's side and -0.0026 H b; sd 0.001-0.0035 H).
-  if (bentW > 0) {
-    const glm::vec3 bAxis = glm::cross(dir, bendN) * float(side);
-    r.elbow += bentW * H * (-0.0064f * bendN - 0.0028f * dir + 0.0004f * bAxis);
-    glm::vec3 n2 = dir - foreDir * glm::dot(dir, foreDir);
-    if (glm::length(n2) > 1e-3f) {
-      n2 = glm::normalize(n2);
-      r.wrist += H * (0.0009f * foreDir + bentW * (-0.0019f * n2 - 0.0026f * glm::cross(foreDir, n2) * float(side)));
-    }
-  }
-  // Shoulder: on the upper-arm axis, at the distance t from the elbow that best fits (least squares) the
-  // upper-arm length 0.157 H (sd 0.0119 H), the arm's length past the elbow to the armpit junction (where
-  // its rings reach the trunk) plus a pose-dependent offset (below), and the shoulder's height 0.040 H
-  // below the front-view silhouette top 0.09 H either side of the midline (the top of the shoulders; sd
-  // 0.0034 H; in a T pose the axis is level and this term drops out); then 0.001 H up and 0.0025 H forward
-  // (training bodies).
-  {
-    auto topAtX = [&](float x) {
-      const float q = (x - g.origin.x) / g.h - 0.5f;
-      const int i0 = std::clamp(int(std::floor(q)), 0, g.nx - 1), i1 = std::min(i0 + 1, g.nx - 1);
-      const float t = std::clamp(q - float(i0), 0.0f, 1.0f);
-      return topAt[size_t(i0)] * (1 - t) + topAt[size_t(i1)] * t;
-    };
-    const float shoulderTop = 0.5f * (topAtX(chestCentre.x + 0.09f * H) + topAtX(chestCentre.x - 0.09f * H));
-    r.junction = sm[n - 1];
-    // The upper arm past the last ring: 0.06 H with the arm down, 0 at 60 degrees, -0.03 H in a T
-    // (mannequin and MakeHuman bodies; 0.0185 H at MakeHuman's 43 degrees, sd 0.0056 H).
-    const float abdDeg0 = std::acos(std::clamp(dir.y, -1.0f, 1.0f)) * 57.2957795f;
-    const float tArc = (arc[n - 1] - sElbow) + (0.06f - 0.09f * std::min(abdDeg0, 100.0f) / 90.0f) * H;
-    const float sp = 0.0119f * H, sy = 0.0034f * H, sa = 0.0056f * H;
-    const float num = 0.157f * H / (sp * sp) + dir.y * (shoulderTop - 0.040f * H - r.elbow.y) / (sy * sy) + tArc / (sa * sa);
-    const float den = 1 / (sp * sp) + dir.y * dir.y / (sy * sy) + 1 / (sa * sa);
-    const float t = std::clamp(num / den, 0.11f * H, 0.20f * H);
-    r.shoulder = r.elbow + dir * t + H * glm::vec3(0.0007f * float(side), 0.001f, 0.0025f);
-  }
+  glm::vec3 dir, c;
+  if (!L.lineThrough(ax.sElbow + 0.04f * H, L.arc[n - 1] - 0.02f * H, &c, &dir)) dir = glm::normalize(L.atArc(L.arc[n - 1]) - r.elbow);
+  offsetBentJoints(ax, dir, H, side, &r);
+  r.junction = L.sm[n - 1];
+  r.shoulder = shoulderOnAxis(b, L, topAt, chestCentre, r.elbow, dir, ax.sElbow, side);
   // Plausible only if the upper arm was seen past the elbow and the shoulder is where shoulders are
   // (otherwise the arm touched the trunk lower down and the caller retries with the contact cut).
-  if (arc[n - 1] < sElbow + 0.04f * H || glm::length(r.shoulder - anchor) > 0.09f * H) return r;
+  if (L.arc[n - 1] < ax.sElbow + 0.04f * H || glm::length(r.shoulder - anchor) > 0.09f * H) return r;
   r.abductionDeg = std::acos(std::clamp(glm::dot(-dir, glm::vec3(0, -1, 0)), -1.0f, 1.0f)) * 57.2957795f;
-  {
-    const int x = int(tip % size_t(g.nx)), y = int((tip / size_t(g.nx)) % size_t(g.ny)), z = int(tip / sz);
-    r.tip = g.centre(x, y, z);
-  }
+  const size_t sz = size_t(g.nx) * size_t(g.ny);
+  r.tip = g.centre(int(tip % size_t(g.nx)), int((tip / size_t(g.nx)) % size_t(g.ny)), int(tip / sz));
   // The whole hand belongs to the arm, including fingers whose level sets never touched the ring (they
   // join it only at the palm): everything closer to the fingertip than the wrist's ring.
   const float handReach = float(iw + 3) * g.h;
   for (size_t i = 0; i < dt.size(); ++i)
-    if (dt[i] < handReach && !inRing[i]) all.push_back(i);
-  r.voxels = std::move(all);
+    if (dt[i] < handReach && !rings.inRing[i]) rings.all.push_back(i);
+  r.voxels = std::move(rings.all);
   r.ok = true;
   return r;
 }
 
-}  // namespace
+// ============================================================== stage 1: up axis and facing (coarse)
 
-Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* out, ScanRigInfo* infoOut) {
-  if (!out) return invalid("no output avatar");
-  ScanRigInfo info;
-  const size_t nt = scan.triangleCount();
-  if (nt == 0) return invalid("the mesh has no triangles");
-  if (scan.positions.empty()) return invalid("the mesh has no vertices");
-  for (uint32_t i : scan.indices)
-    if (i >= scan.positions.size()) return invalid("a triangle index is out of range");
-  for (const glm::vec3& p : scan.positions)
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      return invalid("a vertex coordinate is NaN or infinite");
-  if (nt < 200) return invalid("too few triangles (" + std::to_string(nt) + ") for a body scan");
-  if (!(options.voxelFraction >= 1.0f / 400 && options.voxelFraction <= 1.0f / 50))
-    return invalid("voxelFraction must be within 1/400-1/50");
-  if (options.stature_m != 0 && !(options.stature_m >= 0.5f && options.stature_m <= 2.6f))
-    return invalid("stature_m must be within 0.5-2.6 m");
+// The scan on a coarse voxel grid (1/90 of its largest extent) in the file's frame, relative to the box
+// centre c0 so that large file offsets do not eat float precision.
+struct CoarseModel {
+  glm::vec3 c0{0};
+  std::vector<glm::vec3> P0;     // file positions - c0
+  std::vector<uint8_t> used;     // per vertex: referenced by a triangle
+  Grid g;
+  std::vector<int32_t> lab;      // 3D component per voxel
+  std::vector<size_t> sizes;     // voxels per component
+  std::vector<int32_t> order;    // components by size, largest first
+};
 
-  // ---- 1. Up axis and facing, on a coarse voxel model in the file's frame.
-  std::vector<uint8_t> used(scan.positions.size(), 0);
-  for (uint32_t i : scan.indices) used[i] = 1;
+Status buildCoarseModel(const TriangleMesh& scan, CoarseModel* cm) {
+  cm->used.assign(scan.positions.size(), 0);
+  for (uint32_t i : scan.indices) cm->used[i] = 1;
   Aabb box0;
-  for (size_t i = 0; i < used.size(); ++i)
-    if (used[i]) box0.expand(scan.positions[i]);
+  for (size_t i = 0; i < cm->used.size(); ++i)
+    if (cm->used[i]) box0.expand(scan.positions[i]);
   const glm::vec3 ext0 = box0.size();
   const float maxExt = std::max({ext0.x, ext0.y, ext0.z});
   if (!(maxExt > 0) || !std::isfinite(maxExt)) return invalid("the mesh is flat or a point");
-  // Work relative to the box centre so large file offsets do not eat float precision.
-  const glm::vec3 c0 = box0.centre();
-  std::vector<glm::vec3> P0(scan.positions.size());
-  for (size_t i = 0; i < P0.size(); ++i) P0[i] = scan.positions[i] - c0;
-  Aabb boxC{box0.min - c0, box0.max - c0};
-  const Grid cg = voxelise(P0, scan.indices, boxC, maxExt / 90.0f);
-  std::vector<size_t> csizes;
-  const std::vector<int32_t> clab = components3d(cg, &csizes);
-  std::vector<int32_t> order;
-  for (size_t l = 1; l < csizes.size(); ++l) order.push_back(int32_t(l));
-  std::sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return csizes[size_t(a)] > csizes[size_t(b)]; });
-  if (order.empty()) return invalid("the mesh encloses no volume (not a closed surface)");
-  auto compRange = [&](int32_t L, int axis, int* kmin, int* kmax) {
-    *kmin = 1 << 30; *kmax = -1;
-    for (int z = 0; z < cg.nz; ++z)
-      for (int y = 0; y < cg.ny; ++y)
-        for (int x = 0; x < cg.nx; ++x)
-          if (clab[cg.idx(x, y, z)] == L) {
-            const int c = axis == 0 ? x : axis == 1 ? y : z;
-            *kmin = std::min(*kmin, c); *kmax = std::max(*kmax, c);
-          }
-  };
-  auto minorExtent = [&](int32_t L, int a) {
-    const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
-    double m1 = 0, m2 = 0, n = 0;
-    std::vector<glm::vec2> pts;
-    for (int z = 0; z < cg.nz; ++z)
-      for (int y = 0; y < cg.ny; ++y)
-        for (int x = 0; x < cg.nx; ++x)
-          if (clab[cg.idx(x, y, z)] == L) {
-            const int c[3] = {x, y, z};
-            pts.emplace_back(float(c[a1]), float(c[a2]));
-            m1 += c[a1]; m2 += c[a2]; ++n;
-          }
-    m1 /= n; m2 /= n;
-    double s11 = 0, s22 = 0, s12 = 0;
-    for (const auto& p : pts) {
-      s11 += (p.x - m1) * (p.x - m1); s22 += (p.y - m2) * (p.y - m2); s12 += (p.x - m1) * (p.y - m2);
+  cm->c0 = box0.centre();
+  cm->P0.resize(scan.positions.size());
+  for (size_t i = 0; i < cm->P0.size(); ++i) cm->P0[i] = scan.positions[i] - cm->c0;
+  const Aabb boxC{box0.min - cm->c0, box0.max - cm->c0};
+  cm->g = voxelise(cm->P0, scan.indices, boxC, maxExt / 90.0f);
+  cm->lab = components3d(cm->g, &cm->sizes);
+  for (size_t l = 1; l < cm->sizes.size(); ++l) cm->order.push_back(int32_t(l));
+  std::sort(cm->order.begin(), cm->order.end(),
+            [&](int32_t a, int32_t b) { return cm->sizes[size_t(a)] > cm->sizes[size_t(b)]; });
+  if (cm->order.empty()) return invalid("the mesh encloses no volume (not a closed surface)");
+  return Status::success();
+}
+
+// The voxel index range of component L along `axis`.
+void componentRange(const CoarseModel& cm, int32_t L, int axis, int* kmin, int* kmax) {
+  const Grid& cg = cm.g;
+  *kmin = 1 << 30; *kmax = -1;
+  for (int z = 0; z < cg.nz; ++z)
+    for (int y = 0; y < cg.ny; ++y)
+      for (int x = 0; x < cg.nx; ++x)
+        if (cm.lab[cg.idx(x, y, z)] == L) {
+          const int c = axis == 0 ? x : axis == 1 ? y : z;
+          *kmin = std::min(*kmin, c); *kmax = std::max(*kmax, c);
+        }
+}
+
+// Component L's extent (voxels) along its minor principal axis in the plane perpendicular to axis a.
+double minorExtent(const CoarseModel& cm, int32_t L, int a) {
+  const Grid& cg = cm.g;
+  const int a1 = (a + 1) % 3, a2 = (a + 2) % 3;
+  double m1 = 0, m2 = 0, n = 0;
+  std::vector<glm::vec2> pts;
+  for (int z = 0; z < cg.nz; ++z)
+    for (int y = 0; y < cg.ny; ++y)
+      for (int x = 0; x < cg.nx; ++x)
+        if (cm.lab[cg.idx(x, y, z)] == L) {
+          const int c[3] = {x, y, z};
+          pts.emplace_back(float(c[a1]), float(c[a2]));
+          m1 += c[a1]; m2 += c[a2]; ++n;
+        }
+  m1 /= n; m2 /= n;
+  double s11 = 0, s22 = 0, s12 = 0;
+  for (const auto& p : pts) {
+    s11 += (p.x - m1) * (p.x - m1); s22 += (p.y - m2) * (p.y - m2); s12 += (p.x - m1) * (p.y - m2);
+  }
+  const double ang = 0.5 * std::atan2(2 * s12, s11 - s22) + 1.5707963;  // minor axis
+  const double cx = std::cos(ang), cy = std::sin(ang);
+  double lo = 1e30, hi = -1e30;
+  for (const auto& p : pts) {
+    const double t = p.x * cx + p.y * cy;
+    lo = std::min(lo, t); hi = std::max(hi, t);
+  }
+  return hi - lo + 1;
+}
+
+struct UpAxisChoice { int axis = -1, sign = 0; AxisScore s; };
+
+// The signed file axis along which component L looks most like a standing person (humanoidScore).
+UpAxisChoice bestUpAxis(const CoarseModel& cm, int32_t L, ScanUpAxis up) {
+  UpAxisChoice best;
+  int e[3];
+  int rng[3][2];
+  for (int a = 0; a < 3; ++a) { componentRange(cm, L, a, &rng[a][0], &rng[a][1]); e[a] = rng[a][1] - rng[a][0] + 1; }
+  for (int a = 0; a < 3; ++a) {
+    if (up == ScanUpAxis::Y && a != 1) continue;
+    if (up == ScanUpAxis::Z && a != 2) continue;
+    // The body is slender: its thickness (extent along the minor horizontal principal axis) is at most
+    // 0.45 of its height (chairs and boxes are not).
+    if (minorExtent(cm, L, a) > 0.45 * e[a]) continue;
+    for (int sign = -1; sign <= 1; sign += 2) {
+      const AxisScore s = humanoidScore(cm.g, cm.lab, L, a, sign, rng[a][0], rng[a][1]);
+      auto key = [](const AxisScore& x) { return x.score() + (x.fourLegs ? 0.5 : 0) + x.twoHeads * 0.5; };
+      if (best.axis < 0 || key(s) > key(best.s)) { best.axis = a; best.sign = sign; best.s = s; }
     }
-    const double ang = 0.5 * std::atan2(2 * s12, s11 - s22) + 1.5707963;  // minor axis
-    const double cx = std::cos(ang), cy = std::sin(ang);
-    double lo = 1e30, hi = -1e30;
-    for (const auto& p : pts) {
-      const double t = p.x * cx + p.y * cy;
-      lo = std::min(lo, t); hi = std::max(hi, t);
-    }
-    return hi - lo + 1;
-  };
-  struct Best { int axis = -1, sign = 0; AxisScore s; };
-  auto bestAxis = [&](int32_t L) {
-    Best best;
-    int e[3];
-    int rng[3][2];
-    for (int a = 0; a < 3; ++a) { compRange(L, a, &rng[a][0], &rng[a][1]); e[a] = rng[a][1] - rng[a][0] + 1; }
-    for (int a = 0; a < 3; ++a) {
-      if (options.up == ScanUpAxis::Y && a != 1) continue;
-      if (options.up == ScanUpAxis::Z && a != 2) continue;
-      // The body is slender: its thickness (extent along the minor horizontal principal axis) is at most
-      // 0.45 of its height (chairs and boxes are not).
-      if (minorExtent(L, a) > 0.45 * e[a]) continue;
-      for (int sign = -1; sign <= 1; sign += 2) {
-        const AxisScore s = humanoidScore(cg, clab, L, a, sign, rng[a][0], rng[a][1]);
-        auto key = [](const AxisScore& x) { return x.score() + (x.fourLegs ? 0.5 : 0) + x.twoHeads * 0.5; };
-        if (best.axis < 0 || key(s) > key(best.s)) { best.axis = a; best.sign = sign; best.s = s; }
-      }
-    }
-    return best;
-  };
-  Best best = bestAxis(order[0]);
+  }
+  return best;
+}
+
+// The up axis of the largest component, or the reason the scan is no standing person.
+Status chooseUpAxis(const CoarseModel& cm, ScanUpAxis up, UpAxisChoice* out) {
+  const UpAxisChoice best = bestUpAxis(cm, cm.order[0], up);
   const bool humanoid = best.axis >= 0 && best.s.legs >= 0.6 && best.s.head >= 0.5;
-  if (order.size() >= 2 && csizes[size_t(order[1])] >= 0.3 * csizes[size_t(order[0])]) {
-    const Best b2 = bestAxis(order[1]);
+  if (cm.order.size() >= 2 && cm.sizes[size_t(cm.order[1])] >= 0.3 * cm.sizes[size_t(cm.order[0])]) {
+    const UpAxisChoice b2 = bestUpAxis(cm, cm.order[1], up);
     if ((humanoid || (best.axis >= 0 && best.s.head >= 0.5)) && b2.axis >= 0 && b2.s.legs >= 0.6 && b2.s.head >= 0.5)
       return invalid("two people in one file: rig one person per scan");
   }
@@ -883,132 +1016,168 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     return invalid("this does not look like a standing person (no two legs below and one head above)");
   }
   if (best.axis == 0) return invalid("the person is lying down: rig a standing scan (T, A or arms-down pose)");
-  const glm::vec3 up = axisVec(best.axis, best.sign);
-  info.upAxis = char('x' + best.axis);
-  info.upSign = best.sign;
-  const int32_t L0 = order[0];
-  // Lateral axis: the major horizontal principal axis of the body voxels, snapped to a file axis within 10 deg.
-  glm::vec3 lateral, forward;
-  {
-    glm::vec3 m(0);
-    size_t cnt = 0;
-    std::vector<glm::vec3> pts;
-    for (int z = 0; z < cg.nz; ++z)
-      for (int y = 0; y < cg.ny; ++y)
-        for (int x = 0; x < cg.nx; ++x)
-          if (clab[cg.idx(x, y, z)] == L0) { pts.push_back(cg.centre(x, y, z)); m += pts.back(); ++cnt; }
-    m /= float(cnt);
-    glm::mat3 C(0);
-    for (const auto& p : pts) {
-      glm::vec3 d = p - m;
-      d -= up * glm::dot(d, up);
-      C += glm::outerProduct(d, d);
-    }
-    const glm::vec3 h1 = axisVec((best.axis + 1) % 3, 1), h2 = axisVec((best.axis + 2) % 3, 1);
-    const float a11 = glm::dot(h1, C * h1), a22 = glm::dot(h2, C * h2), a12 = glm::dot(h1, C * h2);
-    const float ang = 0.5f * std::atan2(2 * a12, a11 - a22);  // major axis angle from h1
-    lateral = glm::normalize(h1 * std::cos(ang) + h2 * std::sin(ang));
-    for (const glm::vec3& ax : {h1, h2})
-      if (std::fabs(glm::dot(lateral, ax)) > std::cos(10.0f * 3.14159265f / 180.0f))
-        lateral = ax * (glm::dot(lateral, ax) > 0 ? 1.0f : -1.0f);
-    glm::vec3 ap = glm::cross(up, lateral);  // a horizontal axis across the body
-    // Feet point forward.
-    float hmin = 1e30f, hmax = -1e30f;
-    for (const auto& p : pts) { hmin = std::min(hmin, glm::dot(p, up)); hmax = std::max(hmax, glm::dot(p, up)); }
-    const float Hc = hmax - hmin;
-    double footN = 0, shank = 0, shankN = 0, fmin = 1e30, fmax = -1e30;
-    for (const auto& p : pts) {
-      const float f = (glm::dot(p, up) - hmin) / Hc;
-      const float a = glm::dot(p, ap);
-      if (f < 0.035f) { ++footN; fmin = std::min<double>(fmin, a); fmax = std::max<double>(fmax, a); }
-      if (f > 0.08f && f < 0.16f) { shank += a; ++shankN; }
-    }
-    float sgn = 0;
-    if (footN > 0 && shankN > 0) {
-      const double sc = shank / shankN;
-      const double front = fmax - sc, back = sc - fmin;
-      if (std::fabs(front - back) > 0.02 * Hc) sgn = front > back ? 1.0f : -1.0f;
-    }
-    if (sgn == 0) {
-      // No clear feet: keep the file's convention (+Z forward when Y is up, -Y when Z is up).
-      const glm::vec3 conv = best.axis == 1 ? glm::vec3(0, 0, 1) : glm::vec3(0, -1, 0);
-      sgn = glm::dot(ap, conv) >= 0 ? 1.0f : -1.0f;
-    }
-    forward = ap * sgn;
-    lateral = glm::cross(up, forward);  // the person's left when facing forward (+X for +Z)
-  }
-  // Rotation rows: lateral -> X, up -> Y, forward -> Z.
-  glm::mat3 R;
-  R = glm::transpose(glm::mat3(lateral, up, forward));
+  *out = best;
+  return Status::success();
+}
 
-  // The body's vertices: those next to a voxel of the main component (debris and unused vertices do not
-  // count for the stature or the fine grid).
-  std::vector<uint8_t> onBody(P0.size(), 0);
-  for (size_t i = 0; i < P0.size(); ++i) {
-    if (!used[i]) continue;
-    const glm::ivec3 c = cg.cell(P0[i]);
+// Feet point forward: +1 when the foot slices (bottom 3.5%) reach further along `ap` than back from the
+// shank slices (8-16%), -1 the other way, 0 when the feet are too small to tell.
+float feetForwardSign(const std::vector<glm::vec3>& pts, glm::vec3 up, glm::vec3 ap) {
+  float hmin = 1e30f, hmax = -1e30f;
+  for (const auto& p : pts) { hmin = std::min(hmin, glm::dot(p, up)); hmax = std::max(hmax, glm::dot(p, up)); }
+  const float Hc = hmax - hmin;
+  double footN = 0, shank = 0, shankN = 0, fmin = 1e30, fmax = -1e30;
+  for (const auto& p : pts) {
+    const float f = (glm::dot(p, up) - hmin) / Hc;
+    const float a = glm::dot(p, ap);
+    if (f < 0.035f) { ++footN; fmin = std::min<double>(fmin, a); fmax = std::max<double>(fmax, a); }
+    if (f > 0.08f && f < 0.16f) { shank += a; ++shankN; }
+  }
+  if (footN > 0 && shankN > 0) {
+    const double sc = shank / shankN;
+    const double front = fmax - sc, back = sc - fmin;
+    if (std::fabs(front - back) > 0.02 * Hc) return front > back ? 1.0f : -1.0f;
+  }
+  return 0.0f;
+}
+
+// The file-to-canonical rotation (rows: the person's left -> X, up -> Y, forward -> Z). Lateral axis: the
+// major horizontal principal axis of the body voxels, snapped to a file axis within 10 degrees; forward
+// from the feet, else the file's convention (+Z forward when Y is up, -Y when Z is up).
+glm::mat3 canonicalRotation(const CoarseModel& cm, const UpAxisChoice& best) {
+  const Grid& cg = cm.g;
+  const int32_t L0 = cm.order[0];
+  const glm::vec3 up = axisVec(best.axis, best.sign);
+  glm::vec3 m(0);
+  size_t cnt = 0;
+  std::vector<glm::vec3> pts;
+  for (int z = 0; z < cg.nz; ++z)
+    for (int y = 0; y < cg.ny; ++y)
+      for (int x = 0; x < cg.nx; ++x)
+        if (cm.lab[cg.idx(x, y, z)] == L0) { pts.push_back(cg.centre(x, y, z)); m += pts.back(); ++cnt; }
+  m /= float(cnt);
+  glm::mat3 C(0);
+  for (const auto& p : pts) {
+    glm::vec3 d = p - m;
+    d -= up * glm::dot(d, up);
+    C += glm::outerProduct(d, d);
+  }
+  const glm::vec3 h1 = axisVec((best.axis + 1) % 3, 1), h2 = axisVec((best.axis + 2) % 3, 1);
+  const float a11 = glm::dot(h1, C * h1), a22 = glm::dot(h2, C * h2), a12 = glm::dot(h1, C * h2);
+  const float ang = 0.5f * std::atan2(2 * a12, a11 - a22);  // major axis angle from h1
+  glm::vec3 lateral = glm::normalize(h1 * std::cos(ang) + h2 * std::sin(ang));
+  for (const glm::vec3& ax : {h1, h2})
+    if (std::fabs(glm::dot(lateral, ax)) > std::cos(10.0f * 3.14159265f / 180.0f))
+      lateral = ax * (glm::dot(lateral, ax) > 0 ? 1.0f : -1.0f);
+  const glm::vec3 ap = glm::cross(up, lateral);  // a horizontal axis across the body
+  float sgn = feetForwardSign(pts, up, ap);
+  if (sgn == 0) {
+    const glm::vec3 conv = best.axis == 1 ? glm::vec3(0, 0, 1) : glm::vec3(0, -1, 0);
+    sgn = glm::dot(ap, conv) >= 0 ? 1.0f : -1.0f;
+  }
+  const glm::vec3 forward = ap * sgn;
+  lateral = glm::cross(up, forward);  // the person's left when facing forward (+X for +Z)
+  return glm::transpose(glm::mat3(lateral, up, forward));
+}
+
+// The body's vertices: those next to a voxel of the main component (debris and unused vertices do not
+// count for the stature or the fine grid).
+std::vector<uint8_t> verticesOnBody(const CoarseModel& cm) {
+  const Grid& cg = cm.g;
+  const int32_t L0 = cm.order[0];
+  std::vector<uint8_t> onBody(cm.P0.size(), 0);
+  for (size_t i = 0; i < cm.P0.size(); ++i) {
+    if (!cm.used[i]) continue;
+    const glm::ivec3 c = cg.cell(cm.P0[i]);
     for (int dz = -1; dz <= 1 && !onBody[i]; ++dz)
       for (int dy = -1; dy <= 1 && !onBody[i]; ++dy)
         for (int dx = -1; dx <= 1 && !onBody[i]; ++dx)
-          if (cg.in(c.x + dx, c.y + dy, c.z + dz) && clab[cg.idx(c.x + dx, c.y + dy, c.z + dz)] == L0) onBody[i] = 1;
+          if (cg.in(c.x + dx, c.y + dy, c.z + dz) && cm.lab[cg.idx(c.x + dx, c.y + dy, c.z + dz)] == L0) onBody[i] = 1;
   }
-  auto bodyBounds = [&](const std::vector<glm::vec3>& pts) {
-    Aabb bb;
-    for (size_t i = 0; i < pts.size(); ++i)
-      if (onBody[i]) bb.expand(pts[i]);
-    return bb;
-  };
+  return onBody;
+}
 
-  // ---- 2. Units and scale.
-  std::vector<glm::vec3> P(scan.positions.size());
-  for (size_t i = 0; i < P.size(); ++i) P[i] = R * P0[i];
-  Aabb box = bodyBounds(P);
+// ====================================================================== stage 2: units and scale
+
+// The scan in the avatar frame (before centring on the feet): metres, Y up, facing +Z, feet on y = 0.
+struct ScanFrame {
+  glm::vec3 c0{0};                // file box centre
+  glm::mat3 R{1.0f};              // file -> canonical rotation
+  float scale = 1, H = 0;         // file units -> metres; stature
+  glm::vec3 floorShift{0};        // applied after R and scale
+  std::vector<glm::vec3> P;       // every vertex, transformed
+  std::vector<uint8_t> onBody;
+  Aabb box;                       // of the body's vertices in P
+};
+
+Aabb bodyBounds(const std::vector<glm::vec3>& pts, const std::vector<uint8_t>& onBody) {
+  Aabb bb;
+  for (size_t i = 0; i < pts.size(); ++i)
+    if (onBody[i]) bb.expand(pts[i]);
+  return bb;
+}
+
+// File units -> metres: stature_m when given, else the given unit, else the first of m, dm, cm, mm,
+// inch that puts the stature in 1.2-2.2 m (a height of 0.9-1.1 is taken as normalised to 1).
+Status unitScale(const ScanRigOptions& options, float fileH, ScanRigInfo* info, float* scale) {
+  *scale = 1;
+  if (options.stature_m > 0) {
+    *scale = options.stature_m / fileH;
+    info->unit = options.unit;
+    info->normalisedHeight = fileH >= 0.9f && fileH <= 1.1f && options.unit == ScanUnit::Auto;
+    return Status::success();
+  }
+  if (options.unit != ScanUnit::Auto) {
+    *scale = unitMetres(options.unit);
+    info->unit = options.unit;
+    const float s = fileH * *scale;
+    if (s < 0.5f || s > 2.6f)
+      return invalid("in " + std::string(scanUnitName(options.unit)) + " the stature would be " + std::to_string(s) + " m");
+    return Status::success();
+  }
+  if (fileH >= 0.9f && fileH <= 1.1f) return invalid("the scan is normalised to height 1: give your stature");
+  const ScanUnit units[5] = {ScanUnit::Metre, ScanUnit::Decimetre, ScanUnit::Centimetre, ScanUnit::Millimetre,
+                             ScanUnit::Inch};
+  for (ScanUnit u : units) {
+    const float s = fileH * unitMetres(u);
+    if (s >= 1.2f && s <= 2.2f) { *scale = unitMetres(u); info->unit = u; return Status::success(); }
+  }
+  return invalid("cannot tell the units (height " + std::to_string(fileH) +
+                 " in file units is no plausible stature in m, dm, cm, mm or inches): give stature_m");
+}
+
+Status placeInFrame(const TriangleMesh& scan, const ScanRigOptions& options, const CoarseModel& cm, const glm::mat3& R,
+                    ScanFrame* f, ScanRigInfo* info) {
+  f->c0 = cm.c0;
+  f->R = R;
+  f->onBody = verticesOnBody(cm);
+  f->P.resize(scan.positions.size());
+  for (size_t i = 0; i < f->P.size(); ++i) f->P[i] = R * cm.P0[i];
+  Aabb box = bodyBounds(f->P, f->onBody);
   if (box.empty()) return invalid("no body surface found");
   const float fileH = box.size().y;
-  info.fileStature = fileH;
-  float scale = 1;
-  if (options.stature_m > 0) {
-    scale = options.stature_m / fileH;
-    info.unit = options.unit;
-    info.normalisedHeight = fileH >= 0.9f && fileH <= 1.1f && options.unit == ScanUnit::Auto;
-  } else if (options.unit != ScanUnit::Auto) {
-    scale = unitMetres(options.unit);
-    info.unit = options.unit;
-    const float s = fileH * scale;
-    if (s < 0.5f || s > 2.6f)
-      return invalid("in " + std::string(scanUnitName(options.unit)) + " the stature would be " +
-                     std::to_string(s) + " m");
-  } else {
-    if (fileH >= 0.9f && fileH <= 1.1f)
-      return invalid("the scan is normalised to height 1: give your stature");
-    const ScanUnit units[5] = {ScanUnit::Metre, ScanUnit::Decimetre, ScanUnit::Centimetre, ScanUnit::Millimetre,
-                               ScanUnit::Inch};
-    bool found = false;
-    for (ScanUnit u : units) {
-      const float s = fileH * unitMetres(u);
-      if (s >= 1.2f && s <= 2.2f) { scale = unitMetres(u); info.unit = u; found = true; break; }
-    }
-    if (!found)
-      return invalid("cannot tell the units (height " + std::to_string(fileH) +
-                     " in file units is no plausible stature in m, dm, cm, mm or inches): give stature_m");
-  }
-  const float H = fileH * scale;
-  for (glm::vec3& p : P) p *= scale;
-  box = bodyBounds(P);
-  const glm::vec3 floorShift(-box.centre().x, -box.min.y, -box.centre().z);  // feet on y = 0, body on x = z = 0
-  for (glm::vec3& p : P) p += floorShift;
-  box = bodyBounds(P);
-  {
-    const glm::vec3 n = box.size() / (H * options.voxelFraction);
-    if (double(n.x + 5) * double(n.y + 5) * double(n.z + 5) > 64e6)
-      return invalid("the body's bounding box is too large for its height (crop the scan)");
-  }
+  info->fileStature = fileH;
+  Status s = unitScale(options, fileH, info, &f->scale);
+  if (!s.ok()) return s;
+  f->H = fileH * f->scale;
+  for (glm::vec3& p : f->P) p *= f->scale;
+  box = bodyBounds(f->P, f->onBody);
+  f->floorShift = glm::vec3(-box.centre().x, -box.min.y, -box.centre().z);  // feet on y = 0, body on x = z = 0
+  for (glm::vec3& p : f->P) p += f->floorShift;
+  f->box = bodyBounds(f->P, f->onBody);
+  const glm::vec3 n = f->box.size() / (f->H * options.voxelFraction);
+  if (double(n.x + 5) * double(n.y + 5) * double(n.z + 5) > 64e6)
+    return invalid("the body's bounding box is too large for its height (crop the scan)");
+  return Status::success();
+}
 
-  // ---- 3. Fine voxel model in the canonical frame, largest component only.
-  Body b;
-  b.H = H;
-  b.g = voxelise(P, scan.indices, box, H * options.voxelFraction);
-  Grid& g = b.g;
+// ============================================================ stage 3: the fine voxel body and its slices
+
+// Fine voxels in the canonical frame (largest component only) and each horizontal layer's 2D components.
+void buildBody(const TriangleMesh& scan, const ScanFrame& f, float voxelFraction, Body* b) {
+  b->H = f.H;
+  b->g = voxelise(f.P, scan.indices, f.box, f.H * voxelFraction);
+  Grid& g = b->g;
   {
     std::vector<size_t> sizes;
     const std::vector<int32_t> lab = components3d(g, &sizes);
@@ -1017,202 +1186,255 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
       if (sizes[l] > sizes[bestL]) bestL = l;
     for (size_t i = 0; i < g.v.size(); ++i) g.v[i] = lab[i] == int32_t(bestL);
   }
-  // Horizontal layers.
-  b.layerLab.assign(g.v.size(), 0);
-  b.layers.resize(size_t(g.ny));
-  {
-    std::vector<uint8_t> m(size_t(g.nx) * size_t(g.nz));
-    for (int y = 0; y < g.ny; ++y) {
-      for (int z = 0; z < g.nz; ++z)
-        for (int x = 0; x < g.nx; ++x) m[size_t(z) * size_t(g.nx) + size_t(x)] = g.v[g.idx(x, y, z)];
-      const std::vector<int32_t> l2 = components2d(m, g.nx, g.nz, &b.layers[size_t(y)]);
-      for (int z = 0; z < g.nz; ++z)
-        for (int x = 0; x < g.nx; ++x) b.layerLab[g.idx(x, y, z)] = l2[size_t(z) * size_t(g.nx) + size_t(x)];
-    }
+  b->layerLab.assign(g.v.size(), 0);
+  b->layers.resize(size_t(g.ny));
+  std::vector<uint8_t> m(size_t(g.nx) * size_t(g.nz));
+  for (int y = 0; y < g.ny; ++y) {
+    for (int z = 0; z < g.nz; ++z)
+      for (int x = 0; x < g.nx; ++x) m[size_t(z) * size_t(g.nx) + size_t(x)] = g.v[g.idx(x, y, z)];
+    const std::vector<int32_t> l2 = components2d(m, g.nx, g.nz, &b->layers[size_t(y)]);
+    for (int z = 0; z < g.nz; ++z)
+      for (int x = 0; x < g.nx; ++x) b->layerLab[g.idx(x, y, z)] = l2[size_t(z) * size_t(g.nx) + size_t(x)];
   }
-  b.legL.assign(size_t(g.ny), 0);
-  b.legR.assign(size_t(g.ny), 0);
-  b.trunk.assign(size_t(g.ny), 0);
-  // Legs at 0.15 H: the two largest components.
-  const int kLeg = layerOf(b, 0.15f * H);
-  {
-    const auto& cs = b.layers[size_t(kLeg)];
-    int a1 = 0, a2 = 0;
-    for (size_t l = 1; l < cs.size(); ++l) {
-      if (a1 == 0 || cs[l].area > cs[size_t(a1)].area) { a2 = a1; a1 = int(l); }
-      else if (a2 == 0 || cs[l].area > cs[size_t(a2)].area) a2 = int(l);
-    }
-    if (a1 == 0 || a2 == 0 || cs[size_t(a2)].area < 0.4 * cs[size_t(a1)].area)
-      return invalid("cannot find two separate legs (the legs touch, or this is not a standing person)");
-    const bool firstLeft = compCentroid(b, kLeg, a1).x > compCentroid(b, kLeg, a2).x;
-    b.legL[size_t(kLeg)] = firstLeft ? a1 : a2;
-    b.legR[size_t(kLeg)] = firstLeft ? a2 : a1;
+}
+
+// ===================================================================== stage 4: legs, crotch and trunk
+
+// Legs at 0.15 H: the two largest slice components, left (+X) and right.
+Status findLegs(Body* b, int kLeg) {
+  const auto& cs = b->layers[size_t(kLeg)];
+  int a1 = 0, a2 = 0;
+  for (size_t l = 1; l < cs.size(); ++l) {
+    if (a1 == 0 || cs[l].area > cs[size_t(a1)].area) { a2 = a1; a1 = int(l); }
+    else if (a2 == 0 || cs[l].area > cs[size_t(a2)].area) a2 = int(l);
   }
-  // Up to the crotch.
+  if (a1 == 0 || a2 == 0 || cs[size_t(a2)].area < 0.4 * cs[size_t(a1)].area)
+    return invalid("cannot find two separate legs (the legs touch, or this is not a standing person)");
+  const bool firstLeft = compCentroid(*b, kLeg, a1).x > compCentroid(*b, kLeg, a2).x;
+  b->legL[size_t(kLeg)] = firstLeft ? a1 : a2;
+  b->legR[size_t(kLeg)] = firstLeft ? a2 : a1;
+  return Status::success();
+}
+
+// Each leg followed up, layer to layer, to the crotch (where both reach one component), and down to
+// the floor.
+Status trackLegs(Body* b, int kLeg) {
+  const Grid& g = b->g;
   for (int y = kLeg + 1; y < g.ny; ++y) {
-    const int l = bestOverlap(b, y - 1, b.legL[size_t(y - 1)], y);
-    const int r = bestOverlap(b, y - 1, b.legR[size_t(y - 1)], y);
+    const int l = bestOverlap(*b, y - 1, b->legL[size_t(y - 1)], y);
+    const int r = bestOverlap(*b, y - 1, b->legR[size_t(y - 1)], y);
     if (l == 0 || r == 0) return invalid("a leg ends in mid-air (not a standing person)");
-    if (l == r) { b.crotchLayer = y; b.trunk[size_t(y)] = l; break; }
-    b.legL[size_t(y)] = l;
-    b.legR[size_t(y)] = r;
+    if (l == r) { b->crotchLayer = y; b->trunk[size_t(y)] = l; break; }
+    b->legL[size_t(y)] = l;
+    b->legR[size_t(y)] = r;
   }
-  if (b.crotchLayer < 0) return invalid("the legs never join a trunk");
-  // Down to the floor.
+  if (b->crotchLayer < 0) return invalid("the legs never join a trunk");
   for (int y = kLeg - 1; y >= 0; --y) {
-    b.legL[size_t(y)] = bestOverlap(b, y + 1, b.legL[size_t(y + 1)], y);
-    b.legR[size_t(y)] = bestOverlap(b, y + 1, b.legR[size_t(y + 1)], y);
-    if (!b.legL[size_t(y)] || !b.legR[size_t(y)]) { b.legL[size_t(y)] = b.legR[size_t(y)] = 0; break; }
+    b->legL[size_t(y)] = bestOverlap(*b, y + 1, b->legL[size_t(y + 1)], y);
+    b->legR[size_t(y)] = bestOverlap(*b, y + 1, b->legR[size_t(y + 1)], y);
+    if (!b->legL[size_t(y)] || !b->legR[size_t(y)]) { b->legL[size_t(y)] = b->legR[size_t(y)] = 0; break; }
   }
-  // Trunk up to the top.
-  int topLayer = b.crotchLayer;
-  const float midX = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]).x;
-  for (int y = b.crotchLayer + 1; y < g.ny; ++y) {
-    int t = bestOverlap(b, y - 1, b.trunk[size_t(y - 1)], y);
+  return Status::success();
+}
+
+// The trunk followed up from the crotch to the top; where it splits (T-pose arms above the shoulders'
+// top), the part on the midline is kept.
+void trackTrunk(Body* b) {
+  const Grid& g = b->g;
+  const float H = b->H;
+  b->topLayer = b->crotchLayer;
+  const float midX = compCentroid(*b, b->crotchLayer, b->trunk[size_t(b->crotchLayer)]).x;
+  for (int y = b->crotchLayer + 1; y < g.ny; ++y) {
+    int t = bestOverlap(*b, y - 1, b->trunk[size_t(y - 1)], y);
     if (!t) break;
-    // Where the trunk splits (T-pose arms above the shoulders' top), keep the part on the midline.
-    if (std::fabs(compCentroid(b, y, t).x - midX) > 0.06f * H) {
-      float bestD = std::fabs(compCentroid(b, y, t).x - midX);
-      const auto& cs = b.layers[size_t(y)];
+    if (std::fabs(compCentroid(*b, y, t).x - midX) > 0.06f * H) {
+      float bestD = std::fabs(compCentroid(*b, y, t).x - midX);
+      const auto& cs = b->layers[size_t(y)];
       for (size_t l = 1; l < cs.size(); ++l) {
-        const float d = std::fabs(compCentroid(b, y, int(l)).x - midX);
-        if (d < bestD && bestOverlap(b, y, int(l), y - 1) == b.trunk[size_t(y - 1)]) { bestD = d; t = int(l); }
+        const float d = std::fabs(compCentroid(*b, y, int(l)).x - midX);
+        if (d < bestD && bestOverlap(*b, y, int(l), y - 1) == b->trunk[size_t(y - 1)]) { bestD = d; t = int(l); }
       }
     }
-    b.trunk[size_t(y)] = t;
-    topLayer = y;
+    b->trunk[size_t(y)] = t;
+    b->topLayer = y;
   }
-  // Thighs that touch (heavy bodies) merge below the crotch: while the merged slice is still two lobes,
-  // thinner (front to back) between the two thigh centres than half of either thigh, it is the thighs.
+}
+
+// Thighs that touch (heavy bodies) merge below the crotch: while the merged slice is still two lobes,
+// thinner (front to back) between the two thigh centres than half of either thigh, it is the thighs.
+// Returns the layer of the crotch.
+int crotchAboveTouchingThighs(const Body& b) {
+  const Grid& g = b.g;
   int crotchTop = b.crotchLayer;
-  {
-    const int yl = b.crotchLayer - 1;
-    const float xL = compCentroid(b, yl, b.legL[size_t(yl)]).x, xR = compCentroid(b, yl, b.legR[size_t(yl)]).x;
-    const int iL = int(std::floor((xL - g.origin.x) / g.h)), iR = int(std::floor((xR - g.origin.x) / g.h));
-    for (int y = b.crotchLayer; y < std::min(topLayer, layerOf(b, 0.56f * H)); ++y) {
-      const int t = b.trunk[size_t(y)];
-      const Comp2& c = b.layers[size_t(y)][size_t(t)];
-      auto thickAt = [&](int x) {
-        int n = 0;
-        for (int z = c.vmin; z <= c.vmax; ++z) n += b.layerLab[g.idx(x, y, z)] == t;
-        return n;
-      };
-      int maxL = 0, maxR = 0, minMid = 1 << 30;
-      for (int x = std::max(c.umin, iR - 4); x <= std::min(c.umax, iL + 4); ++x) {
-        const int n = thickAt(x);
-        if (x <= iR) maxR = std::max(maxR, n);
-        if (x >= iL) maxL = std::max(maxL, n);
-        if (x > iR + (iL - iR) / 4 && x < iL - (iL - iR) / 4) minMid = std::min(minMid, n);
-      }
-      if (iL - iR < 4 || minMid >= 0.5f * float(std::min(maxL, maxR))) break;
-      crotchTop = y + 1;
+  const int yl = b.crotchLayer - 1;
+  const float xL = compCentroid(b, yl, b.legL[size_t(yl)]).x, xR = compCentroid(b, yl, b.legR[size_t(yl)]).x;
+  const int iL = int(std::floor((xL - g.origin.x) / g.h)), iR = int(std::floor((xR - g.origin.x) / g.h));
+  for (int y = b.crotchLayer; y < std::min(b.topLayer, layerOf(b, 0.56f * b.H)); ++y) {
+    const int t = b.trunk[size_t(y)];
+    const Comp2& c = b.layers[size_t(y)][size_t(t)];
+    auto thickAt = [&](int x) {
+      int n = 0;
+      for (int z = c.vmin; z <= c.vmax; ++z) n += b.layerLab[g.idx(x, y, z)] == t;
+      return n;
+    };
+    int maxL = 0, maxR = 0, minMid = 1 << 30;
+    for (int x = std::max(c.umin, iR - 4); x <= std::min(c.umax, iL + 4); ++x) {
+      const int n = thickAt(x);
+      if (x <= iR) maxR = std::max(maxR, n);
+      if (x >= iL) maxL = std::max(maxL, n);
+      if (x > iR + (iL - iR) / 4 && x < iL - (iL - iR) / 4) minMid = std::min(minMid, n);
     }
+    if (iL - iR < 4 || minMid >= 0.5f * float(std::min(maxL, maxR))) break;
+    crotchTop = y + 1;
   }
-  const float crotchY = layerY(b, crotchTop);
-  if (crotchY < 0.35f * H || crotchY > 0.56f * H)
-    return invalid("the legs join at " + std::to_string(int(100 * crotchY / H)) +
-                   "% of the height (a standing person's crotch is at 40-52%)");
-  // Voxel parts: legs and trunk (arms come below).
-  b.part.assign(g.v.size(), 0);
+  return crotchTop;
+}
+
+// Voxel parts of the legs and the trunk (the arms come later).
+void labelLegAndTrunkVoxels(Body* b) {
+  const Grid& g = b->g;
+  b->part.assign(g.v.size(), 0);
   for (int y = 0; y < g.ny; ++y)
     for (int z = 0; z < g.nz; ++z)
       for (int x = 0; x < g.nx; ++x) {
         const size_t id = g.idx(x, y, z);
-        const int l = b.layerLab[id];
+        const int l = b->layerLab[id];
         if (!l) continue;
-        if (l == b.legL[size_t(y)]) b.part[id] = 2;
-        else if (l == b.legR[size_t(y)]) b.part[id] = 3;
-        else b.part[id] = 1;
+        if (l == b->legL[size_t(y)]) b->part[id] = 2;
+        else if (l == b->legR[size_t(y)]) b->part[id] = 3;
+        else b->part[id] = 1;
       }
+}
 
-  // ---- 4. Trunk joints: neck, head.
-  auto trunkArea = [&](int y) { return b.trunk[size_t(y)] ? b.layers[size_t(y)][size_t(b.trunk[size_t(y)])].area : 0; };
-  // The neck's smallest slice; the neck joint (C7) is where, going down, the slices start widening
-  // into the shoulders (area 1.3 x the smallest); the head joint (skull base) where, going up, they
-  // widen into the jaw (1.4 x).
-  int neckLayer = -1;
-  {
-    const int y0 = layerOf(b, 0.80f * H), y1 = std::min(topLayer, layerOf(b, 0.93f * H));
-    int bestA = 1 << 30;
-    for (int y = y0; y <= y1; ++y) {
-      const int a = trunkArea(y);
-      if (a > 0 && a < bestA) { bestA = a; neckLayer = y; }
+Status segmentLegsAndTrunk(Body* b) {
+  const Grid& g = b->g;
+  const float H = b->H;
+  b->legL.assign(size_t(g.ny), 0);
+  b->legR.assign(size_t(g.ny), 0);
+  b->trunk.assign(size_t(g.ny), 0);
+  const int kLeg = layerOf(*b, 0.15f * H);
+  Status s = findLegs(b, kLeg);
+  if (!s.ok()) return s;
+  s = trackLegs(b, kLeg);
+  if (!s.ok()) return s;
+  trackTrunk(b);
+  b->crotchY = layerY(*b, crotchAboveTouchingThighs(*b));
+  if (b->crotchY < 0.35f * H || b->crotchY > 0.56f * H)
+    return invalid("the legs join at " + std::to_string(int(100 * b->crotchY / H)) +
+                   "% of the height (a standing person's crotch is at 40-52%)");
+  b->midlineX = compCentroid(*b, b->crotchLayer, b->trunk[size_t(b->crotchLayer)]).x;
+  labelLegAndTrunkVoxels(b);
+  return Status::success();
+}
+
+// ======================================================================= stage 5: neck and head
+
+// The neck's smallest slice (0.80-0.93 H); the neck joint (C7) is where, going down, the slices start
+// widening into the shoulders (area 1.6 x the smallest); the skull base 0.09 H below the vertex
+// (MakeHuman 0.081-0.105 H; Drillis & Contini's head height 0.130 H less the chin below the skull base),
+// both refined once the shoulders' silhouette is known (refineNeckAndHead).
+struct NeckInfo {
+  int layer = -1;
+  float area = 0;          // voxels of the smallest slice
+  glm::vec2 centre{0};     // its centroid (x, z)
+  float neckY0 = 0, headY0 = 0, topY = 0;
+};
+
+// Going from layer `from` in steps of `step`, the height where the trunk's slice area reaches `ratio` x
+// the neck's (interpolated), or the layer `limit`.
+float areaCrossing(const Body& b, float neckArea, int from, int step, float ratio, int limit) {
+  for (int y = from; y != limit; y += step) {
+    const float a0 = float(b.trunkArea(y)), a1 = float(b.trunkArea(y + step));
+    if (a1 >= ratio * neckArea || a1 == 0) {
+      const float t = a1 > a0 ? (ratio * neckArea - a0) / (a1 - a0) : 0.5f;
+      return layerY(b, y) + float(step) * b.g.h * std::clamp(t, 0.0f, 1.0f);
     }
   }
-  if (neckLayer < 0) return invalid("no neck found above the shoulders");
-  const float neckArea = float(trunkArea(neckLayer));
-  auto crossing = [&](int from, int step, float ratio, int limit) {
-    for (int y = from; y != limit; y += step) {
-      const float a0 = float(trunkArea(y)), a1 = float(trunkArea(y + step));
-      if (a1 >= ratio * neckArea || a1 == 0) {
-        const float t = a1 > a0 ? (ratio * neckArea - a0) / (a1 - a0) : 0.5f;
-        return layerY(b, y) + float(step) * g.h * std::clamp(t, 0.0f, 1.0f);
-      }
-    }
-    return layerY(b, limit);
-  };
-  const float neckY0 = crossing(neckLayer, -1, 1.6f, std::max(1, layerOf(b, 0.78f * H)));
-  // The skull base sits 0.09 H below the vertex (MakeHuman 0.081-0.105 H; Drillis & Contini's head
-  // height 0.130 H less the chin below the skull base); refined with the neck below (see the arms).
-  const float topY = layerY(b, topLayer) + 0.5f * g.h;
-  const float headY0 = std::max(neckY0 + 0.03f * H, topY - 0.09f * H);
-  auto trunkZ = [&](float y, float frac) {
-    const int l = layerOf(b, y);
-    if (!b.trunk[size_t(l)]) return 0.0f;
-    const Comp2& c = b.layers[size_t(l)][size_t(b.trunk[size_t(l)])];
-    const float z0 = g.origin.z + g.h * float(c.vmin), z1 = g.origin.z + g.h * float(c.vmax + 1);
-    return z0 + frac * (z1 - z0);
-  };
-  // Depth on the midline only (the chest's front there is the sternum, not the breasts).
-  const float midlineX = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]).x;
-  auto midlineZ = [&](float y, float frac) {
-    const int l = layerOf(b, y);
-    const int t = b.trunk[size_t(l)];
-    if (!t) return 0.0f;
-    const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
-    int z0 = 1 << 30, z1 = -1;
-    for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
-      for (int z = 0; z < g.nz; ++z)
-        if (b.layerLab[g.idx(x, l, z)] == t) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
-    if (z1 < 0) return trunkZ(y, frac);
-    return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
-  };
-  // The same over every voxel of the layer on the midline (at the skull base the chin may be a separate
-  // slice component in front of the neck's).
-  auto midlineZAll = [&](float y, float frac) {
-    const int l = layerOf(b, y);
-    const int xi = std::clamp(int(std::floor((midlineX - g.origin.x) / g.h)), 0, g.nx - 1);
-    int z0 = 1 << 30, z1 = -1;
-    for (int x = std::max(0, xi - 1); x <= std::min(g.nx - 1, xi + 1); ++x)
-      for (int z = 0; z < g.nz; ++z)
-        if (g.v[g.idx(x, l, z)]) { z0 = std::min(z0, z); z1 = std::max(z1, z); }
-    if (z1 < 0) return midlineZ(y, frac);
-    return g.origin.z + g.h * (float(z0) + frac * float(z1 + 1 - z0));
-  };
-  const glm::vec2 neckC = compCentroid(b, neckLayer, b.trunk[size_t(neckLayer)]);
-  JointPositions J{};
-  J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY0, trunkZ(neckY0 + 0.01f * H, kNeckZ));
-  J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY0, trunkZ(headY0 - 0.01f * H, kHeadZ));
+  return layerY(b, limit);
+}
 
-  // ---- 5. Legs: hip, knee, ankle, toe heights, then each leg's joints. The constants are least-squares
-  // fits on the training bodies (header; leave-one-out RMS in brackets).
-  auto trunkWidth = [&](int y) {
-    const int t = b.trunk[size_t(y)];
-    return t ? g.h * float(b.layers[size_t(y)][size_t(t)].umax - b.layers[size_t(y)][size_t(t)].umin + 1) : 0.0f;
-  };
-  // Hip joints above the crotch by 0.316 of the hips' width just above it (at the crotch + 0.03 H) less 0.139
-  // of the waist's (the narrowest trunk slice 0.55-0.68 H): a wide pelvis over a narrow waist has a deep
-  // crotch (3.0 mm). Within 0.03-0.08 H of the crotch (MakeHuman 0.040-0.056 H).
+Status findNeck(const Body& b, NeckInfo* nk) {
+  const float H = b.H;
+  const int y0 = layerOf(b, 0.80f * H), y1 = std::min(b.topLayer, layerOf(b, 0.93f * H));
+  int bestA = 1 << 30;
+  for (int y = y0; y <= y1; ++y) {
+    const int a = b.trunkArea(y);
+    if (a > 0 && a < bestA) { bestA = a; nk->layer = y; }
+  }
+  if (nk->layer < 0) return invalid("no neck found above the shoulders");
+  nk->area = float(b.trunkArea(nk->layer));
+  nk->centre = compCentroid(b, nk->layer, b.trunk[size_t(nk->layer)]);
+  nk->neckY0 = areaCrossing(b, nk->area, nk->layer, -1, 1.6f, std::max(1, layerOf(b, 0.78f * H)));
+  nk->topY = layerY(b, b.topLayer) + 0.5f * b.g.h;
+  nk->headY0 = std::max(nk->neckY0 + 0.03f * H, nk->topY - 0.09f * H);
+  return Status::success();
+}
+
+// Front-view silhouette top per x column, below the head's top region.
+std::vector<float> silhouetteTop(const Body& b) {
+  const Grid& g = b.g;
+  std::vector<float> topAt(size_t(g.nx), 0.0f);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < std::min(g.ny, layerOf(b, 0.92f * b.H)); ++y)
+      for (int x = 0; x < g.nx; ++x)
+        if (g.v[g.idx(x, y, z)]) topAt[size_t(x)] = std::max(topAt[size_t(x)], layerY(b, y) + 0.5f * g.h);
+  return topAt;
+}
+
+// The top of the shoulders: the silhouette top 0.09 H either side of `mid`.
+float shoulderTopAt(const Body& b, const std::vector<float>& topAt, float mid) {
+  const Grid& g = b.g;
+  const int i0 = std::clamp(int(std::floor((mid + 0.09f * b.H - g.origin.x) / g.h)), 0, g.nx - 1);
+  const int i1 = std::clamp(int(std::floor((mid - 0.09f * b.H - g.origin.x) / g.h)), 0, g.nx - 1);
+  return 0.5f * (topAt[size_t(i0)] + topAt[size_t(i1)]);
+}
+
+// Chest: the body model's chest joint is the game_engine rig's spine_03 head (~T12, tools/
+// build_body_pack.py), on average kChestFraction (0.42, rig_mapping.h: the rigged importer's definition
+// too) of the way from the pelvis to the neck (0.36-0.45); its height follows the pelvis: 1.548 pelvis
+// height - 0.167 H (4.6 mm); depth 0.25 of the trunk's on the midline.
+void placeChest(const Body& b, JointPositions* J) {
+  const float H = b.H;
+  const glm::vec3 nk = (*J)[jointIndex(Joint::Neck)], pv = (*J)[jointIndex(Joint::Pelvis)];
+  const float cy = std::clamp(1.548f * pv.y - 0.167f * H, pv.y + 0.3f * (nk.y - pv.y), pv.y + 0.55f * (nk.y - pv.y));
+  (*J)[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, b.midlineZ(cy, kChestZ));
+}
+
+// Neck (C7) 0.0177 H above the top of the shoulders (5.7 mm on the training bodies; the slices alone,
+// neckY0, give 11 mm); the skull base the mean of 0.091 H below the vertex and 0.059 H above the neck
+// (MakeHuman sd 0.0045 / 0.0059 H), at 0.386 of the head's depth on the midline (sd 0.012). The chest
+// follows the pelvis.
+void refineNeckAndHead(const Body& b, const NeckInfo& nk, const std::vector<float>& topAt, JointPositions* J) {
+  const float H = b.H;
+  const float shoulderTop = shoulderTopAt(b, topAt, (*J)[jointIndex(Joint::Chest)].x);
+  const float neckY = std::clamp(shoulderTop + 0.0177f * H, nk.neckY0 - 0.04f * H, nk.neckY0 + 0.04f * H);
+  const float headY = std::max(neckY + 0.03f * H, 0.5f * (nk.topY - 0.091f * H + neckY + 0.059f * H));
+  (*J)[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, neckY, b.trunkZ(neckY + 0.01f * H, kNeckZ));
+  (*J)[jointIndex(Joint::Head)] = glm::vec3(nk.centre.x, headY, b.midlineZAll(headY, kHeadZ));
+  placeChest(b, J);
+}
+
+// ========================================================================== stage 6: leg joints
+
+// The constants are least-squares fits on the training bodies (header; leave-one-out RMS in brackets).
+struct LegHeights { float hip = 0, knee = 0, ankle = 0; };
+
+// Hip joints above the crotch by 0.316 of the hips' width just above it (at the crotch + 0.03 H) less
+// 0.139 of the waist's (the narrowest trunk slice 0.55-0.68 H): a wide pelvis over a narrow waist has a
+// deep crotch (3.0 mm). Within 0.03-0.08 H of the crotch (MakeHuman 0.040-0.056 H). Knees at 0.340 of the
+// crotch height + 0.111 H (3.0 mm; Drillis & Contini: knee 0.285 H, crotch 0.47 H). Ankles from the
+// narrowest slice of the lower shank, 0.05-0.15 H (the ankle is 0.61 of its height above the floor):
+// 0.313 of its height + 0.0229 H (5 mm; Drillis: malleolus 0.039 H).
+LegHeights legHeights(const Body& b) {
+  const float H = b.H, crotchY = b.crotchY;
   float waistW = 1e30f;
-  for (int y = std::max(b.crotchLayer, layerOf(b, 0.55f * H)); y <= std::min(topLayer, layerOf(b, 0.68f * H)); ++y)
-    if (trunkWidth(y) > 0) waistW = std::min(waistW, trunkWidth(y));
-  const float hipsW = trunkWidth(std::min(topLayer, layerOf(b, crotchY + 0.03f * H)));
+  for (int y = std::max(b.crotchLayer, layerOf(b, 0.55f * H)); y <= std::min(b.topLayer, layerOf(b, 0.68f * H)); ++y)
+    if (b.trunkWidth(y) > 0) waistW = std::min(waistW, b.trunkWidth(y));
+  const float hipsW = b.trunkWidth(std::min(b.topLayer, layerOf(b, crotchY + 0.03f * H)));
   if (!(waistW < 1e29f)) waistW = 0.8f * hipsW;
-  const float hipY = std::clamp(crotchY + 0.316f * hipsW - 0.139f * waistW, crotchY + 0.03f * H, crotchY + 0.08f * H);
-  // Knees at 0.340 of the crotch height + 0.111 H (3.0 mm; Drillis & Contini: knee 0.285 H, crotch 0.47 H).
-  const float kneeY = 0.340f * crotchY + 0.111f * H;
-  // Ankles from the narrowest slice of the lower shank, 0.05-0.15 H (the ankle is 0.61 of its height above
-  // the floor): 0.313 of its height + 0.0229 H (5 mm; Drillis: malleolus 0.039 H).
+  LegHeights h;
+  h.hip = std::clamp(crotchY + 0.316f * hipsW - 0.139f * waistW, crotchY + 0.03f * H, crotchY + 0.08f * H);
+  h.knee = 0.340f * crotchY + 0.111f * H;
   float ankleMinY = 0;
   for (int side = 0; side < 2; ++side) {
     const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
@@ -1225,423 +1447,493 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     }
     ankleMinY += 0.5f * by;
   }
-  const float ankleY = 0.313f * ankleMinY + 0.0229f * H;
-  const glm::vec2 crotchC = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]);
-  for (int side = 0; side < 2; ++side) {
-    const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
-    const float lat = side == 0 ? 1.0f : -1.0f;  // +X is the left leg's lateral side
-    auto legC = [&](int y) {
-      int yy = y;
-      while (yy < b.crotchLayer && !leg[size_t(yy)]) ++yy;
-      return compCentroid(b, yy, leg[size_t(yy)]);
-    };
-    // Knee: the leg slice's centroid, 0.0024 H lateral and 0.0007 H forward of it (sd 3.3 / 2.3 mm).
-    const int yk = layerOf(b, kneeY);
-    const glm::vec2 kc = legC(yk);
-    const glm::vec3 knee(kc.x + lat * 0.0024f * H, kneeY, kc.y + 0.0007f * H);
-    // Ankle: on the shank's centre line (centroids at 0.08-0.12 H, above the foot), 0.0015 H lateral and
-    // 0.0016 H forward of it (sd 0.8 / 1.9 mm).
-    glm::vec2 shankC(0);
-    int cnt = 0;
-    for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.12f * H); ++y) { shankC += legC(y); ++cnt; }
-    shankC /= float(std::max(cnt, 1));
-    const glm::vec3 ankle(shankC.x + lat * 0.0015f * H, ankleY, shankC.y + 0.0016f * H);
-    // Toe (ball of the foot): foot voxels below 0.035 H: 0.72 of the way from the heel to the tip.
-    float zmin = 1e30f, zmax = -1e30f, xs = 0;
-    int fc = 0;
-    for (int y = 0; y <= layerOf(b, 0.035f * H); ++y) {
-      if (!leg[size_t(y)]) continue;
-      const Comp2& c = b.layers[size_t(y)][size_t(leg[size_t(y)])];
-      zmin = std::min(zmin, g.origin.z + g.h * float(c.vmin));
-      zmax = std::max(zmax, g.origin.z + g.h * float(c.vmax + 1));
-      xs += float(c.su / c.area) * float(c.area);
-      fc += c.area;
-    }
-    glm::vec3 toe = ankle + glm::vec3(0, -ankle.y + 0.006f * H, 0.072f * H);
-    if (fc > 0) {
-      const float fx = g.origin.x + g.h * (xs / float(fc) + 0.5f);
-      toe = glm::vec3(fx, 0.006f * H, zmin + 0.72f * (zmax - zmin));
-    }
-    // Hip: 0.0655 H either side of the trunk's centre at the crotch (3.1 mm; MakeHuman's tightest joint
-    // ratio, steadier than the thigh axes); in depth 0.564 of the way from the back of the hips (the trunk
-    // slice at the hip joints) to the front of the knee (3.3 mm).
-    glm::vec3 hip(crotchC.x + lat * 0.0655f * H, hipY, 0.0f);
-    {
-      const int yh = layerOf(b, hipY);
-      const int t = b.trunk[size_t(yh)];
-      const float back = t ? g.origin.z + g.h * float(b.layers[size_t(yh)][size_t(t)].vmin) : trunkZ(hipY, 0.0f);
-      float kneeFront = knee.z + 0.05f * H;
-      if (leg[size_t(yk)]) kneeFront = g.origin.z + g.h * float(b.layers[size_t(yk)][size_t(leg[size_t(yk)])].vmax + 1);
-      hip.z = back + 0.564f * (kneeFront - back);
-    }
-    const bool left = side == 0;
-    J[jointIndex(left ? Joint::LKnee : Joint::RKnee)] = knee;
-    J[jointIndex(left ? Joint::LAnkle : Joint::RAnkle)] = ankle;
-    J[jointIndex(left ? Joint::LToe : Joint::RToe)] = toe;
-    J[jointIndex(left ? Joint::LHip : Joint::RHip)] = hip;
-  }
-  {
-    glm::vec3& hl = J[jointIndex(Joint::LHip)];
-    glm::vec3& hr = J[jointIndex(Joint::RHip)];
-    hl.z = hr.z = 0.5f * (hl.z + hr.z);
-  }
-  // Pelvis (MakeHuman's joint-pelvis cube): 0.0088 H above and 0.0049 H in front of the hips' mid-point
-  // (sd 0.0007 / 0.0009 H).
-  const glm::vec3 hipMid = 0.5f * (J[jointIndex(Joint::LHip)] + J[jointIndex(Joint::RHip)]);
-  J[jointIndex(Joint::Pelvis)] = hipMid + glm::vec3(0, 0.0088f * H, 0.0049f * H);
-  // Chest: the body model's chest joint is the game_engine rig's spine_03 head (~T12, tools/
-  // build_body_pack.py), on average kChestFraction (0.42, rig_mapping.h: the rigged importer's definition
-  // too) of the way from the pelvis to the neck (0.36-0.45); its height follows the pelvis: 1.548 pelvis
-  // height - 0.167 H (4.6 mm); depth 0.25 of the trunk's on the midline.
-  auto placeChest = [&]() {
-    const glm::vec3 nk = J[jointIndex(Joint::Neck)], pv = J[jointIndex(Joint::Pelvis)];
-    const float cy = std::clamp(1.548f * pv.y - 0.167f * H, pv.y + 0.3f * (nk.y - pv.y), pv.y + 0.55f * (nk.y - pv.y));
-    J[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, midlineZ(cy, kChestZ));
-  };
-  placeChest();
+  h.ankle = 0.313f * ankleMinY + 0.0229f * H;
+  return h;
+}
 
-  // ---- 6. Arms.
-  std::vector<uint8_t> mask(g.v.begin(), g.v.end());
-  const glm::vec3 chestC = J[jointIndex(Joint::Chest)];
-  // Front-view silhouette top per x column, below the head's top region.
-  std::vector<float> topAt(size_t(g.nx), 0.0f);
-  for (int z = 0; z < g.nz; ++z)
-    for (int y = 0; y < std::min(g.ny, layerOf(b, 0.92f * H)); ++y)
-      for (int x = 0; x < g.nx; ++x)
-        if (g.v[g.idx(x, y, z)]) topAt[size_t(x)] = std::max(topAt[size_t(x)], layerY(b, y) + 0.5f * g.h);
-  // Neck (C7) 0.0177 H above the front-view silhouette top 0.09 H either side of the midline, the top of the
-  // shoulders (5.7 mm on the training bodies; the slices alone, neckY0, give 11 mm); the skull base the mean
-  // of 0.091 H below the vertex and 0.059 H above the neck (MakeHuman sd 0.0045 / 0.0059 H), at 0.386 of
-  // the head's depth on the midline (sd 0.012). The chest follows the pelvis (above).
-  {
-    auto topAtX = [&](float x) {
-      const int i = std::clamp(int(std::floor((x - g.origin.x) / g.h)), 0, g.nx - 1);
-      return topAt[size_t(i)];
-    };
-    const float mid = J[jointIndex(Joint::Chest)].x;
-    const float shoulderTop = 0.5f * (topAtX(mid + 0.09f * H) + topAtX(mid - 0.09f * H));
-    const float neckY = std::clamp(shoulderTop + 0.0177f * H, neckY0 - 0.04f * H, neckY0 + 0.04f * H);
-    const float headY = std::max(neckY + 0.03f * H, 0.5f * (topY - 0.091f * H + neckY + 0.059f * H));
-    J[jointIndex(Joint::Neck)] = glm::vec3(neckC.x, neckY, trunkZ(neckY + 0.01f * H, kNeckZ));
-    J[jointIndex(Joint::Head)] = glm::vec3(neckC.x, headY, midlineZAll(headY, kHeadZ));
-    placeChest();
+// The leg slice's centroid at layer y (or the first tracked layer above it).
+glm::vec2 legCentroid(const Body& b, const std::vector<int>& leg, int y) {
+  int yy = y;
+  while (yy < b.crotchLayer && !leg[size_t(yy)]) ++yy;
+  return compCentroid(b, yy, leg[size_t(yy)]);
+}
+
+// Toe (ball of the foot): the foot voxels below 0.035 H, 0.72 of the way from the heel to the tip.
+glm::vec3 toeOf(const Body& b, const std::vector<int>& leg, glm::vec3 ankle) {
+  const Grid& g = b.g;
+  const float H = b.H;
+  float zmin = 1e30f, zmax = -1e30f, xs = 0;
+  int fc = 0;
+  for (int y = 0; y <= layerOf(b, 0.035f * H); ++y) {
+    if (!leg[size_t(y)]) continue;
+    const Comp2& c = b.layers[size_t(y)][size_t(leg[size_t(y)])];
+    zmin = std::min(zmin, g.origin.z + g.h * float(c.vmin));
+    zmax = std::max(zmax, g.origin.z + g.h * float(c.vmax + 1));
+    xs += float(c.su / c.area) * float(c.area);
+    fc += c.area;
   }
-  ArmResult arms[2];
-  std::vector<uint8_t> eroded[2];  // the body eroded by 1 and 2 voxels (6-neighbourhood), made when needed
-  auto erode = [&](const std::vector<uint8_t>& in) {
-    std::vector<uint8_t> o(in.size(), 0);
-    for (int z = 1; z + 1 < g.nz; ++z)
-      for (int y = 1; y + 1 < g.ny; ++y)
-        for (int x = 1; x + 1 < g.nx; ++x) {
-          const size_t i = g.idx(x, y, z);
-          o[i] = in[i] && in[i - 1] && in[i + 1] && in[g.idx(x, y - 1, z)] && in[g.idx(x, y + 1, z)] &&
-                 in[g.idx(x, y, z - 1)] && in[g.idx(x, y, z + 1)];
-        }
-    return o;
-  };
-  // Arms pressed to the trunk (arms-down): in the front view of each horizontal slice the contact is a
-  // concavity, the thinnest column between the arm's lobe and the trunk. Cutting the slice there (3 voxels
-  // wide, so that no diagonal step crosses) separates the arm. Only the outermost lobe of each side of a
-  // slice component is cut, and only when it is arm-sized. A last resort: the arm's rings near the contact
-  // are distorted, so the result carries a warning.
-  std::vector<uint8_t> cut;
-  auto makeCut = [&]() {
-    cut = mask;
-    std::vector<int> thick;
-    for (int y = layerOf(b, 0.30f * H); y <= layerOf(b, 0.80f * H); ++y) {
-      const auto& cs = b.layers[size_t(y)];
-      for (size_t l = 1; l < cs.size(); ++l) {
-        const Comp2& c = cs[l];
-        const int w = c.umax - c.umin + 1;
-        if (w < 4) continue;
-        thick.assign(size_t(w), 0);
-        for (int z = c.vmin; z <= c.vmax; ++z)
-          for (int x = c.umin; x <= c.umax; ++x)
-            if (b.layerLab[g.idx(x, y, z)] == int(l)) ++thick[size_t(x - c.umin)];
-        for (int sgn = -1; sgn <= 1; sgn += 2) {
-          // Walk in from the lateral edge: up the arm's lobe, down to the contact, up into the trunk.
-          const int start = sgn > 0 ? w - 1 : 0;
-          int lobeMax = 0, minT = 1 << 30, minAt = -1;
-          for (int k = 0; k < w && float(k) * g.h <= 0.12f * H; ++k) {
-            const int i = start - sgn * k;
-            const int t = thick[size_t(i)];
-            if (minAt < 0 && float(t) * 1.4f + 1 > float(lobeMax)) { lobeMax = std::max(lobeMax, t); continue; }
-            if (minAt < 0 || t < minT) { minT = t; minAt = i; continue; }
-            if (float(t) >= 1.4f * float(minT) + 1) {
-              const float lobe = float(std::abs(minAt - start)) * g.h;
-              if (lobe >= 0.015f * H && float(minT) * g.h < 0.06f * H)
-                for (int dx = -1; dx <= 1; ++dx) {
-                  const int x = c.umin + minAt + dx;
-                  for (int z = c.vmin; z <= c.vmax; ++z)
-                    if (x >= 0 && x < g.nx && b.layerLab[g.idx(x, y, z)] == int(l)) cut[g.idx(x, y, z)] = 0;
-                }
-              break;
-            }
-          }
-        }
+  if (fc == 0) return ankle + glm::vec3(0, -ankle.y + 0.006f * H, 0.072f * H);
+  const float fx = g.origin.x + g.h * (xs / float(fc) + 0.5f);
+  return glm::vec3(fx, 0.006f * H, zmin + 0.72f * (zmax - zmin));
+}
+
+// One leg's joints (side 0 left, 1 right). Knee: the leg slice's centroid, 0.0024 H lateral and 0.0007 H
+// forward of it (sd 3.3 / 2.3 mm). Ankle: on the shank's centre line (centroids at 0.08-0.12 H, above the
+// foot), 0.0015 H lateral and 0.0016 H forward of it (sd 0.8 / 1.9 mm). Hip: 0.0655 H either side of the
+// trunk's centre at the crotch (3.1 mm; MakeHuman's tightest joint ratio, steadier than the thigh axes);
+// in depth 0.564 of the way from the back of the hips (the trunk slice at the hip joints) to the front of
+// the knee (3.3 mm).
+void placeLeg(const Body& b, const LegHeights& lh, int side, JointPositions* J) {
+  const Grid& g = b.g;
+  const float H = b.H;
+  const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
+  const float lat = side == 0 ? 1.0f : -1.0f;  // +X is the left leg's lateral side
+  const int yk = layerOf(b, lh.knee);
+  const glm::vec2 kc = legCentroid(b, leg, yk);
+  const glm::vec3 knee(kc.x + lat * 0.0024f * H, lh.knee, kc.y + 0.0007f * H);
+  glm::vec2 shankC(0);
+  int cnt = 0;
+  for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.12f * H); ++y) { shankC += legCentroid(b, leg, y); ++cnt; }
+  shankC /= float(std::max(cnt, 1));
+  const glm::vec3 ankle(shankC.x + lat * 0.0015f * H, lh.ankle, shankC.y + 0.0016f * H);
+  const glm::vec3 toe = toeOf(b, leg, ankle);
+  const glm::vec2 crotchC = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]);
+  glm::vec3 hip(crotchC.x + lat * 0.0655f * H, lh.hip, 0.0f);
+  const int yh = layerOf(b, lh.hip);
+  const int t = b.trunk[size_t(yh)];
+  const float back = t ? g.origin.z + g.h * float(b.layers[size_t(yh)][size_t(t)].vmin) : b.trunkZ(lh.hip, 0.0f);
+  float kneeFront = knee.z + 0.05f * H;
+  if (leg[size_t(yk)]) kneeFront = g.origin.z + g.h * float(b.layers[size_t(yk)][size_t(leg[size_t(yk)])].vmax + 1);
+  hip.z = back + 0.564f * (kneeFront - back);
+  const bool left = side == 0;
+  (*J)[jointIndex(left ? Joint::LKnee : Joint::RKnee)] = knee;
+  (*J)[jointIndex(left ? Joint::LAnkle : Joint::RAnkle)] = ankle;
+  (*J)[jointIndex(left ? Joint::LToe : Joint::RToe)] = toe;
+  (*J)[jointIndex(left ? Joint::LHip : Joint::RHip)] = hip;
+}
+
+// Both legs, the hips at their common depth, and the pelvis (MakeHuman's joint-pelvis cube): 0.0088 H
+// above and 0.0049 H in front of the hips' mid-point (sd 0.0007 / 0.0009 H).
+void placeLegsAndPelvis(const Body& b, JointPositions* J) {
+  const LegHeights lh = legHeights(b);
+  for (int side = 0; side < 2; ++side) placeLeg(b, lh, side, J);
+  glm::vec3& hl = (*J)[jointIndex(Joint::LHip)];
+  glm::vec3& hr = (*J)[jointIndex(Joint::RHip)];
+  hl.z = hr.z = 0.5f * (hl.z + hr.z);
+  const glm::vec3 hipMid = 0.5f * (hl + hr);
+  (*J)[jointIndex(Joint::Pelvis)] = hipMid + glm::vec3(0, 0.0088f * b.H, 0.0049f * b.H);
+}
+
+// ================================================================================ stage 7: arms
+
+// The body eroded by one voxel (6-neighbourhood).
+std::vector<uint8_t> erode(const Grid& g, const std::vector<uint8_t>& in) {
+  std::vector<uint8_t> o(in.size(), 0);
+  for (int z = 1; z + 1 < g.nz; ++z)
+    for (int y = 1; y + 1 < g.ny; ++y)
+      for (int x = 1; x + 1 < g.nx; ++x) {
+        const size_t i = g.idx(x, y, z);
+        o[i] = in[i] && in[i - 1] && in[i + 1] && in[g.idx(x, y - 1, z)] && in[g.idx(x, y + 1, z)] &&
+               in[g.idx(x, y, z - 1)] && in[g.idx(x, y, z + 1)];
       }
+  return o;
+}
+
+// Cuts one side (sgn) of slice component l at its front-view concavity: walking in from the lateral edge,
+// up the arm's lobe, down to the contact, up into the trunk; the thinnest column (3 voxels wide, so that
+// no diagonal step crosses) is cleared when the lobe is arm-sized.
+void cutLobe(const Body& b, int y, int l, const std::vector<int>& thick, int sgn, std::vector<uint8_t>* cut) {
+  const Grid& g = b.g;
+  const float H = b.H;
+  const Comp2& c = b.layers[size_t(y)][size_t(l)];
+  const int w = c.umax - c.umin + 1;
+  const int start = sgn > 0 ? w - 1 : 0;
+  int lobeMax = 0, minT = 1 << 30, minAt = -1;
+  for (int k = 0; k < w && float(k) * g.h <= 0.12f * H; ++k) {
+    const int i = start - sgn * k;
+    const int t = thick[size_t(i)];
+    if (minAt < 0 && float(t) * 1.4f + 1 > float(lobeMax)) { lobeMax = std::max(lobeMax, t); continue; }
+    if (minAt < 0 || t < minT) { minT = t; minAt = i; continue; }
+    if (float(t) >= 1.4f * float(minT) + 1) {
+      const float lobe = float(std::abs(minAt - start)) * g.h;
+      if (lobe >= 0.015f * H && float(minT) * g.h < 0.06f * H)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = c.umin + minAt + dx;
+          for (int z = c.vmin; z <= c.vmax; ++z)
+            if (x >= 0 && x < g.nx && b.layerLab[g.idx(x, y, z)] == l) (*cut)[g.idx(x, y, z)] = 0;
+        }
+      return;
     }
-  };
-  bool armsCut = false;
+  }
+}
+
+// Arms pressed to the trunk (arms-down): in the front view of each horizontal slice the contact is a
+// concavity, the thinnest column between the arm's lobe and the trunk. Cutting the slice there separates
+// the arm. Only the outermost lobe of each side of a slice component is cut. A last resort: the arm's
+// rings near the contact are distorted, so the result carries a warning.
+std::vector<uint8_t> cutArmContacts(const Body& b, const std::vector<uint8_t>& mask) {
+  const Grid& g = b.g;
+  std::vector<uint8_t> cut = mask;
+  std::vector<int> thick;
+  for (int y = layerOf(b, 0.30f * b.H); y <= layerOf(b, 0.80f * b.H); ++y) {
+    const auto& cs = b.layers[size_t(y)];
+    for (size_t l = 1; l < cs.size(); ++l) {
+      const Comp2& c = cs[l];
+      const int w = c.umax - c.umin + 1;
+      if (w < 4) continue;
+      thick.assign(size_t(w), 0);
+      for (int z = c.vmin; z <= c.vmax; ++z)
+        for (int x = c.umin; x <= c.umax; ++x)
+          if (b.layerLab[g.idx(x, y, z)] == int(l)) ++thick[size_t(x - c.umin)];
+      for (int sgn = -1; sgn <= 1; sgn += 2) cutLobe(b, y, int(l), thick, sgn, &cut);
+    }
+  }
+  return cut;
+}
+
+// Traces both arms. Where an arm touches the trunk through a thin contact, eroding the body by 1 or 2
+// voxels breaks it; failing that, the concavity cut, then the cut body eroded by 1. *armsCut: a cut was
+// needed (the joints are less sure).
+Status traceArms(Body* b, const std::vector<float>& topAt, glm::vec3 chestC, ArmResult arms[2], bool* armsCut) {
+  const std::vector<uint8_t> mask(b->g.v.begin(), b->g.v.end());
+  std::vector<uint8_t> eroded[2];  // made when needed
+  std::vector<uint8_t> cut;
+  *armsCut = false;
   for (int side = 0; side < 2; ++side) {
-    // Where the arm touches the trunk through a thin contact, eroding the body by 1 or 2 voxels breaks it;
-    // failing that, the concavity cut, then the cut body eroded by 1.
     for (int level = 0; level <= 4; ++level) {
       const std::vector<uint8_t>* m2 = nullptr;
       if (level == 1 || level == 2) {
-        if (eroded[level - 1].empty()) eroded[level - 1] = erode(level == 1 ? mask : eroded[0]);
+        if (eroded[level - 1].empty()) eroded[level - 1] = erode(b->g, level == 1 ? mask : eroded[0]);
         m2 = &eroded[level - 1];
       } else if (level >= 3) {
-        if (cut.empty()) makeCut();
-        if (level == 4) cut = erode(cut);
+        if (cut.empty()) cut = cutArmContacts(*b, mask);
+        if (level == 4) cut = erode(b->g, cut);
         m2 = &cut;
       }
-      arms[side] = traceArm(b, mask, m2, side == 0 ? 1 : -1, chestC, topAt);
-      if (arms[side].ok) { armsCut = armsCut || level >= 3; break; }
+      arms[side] = traceArm(*b, mask, m2, side == 0 ? 1 : -1, chestC, topAt);
+      if (arms[side].ok) { *armsCut = *armsCut || level >= 3; break; }
     }
     if (!arms[side].ok)
       return invalid(std::string("cannot trace the ") + (side == 0 ? "left" : "right") +
                      " arm (arms pressed to the body, or not a standing person)");
-    for (size_t q : arms[side].voxels) b.part[q] = uint8_t(4 + side);
-    info.armAbductionDeg[side] = arms[side].abductionDeg;
+    for (size_t q : arms[side].voxels) b->part[q] = uint8_t(4 + side);
   }
-  // Shoulder height and depth refined on the trunk (training bodies, A pose): height 0.3205 of the way from
-  // the shoulders' silhouette top (0.09 H either side of the midline) down to the armpit junction, less
-  // 0.0204 H (3.8 mm against 4.7 mm); depth 0.4478 of the way from the back of the trunk 0.03 H below the
-  // joint to its front 0.02 H above it, plus 0.018 H (4.5 mm against 7.1 mm). Faded in with the abduction
-  // like the spacing below.
-  {
-    const float mid = chestC.x;
-    const int i0 = std::clamp(int(std::floor((mid + 0.09f * H - g.origin.x) / g.h)), 0, g.nx - 1);
-    const int i1 = std::clamp(int(std::floor((mid - 0.09f * H - g.origin.x) / g.h)), 0, g.nx - 1);
-    const float shoulderTop = 0.5f * (topAt[size_t(i0)] + topAt[size_t(i1)]);
-    for (ArmResult& a : arms) {
-      if (armsCut) break;
-      const float abd = a.abductionDeg;
-      const float wAbd = smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
-      const float y = shoulderTop + 0.3205f * (a.junction.y - shoulderTop) - 0.0204f * H;
-      const int yb = layerOf(b, a.shoulder.y - 0.03f * H), yf = layerOf(b, a.shoulder.y + 0.02f * H);
-      const int tb = b.trunk[size_t(yb)], tf = b.trunk[size_t(yf)];
-      a.shoulder.y += wAbd * (y - a.shoulder.y);
-      if (tb && tf) {
-        const float back = g.origin.z + g.h * float(b.layers[size_t(yb)][size_t(tb)].vmin);
-        const float front = g.origin.z + g.h * float(b.layers[size_t(yf)][size_t(tf)].vmax + 1);
-        a.shoulder.z += wAbd * (back + 0.4478f * (front - back) + 0.018f * H - a.shoulder.z);
-      }
+  return Status::success();
+}
+
+// How much the trunk cues below are trusted at an arm abduction: arms 30-60 degrees from the body, faded
+// out by 20 and 75 degrees (the armpit moves with the pose).
+float abductionFade(float abd) {
+  return smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
+}
+
+// Shoulder height and depth refined on the trunk (training bodies, A pose): height 0.3205 of the way from
+// the shoulders' silhouette top (0.09 H either side of the midline) down to the armpit junction, less
+// 0.0204 H (3.8 mm against 4.7 mm); depth 0.4478 of the way from the back of the trunk 0.03 H below the
+// joint to its front 0.02 H above it, plus 0.018 H (4.5 mm against 7.1 mm).
+void refineShoulderHeightAndDepth(const Body& b, const std::vector<float>& topAt, float mid, ArmResult arms[2]) {
+  const Grid& g = b.g;
+  const float H = b.H;
+  const float shoulderTop = shoulderTopAt(b, topAt, mid);
+  for (int side = 0; side < 2; ++side) {
+    ArmResult& a = arms[side];
+    const float wAbd = abductionFade(a.abductionDeg);
+    const float y = shoulderTop + 0.3205f * (a.junction.y - shoulderTop) - 0.0204f * H;
+    const int yb = layerOf(b, a.shoulder.y - 0.03f * H), yf = layerOf(b, a.shoulder.y + 0.02f * H);
+    const int tb = b.trunk[size_t(yb)], tf = b.trunk[size_t(yf)];
+    a.shoulder.y += wAbd * (y - a.shoulder.y);
+    if (tb && tf) {
+      const float back = g.origin.z + g.h * float(b.layers[size_t(yb)][size_t(tb)].vmin);
+      const float front = g.origin.z + g.h * float(b.layers[size_t(yf)][size_t(tf)].vmax + 1);
+      a.shoulder.z += wAbd * (back + 0.4478f * (front - back) + 0.018f * H - a.shoulder.z);
     }
   }
-  // Shoulder spacing: the mean of the arm-axis estimate and 1.1695 x the armpit junction's distance from
-  // the midline less 0.2683 x the chest's half-width 0.08 H below the shoulders (training bodies, A pose:
-  // 3.3 mm against 5.7 mm for the axes alone); used with the arms 30-60 degrees from the body, faded out
-  // by 20 and 75 degrees (the armpit moves with the pose).
-  {
-    const float mid = chestC.x;
-    const float sy = 0.5f * (arms[0].shoulder.y + arms[1].shoulder.y);
-    const int yc = layerOf(b, sy - 0.08f * H);
-    const int tc = b.trunk[size_t(yc)];
-    if (tc && !armsCut) {
-      const Comp2& c = b.layers[size_t(yc)][size_t(tc)];
-      const float halfChest = 0.5f * g.h * float(c.umax - c.umin + 1);
-      for (int side = 0; side < 2; ++side) {
-        ArmResult& a = arms[side];
-        const float sgn = side == 0 ? 1.0f : -1.0f;
-        const float abd = a.abductionDeg;
-        const float wAbd = smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
-        const float halfJ = 1.1695f * sgn * (a.junction.x - mid) - 0.2683f * halfChest;
-        const float halfA = sgn * (a.shoulder.x - mid);
-        // The two cues scatter by ~0.006 H on MakeHuman bodies; a larger disagreement means the armpit is not
-        // shaped like theirs, and the axis estimate stands.
-        const float agree = 1.0f - smoothstep01((std::fabs(halfJ - halfA) - 0.008f * H) / (0.004f * H));
-        a.shoulder.x = mid + sgn * (halfA + 0.5f * wAbd * agree * (halfJ - halfA));
-      }
-    }
+}
+
+// Shoulder spacing: the mean of the arm-axis estimate and 1.1695 x the armpit junction's distance from
+// the midline less 0.2683 x the chest's half-width 0.08 H below the shoulders (training bodies, A pose:
+// 3.3 mm against 5.7 mm for the axes alone), faded with the abduction as above.
+void refineShoulderSpacing(const Body& b, float mid, ArmResult arms[2]) {
+  const float H = b.H;
+  const float sy = 0.5f * (arms[0].shoulder.y + arms[1].shoulder.y);
+  const int yc = layerOf(b, sy - 0.08f * H);
+  const int tc = b.trunk[size_t(yc)];
+  if (!tc) return;
+  const Comp2& c = b.layers[size_t(yc)][size_t(tc)];
+  const float halfChest = 0.5f * b.g.h * float(c.umax - c.umin + 1);
+  for (int side = 0; side < 2; ++side) {
+    ArmResult& a = arms[side];
+    const float sgn = side == 0 ? 1.0f : -1.0f;
+    const float wAbd = abductionFade(a.abductionDeg);
+    const float halfJ = 1.1695f * sgn * (a.junction.x - mid) - 0.2683f * halfChest;
+    const float halfA = sgn * (a.shoulder.x - mid);
+    // The two cues scatter by ~0.006 H on MakeHuman bodies; a larger disagreement means the armpit is not
+    // shaped like theirs, and the axis estimate stands.
+    const float agree = 1.0f - smoothstep01((std::fabs(halfJ - halfA) - 0.008f * H) / (0.004f * H));
+    a.shoulder.x = mid + sgn * (halfA + 0.5f * wAbd * agree * (halfJ - halfA));
   }
-  J[jointIndex(Joint::LShoulder)] = arms[0].shoulder;
-  J[jointIndex(Joint::LElbow)] = arms[0].elbow;
-  J[jointIndex(Joint::LWrist)] = arms[0].wrist;
-  J[jointIndex(Joint::RShoulder)] = arms[1].shoulder;
-  J[jointIndex(Joint::RElbow)] = arms[1].elbow;
-  J[jointIndex(Joint::RWrist)] = arms[1].wrist;
+}
+
+void placeArms(const ArmResult arms[2], JointPositions* J, ScanRigInfo* info) {
+  (*J)[jointIndex(Joint::LShoulder)] = arms[0].shoulder;
+  (*J)[jointIndex(Joint::LElbow)] = arms[0].elbow;
+  (*J)[jointIndex(Joint::LWrist)] = arms[0].wrist;
+  (*J)[jointIndex(Joint::RShoulder)] = arms[1].shoulder;
+  (*J)[jointIndex(Joint::RElbow)] = arms[1].elbow;
+  (*J)[jointIndex(Joint::RWrist)] = arms[1].wrist;
+  for (int side = 0; side < 2; ++side) info->armAbductionDeg[side] = arms[side].abductionDeg;
   const float abd = 0.5f * (arms[0].abductionDeg + arms[1].abductionDeg);
-  info.pose = abd > 67.5f ? ScanPose::T : abd > 25.0f ? ScanPose::A : ScanPose::ArmsDown;
+  info->pose = abd > 67.5f ? ScanPose::T : abd > 25.0f ? ScanPose::A : ScanPose::ArmsDown;
+}
 
-  // ---- 7. Centre on the feet and write the avatar.
-  const glm::vec3 feet = 0.5f * (J[jointIndex(Joint::LAnkle)] + J[jointIndex(Joint::RAnkle)]);
-  const glm::vec3 shift(-feet.x, 0, -feet.z);
-  for (glm::vec3& p : P) p += shift;
-  for (glm::vec3& j : J) j += shift;
-  g.origin += shift;
+// ===================================================================== stage 8: skin weights and labels
 
-  Avatar a;
-  a.source = AvatarSource::Scan;
-  a.mesh.positions = P;
-  a.mesh.indices = scan.indices;
-  a.joints = J;
-  a.anthropometry.stature_m = H;
-  if (armsCut)
-    a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
-  // ---- 8. Skin weights and labels per vertex.
-  const size_t nv = P.size();
-  auto jp = [&](Joint j) { return J[jointIndex(j)]; };
-  const float blend = options.weightBlend;
-  // Blend weight of the child bone at a point `d` past the joint (d < 0 before it), half-width `hw`.
-  auto cross = [&](float d, float hw) { return smoothstep01(0.5f + 0.5f * d / std::max(hw, 1e-4f)); };
-  const float neckY = jp(Joint::Neck).y, headY = jp(Joint::Head).y, chestY = jp(Joint::Chest).y,
-              pelvisY = jp(Joint::Pelvis).y;
-  const float midPelvisX = jp(Joint::Pelvis).x;
-  const glm::vec2 neckAxis = neckC + glm::vec2(shift.x, shift.z);
-  const float neckRadius = std::sqrt(neckArea / 3.14159265f) * g.h;
-  const float lTrunk = neckY - pelvisY;
-  using Dense = std::array<float, kJointCount>;
-  std::vector<Dense> w(nv);
-  // The trunk's share `s` of a vertex spread over pelvis, chest, neck and head by height (the trunk is rigid
-  // in the seated pose, so these blends only need to be smooth).
-  auto addTrunk = [&](const glm::vec3& p, float s, Dense* wv) {
-    auto put = [&](Joint j0, Joint j1, float t) {
-      (*wv)[size_t(jointIndex(j0))] += s * (1 - t);
-      (*wv)[size_t(jointIndex(j1))] += s * t;
-    };
-    const bool jaw = p.y >= neckY + 0.02f * H &&
-                     glm::length(glm::vec2(p.x - neckAxis.x, p.z - neckAxis.y)) > 1.3f * neckRadius;
-    if (jaw || p.y > 0.5f * (neckY + headY)) put(Joint::Neck, Joint::Head, jaw ? 1.0f : cross(p.y - headY, 0.02f * H));
-    else if (p.y > 0.5f * (chestY + neckY)) put(Joint::Chest, Joint::Neck, cross(p.y - neckY, 0.02f * H));
-    else put(Joint::Pelvis, Joint::Chest, cross(p.y - chestY, blend * lTrunk * 0.5f));
+using DenseWeights = std::array<float, kJointCount>;
+
+// What the per-vertex weight rules read: the joints (avatar frame), the voxel parts and a few heights.
+struct WeightContext {
+  const Body* b = nullptr;
+  const JointPositions* J = nullptr;
+  glm::vec3 tip[2]{};      // fingertips, avatar frame
+  float H = 0, blend = 0;
+  float neckY = 0, headY = 0, chestY = 0, pelvisY = 0, midPelvisX = 0, lTrunk = 0, neckRadius = 0;
+  glm::vec2 neckAxis{0};
+  glm::vec3 jp(Joint j) const { return (*J)[jointIndex(j)]; }
+};
+
+WeightContext weightContext(const Body& b, const NeckInfo& nk, const JointPositions& J, const ArmResult arms[2],
+                            glm::vec3 shift, float blend) {
+  WeightContext c;
+  c.b = &b;
+  c.J = &J;
+  for (int s = 0; s < 2; ++s) c.tip[s] = arms[s].tip + shift;
+  c.H = b.H;
+  c.blend = blend;
+  c.neckY = c.jp(Joint::Neck).y;
+  c.headY = c.jp(Joint::Head).y;
+  c.chestY = c.jp(Joint::Chest).y;
+  c.pelvisY = c.jp(Joint::Pelvis).y;
+  c.midPelvisX = c.jp(Joint::Pelvis).x;
+  c.neckAxis = nk.centre + glm::vec2(shift.x, shift.z);
+  c.neckRadius = std::sqrt(nk.area / 3.14159265f) * b.g.h;
+  c.lTrunk = c.neckY - c.pelvisY;
+  return c;
+}
+
+// Blend weight of the child bone at a point `d` past the joint (d < 0 before it), half-width `hw`.
+float crossBlend(float d, float hw) { return smoothstep01(0.5f + 0.5f * d / std::max(hw, 1e-4f)); }
+
+// The trunk's share `s` of a vertex spread over pelvis, chest, neck and head by height (the trunk is rigid
+// in the seated pose, so these blends only need to be smooth).
+void addTrunk(const WeightContext& c, const glm::vec3& p, float s, DenseWeights* wv) {
+  auto put = [&](Joint j0, Joint j1, float t) {
+    (*wv)[size_t(jointIndex(j0))] += s * (1 - t);
+    (*wv)[size_t(jointIndex(j1))] += s * t;
   };
-  for (size_t v = 0; v < nv; ++v) {
+  const float H = c.H;
+  const bool jaw = p.y >= c.neckY + 0.02f * H &&
+                   glm::length(glm::vec2(p.x - c.neckAxis.x, p.z - c.neckAxis.y)) > 1.3f * c.neckRadius;
+  if (jaw || p.y > 0.5f * (c.neckY + c.headY)) put(Joint::Neck, Joint::Head, jaw ? 1.0f : crossBlend(p.y - c.headY, 0.02f * H));
+  else if (p.y > 0.5f * (c.chestY + c.neckY)) put(Joint::Chest, Joint::Neck, crossBlend(p.y - c.neckY, 0.02f * H));
+  else put(Joint::Pelvis, Joint::Chest, crossBlend(p.y - c.chestY, c.blend * c.lTrunk * 0.5f));
+}
+
+// The voxel part at or next to a surface vertex (the nearest labelled voxel within 2 voxels), with the
+// fallbacks: below the crotch a leg by side, above it the trunk.
+int vertexPart(const WeightContext& c, const glm::vec3& p) {
+  const Body& b = *c.b;
+  const Grid& g = b.g;
+  const glm::ivec3 cell = g.cell(p);
+  int part = 0;
+  float bestD = 1e30f;
+  for (int dz = -2; dz <= 2; ++dz)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dx = -2; dx <= 2; ++dx) {
+        if (!g.in(cell.x + dx, cell.y + dy, cell.z + dz)) continue;
+        const size_t id = g.idx(cell.x + dx, cell.y + dy, cell.z + dz);
+        if (!b.part[id]) continue;
+        const glm::vec3 q = g.centre(cell.x + dx, cell.y + dy, cell.z + dz);
+        const float d = glm::dot(q - p, q - p);
+        if (d < bestD) { bestD = d; part = b.part[id]; }
+      }
+  if (part == 0 || (part == 1 && p.y < b.crotchY)) part = p.y < b.crotchY ? (p.x > c.midPelvisX ? 2 : 3) : 1;
+  return part;
+}
+
+// The trunk around the shoulder (the deltoid cap, the top of the shoulder, the armpit's chest wall): the
+// upper arm's share by the lateral offset dx from the joint, a boundary that leans medially with height dy
+// and laterally with depth |dz| (fraction of H): smoothstep(0.5 + 0.5 (dx - c) / w), c = -0.0068 -
+// 0.0345 dy + 0.0334 |dz|, w = 0.0511 + 0.507 dy (fitted like the blends above on the trunk within 0.18 m
+// of the joint and above 0.06 H below it; RMS 0.09); fading out from 0.06 to 0.09 H below the joint
+// (MakeHuman's chest wall under the armpit) and from 0.08 to 0.11 H away from it (the fitted region).
+// Above the joint (the top of the shoulder, where the biacromial breadth is measured) a fit on that
+// region alone (dy 0-0.05 H; RMS 0.07): c = -0.0348 + 0.4505 dy + 0.7853 |dz|, w = 0.0802 + 0.165 dy.
+float shoulderShareOfTrunk(const glm::vec3& p, const glm::vec3& S, bool left, float H) {
+  const glm::vec3 r = (p - S) / H;
+  const float dx = r.x * (left ? 1.0f : -1.0f);
+  const float below = smoothstep01(0.5f + 0.5f * (dx - (-0.0068f - 0.0345f * r.y + 0.0334f * std::fabs(r.z))) /
+                                               std::max(0.0511f + 0.507f * r.y, 0.01f));
+  const float above = smoothstep01(0.5f + 0.5f * (dx - (-0.0348f + 0.4505f * r.y + 0.7853f * std::fabs(r.z))) /
+                                               std::max(0.0802f + 0.165f * r.y, 0.01f));
+  const float t = std::clamp((r.y + 0.01f) / 0.01f, 0.0f, 1.0f);
+  return (below + (above - below) * t) * (1.0f - smoothstep01((-r.y - 0.06f) / 0.03f)) *
+         (1.0f - smoothstep01((glm::length(r) - 0.08f) / 0.03f));
+}
+
+// Arm chain: chest -> shoulder -> elbow -> wrist. Trunk vertices take the shoulder's share only near the
+// upper-arm axis (the deltoid and the top of the shoulder).
+void armWeights(const WeightContext& c, const glm::vec3& p, int part, DenseWeights* wv) {
+  const bool left = part == 4 || (part == 1 && p.x > c.midPelvisX);
+  const glm::vec3 S = c.jp(left ? Joint::LShoulder : Joint::RShoulder), E = c.jp(left ? Joint::LElbow : Joint::RElbow),
+                  W = c.jp(left ? Joint::LWrist : Joint::RWrist), T = c.tip[left ? 0 : 1];
+  float rad = 0;
+  float wS = blendAcross(kShoulderBlend, p, S, E, left, c.H, &rad);
+  float wE = 0, wW = 0;
+  if (part >= 4) {
+    wE = blendAcross(kElbowBlend, p, E, W, left, c.H, nullptr);
+    wW = crossBlend(glm::dot(p - W, glm::normalize(T - W)), c.blend * std::min(glm::length(W - E), glm::length(T - W)));
+  } else {
+    wS = shoulderShareOfTrunk(p, S, left, c.H);
+  }
+  addTrunk(c, p, 1 - wS, wv);
+  (*wv)[size_t(jointIndex(left ? Joint::LShoulder : Joint::RShoulder))] += wS * (1 - wE);
+  (*wv)[size_t(jointIndex(left ? Joint::LElbow : Joint::RElbow))] += wS * wE * (1 - wW);
+  (*wv)[size_t(jointIndex(left ? Joint::LWrist : Joint::RWrist))] += wS * wE * wW;
+}
+
+// Leg chain: pelvis -> hip -> knee -> ankle -> toe; trunk vertices below the chest joint take the hip's
+// share (the buttocks, the groin).
+void legWeights(const WeightContext& c, const glm::vec3& p, int part, DenseWeights* wv) {
+  const bool left = part == 2 || (part == 1 && p.x > c.midPelvisX);
+  const Joint jh = left ? Joint::LHip : Joint::RHip, jk = left ? Joint::LKnee : Joint::RKnee,
+              ja = left ? Joint::LAnkle : Joint::RAnkle, jt = left ? Joint::LToe : Joint::RToe;
+  const glm::vec3 Hh = c.jp(jh), K = c.jp(jk), A = c.jp(ja), T = c.jp(jt);
+  const float H = c.H;
+  const float wH = blendAcross(kHipBlend, p, Hh, K, left, H, nullptr);
+  float wK = 0, wA = 0, wT = 0;
+  if (part == 2 || part == 3) {
+    wK = blendAcross(kKneeBlend, p, K, A, left, H, nullptr);
+    const float ls = glm::length(A - K);
+    if (p.y < A.y || (p.y < A.y + 0.015f * H && p.z > A.z + 0.02f * H)) {
+      wA = 1;
+      wT = crossBlend(p.z - T.z, 0.02f * H);
+    } else if (p.y < 0.5f * (A.y + K.y)) {
+      wA = crossBlend(A.y - p.y, c.blend * 0.5f * ls);
+    }
+  }
+  addTrunk(c, p, 1 - wH, wv);
+  (*wv)[size_t(jointIndex(jh))] += wH * (1 - wK);
+  (*wv)[size_t(jointIndex(jk))] += wH * wK * (1 - wA);
+  (*wv)[size_t(jointIndex(ja))] += wH * wK * wA * (1 - wT);
+  (*wv)[size_t(jointIndex(jt))] += wH * wK * wA * wT;
+}
+
+std::vector<DenseWeights> chainWeights(const WeightContext& c, const std::vector<glm::vec3>& P) {
+  std::vector<DenseWeights> w(P.size());
+  for (size_t v = 0; v < P.size(); ++v) {
     const glm::vec3 p = P[v];
-    Dense& wv = w[v];
-    wv.fill(0);
-    // Voxel part at or next to the vertex (the vertex is on the surface: look 2 voxels around).
-    const glm::ivec3 c = g.cell(p);
-    int part = 0;
-    float bestD = 1e30f;
-    for (int dz = -2; dz <= 2; ++dz)
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dx = -2; dx <= 2; ++dx) {
-          if (!g.in(c.x + dx, c.y + dy, c.z + dz)) continue;
-          const size_t id = g.idx(c.x + dx, c.y + dy, c.z + dz);
-          if (!b.part[id]) continue;
-          const glm::vec3 q = g.centre(c.x + dx, c.y + dy, c.z + dz);
-          const float d = glm::dot(q - p, q - p);
-          if (d < bestD) { bestD = d; part = b.part[id]; }
-        }
-    if (part == 0 || (part == 1 && p.y < crotchY)) part = p.y < crotchY ? (p.x > midPelvisX ? 2 : 3) : 1;
-    if (part >= 4 || (part == 1 && p.y > chestY)) {
-      // Arm chain: chest -> shoulder -> elbow -> wrist. Trunk vertices take the shoulder's share only near
-      // the upper-arm axis (the deltoid and the top of the shoulder).
-      const bool left = part == 4 || (part == 1 && p.x > midPelvisX);
-      const glm::vec3 S = jp(left ? Joint::LShoulder : Joint::RShoulder), E = jp(left ? Joint::LElbow : Joint::RElbow),
-                      W = jp(left ? Joint::LWrist : Joint::RWrist), T = arms[left ? 0 : 1].tip + shift;
-      float rad = 0;
-      float wS = blendAcross(kShoulderBlend, p, S, E, left, H, &rad);
-      float wE = 0, wW = 0;
-      if (part >= 4) {
-        wE = blendAcross(kElbowBlend, p, E, W, left, H, nullptr);
-        wW = cross(glm::dot(p - W, glm::normalize(T - W)), blend * std::min(glm::length(W - E), glm::length(T - W)));
-      } else {
-        // The trunk around the shoulder (the deltoid cap, the top of the shoulder, the armpit's chest wall):
-        // the upper arm's share by the lateral offset dx from the joint, a boundary that leans medially with
-        // height dy and laterally with depth |dz| (fraction of H): smoothstep(0.5 + 0.5 (dx - c) / w),
-        // c = -0.0068 - 0.0345 dy + 0.0334 |dz|, w = 0.0511 + 0.507 dy (fitted like the blends above on
-        // the trunk within 0.18 m of the joint and above 0.06 H below it; RMS 0.09); fading out from 0.06
-        // to 0.09 H below the joint (MakeHuman's chest wall under the armpit) and from 0.08 to 0.11 H away
-        // from it (the fitted region).
-        // Above the joint (the top of the shoulder, where the biacromial breadth is measured) a fit on that
-        // region alone (dy 0-0.05 H; RMS 0.07): c = -0.0348 + 0.4505 dy + 0.7853 |dz|, w = 0.0802 + 0.165 dy.
-        const glm::vec3 r = (p - S) / H;
-        const float dx = r.x * (left ? 1.0f : -1.0f);
-        const float below = smoothstep01(0.5f + 0.5f * (dx - (-0.0068f - 0.0345f * r.y + 0.0334f * std::fabs(r.z))) /
-                                                     std::max(0.0511f + 0.507f * r.y, 0.01f));
-        const float above = smoothstep01(0.5f + 0.5f * (dx - (-0.0348f + 0.4505f * r.y + 0.7853f * std::fabs(r.z))) /
-                                                     std::max(0.0802f + 0.165f * r.y, 0.01f));
-        const float t = std::clamp((r.y + 0.01f) / 0.01f, 0.0f, 1.0f);
-        wS = (below + (above - below) * t) * (1.0f - smoothstep01((-r.y - 0.06f) / 0.03f)) *
-             (1.0f - smoothstep01((glm::length(r) - 0.08f) / 0.03f));
-        (void)rad;
-      }
-      addTrunk(p, 1 - wS, &wv);
-      wv[size_t(jointIndex(left ? Joint::LShoulder : Joint::RShoulder))] += wS * (1 - wE);
-      wv[size_t(jointIndex(left ? Joint::LElbow : Joint::RElbow))] += wS * wE * (1 - wW);
-      wv[size_t(jointIndex(left ? Joint::LWrist : Joint::RWrist))] += wS * wE * wW;
-      continue;
-    }
-    // Leg chain: pelvis -> hip -> knee -> ankle -> toe; trunk vertices below the chest joint take the hip's
-    // share (the buttocks, the groin).
-    const bool left = part == 2 || (part == 1 && p.x > midPelvisX);
-    const Joint jh = left ? Joint::LHip : Joint::RHip, jk = left ? Joint::LKnee : Joint::RKnee,
-                ja = left ? Joint::LAnkle : Joint::RAnkle, jt = left ? Joint::LToe : Joint::RToe;
-    const glm::vec3 Hh = jp(jh), K = jp(jk), A = jp(ja), T = jp(jt);
-    const float wH = blendAcross(kHipBlend, p, Hh, K, left, H, nullptr);
-    float wK = 0, wA = 0, wT = 0;
-    if (part == 2 || part == 3) {
-      wK = blendAcross(kKneeBlend, p, K, A, left, H, nullptr);
-      const float ls = glm::length(A - K);
-      if (p.y < A.y || (p.y < A.y + 0.015f * H && p.z > A.z + 0.02f * H)) {
-        wA = 1;
-        wT = cross(p.z - T.z, 0.02f * H);
-      } else if (p.y < 0.5f * (A.y + K.y)) {
-        wA = cross(A.y - p.y, blend * 0.5f * ls);
-      }
-    }
-    addTrunk(p, 1 - wH, &wv);
-    wv[size_t(jointIndex(jh))] += wH * (1 - wK);
-    wv[size_t(jointIndex(jk))] += wH * wK * (1 - wA);
-    wv[size_t(jointIndex(ja))] += wH * wK * wA * (1 - wT);
-    wv[size_t(jointIndex(jt))] += wH * wK * wA * wT;
+    w[v].fill(0);
+    const int part = vertexPart(c, p);
+    if (part >= 4 || (part == 1 && p.y > c.chestY)) armWeights(c, p, part, &w[v]);
+    else legWeights(c, p, part, &w[v]);
   }
-  // Smooth the weights over the surface (Jacobi averaging with the edge neighbours) so the seams between
-  // the chains (trunk / thigh at the groin and the midline, trunk / arm at the armpit) blend too. The
-  // iteration count makes the diffusion length ~kSeamDiffusion H whatever the mesh resolution.
-  {
-    std::vector<std::vector<uint32_t>> nbr(nv);
-    double edgeSum = 0;
-    size_t edgeN = 0;
-    for (size_t t = 0; t + 2 < scan.indices.size(); t += 3)
-      for (int c = 0; c < 3; ++c) {
-        const uint32_t i = scan.indices[t + size_t(c)], j = scan.indices[t + size_t((c + 1) % 3)];
-        if (i == j) continue;
-        nbr[i].push_back(j);
-        nbr[j].push_back(i);
-        edgeSum += glm::length(P[i] - P[j]);
-        ++edgeN;
-      }
-    for (auto& n : nbr) {
-      std::sort(n.begin(), n.end());
-      n.erase(std::unique(n.begin(), n.end()), n.end());
+  return w;
+}
+
+// Smooths the weights over the surface (Jacobi averaging with the edge neighbours) so the seams between
+// the chains (trunk / thigh at the groin and the midline, trunk / arm at the armpit) blend too. The
+// iteration count makes the diffusion length ~kSeamDiffusion H whatever the mesh resolution.
+void smoothWeights(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& indices, float H,
+                   std::vector<DenseWeights>* w) {
+  const size_t nv = P.size();
+  std::vector<std::vector<uint32_t>> nbr(nv);
+  double edgeSum = 0;
+  size_t edgeN = 0;
+  for (size_t t = 0; t + 2 < indices.size(); t += 3)
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t i = indices[t + size_t(c)], j = indices[t + size_t((c + 1) % 3)];
+      if (i == j) continue;
+      nbr[i].push_back(j);
+      nbr[j].push_back(i);
+      edgeSum += glm::length(P[i] - P[j]);
+      ++edgeN;
     }
-    const float e = edgeN ? float(edgeSum / double(edgeN)) : 0.01f * H;
-    const float ratio = kSeamDiffusion * H / std::max(e, 1e-6f);
-    const int iters = std::clamp(int(2 * ratio * ratio), 0, 40);
-    std::vector<Dense> w2(nv);
-    for (int it = 0; it < iters; ++it) {
-      for (size_t v = 0; v < nv; ++v) {
-        Dense acc = w[v];
-        for (uint32_t q : nbr[v])
-          for (int j = 0; j < kJointCount; ++j) acc[size_t(j)] += w[q][size_t(j)];
-        const float inv = 1.0f / float(1 + nbr[v].size());
-        for (int j = 0; j < kJointCount; ++j) w2[v][size_t(j)] = acc[size_t(j)] * inv;
-      }
-      std::swap(w, w2);
-    }
+  for (auto& n : nbr) {
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
   }
-  // The 4 largest weights, normalised; the label from the dominant joint (as the body model labels its
-  // vertices, tools/build_body_pack.py): limbs, neck and head by that joint; thigh-dominated vertices behind
-  // the hip joint and above the gluteal fold (0.2 of the thigh below the hip) are buttocks; the rigid trunk
-  // is chest (in front of the spine) or back above the chest joint, buttocks behind the spine below the
-  // top of the buttocks (0.042 H above the hip joints, MakeHuman's lowest lumbar joint), waist otherwise.
-  a.skin.joints.assign(nv, {0, 0, 0, 0});
-  a.skin.weights.assign(nv, {1, 0, 0, 0});
-  a.vertexParts.assign(nv, BodyPart::Chest);
-  const float hipYm = 0.5f * (jp(Joint::LHip).y + jp(Joint::RHip).y);
-  const float thighLen = hipYm - 0.5f * (jp(Joint::LKnee).y + jp(Joint::RKnee).y);
-  const float glutealFold = hipYm - 0.2f * thighLen, buttockTop = hipYm + 0.042f * H;
-  auto spineZ = [&](float y) {
+  const float e = edgeN ? float(edgeSum / double(edgeN)) : 0.01f * H;
+  const float ratio = kSeamDiffusion * H / std::max(e, 1e-6f);
+  const int iters = std::clamp(int(2 * ratio * ratio), 0, 40);
+  std::vector<DenseWeights> w2(nv);
+  for (int it = 0; it < iters; ++it) {
+    for (size_t v = 0; v < nv; ++v) {
+      DenseWeights acc = (*w)[v];
+      for (uint32_t q : nbr[v])
+        for (int j = 0; j < kJointCount; ++j) acc[size_t(j)] += (*w)[q][size_t(j)];
+      const float inv = 1.0f / float(1 + nbr[v].size());
+      for (int j = 0; j < kJointCount; ++j) w2[v][size_t(j)] = acc[size_t(j)] * inv;
+    }
+    std::swap(*w, w2);
+  }
+}
+
+// The label from the dominant joint (as the body model labels its vertices, tools/build_body_pack.py):
+// limbs, neck and head by that joint; thigh-dominated vertices behind the hip joint and above the gluteal
+// fold (0.2 of the thigh below the hip) are buttocks; the rigid trunk is chest (in front of the spine) or
+// back above the chest joint, buttocks behind the spine below the top of the buttocks (0.042 H above the
+// hip joints, MakeHuman's lowest lumbar joint), waist otherwise.
+struct LabelRules {
+  const JointPositions* J = nullptr;
+  float chestY = 0, glutealFold = 0, buttockTop = 0;
+  glm::vec3 jp(Joint j) const { return (*J)[jointIndex(j)]; }
+  float spineZ(float y) const {
     const glm::vec3 pv = jp(Joint::Pelvis), ch = jp(Joint::Chest), nk = jp(Joint::Neck);
     if (y <= pv.y) return pv.z;
     if (y <= ch.y) return pv.z + (ch.z - pv.z) * (y - pv.y) / std::max(ch.y - pv.y, 1e-6f);
     if (y <= nk.y) return ch.z + (nk.z - ch.z) * (y - ch.y) / std::max(nk.y - ch.y, 1e-6f);
     return nk.z;
-  };
+  }
+  BodyPart label(Joint dom, const glm::vec3& p) const {
+    switch (dom) {
+      case Joint::Head: return BodyPart::Head;
+      case Joint::Neck: return BodyPart::Neck;
+      case Joint::LShoulder: case Joint::RShoulder: return BodyPart::UpperArms;
+      case Joint::LElbow: case Joint::RElbow: return BodyPart::Forearms;
+      case Joint::LWrist: case Joint::RWrist: return BodyPart::Hands;
+      case Joint::LKnee: case Joint::RKnee: return BodyPart::Legs;
+      case Joint::LAnkle: case Joint::RAnkle: case Joint::LToe: case Joint::RToe: return BodyPart::Feet;
+      case Joint::LHip: case Joint::RHip: {
+        const glm::vec3 hp = jp(dom);
+        const bool behind = p.z < hp.z - 0.15f * std::fabs(p.x - hp.x);
+        return behind && p.y > glutealFold ? BodyPart::Buttocks : BodyPart::Thighs;
+      }
+      default:
+        if (p.y >= chestY) return p.z >= spineZ(p.y) ? BodyPart::Chest : BodyPart::Back;
+        if (p.y >= buttockTop || p.z >= spineZ(p.y)) return BodyPart::Waist;
+        return BodyPart::Buttocks;
+    }
+  }
+};
+
+LabelRules labelRules(const JointPositions& J, float H) {
+  LabelRules r;
+  r.J = &J;
+  const float hipYm = 0.5f * (r.jp(Joint::LHip).y + r.jp(Joint::RHip).y);
+  const float thighLen = hipYm - 0.5f * (r.jp(Joint::LKnee).y + r.jp(Joint::RKnee).y);
+  r.chestY = r.jp(Joint::Chest).y;
+  r.glutealFold = hipYm - 0.2f * thighLen;
+  r.buttockTop = hipYm + 0.042f * H;
+  return r;
+}
+
+// The 4 largest weights, normalised, and the label of each vertex.
+void writeSkinAndLabels(const std::vector<DenseWeights>& w, const std::vector<glm::vec3>& P, float H, Avatar* a) {
+  const size_t nv = P.size();
+  a->skin.joints.assign(nv, {0, 0, 0, 0});
+  a->skin.weights.assign(nv, {1, 0, 0, 0});
+  a->vertexParts.assign(nv, BodyPart::Chest);
+  const LabelRules rules = labelRules(a->joints, H);
   for (size_t v = 0; v < nv; ++v) {
     std::array<int, kJointCount> ord;
     for (int j = 0; j < kJointCount; ++j) ord[size_t(j)] = j;
@@ -1651,38 +1943,83 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
     for (int k = 0; k < 4; ++k) sum += w[v][size_t(ord[size_t(k)])];
     for (int k = 0; k < 4; ++k) {
       const float wk = sum > 0 ? w[v][size_t(ord[size_t(k)])] / sum : (k == 0 ? 1.0f : 0.0f);
-      a.skin.joints[v][size_t(k)] = wk > 0 ? uint8_t(ord[size_t(k)]) : 0;
-      a.skin.weights[v][size_t(k)] = wk;
+      a->skin.joints[v][size_t(k)] = wk > 0 ? uint8_t(ord[size_t(k)]) : 0;
+      a->skin.weights[v][size_t(k)] = wk;
     }
-    const glm::vec3 p = P[v];
-    const Joint dom = jointAt(ord[0]);
-    BodyPart part = BodyPart::Chest;
-    switch (dom) {
-      case Joint::Head: part = BodyPart::Head; break;
-      case Joint::Neck: part = BodyPart::Neck; break;
-      case Joint::LShoulder: case Joint::RShoulder: part = BodyPart::UpperArms; break;
-      case Joint::LElbow: case Joint::RElbow: part = BodyPart::Forearms; break;
-      case Joint::LWrist: case Joint::RWrist: part = BodyPart::Hands; break;
-      case Joint::LKnee: case Joint::RKnee: part = BodyPart::Legs; break;
-      case Joint::LAnkle: case Joint::RAnkle: case Joint::LToe: case Joint::RToe: part = BodyPart::Feet; break;
-      case Joint::LHip: case Joint::RHip: {
-        const glm::vec3 hp = jp(dom);
-        const bool behind = p.z < hp.z - 0.15f * std::fabs(p.x - hp.x);
-        part = behind && p.y > glutealFold ? BodyPart::Buttocks : BodyPart::Thighs;
-        break;
-      }
-      default:
-        if (p.y >= chestY) part = p.z >= spineZ(p.y) ? BodyPart::Chest : BodyPart::Back;
-        else if (p.y >= buttockTop || p.z >= spineZ(p.y)) part = BodyPart::Waist;
-        else part = BodyPart::Buttocks;
-    }
-    a.vertexParts[v] = part;
+    a->vertexParts[v] = rules.label(jointAt(ord[0]), P[v]);
   }
+}
+
+}  // namespace
+
+// ===================================================================================== the driver
+
+Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* out, ScanRigInfo* infoOut) {
+  if (!out) return invalid("no output avatar");
+  Status s = checkScanInput(scan, options);
+  if (!s.ok()) return s;
+  ScanRigInfo info;
+  // 1. Up axis and facing, on a coarse voxel model in the file's frame.
+  CoarseModel cm;
+  s = buildCoarseModel(scan, &cm);
+  if (!s.ok()) return s;
+  UpAxisChoice up;
+  s = chooseUpAxis(cm, options.up, &up);
+  if (!s.ok()) return s;
+  info.upAxis = char('x' + up.axis);
+  info.upSign = up.sign;
+  // 2. Units and scale: the avatar frame.
+  ScanFrame f;
+  s = placeInFrame(scan, options, cm, canonicalRotation(cm, up), &f, &info);
+  if (!s.ok()) return s;
+  // 3-4. Fine voxels, their horizontal slices, the legs, the crotch and the trunk.
+  Body b;
+  buildBody(scan, f, options.voxelFraction, &b);
+  s = segmentLegsAndTrunk(&b);
+  if (!s.ok()) return s;
+  // 5-6. Neck, head, legs, pelvis and chest; then the neck and head on the shoulders' silhouette.
+  NeckInfo nk;
+  s = findNeck(b, &nk);
+  if (!s.ok()) return s;
+  JointPositions J{};
+  J[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, nk.neckY0, b.trunkZ(nk.neckY0 + 0.01f * b.H, kNeckZ));
+  J[jointIndex(Joint::Head)] = glm::vec3(nk.centre.x, nk.headY0, b.trunkZ(nk.headY0 - 0.01f * b.H, kHeadZ));
+  placeLegsAndPelvis(b, &J);
+  placeChest(b, &J);
+  const glm::vec3 chestC = J[jointIndex(Joint::Chest)];
+  const std::vector<float> topAt = silhouetteTop(b);
+  refineNeckAndHead(b, nk, topAt, &J);
+  // 7. Arms, traced from the fingertips; shoulders refined on the trunk unless the arms had to be cut free.
+  ArmResult arms[2];
+  bool armsCut = false;
+  s = traceArms(&b, topAt, chestC, arms, &armsCut);
+  if (!s.ok()) return s;
+  if (!armsCut) {
+    refineShoulderHeightAndDepth(b, topAt, chestC.x, arms);
+    refineShoulderSpacing(b, chestC.x, arms);
+  }
+  placeArms(arms, &J, &info);
+  // Centre on the feet: x = z = 0 at the ankles' mid-point.
+  const glm::vec3 feet = 0.5f * (J[jointIndex(Joint::LAnkle)] + J[jointIndex(Joint::RAnkle)]);
+  const glm::vec3 shift(-feet.x, 0, -feet.z);
+  for (glm::vec3& p : f.P) p += shift;
+  for (glm::vec3& j : J) j += shift;
+  b.g.origin += shift;
+  Avatar a;
+  a.source = AvatarSource::Scan;
+  a.mesh.positions = f.P;
+  a.mesh.indices = scan.indices;
+  a.joints = J;
+  a.anthropometry.stature_m = b.H;
+  if (armsCut) a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
+  // 8. Skin weights along the chains, smoothed over the surface; labels from the dominant joint.
+  std::vector<DenseWeights> w = chainWeights(weightContext(b, nk, J, arms, shift, options.weightBlend), f.P);
+  smoothWeights(f.P, scan.indices, b.H, &w);
+  writeSkinAndLabels(w, f.P, b.H, &a);
   // avatar = R (file - c0) scale + t  =>  fileOrigin = c0 - R^T t / scale.
-  const glm::vec3 t = floorShift + shift;
-  info.rotation = R;
-  info.scale = scale;
-  info.fileOrigin = c0 - glm::transpose(R) * t / scale;
+  info.rotation = f.R;
+  info.scale = f.scale;
+  info.fileOrigin = f.c0 - glm::transpose(f.R) * (f.floorShift + shift) / f.scale;
   *out = std::move(a);
   if (infoOut) *infoOut = info;
   return Status::success();
