@@ -17,7 +17,7 @@ if(EMSCRIPTEN)
   # Only symlinks to the header-only libraries: never -I/usr/include under em++ (TOOLCHAIN.md sec 3).
   set(TP_INC "${CMAKE_BINARY_DIR}/tp_include")
   file(MAKE_DIRECTORY "${TP_INC}")
-  foreach(h glm tiny_gltf.h nlohmann stb_image.h stb_image_write.h)
+  foreach(h glm tiny_gltf.h nlohmann stb_image.h stb_image_write.h stb)
     if(EXISTS "/usr/include/${h}" AND NOT EXISTS "${TP_INC}/${h}")
       file(CREATE_LINK "/usr/include/${h}" "${TP_INC}/${h}" SYMBOLIC)
     endif()

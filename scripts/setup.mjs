@@ -17,7 +17,7 @@ const t0 = Date.now();
 
 // Debian 12 packages: the C++ toolchain and libraries, emscripten, and chromium for the browser tests.
 const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'googletest', 'emscripten', 'libglm-dev',
-  'libtinygltf-dev', 'nlohmann-json3-dev', 'chromium', 'python3', 'python3-pip'];
+  'libtinygltf-dev', 'nlohmann-json3-dev', 'chromium', 'python3', 'python3-pip', 'libstb-dev'];
 
 function missingAptPackages() {
   const r = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...APT_PACKAGES], { encoding: 'utf8' });

@@ -91,6 +91,13 @@ Status invalid(std::string m) { return Status::error(StatusCode::InvalidInput, s
 // cubes; the spine lies behind the trunk's centre).
 constexpr float kNeckZ = 0.3f, kHeadZ = 0.36f, kChestZ = 0.25f;
 
+// Legs whose slices lie closer together than this (the thinnest column between the two lobes against
+// the thinner lobe, lobesBetween) are two legs in one slice component. Thighs pressed together give
+// 0.28-0.55 just below the crotch, the pelvis above it 0.83-0.97 (the body model's four reference bodies
+// standing with their legs together), and legs apart a thin bridge at the merge: 0.7 lies between.
+constexpr float kLegLobeRatio = 0.6f;
+constexpr float kCoarseLobeRatio = 0.75f;
+
 // ------------------------------------------------------------------------------------------ voxels
 
 struct Grid {
@@ -108,12 +115,15 @@ struct Grid {
   }
 };
 
-// Solid voxels by the nonzero winding rule along rays through voxel centres in `axis` (0 = x, 2 = z). A ray
-// whose winding does not return to 0 (a hole in the mesh) is marked unknown in `known`.
+// Solid voxels by the nonzero winding rule along rays through voxel centres parallel to `axis` (0 = x,
+// 1 = y, 2 = z). A ray whose winding does not return to 0 (it crossed a hole's edge or an open sheet) is
+// marked unknown in `known`.
 void castRays(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& I, const Grid& g, int axis,
               std::vector<uint8_t>* inside, std::vector<uint8_t>* known) {
-  const int ua = axis == 2 ? 0 : 1, va = axis == 2 ? 1 : 2;  // ray-plane coordinates
-  const int nu = ua == 0 ? g.nx : g.ny, nv = va == 1 ? g.ny : g.nz, nw = axis == 2 ? g.nz : g.nx;
+  // Ray-plane coordinates (u, v, axis) right-handed, so the projected area's sign is the normal's along axis.
+  const int ua = (axis + 1) % 3, va = (axis + 2) % 3;
+  const int dims[3] = {g.nx, g.ny, g.nz};
+  const int nu = dims[ua], nv = dims[va], nw = dims[axis];
   struct Hit { uint32_t ray; float w; int8_t d; };
   std::vector<Hit> hits;
   hits.reserve(I.size());
@@ -160,15 +170,21 @@ void castRays(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& I, c
       if (wind <= 0) continue;
       const int w0 = std::max(0, int(std::ceil(hits[m].w))), w1 = std::min(nw - 1, int(std::floor(hits[m + 1].w)));
       for (int w = w0; w <= w1; ++w) {
-        int x, y, z;
-        if (axis == 2) { x = i; y = j; z = w; } else { y = i; z = j; x = w; }
-        (*inside)[g.idx(x, y, z)] = 1;
+        int c[3];
+        c[ua] = i; c[va] = j; c[axis] = w;
+        (*inside)[g.idx(c[0], c[1], c[2])] = 1;
       }
     }
     k = e;
   }
 }
 
+// The solid of a surface that may hold holes, overlapping parts and stray open sheets (clothing and
+// helper layers, hair cards): a voxel is inside when the rays along every axis that closes there (the
+// winding returns to 0) say so. For a closed surface the three agree (the winding number is a property
+// of the point); a sheet such as an open skirt around the legs encloses the space within it for the
+// horizontal rays only, and the vertical ray through that space, which meets no sheet, takes it out;
+// a ray crossing a hole or a single sheet does not vote.
 Grid voxelise(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& I, const Aabb& box, float h) {
   Grid g;
   g.h = h;
@@ -176,15 +192,20 @@ Grid voxelise(const std::vector<glm::vec3>& P, const std::vector<uint32_t>& I, c
   const glm::vec3 n = (box.max - g.origin) / h + 3.0f;
   g.nx = int(n.x); g.ny = int(n.y); g.nz = int(n.z);
   g.v.assign(size_t(g.nx) * size_t(g.ny) * size_t(g.nz), 0);
-  std::vector<uint8_t> inZ, knownZ, inX, knownX;
-  castRays(P, I, g, 2, &inZ, &knownZ);
-  castRays(P, I, g, 0, &inX, &knownX);
+  std::vector<uint8_t> in[3], known[3];
+  for (int axis = 0; axis < 3; ++axis) castRays(P, I, g, axis, &in[axis], &known[axis]);
   for (int z = 0; z < g.nz; ++z)
     for (int y = 0; y < g.ny; ++y)
       for (int x = 0; x < g.nx; ++x) {
         const size_t id = g.idx(x, y, z);
-        const bool kz = knownZ[size_t(y) * size_t(g.nx) + size_t(x)], kx = knownX[size_t(z) * size_t(g.ny) + size_t(y)];
-        g.v[id] = (kz && kx) ? (inZ[id] & inX[id]) : kz ? inZ[id] : kx ? inX[id] : 0;
+        // Ray index of each axis: (u, v) = (y, z) for x rays, (z, x) for y rays, (x, y) for z rays.
+        const bool k[3] = {known[0][size_t(z) * size_t(g.ny) + size_t(y)] != 0,
+                           known[1][size_t(x) * size_t(g.nz) + size_t(z)] != 0,
+                           known[2][size_t(y) * size_t(g.nx) + size_t(x)] != 0};
+        bool any = false, solid = true;
+        for (int a = 0; a < 3; ++a)
+          if (k[a]) { any = true; solid = solid && in[a][id]; }
+        g.v[id] = any && solid;
       }
   return g;
 }
@@ -278,18 +299,57 @@ struct AxisScore {
   double score() const { return legs + head; }
 };
 
-// How humanoid component `L` looks with signed `axis` up: two similar legs low, one small head on top.
+// Whether component `label` of a 2D slice (labels `lab`, w x h) is two lobes side by side along its major
+// axis (legs pressed together): the thinnest part of its middle half, against the thinner lobe's
+// maximum (within a quarter of its length from either end), below kLegLobeRatio, the halves of similar
+// size (0.4).
+bool twoLobes(const std::vector<int32_t>& lab, int w, int label, const Comp2& c) {
+  double mu = c.su / c.area, mv = c.sv / c.area, suu = 0, svv = 0, suv = 0;
+  for (int v = c.vmin; v <= c.vmax; ++v)
+    for (int u = c.umin; u <= c.umax; ++u)
+      if (lab[size_t(v) * size_t(w) + size_t(u)] == label) {
+        suu += (u - mu) * (u - mu); svv += (v - mv) * (v - mv); suv += (u - mu) * (v - mv);
+      }
+  const double ang = 0.5 * std::atan2(2 * suv, suu - svv), cu = std::cos(ang), cv = std::sin(ang);
+  const int span = c.umax - c.umin + c.vmax - c.vmin + 3;
+  std::vector<int> thick(size_t(2 * span + 1), 0);
+  int tmin = 1 << 30, tmax = -(1 << 30);
+  for (int v = c.vmin; v <= c.vmax; ++v)
+    for (int u = c.umin; u <= c.umax; ++u)
+      if (lab[size_t(v) * size_t(w) + size_t(u)] == label) {
+        const int t = int(std::lround((u - mu) * cu + (v - mv) * cv));
+        ++thick[size_t(t + span)];
+        tmin = std::min(tmin, t); tmax = std::max(tmax, t);
+      }
+  const int len = tmax - tmin + 1;
+  if (len < 6) return false;
+  const int iR = tmin + len / 4, iL = tmax - len / 4;
+  int maxL = 0, maxR = 0, minMid = 1 << 30, areaR = 0, areaL = 0;
+  for (int t = tmin; t <= tmax; ++t) {
+    const int n = thick[size_t(t + span)];
+    if (t <= iR) maxR = std::max(maxR, n);
+    if (t >= iL) maxL = std::max(maxL, n);
+    if (t > iR && t < iL) minMid = std::min(minMid, n);
+    (t < (tmin + tmax) / 2 ? areaR : areaL) += n;
+  }
+  return minMid < kCoarseLobeRatio * float(std::min(maxL, maxR)) && std::min(areaL, areaR) >= 0.4 * std::max(areaL, areaR);
+}
+
+// How humanoid component `L` looks with signed `axis` up: two similar legs low (two slice components, or
+// one of two lobes), one small head on top.
 AxisScore humanoidScore(const Grid& g, const std::vector<int32_t>& lab, int32_t L, int axis, int sign, int kmin,
                         int kmax) {
   AxisScore s;
   const int n = kmax - kmin + 1;
   if (n < 10) return s;
+  std::vector<int32_t> lab2;
+  int w = 0;
   auto sliceAt = [&](double f, std::vector<Comp2>* comps) {
     int k = int(std::lround(f * (n - 1)));
     k = sign > 0 ? kmin + k : kmax - k;
-    int w, hh;
+    int hh;
     const std::vector<uint8_t> m = sliceMask(g, lab, L, axis, k, &w, &hh);
-    components2d(m, w, hh, comps);
+    lab2 = components2d(m, w, hh, comps);
   };
   std::vector<Comp2> comps;
   int legHits = 0, legN = 0, four = 0;
@@ -303,6 +363,11 @@ AxisScore humanoidScore(const Grid& g, const std::vector<int32_t>& lab, int32_t 
     for (int a : areas) big += areas.empty() ? 0 : (a >= 0.25 * areas[0]);
     ++legN;
     if (big == 2 && areas[1] >= 0.4 * areas[0]) { ++legHits; legArea += areas[0] + areas[1]; }
+    if (big == 1) {
+      size_t c1 = 1;
+      for (size_t c = 1; c < comps.size(); ++c) if (comps[c].area == areas[0]) c1 = c;
+      if (twoLobes(lab2, w, int(c1), comps[c1])) { ++legHits; legArea += areas[0]; }
+    }
     if (big == 4) ++four;
   }
   s.legs = double(legHits) / legN;
@@ -407,6 +472,7 @@ float blendAcross(const BlendModel& m, const glm::vec3& p, const glm::vec3& join
 // One arm's analysis.
 struct ArmResult {
   bool ok = false;
+  float upperArmSeen = 0;  // centre line past the elbow, fraction of H (0.07 H and more: clearly traced)
   glm::vec3 tip{0}, shoulder{0}, elbow{0}, wrist{0};
   glm::vec3 junction{0};  // centre of the last ring before the armpit
   float abductionDeg = 0;
@@ -466,22 +532,31 @@ Status checkScanInput(const TriangleMesh& scan, const ScanRigOptions& options) {
   return Status::success();
 }
 
+// One layer's leg slices: each leg's component, and when both legs are one component (pressed together)
+// the column that splits it: the left leg (+X) holds x > split, the right x <= split.
+struct LegLayer {
+  int label[2] = {0, 0};
+  int split = -1;  // -1: two components
+};
+
 // The body in the canonical frame: voxels, slice labels and the tracked legs and trunk.
 struct Body {
   Grid g;
   float H = 0;
   std::vector<int32_t> layerLab;  // per voxel: 2D component label within its y layer (0 = empty)
   std::vector<std::vector<Comp2>> layers;  // per y layer: components (index = label)
-  // Per y layer: tracked component label of left leg, right leg, trunk (0 = none).
-  std::vector<int> legL, legR, trunk;
-  int crotchLayer = -1;  // where the legs first reach one slice component
+  std::vector<LegLayer> legs;  // per y layer: the legs' slices
+  std::vector<int> trunk;      // per y layer: the trunk's component (0 = none)
+  int crotchLayer = -1;  // the trunk's first layer (above the legs, and above touching thighs)
   int topLayer = -1;     // the trunk's (the head's) top layer
   float crotchY = 0;     // the crotch, above touching thighs
   float midlineX = 0;    // the trunk's centre at the crotch
   std::vector<uint8_t> part;  // per voxel: 0 none, 1 trunk/head, 2 left leg, 3 right leg, 4 left arm, 5 right arm
 
   int trunkArea(int y) const { return trunk[size_t(y)] ? layers[size_t(y)][size_t(trunk[size_t(y)])].area : 0; }
+  std::vector<uint8_t> armsOnTrunk;  // per y layer: arm voxels in the trunk's slice (set after the arms)
   float trunkWidth(int y) const;
+  Comp2 trunkSlice(int y) const;
   float trunkZ(float y, float frac) const;
   float midlineZ(float y, float frac) const;
   float midlineZAll(float y, float frac) const;
@@ -499,8 +574,41 @@ float layerY(const Body& b, int layer) { return b.g.origin.y + b.g.h * (float(la
 
 // The trunk slice's width (x) at layer y, 0 where there is none.
 float Body::trunkWidth(int y) const {
+  const Comp2 c = trunkSlice(y);
+  return c.area ? g.h * float(c.umax - c.umin + 1) : 0.0f;
+}
+
+// The trunk's slice at layer y without the arm voxels lying against it (armsOnTrunk).
+Comp2 Body::trunkSlice(int y) const {
   const int t = trunk[size_t(y)];
-  return t ? g.h * float(layers[size_t(y)][size_t(t)].umax - layers[size_t(y)][size_t(t)].umin + 1) : 0.0f;
+  if (!t) return Comp2{};
+  const Comp2& c = layers[size_t(y)][size_t(t)];
+  if (armsOnTrunk.empty() || !armsOnTrunk[size_t(y)]) return c;
+  Comp2 s;
+  for (int z = c.vmin; z <= c.vmax; ++z)
+    for (int x = c.umin; x <= c.umax; ++x) {
+      const size_t id = g.idx(x, y, z);
+      if (layerLab[id] != t || part[id] >= 4) continue;
+      ++s.area; s.su += x; s.sv += z;
+      s.umin = std::min(s.umin, x); s.umax = std::max(s.umax, x);
+      s.vmin = std::min(s.vmin, z); s.vmax = std::max(s.vmax, z);
+    }
+  return s;
+}
+
+// After the arms are traced: marks the layers where arm voxels share the trunk's slice component (arms
+// against the trunk); true when there are any.
+bool markArmsOnTrunk(Body* b) {
+  const Grid& g = b->g;
+  b->armsOnTrunk.assign(size_t(g.ny), 0);
+  bool any = false;
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = b->crotchLayer; y <= b->topLayer; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t id = g.idx(x, y, z);
+        if (b->part[id] >= 4 && b->layerLab[id] == b->trunk[size_t(y)]) { b->armsOnTrunk[size_t(y)] = 1; any = true; }
+      }
+  return any;
 }
 
 // Depth at fraction `frac` from the back (0) to the front (1) of the trunk slice at height y.
@@ -852,7 +960,7 @@ glm::vec3 shoulderOnAxis(const Body& b, const CentreLine& L, const std::vector<f
 // Traces one arm from its fingertip by geodesic level sets; `side` +1 = left (+X), -1 = right. With
 // `eroded`, the arm is traced in that mask (thin arm-trunk contacts broken), the hand kept whole.
 ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const std::vector<uint8_t>* eroded,
-                   int side, glm::vec3 chestCentre, const std::vector<float>& topAt) {
+                   bool keepHand, int side, glm::vec3 chestCentre, const std::vector<float>& topAt) {
   ArmResult r;
   const Grid& g = b.g;
   const float H = b.H;
@@ -862,9 +970,10 @@ ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const st
   // Where the arm touches the trunk, trace it in the eroded body, keeping the hand whole (its fingers
   // would erode away and move the fingertip).
   std::vector<uint8_t> armMask;
+  if (eroded && !keepHand && !(*eroded)[tip]) return r;
   if (eroded) {
     armMask = *eroded;
-    const std::vector<float> hand = geodesic(g, fullMask, tip, 0.10f * H);
+    const std::vector<float> hand = geodesic(g, keepHand ? fullMask : *eroded, tip, 0.10f * H);
     for (size_t i = 0; i < hand.size(); ++i)
       if (std::isfinite(hand[i])) armMask[i] = 1;
   }
@@ -879,14 +988,20 @@ ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const st
   r.wrist = L.atArc(ax.sW);
   r.elbow = L.atArc(ax.sElbow);
   // Upper-arm axis: centre line from just above the elbow to before the armpit.
+  // (Where less than 0.09 H of it shows, as with an arm hanging against the trunk, from nearer both ends.)
   glm::vec3 dir, c;
-  if (!L.lineThrough(ax.sElbow + 0.04f * H, L.arc[n - 1] - 0.02f * H, &c, &dir)) dir = glm::normalize(L.atArc(L.arc[n - 1]) - r.elbow);
+  const bool shortArm = L.arc[n - 1] - ax.sElbow < 0.09f * H;
+  if (!L.lineThrough(ax.sElbow + (shortArm ? 0.02f : 0.04f) * H, L.arc[n - 1] - (shortArm ? 0.01f : 0.02f) * H, &c, &dir))
+    dir = glm::normalize(L.atArc(L.arc[n - 1]) - r.elbow);
   offsetBentJoints(ax, dir, H, side, &r);
   r.junction = L.sm[n - 1];
   r.shoulder = shoulderOnAxis(b, L, topAt, chestCentre, r.elbow, dir, ax.sElbow, side);
-  // Plausible only if the upper arm was seen past the elbow and the shoulder is where shoulders are
-  // (otherwise the arm touched the trunk lower down and the caller retries with the contact cut).
-  if (L.arc[n - 1] < ax.sElbow + 0.04f * H || glm::length(r.shoulder - anchor) > 0.09f * H) return r;
+  // Plausible only if the upper arm was seen 0.05 H past the elbow (it shows ~0.10 H below the armpit with
+  // the arm down, more when raised; the caller prefers traces that saw 0.07 H) and the shoulder is where
+  // shoulders are (otherwise the arm touched the trunk lower down and the caller retries with the contact
+  // cut).
+  if (L.arc[n - 1] < ax.sElbow + 0.05f * H || glm::length(r.shoulder - anchor) > 0.09f * H) return r;
+  r.upperArmSeen = (L.arc[n - 1] - ax.sElbow) / H;
   r.abductionDeg = std::acos(std::clamp(glm::dot(-dir, glm::vec3(0, -1, 0)), -1.0f, 1.0f)) * 57.2957795f;
   const size_t sz = size_t(g.nx) * size_t(g.ny);
   r.tip = g.centre(int(tip % size_t(g.nx)), int((tip / size_t(g.nx)) % size_t(g.ny)), int(tip / sz));
@@ -898,6 +1013,112 @@ ArmResult traceArm(const Body& b, const std::vector<uint8_t>& fullMask, const st
   r.voxels = std::move(rings.all);
   r.ok = true;
   return r;
+}
+
+// ============================================================ stage 0: the body's shells and its layers
+
+// Connected shells of the triangles (vertices joined by exact position, as a glTF's seams split them)
+// and whether each is closed: every directed edge matched by its reverse, so that the winding number is
+// defined inside it (a hole's rim or an open sheet's border leaves edges unmatched).
+struct Shells {
+  std::vector<uint32_t> ofTriangle;  // shell per triangle
+  std::vector<size_t> triangles;     // triangles per shell
+  std::vector<uint8_t> closed;       // per shell
+};
+
+uint32_t findRoot(std::vector<uint32_t>* parent, uint32_t a) {
+  while ((*parent)[a] != a) a = (*parent)[a] = (*parent)[(*parent)[a]];
+  return a;
+}
+
+Shells findShells(const TriangleMesh& m) {
+  const size_t nv = m.positions.size(), nt = m.triangleCount();
+  std::vector<uint32_t> order(nv), canon(nv);
+  for (size_t i = 0; i < nv; ++i) order[i] = uint32_t(i);
+  auto less = [&](uint32_t a, uint32_t b) {
+    const glm::vec3 &p = m.positions[a], &q = m.positions[b];
+    return p.x != q.x ? p.x < q.x : p.y != q.y ? p.y < q.y : p.z < q.z;
+  };
+  std::sort(order.begin(), order.end(), less);
+  for (size_t i = 0; i < nv; ++i)
+    canon[order[i]] = (i > 0 && m.positions[order[i]] == m.positions[order[i - 1]]) ? canon[order[i - 1]] : order[i];
+  std::vector<uint32_t> parent(nv);
+  for (size_t i = 0; i < nv; ++i) parent[i] = uint32_t(i);
+  for (size_t t = 0; t < nt; ++t)
+    for (int c = 1; c < 3; ++c) {
+      const uint32_t a = findRoot(&parent, canon[m.indices[3 * t]]), b = findRoot(&parent, canon[m.indices[3 * t + size_t(c)]]);
+      if (a != b) parent[b] = a;
+    }
+  Shells s;
+  s.ofTriangle.resize(nt);
+  std::vector<int64_t> shellOfRoot(nv, -1);
+  for (size_t t = 0; t < nt; ++t) {
+    const uint32_t r = findRoot(&parent, canon[m.indices[3 * t]]);
+    if (shellOfRoot[r] < 0) { shellOfRoot[r] = int64_t(s.triangles.size()); s.triangles.push_back(0); }
+    s.ofTriangle[t] = uint32_t(shellOfRoot[r]);
+    ++s.triangles[size_t(shellOfRoot[r])];
+  }
+  // Directed edges as (undirected key, +-1): a closed shell sums every key to 0.
+  std::vector<std::pair<uint64_t, int>> edges;
+  edges.reserve(3 * nt);
+  for (size_t t = 0; t < nt; ++t)
+    for (int c = 0; c < 3; ++c) {
+      const uint32_t a = canon[m.indices[3 * t + size_t(c)]], b = canon[m.indices[3 * t + size_t((c + 1) % 3)]];
+      if (a == b) continue;
+      edges.emplace_back(uint64_t(std::min(a, b)) << 32 | std::max(a, b), a < b ? 1 : -1);
+    }
+  std::sort(edges.begin(), edges.end());
+  s.closed.assign(s.triangles.size(), 1);
+  for (size_t k = 0; k < edges.size();) {
+    size_t e = k;
+    int sum = 0;
+    while (e < edges.size() && edges[e].first == edges[k].first) sum += edges[e++].second;
+    if (sum != 0) s.closed[size_t(shellOfRoot[findRoot(&parent, uint32_t(edges[k].first >> 32))])] = 0;
+    k = e;
+  }
+  return s;
+}
+
+// Layers over the body: a file may hold open surfaces beside a closed body (MakeHuman exports its tights,
+// skirt and hair helpers; game avatars carry clothes and hair cards). When the closed shells include the
+// largest shell of the file and span its whole extent (to 1%), the open shells are such layers and are
+// left out of the body (its shape and its mesh); otherwise the open shells are the scan itself with its
+// holes (a missing sole or crown), and every triangle counts. Returns the body's triangles (indices)
+// and sets *leftOutShells / *leftOutTriangles.
+std::vector<uint32_t> bodyTriangles(const TriangleMesh& scan, size_t* leftOutShells, size_t* leftOutTriangles) {
+  *leftOutShells = *leftOutTriangles = 0;
+  const Shells s = findShells(scan);
+  size_t largest = 0, open = 0;
+  for (size_t k = 0; k < s.triangles.size(); ++k) {
+    if (s.triangles[k] > s.triangles[largest]) largest = k;
+    open += !s.closed[k];
+  }
+  if (open == 0 || !s.closed[largest]) return scan.indices;
+  std::vector<uint32_t> kept;
+  Aabb all, closed;
+  for (size_t t = 0; t < scan.triangleCount(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      const glm::vec3& p = scan.positions[scan.indices[3 * t + size_t(c)]];
+      all.expand(p);
+      if (s.closed[s.ofTriangle[t]]) { closed.expand(p); kept.push_back(scan.indices[3 * t + size_t(c)]); }
+    }
+  const glm::vec3 ea = all.size(), ec = closed.size();
+  if (std::max({ec.x, ec.y, ec.z}) < 0.99f * std::max({ea.x, ea.y, ea.z})) return scan.indices;
+  *leftOutShells = open;
+  *leftOutTriangles = scan.triangleCount() - kept.size() / 3;
+  return kept;
+}
+
+// The mesh of the given triangles, with only the vertices they use (in file order).
+TriangleMesh compacted(const TriangleMesh& scan, const std::vector<uint32_t>& indices) {
+  std::vector<uint32_t> newIndex(scan.positions.size(), UINT32_MAX);
+  for (uint32_t i : indices) newIndex[i] = 0;
+  TriangleMesh m;
+  for (size_t i = 0; i < scan.positions.size(); ++i)
+    if (newIndex[i] == 0) { newIndex[i] = uint32_t(m.positions.size()); m.positions.push_back(scan.positions[i]); }
+  m.indices.reserve(indices.size());
+  for (uint32_t i : indices) m.indices.push_back(newIndex[i]);
+  return m;
 }
 
 // ============================================================== stage 1: up axis and facing (coarse)
@@ -1200,7 +1421,112 @@ void buildBody(const TriangleMesh& scan, const ScanFrame& f, float voxelFraction
 
 // ===================================================================== stage 4: legs, crotch and trunk
 
-// Legs at 0.15 H: the two largest slice components, left (+X) and right.
+// Two lobes in the slice of component t at layer y, between the leg centres' columns iR < iL: the
+// thinnest column (front to back) in the middle half between them, and its thickness against the
+// thinner of the two lobes' maxima (within 4 columns past each centre). Legs pressed together along
+// their length, and thighs that touch, are one slice component with two lobes; a pelvis is one
+// convex slice (ratio near 1).
+struct Lobes { int split = -1; float ratio = 1; };
+
+Lobes lobesBetween(const Body& b, int y, int t, int iR, int iL) {
+  const Grid& g = b.g;
+  Lobes lb;
+  if (iL - iR < 4) return lb;
+  const Comp2& c = b.layers[size_t(y)][size_t(t)];
+  int maxL = 0, maxR = 0, minMid = 1 << 30;
+  for (int x = std::max(c.umin, iR - 4); x <= std::min(c.umax, iL + 4); ++x) {
+    int n = 0;
+    for (int z = c.vmin; z <= c.vmax; ++z) n += b.layerLab[g.idx(x, y, z)] == t;
+    if (x <= iR) maxR = std::max(maxR, n);
+    if (x >= iL) maxL = std::max(maxL, n);
+    if (x > iR + (iL - iR) / 4 && x < iL - (iL - iR) / 4 && n < minMid) { minMid = n; lb.split = x; }
+  }
+  if (lb.split < 0 || std::min(maxL, maxR) == 0) { lb.split = -1; return lb; }
+  lb.ratio = float(minMid) / float(std::min(maxL, maxR));
+  return lb;
+}
+
+// True for a voxel of the leg `side` (0 left, 1 right) in its layer.
+bool inLeg(const Body& b, const LegLayer& L, int side, int x, size_t id) {
+  if (b.layerLab[id] != L.label[side] || !L.label[side]) return false;
+  return L.split < 0 || (side == 0 ? x > L.split : x <= L.split);
+}
+
+// One leg's slice at layer y (the component, or its side of the split).
+Comp2 legSlice(const Body& b, int y, int side) {
+  const LegLayer& L = b.legs[size_t(y)];
+  if (!L.label[side]) return Comp2{};
+  const Comp2& c = b.layers[size_t(y)][size_t(L.label[side])];
+  if (L.split < 0) return c;
+  Comp2 s;
+  for (int z = c.vmin; z <= c.vmax; ++z)
+    for (int x = c.umin; x <= c.umax; ++x) {
+      if (!inLeg(b, L, side, x, b.g.idx(x, y, z))) continue;
+      ++s.area; s.su += x; s.sv += z;
+      s.umin = std::min(s.umin, x); s.umax = std::max(s.umax, x);
+      s.vmin = std::min(s.vmin, z); s.vmax = std::max(s.vmax, z);
+    }
+  return s;
+}
+
+glm::vec2 sliceCentroid(const Body& b, const Comp2& c) {
+  return glm::vec2(b.g.origin.x + b.g.h * (float(c.su / c.area) + 0.5f), b.g.origin.z + b.g.h * (float(c.sv / c.area) + 0.5f));
+}
+
+int columnOf(const Body& b, float x) { return int(std::floor((x - b.g.origin.x) / b.g.h)); }
+
+// The component in layer `to` that the leg `side` of layer `from` overlaps most (0 if none).
+int legOverlap(const Body& b, int from, int side, int to) {
+  const LegLayer& L = b.legs[size_t(from)];
+  if (L.split < 0) return bestOverlap(b, from, L.label[side], to);
+  const Grid& g = b.g;
+  std::vector<int> count(b.layers[size_t(to)].size(), 0);
+  const Comp2& c = b.layers[size_t(from)][size_t(L.label[side])];
+  for (int z = c.vmin; z <= c.vmax; ++z)
+    for (int x = c.umin; x <= c.umax; ++x) {
+      if (!inLeg(b, L, side, x, g.idx(x, from, z))) continue;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (!g.in(x + dx, to, z + dz)) continue;
+          const int32_t l = b.layerLab[g.idx(x + dx, to, z + dz)];
+          if (l > 0) count[size_t(l)] += (dx == 0 && dz == 0) ? 3 : 1;
+        }
+    }
+  int best = 0;
+  for (size_t l = 1; l < count.size(); ++l)
+    if (count[l] > 0 && (best == 0 || count[l] > count[size_t(best)])) best = int(l);
+  return best;
+}
+
+// The thickest column (front to back) of a leg's slice: its centre, whatever rests against its side (a
+// hand on the thigh).
+int legCentreColumn(const Body& b, int y, int side) {
+  const LegLayer& L = b.legs[size_t(y)];
+  const Comp2& c = b.layers[size_t(y)][size_t(L.label[side])];
+  int best = -1, bestN = 0;
+  for (int x = c.umin; x <= c.umax; ++x) {
+    int n = 0;
+    for (int z = c.vmin; z <= c.vmax; ++z) n += inLeg(b, L, side, x, b.g.idx(x, y, z));
+    if (n > bestN) { bestN = n; best = x; }
+  }
+  return best;
+}
+
+// Both legs of layer y on one component t: the lobes between the previous layer's legs (their centre
+// columns at layer `prev`).
+Lobes mergedLegLobes(const Body& b, int y, int t, int prev) {
+  return lobesBetween(b, y, t, legCentreColumn(b, prev, 1), legCentreColumn(b, prev, 0));
+}
+
+// The same below 0.15 H (the feet): between the previous layer's leg centroids.
+Lobes mergedFeetLobes(const Body& b, int y, int t, int prev) {
+  const int iL = columnOf(b, sliceCentroid(b, legSlice(b, prev, 0)).x);
+  const int iR = columnOf(b, sliceCentroid(b, legSlice(b, prev, 1)).x);
+  return lobesBetween(b, y, t, iR, iL);
+}
+
+// Legs at 0.15 H: the two largest slice components, left (+X) and right; or one component with two
+// lobes (legs pressed together), split between them.
 Status findLegs(Body* b, int kLeg) {
   const auto& cs = b->layers[size_t(kLeg)];
   int a1 = 0, a2 = 0;
@@ -1208,31 +1534,75 @@ Status findLegs(Body* b, int kLeg) {
     if (a1 == 0 || cs[l].area > cs[size_t(a1)].area) { a2 = a1; a1 = int(l); }
     else if (a2 == 0 || cs[l].area > cs[size_t(a2)].area) a2 = int(l);
   }
-  if (a1 == 0 || a2 == 0 || cs[size_t(a2)].area < 0.4 * cs[size_t(a1)].area)
-    return invalid("cannot find two separate legs (the legs touch, or this is not a standing person)");
-  const bool firstLeft = compCentroid(*b, kLeg, a1).x > compCentroid(*b, kLeg, a2).x;
-  b->legL[size_t(kLeg)] = firstLeft ? a1 : a2;
-  b->legR[size_t(kLeg)] = firstLeft ? a2 : a1;
-  return Status::success();
+  if (a1 != 0 && a2 != 0 && cs[size_t(a2)].area >= 0.4 * cs[size_t(a1)].area) {
+    const bool firstLeft = compCentroid(*b, kLeg, a1).x > compCentroid(*b, kLeg, a2).x;
+    b->legs[size_t(kLeg)] = LegLayer{{firstLeft ? a1 : a2, firstLeft ? a2 : a1}, -1};
+    return Status::success();
+  }
+  if (a1 != 0) {
+    // The lobes' centres: a quarter of the slice's width in from either side.
+    const Comp2& c = cs[size_t(a1)];
+    const int w = c.umax - c.umin + 1;
+    const Lobes lb = lobesBetween(*b, kLeg, a1, c.umin + w / 4, c.umax - w / 4);
+    if (lb.split >= 0 && lb.ratio < kLegLobeRatio) {
+      b->legs[size_t(kLeg)] = LegLayer{{a1, a1}, lb.split};
+      return Status::success();
+    }
+  }
+  return invalid("cannot find two legs (no two separate or lobed leg slices at the calves: not a standing person)");
 }
 
-// Each leg followed up, layer to layer, to the crotch (where both reach one component), and down to
-// the floor.
+// Each leg followed up, layer to layer, to the crotch, and down to the floor. Where both legs reach one
+// component they are split at its two lobes (lobesBetween). Going up, the lobes' ratio (the thinnest
+// column between them against a lobe) is 0 while the legs are apart, small where they meet (a thin
+// bridge) or press together (thighs touching: 0.2-0.57 on the training bodies below), and near 1 in the
+// pelvis. The crotch is where it last rises through kLegLobeRatio below 0.56 H (interpolated between
+// layers; at the first merged layer when that is already above it). Below 0.38 H (a standing person's
+// crotch is at 0.40-0.52 H) a lobed slice is always two legs.
 Status trackLegs(Body* b, int kLeg) {
   const Grid& g = b->g;
-  for (int y = kLeg + 1; y < g.ny; ++y) {
-    const int l = bestOverlap(*b, y - 1, b->legL[size_t(y - 1)], y);
-    const int r = bestOverlap(*b, y - 1, b->legR[size_t(y - 1)], y);
-    if (l == 0 || r == 0) return invalid("a leg ends in mid-air (not a standing person)");
-    if (l == r) { b->crotchLayer = y; b->trunk[size_t(y)] = l; break; }
-    b->legL[size_t(y)] = l;
-    b->legR[size_t(y)] = r;
+  const int lowLegs = layerOf(*b, 0.38f * b->H), top = std::min(g.ny - 1, layerOf(*b, 0.56f * b->H));
+  float crotchY = -1, prevRatio = 0;
+  int y = kLeg + 1;
+  bool merged = false;
+  for (; y <= top; ++y) {
+    const int l = legOverlap(*b, y - 1, 0, y), r = legOverlap(*b, y - 1, 1, y);
+    if (l == 0 || r == 0) {
+      if (crotchY < 0 && !merged) return invalid("a leg ends in mid-air (not a standing person)");
+      break;
+    }
+    float ratio = 0;
+    if (l != r) {
+      b->legs[size_t(y)] = LegLayer{{l, r}, -1};
+    } else {
+      const Lobes lb = mergedLegLobes(*b, y, l, y - 1);
+      if (lb.split < 0) break;
+      b->legs[size_t(y)] = LegLayer{{l, l}, lb.split};
+      ratio = y < lowLegs ? 0.0f : lb.ratio;
+      if (!merged && ratio >= kLegLobeRatio) crotchY = layerY(*b, y);
+      merged = true;
+    }
+    if (prevRatio < kLegLobeRatio && ratio >= kLegLobeRatio)
+      crotchY = layerY(*b, y - 1) + g.h * (kLegLobeRatio - prevRatio) / (ratio - prevRatio);
+    prevRatio = ratio;
   }
-  if (b->crotchLayer < 0) return invalid("the legs never join a trunk");
-  for (int y = kLeg - 1; y >= 0; --y) {
-    b->legL[size_t(y)] = bestOverlap(*b, y + 1, b->legL[size_t(y + 1)], y);
-    b->legR[size_t(y)] = bestOverlap(*b, y + 1, b->legR[size_t(y + 1)], y);
-    if (!b->legL[size_t(y)] || !b->legR[size_t(y)]) { b->legL[size_t(y)] = b->legR[size_t(y)] = 0; break; }
+  if (!merged) return invalid("the legs never join a trunk below 56% of the height");
+  if (crotchY < 0) return invalid("the legs never join a trunk");
+  int crotch = layerOf(*b, crotchY);
+  if (layerY(*b, crotch) < crotchY) ++crotch;
+  for (int k = crotch; k < y && k < g.ny; ++k) b->legs[size_t(k)] = LegLayer{};
+  const int t = legOverlap(*b, crotch - 1, 0, crotch);
+  if (!t) return invalid("the legs never join a trunk");
+  b->crotchLayer = crotch;
+  b->crotchY = crotchY;
+  b->trunk[size_t(crotch)] = t;
+  for (y = kLeg - 1; y >= 0; --y) {
+    const int l = legOverlap(*b, y + 1, 0, y), r = legOverlap(*b, y + 1, 1, y);
+    if (!l || !r) break;
+    if (l != r) { b->legs[size_t(y)] = LegLayer{{l, r}, -1}; continue; }
+    const Lobes lb = mergedFeetLobes(*b, y, l, y + 1);
+    if (lb.split < 0) break;
+    b->legs[size_t(y)] = LegLayer{{l, l}, lb.split};
   }
   return Status::success();
 }
@@ -1260,36 +1630,6 @@ void trackTrunk(Body* b) {
   }
 }
 
-// Thighs that touch (heavy bodies) merge below the crotch: while the merged slice is still two lobes,
-// thinner (front to back) between the two thigh centres than half of either thigh, it is the thighs.
-// Returns the layer of the crotch.
-int crotchAboveTouchingThighs(const Body& b) {
-  const Grid& g = b.g;
-  int crotchTop = b.crotchLayer;
-  const int yl = b.crotchLayer - 1;
-  const float xL = compCentroid(b, yl, b.legL[size_t(yl)]).x, xR = compCentroid(b, yl, b.legR[size_t(yl)]).x;
-  const int iL = int(std::floor((xL - g.origin.x) / g.h)), iR = int(std::floor((xR - g.origin.x) / g.h));
-  for (int y = b.crotchLayer; y < std::min(b.topLayer, layerOf(b, 0.56f * b.H)); ++y) {
-    const int t = b.trunk[size_t(y)];
-    const Comp2& c = b.layers[size_t(y)][size_t(t)];
-    auto thickAt = [&](int x) {
-      int n = 0;
-      for (int z = c.vmin; z <= c.vmax; ++z) n += b.layerLab[g.idx(x, y, z)] == t;
-      return n;
-    };
-    int maxL = 0, maxR = 0, minMid = 1 << 30;
-    for (int x = std::max(c.umin, iR - 4); x <= std::min(c.umax, iL + 4); ++x) {
-      const int n = thickAt(x);
-      if (x <= iR) maxR = std::max(maxR, n);
-      if (x >= iL) maxL = std::max(maxL, n);
-      if (x > iR + (iL - iR) / 4 && x < iL - (iL - iR) / 4) minMid = std::min(minMid, n);
-    }
-    if (iL - iR < 4 || minMid >= 0.5f * float(std::min(maxL, maxR))) break;
-    crotchTop = y + 1;
-  }
-  return crotchTop;
-}
-
 // Voxel parts of the legs and the trunk (the arms come later).
 void labelLegAndTrunkVoxels(Body* b) {
   const Grid& g = b->g;
@@ -1298,19 +1638,16 @@ void labelLegAndTrunkVoxels(Body* b) {
     for (int z = 0; z < g.nz; ++z)
       for (int x = 0; x < g.nx; ++x) {
         const size_t id = g.idx(x, y, z);
-        const int l = b->layerLab[id];
-        if (!l) continue;
-        if (l == b->legL[size_t(y)]) b->part[id] = 2;
-        else if (l == b->legR[size_t(y)]) b->part[id] = 3;
-        else b->part[id] = 1;
+        if (!b->layerLab[id]) continue;
+        const LegLayer& L = b->legs[size_t(y)];
+        b->part[id] = inLeg(*b, L, 0, x, id) ? 2 : inLeg(*b, L, 1, x, id) ? 3 : 1;
       }
 }
 
 Status segmentLegsAndTrunk(Body* b) {
   const Grid& g = b->g;
   const float H = b->H;
-  b->legL.assign(size_t(g.ny), 0);
-  b->legR.assign(size_t(g.ny), 0);
+  b->legs.assign(size_t(g.ny), LegLayer{});
   b->trunk.assign(size_t(g.ny), 0);
   const int kLeg = layerOf(*b, 0.15f * H);
   Status s = findLegs(b, kLeg);
@@ -1318,7 +1655,6 @@ Status segmentLegsAndTrunk(Body* b) {
   s = trackLegs(b, kLeg);
   if (!s.ok()) return s;
   trackTrunk(b);
-  b->crotchY = layerY(*b, crotchAboveTouchingThighs(*b));
   if (b->crotchY < 0.35f * H || b->crotchY > 0.56f * H)
     return invalid("the legs join at " + std::to_string(int(100 * b->crotchY / H)) +
                    "% of the height (a standing person's crotch is at 40-52%)");
@@ -1437,8 +1773,7 @@ LegHeights legHeights(const Body& b) {
   h.knee = 0.340f * crotchY + 0.111f * H;
   float ankleMinY = 0;
   for (int side = 0; side < 2; ++side) {
-    const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
-    auto legArea = [&](int y) { return leg[size_t(y)] ? b.layers[size_t(y)][size_t(leg[size_t(y)])].area : 0; };
+    auto legArea = [&](int y) { return legSlice(b, y, side).area; };
     float bestA = 1e30f, by = 0.1f * H;
     for (int y = layerOf(b, 0.05f * H); y <= layerOf(b, 0.15f * H); ++y) {
       float s3 = 0;
@@ -1452,21 +1787,21 @@ LegHeights legHeights(const Body& b) {
 }
 
 // The leg slice's centroid at layer y (or the first tracked layer above it).
-glm::vec2 legCentroid(const Body& b, const std::vector<int>& leg, int y) {
+glm::vec2 legCentroid(const Body& b, int side, int y) {
   int yy = y;
-  while (yy < b.crotchLayer && !leg[size_t(yy)]) ++yy;
-  return compCentroid(b, yy, leg[size_t(yy)]);
+  while (yy < b.crotchLayer && !b.legs[size_t(yy)].label[side]) ++yy;
+  return sliceCentroid(b, legSlice(b, yy, side));
 }
 
 // Toe (ball of the foot): the foot voxels below 0.035 H, 0.72 of the way from the heel to the tip.
-glm::vec3 toeOf(const Body& b, const std::vector<int>& leg, glm::vec3 ankle) {
+glm::vec3 toeOf(const Body& b, int side, glm::vec3 ankle) {
   const Grid& g = b.g;
   const float H = b.H;
   float zmin = 1e30f, zmax = -1e30f, xs = 0;
   int fc = 0;
   for (int y = 0; y <= layerOf(b, 0.035f * H); ++y) {
-    if (!leg[size_t(y)]) continue;
-    const Comp2& c = b.layers[size_t(y)][size_t(leg[size_t(y)])];
+    const Comp2 c = legSlice(b, y, side);
+    if (!c.area) continue;
     zmin = std::min(zmin, g.origin.z + g.h * float(c.vmin));
     zmax = std::max(zmax, g.origin.z + g.h * float(c.vmax + 1));
     xs += float(c.su / c.area) * float(c.area);
@@ -1477,33 +1812,50 @@ glm::vec3 toeOf(const Body& b, const std::vector<int>& leg, glm::vec3 ankle) {
   return glm::vec3(fx, 0.006f * H, zmin + 0.72f * (zmax - zmin));
 }
 
+// Ankle: on the shank's centre line, in depth the mean of the centroids at 0.08-0.12 H (above the foot)
+// 0.0016 H forward of it (sd 1.9 mm); laterally the line through the centroids at 0.08-0.16 H carried
+// down to the ankle's height, 0.0014 H medial of it: a shank slanting in (feet together) or out (feet
+// apart) carries the ankle with it (the mean alone was off by 1.7 cm with the feet together; the line
+// gives 0.4 cm RMS on the 9 training bodies of placeHangingShoulders, legs apart and together).
+glm::vec3 ankleOf(const Body& b, const LegHeights& lh, int side) {
+  const float H = b.H;
+  const float lat = side == 0 ? 1.0f : -1.0f;
+  float shankZ = 0;
+  int cnt = 0;
+  for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.12f * H); ++y) { shankZ += legCentroid(b, side, y).y; ++cnt; }
+  shankZ /= float(std::max(cnt, 1));
+  double sy = 0, sx = 0, syy = 0, sxy = 0;
+  int m = 0;
+  for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.16f * H); ++y) {
+    const double yy = layerY(b, y), xx = legCentroid(b, side, y).x;
+    sy += yy; sx += xx; syy += yy * yy; sxy += xx * yy; ++m;
+  }
+  const double slope = m > 2 ? (m * sxy - sx * sy) / std::max(1e-12, m * syy - sy * sy) : 0.0;
+  const float x = float(sx / std::max(m, 1) + slope * (lh.ankle - sy / std::max(m, 1)));
+  return glm::vec3(x - lat * 0.0014f * H, lh.ankle, shankZ + 0.0016f * H);
+}
+
 // One leg's joints (side 0 left, 1 right). Knee: the leg slice's centroid, 0.0024 H lateral and 0.0007 H
-// forward of it (sd 3.3 / 2.3 mm). Ankle: on the shank's centre line (centroids at 0.08-0.12 H, above the
-// foot), 0.0015 H lateral and 0.0016 H forward of it (sd 0.8 / 1.9 mm). Hip: 0.0655 H either side of the
+// forward of it (sd 3.3 / 2.3 mm). Ankle: ankleOf. Hip: 0.0655 H either side of the
 // trunk's centre at the crotch (3.1 mm; MakeHuman's tightest joint ratio, steadier than the thigh axes);
 // in depth 0.564 of the way from the back of the hips (the trunk slice at the hip joints) to the front of
 // the knee (3.3 mm).
 void placeLeg(const Body& b, const LegHeights& lh, int side, JointPositions* J) {
   const Grid& g = b.g;
   const float H = b.H;
-  const std::vector<int>& leg = side == 0 ? b.legL : b.legR;
   const float lat = side == 0 ? 1.0f : -1.0f;  // +X is the left leg's lateral side
   const int yk = layerOf(b, lh.knee);
-  const glm::vec2 kc = legCentroid(b, leg, yk);
+  const glm::vec2 kc = legCentroid(b, side, yk);
   const glm::vec3 knee(kc.x + lat * 0.0024f * H, lh.knee, kc.y + 0.0007f * H);
-  glm::vec2 shankC(0);
-  int cnt = 0;
-  for (int y = layerOf(b, 0.08f * H); y <= layerOf(b, 0.12f * H); ++y) { shankC += legCentroid(b, leg, y); ++cnt; }
-  shankC /= float(std::max(cnt, 1));
-  const glm::vec3 ankle(shankC.x + lat * 0.0015f * H, lh.ankle, shankC.y + 0.0016f * H);
-  const glm::vec3 toe = toeOf(b, leg, ankle);
+  const glm::vec3 ankle = ankleOf(b, lh, side);
+  const glm::vec3 toe = toeOf(b, side, ankle);
   const glm::vec2 crotchC = compCentroid(b, b.crotchLayer, b.trunk[size_t(b.crotchLayer)]);
   glm::vec3 hip(crotchC.x + lat * 0.0655f * H, lh.hip, 0.0f);
-  const int yh = layerOf(b, lh.hip);
-  const int t = b.trunk[size_t(yh)];
-  const float back = t ? g.origin.z + g.h * float(b.layers[size_t(yh)][size_t(t)].vmin) : b.trunkZ(lh.hip, 0.0f);
+  const Comp2 hipSlice = b.trunkSlice(layerOf(b, lh.hip));
+  const float back = hipSlice.area ? g.origin.z + g.h * float(hipSlice.vmin) : b.trunkZ(lh.hip, 0.0f);
   float kneeFront = knee.z + 0.05f * H;
-  if (leg[size_t(yk)]) kneeFront = g.origin.z + g.h * float(b.layers[size_t(yk)][size_t(leg[size_t(yk)])].vmax + 1);
+  const Comp2 kneeSlice = legSlice(b, yk, side);
+  if (kneeSlice.area) kneeFront = g.origin.z + g.h * float(kneeSlice.vmax + 1);
   hip.z = back + 0.564f * (kneeFront - back);
   const bool left = side == 0;
   (*J)[jointIndex(left ? Joint::LKnee : Joint::RKnee)] = knee;
@@ -1525,6 +1877,133 @@ void placeLegsAndPelvis(const Body& b, JointPositions* J) {
 }
 
 // ================================================================================ stage 7: arms
+
+// Squared Euclidean distances (voxel units) from every voxel to the nearest voxel where `feature` is
+// set (1e20 with none in the grid): the separable lower envelope of parabolas of Felzenszwalb &
+// Huttenlocher, "Distance Transforms of Sampled Functions" (Theory of Computing 8, 2012), per axis.
+std::vector<float> squaredDistanceTo(const Grid& g, const std::vector<uint8_t>& feature) {
+  const float inf = 1e20f;
+  std::vector<float> d(feature.size());
+  for (size_t i = 0; i < d.size(); ++i) d[i] = feature[i] ? 0.0f : inf;
+  const int n[3] = {g.nx, g.ny, g.nz};
+  const size_t stride[3] = {1, size_t(g.nx), size_t(g.nx) * size_t(g.ny)};
+  const size_t nmax = size_t(std::max({g.nx, g.ny, g.nz}));
+  std::vector<float> f(nmax), z(nmax + 1);
+  std::vector<int> v(nmax);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3, len = n[axis];
+    for (int j = 0; j < n[a2]; ++j)
+      for (int i = 0; i < n[a1]; ++i) {
+        const size_t base = size_t(i) * stride[a1] + size_t(j) * stride[a2];
+        for (int q = 0; q < len; ++q) f[size_t(q)] = d[base + size_t(q) * stride[axis]];
+        int k = -1;
+        for (int q = 0; q < len; ++q) {
+          if (f[size_t(q)] >= inf) continue;
+          if (k < 0) { k = 0; v[0] = q; z[0] = -inf; z[1] = inf; continue; }
+          while (true) {
+            const int p = v[size_t(k)];
+            const float s = ((f[size_t(q)] + float(q) * float(q)) - (f[size_t(p)] + float(p) * float(p))) / (2.0f * float(q - p));
+            if (s <= z[size_t(k)]) { --k; continue; }
+            ++k;
+            v[size_t(k)] = q;
+            z[size_t(k)] = s;
+            z[size_t(k) + 1] = inf;
+            break;
+          }
+        }
+        if (k < 0) continue;
+        k = 0;
+        for (int q = 0; q < len; ++q) {
+          while (z[size_t(k) + 1] < float(q)) ++k;
+          const float dq = float(q - v[size_t(k)]);
+          d[base + size_t(q) * stride[axis]] = dq * dq + f[size_t(v[size_t(k)])];
+        }
+      }
+  }
+  return d;
+}
+
+// The trunk's own solid: the body opened by a ball of radius `r` voxels (eroded, then dilated back), so
+// limbs thinner than the ball (arms, the neck) drop out wherever they lie against the trunk, concavities
+// and all; the trunk keeps its shape.
+std::vector<uint8_t> openedBody(const Grid& g, const std::vector<uint8_t>& body, float r) {
+  std::vector<uint8_t> outside(body.size());
+  for (size_t i = 0; i < body.size(); ++i) outside[i] = !body[i];
+  const std::vector<float> toOutside = squaredDistanceTo(g, outside);
+  std::vector<uint8_t> core(body.size());
+  for (size_t i = 0; i < body.size(); ++i) core[i] = body[i] && toOutside[i] > r * r;
+  const std::vector<float> toCore = squaredDistanceTo(g, core);
+  std::vector<uint8_t> opened(body.size());
+  for (size_t i = 0; i < body.size(); ++i) opened[i] = body[i] && toCore[i] <= r * r;
+  return opened;
+}
+
+// Arms lying against the trunk: the body with the trunk's skin under them taken away (the voxels of the
+// opened trunk, ball radius 0.045 H, that touch a voxel outside it, 26-neighbourhood) between 0.30 H and
+// 0.72 H (the armpits are above, the hands and the crotch below), and without the legs, so that an arm
+// touches the trunk only above the armpit. 0.045 H (7.9 cm for 1.75 m) is wider than an upper arm
+// (ANSUR II 2012 biceps circumference 95th percentile, men 39.6 cm: radius 6.3 cm) and narrower than
+// the waist (waist depth 5th percentile, women 18.6 cm: half 9.3 cm).
+std::vector<uint8_t> armsFreedFromTrunk(const Body& b) {
+  const Grid& g = b.g;
+  const std::vector<uint8_t> opened = openedBody(g, g.v, 0.045f * b.H / g.h);
+  std::vector<uint8_t> out(g.v.size(), 0);
+  const int y0 = layerOf(b, 0.30f * b.H), y1 = layerOf(b, 0.72f * b.H);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t i = g.idx(x, y, z);
+        if (!g.v[i] || b.part[i] == 2 || b.part[i] == 3) continue;
+        bool under = false;
+        if (opened[i] && y >= y0 && y <= y1)
+          for (int dz = -1; dz <= 1 && !under; ++dz)
+            for (int dy = -1; dy <= 1 && !under; ++dy)
+              for (int dx = -1; dx <= 1 && !under; ++dx) {
+                if (!g.in(x + dx, y + dy, z + dz)) continue;
+                const size_t j = g.idx(x + dx, y + dy, z + dz);
+                under = g.v[j] && !opened[j];
+              }
+        out[i] = !under;
+      }
+  return out;
+}
+
+// Hands resting against the thighs are one slice component with them, so labelled leg. The thighs
+// opened by a ball of 0.02 H (3.5 cm for 1.75 m; a thigh above 0.30 H is wider, a hand 2-3 cm thick) keep
+// their shape; what lies outside in blobs of at least 3e-5 H^3 (a third of a hand, 0.4 L for 1.75 m) and
+// touches the rest of the body is given back to it (part 1). Returns whether anything was.
+bool freeHandsFromThighs(Body* b) {
+  const Grid& g = b->g;
+  const int y0 = layerOf(*b, 0.30f * b->H), y1 = b->crotchLayer;
+  std::vector<uint8_t> legs(g.v.size(), 0);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t i = g.idx(x, y, z);
+        legs[i] = b->part[i] == 2 || b->part[i] == 3;
+      }
+  const std::vector<uint8_t> opened = openedBody(g, legs, 0.02f * b->H / g.h);
+  Grid extra = g;
+  for (size_t i = 0; i < legs.size(); ++i) extra.v[i] = legs[i] && !opened[i];
+  std::vector<size_t> sizes;
+  const std::vector<int32_t> lab = components3d(extra, &sizes);
+  const double minVoxels = 3e-5 * double(b->H) * b->H * b->H / (double(g.h) * g.h * g.h);
+  std::vector<uint8_t> touches(sizes.size(), 0);
+  for (int z = 1; z + 1 < g.nz; ++z)
+    for (int y = y0; y < y1; ++y)
+      for (int x = 1; x + 1 < g.nx; ++x) {
+        const int32_t l = lab[g.idx(x, y, z)];
+        if (!l) continue;
+        const size_t nb[6] = {g.idx(x - 1, y, z), g.idx(x + 1, y, z), g.idx(x, y - 1, z), g.idx(x, y + 1, z),
+                              g.idx(x, y, z - 1), g.idx(x, y, z + 1)};
+        for (size_t q : nb)
+          if (g.v[q] && b->part[q] == 1) touches[size_t(l)] = 1;
+      }
+  bool any = false;
+  for (size_t i = 0; i < lab.size(); ++i)
+    if (lab[i] && touches[size_t(lab[i])] && double(sizes[size_t(lab[i])]) >= minVoxels) { b->part[i] = 1; any = true; }
+  return any;
+}
 
 // The body eroded by one voxel (6-neighbourhood).
 std::vector<uint8_t> erode(const Grid& g, const std::vector<uint8_t>& in) {
@@ -1597,22 +2076,32 @@ std::vector<uint8_t> cutArmContacts(const Body& b, const std::vector<uint8_t>& m
 Status traceArms(Body* b, const std::vector<float>& topAt, glm::vec3 chestC, ArmResult arms[2], bool* armsCut) {
   const std::vector<uint8_t> mask(b->g.v.begin(), b->g.v.end());
   std::vector<uint8_t> eroded[2];  // made when needed
-  std::vector<uint8_t> cut;
+  std::vector<uint8_t> freed, cut;
+  bool handsFreed = false;
   *armsCut = false;
   for (int side = 0; side < 2; ++side) {
-    for (int level = 0; level <= 4; ++level) {
+    int cutLevel = 0;  // the level of the trace kept: the one that saw the most of the upper arm
+    for (int level = 0; level <= 5; ++level) {
+      if (level == 1 && !handsFreed) { handsFreed = true; if (freeHandsFromThighs(b)) --level; continue; }
       const std::vector<uint8_t>* m2 = nullptr;
       if (level == 1 || level == 2) {
         if (eroded[level - 1].empty()) eroded[level - 1] = erode(b->g, level == 1 ? mask : eroded[0]);
         m2 = &eroded[level - 1];
-      } else if (level >= 3) {
+      } else if (level == 3) {
+        if (freed.empty()) freed = armsFreedFromTrunk(*b);
+        m2 = &freed;
+      } else if (level >= 4) {
         if (cut.empty()) cut = cutArmContacts(*b, mask);
-        if (level == 4) cut = erode(b->g, cut);
+        if (level == 5) cut = erode(b->g, cut);
         m2 = &cut;
       }
-      arms[side] = traceArm(*b, mask, m2, side == 0 ? 1 : -1, chestC, topAt);
-      if (arms[side].ok) { *armsCut = *armsCut || level >= 3; break; }
+      ArmResult a = traceArm(*b, mask, m2, level != 3, side == 0 ? 1 : -1, chestC, topAt);
+      if (!a.ok || (arms[side].ok && a.upperArmSeen <= arms[side].upperArmSeen)) continue;
+      arms[side] = std::move(a);
+      cutLevel = level;
+      if (arms[side].upperArmSeen >= 0.07f) break;
     }
+    *armsCut = *armsCut || (arms[side].ok && cutLevel >= 4);
     if (!arms[side].ok)
       return invalid(std::string("cannot trace the ") + (side == 0 ? "left" : "right") +
                      " arm (arms pressed to the body, or not a standing person)");
@@ -1625,6 +2114,30 @@ Status traceArms(Body* b, const std::vector<float>& topAt, glm::vec3 chestC, Arm
 // out by 20 and 75 degrees (the armpit moves with the pose).
 float abductionFade(float abd) {
   return smoothstep01((abd - 20.0f) / 10.0f) * (1.0f - smoothstep01((abd - 60.0f) / 15.0f));
+}
+
+// Arms hanging by the trunk (under 15 degrees from it, faded out by 25): the upper arm's centre line is
+// short and bent by the contact there, so the shoulder follows the trunk instead: its depth as in the A
+// pose (below), and its lateral place 0.0288 H inside the body's outline at its height (the deltoid over
+// the humeral head: sd 0.0037 H against 0.0100 H for the arm axis, on 9 bodies of the body model, 1.56-1.92
+// m, BMI 19-31, standing with the arms 3 and 10 degrees out, none of them the test bodies).
+float hangingWeight(float abductionDeg) { return 1.0f - smoothstep01((abductionDeg - 15.0f) / 10.0f); }
+
+void placeHangingShoulders(const Body& b, float mid, ArmResult arms[2]) {
+  const Grid& g = b.g;
+  for (int side = 0; side < 2; ++side) {
+    ArmResult& a = arms[side];
+    const float w = hangingWeight(a.abductionDeg);
+    if (!(w > 0)) continue;
+    const float sgn = side == 0 ? 1.0f : -1.0f;
+    const int y = layerOf(b, a.shoulder.y);
+    float outline = -1e30f;
+    for (int z = 0; z < g.nz; ++z)
+      for (int x = 0; x < g.nx; ++x)
+        if (g.v[g.idx(x, y, z)]) outline = std::max(outline, sgn * (g.origin.x + g.h * (float(x) + 0.5f)));
+    const float x = sgn * (outline - 0.0288f * b.H);
+    if (sgn * (x - mid) > 0.05f * b.H) a.shoulder.x += w * (x - a.shoulder.x);
+  }
 }
 
 // Shoulder height and depth refined on the trunk (training bodies, A pose): height 0.3205 of the way from
@@ -1645,7 +2158,8 @@ void refineShoulderHeightAndDepth(const Body& b, const std::vector<float>& topAt
     if (tb && tf) {
       const float back = g.origin.z + g.h * float(b.layers[size_t(yb)][size_t(tb)].vmin);
       const float front = g.origin.z + g.h * float(b.layers[size_t(yf)][size_t(tf)].vmax + 1);
-      a.shoulder.z += wAbd * (back + 0.4478f * (front - back) + 0.018f * H - a.shoulder.z);
+      const float wDepth = std::max(wAbd, hangingWeight(a.abductionDeg));
+      a.shoulder.z += wDepth * (back + 0.4478f * (front - back) + 0.018f * H - a.shoulder.z);
     }
   }
 }
@@ -1954,11 +2468,19 @@ void writeSkinAndLabels(const std::vector<DenseWeights>& w, const std::vector<gl
 
 // ===================================================================================== the driver
 
-Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* out, ScanRigInfo* infoOut) {
+Status rigScan(const TriangleMesh& file, const ScanRigOptions& options, Avatar* out, ScanRigInfo* infoOut) {
   if (!out) return invalid("no output avatar");
-  Status s = checkScanInput(scan, options);
+  Status s = checkScanInput(file, options);
   if (!s.ok()) return s;
   ScanRigInfo info;
+  // 0. The body's shells: open layers beside a closed body are left out.
+  size_t layers = 0, layerTriangles = 0;
+  TriangleMesh withoutLayers;
+  {
+    std::vector<uint32_t> kept = bodyTriangles(file, &layers, &layerTriangles);
+    if (layers) withoutLayers = compacted(file, kept);
+  }
+  const TriangleMesh& scan = layers ? withoutLayers : file;
   // 1. Up axis and facing, on a coarse voxel model in the file's frame.
   CoarseModel cm;
   s = buildCoarseModel(scan, &cm);
@@ -1997,6 +2519,12 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
   if (!armsCut) {
     refineShoulderHeightAndDepth(b, topAt, chestC.x, arms);
     refineShoulderSpacing(b, chestC.x, arms);
+    placeHangingShoulders(b, chestC.x, arms);
+  }
+  // Arms lying against the trunk widened its slices: the hips and the chest again without them.
+  if (markArmsOnTrunk(&b)) {
+    placeLegsAndPelvis(b, &J);
+    placeChest(b, &J);
   }
   placeArms(arms, &J, &info);
   // Centre on the feet: x = z = 0 at the ankles' mid-point.
@@ -2012,6 +2540,9 @@ Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* 
   a.joints = J;
   a.anthropometry.stature_m = b.H;
   if (armsCut) a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
+  if (layers)
+    a.warnings.push_back("left out " + std::to_string(layers) + " open surface(s) beside the closed body (clothing or helper " +
+                         "layers, " + std::to_string(layerTriangles) + " triangles)");
   // 8. Skin weights along the chains, smoothed over the surface; labels from the dominant joint.
   std::vector<DenseWeights> w = chainWeights(weightContext(b, nk, J, arms, shift, options.weightBlend), f.P);
   smoothWeights(f.P, scan.indices, b.H, &w);
