@@ -73,6 +73,8 @@
 #include "chairfit/avatar/scan_rigging.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -87,16 +89,26 @@ namespace {
 
 Status invalid(std::string m) { return Status::error(StatusCode::InvalidInput, std::move(m)); }
 
-// Joint depth within the body's horizontal slice, 0 = back surface, 1 = front surface (MakeHuman joint
-// cubes; the spine lies behind the trunk's centre).
-constexpr float kNeckZ = 0.3f, kHeadZ = 0.36f, kChestZ = 0.25f;
+// Joint depth within a horizontal slice, 0 = back surface, 1 = front surface (MakeHuman joint cubes; the
+// spine lies behind the trunk's centre): the neck (C7) in the neck's narrowest slice (below the chin:
+// 0.194, sd 0.039 on the training bodies of placeHangingShoulders, standing as the model does, with the
+// legs together and with a 1.35 x larger head; at the joint's own height, where a chin or a short neck
+// reaches in, the old rule was off by up to 3 cm), the skull base in the head's slice on the midline.
+constexpr float kNeckZ = 0.194f, kHeadZ = 0.36f;
 
-// Legs whose slices lie closer together than this (the thinnest column between the two lobes against
-// the thinner lobe, lobesBetween) are two legs in one slice component. Thighs pressed together give
-// 0.28-0.55 just below the crotch, the pelvis above it 0.83-0.97 (the body model's four reference bodies
-// standing with their legs together), and legs apart a thin bridge at the merge: 0.7 lies between.
+// Where the legs' lobes end (trackLegs): the thinnest column between the two lobes against the thinner
+// lobe rises through this at the crotch (lobesBetween). On the 9 training bodies of
+// placeHangingShoulders thighs pressed together give 0.2-0.57 below the crotch and the pelvis 0.64-1.0
+// above it; legs apart bridge thinly (0.1-0.4) where they meet. The height of the last rise through 0.6
+// matches the trained crotch of legs apart to 0.002 H.
 constexpr float kLegLobeRatio = 0.6f;
+// A coarse slice (1/90 of the extent) of two lobes counts as two legs when the thinnest part between them
+// is under 0.75 of the thinner lobe (legs pressed together along their length; twoLobes).
 constexpr float kCoarseLobeRatio = 0.75f;
+// The skull's top under headwear: this x the head's breadth above the top of the shoulders (1.63-1.81 on
+// the 9 training bodies, mean 1.72; ANSUR II 2012 stature less cervicale height over head breadth, 1.48
+// for men and 1.56 for women, measures from the higher C7).
+constexpr float kHeadRuler = 1.72f;
 
 // ------------------------------------------------------------------------------------------ voxels
 
@@ -387,7 +399,7 @@ AxisScore humanoidScore(const Grid& g, const std::vector<int32_t>& lab, int32_t 
     for (size_t c = 1; c < comps.size(); ++c)
       if (comps[c].area >= 2) areas.push_back(comps[c].area);
     std::sort(areas.rbegin(), areas.rend());
-    if (areas.size() == 1 && areas[0] < 0.5 * trunkArea) ++headHits;
+    if (areas.size() == 1 && areas[0] < 0.8 * trunkArea) ++headHits;
     if (areas.size() == 2 && areas[1] >= 0.3 * areas[0]) ++twoHits;
   }
   s.head = double(headHits) / headN;
@@ -1368,7 +1380,7 @@ Status unitScale(const ScanRigOptions& options, float fileH, ScanRigInfo* info, 
 }
 
 Status placeInFrame(const TriangleMesh& scan, const ScanRigOptions& options, const CoarseModel& cm, const glm::mat3& R,
-                    ScanFrame* f, ScanRigInfo* info) {
+                    float fileHeight, ScanFrame* f, ScanRigInfo* info) {
   f->c0 = cm.c0;
   f->R = R;
   f->onBody = verticesOnBody(cm);
@@ -1376,7 +1388,7 @@ Status placeInFrame(const TriangleMesh& scan, const ScanRigOptions& options, con
   for (size_t i = 0; i < f->P.size(); ++i) f->P[i] = R * cm.P0[i];
   Aabb box = bodyBounds(f->P, f->onBody);
   if (box.empty()) return invalid("no body surface found");
-  const float fileH = box.size().y;
+  const float fileH = fileHeight > 0 ? fileHeight : box.size().y;
   info->fileStature = fileH;
   Status s = unitScale(options, fileH, info, &f->scale);
   if (!s.ok()) return s;
@@ -1691,7 +1703,7 @@ float areaCrossing(const Body& b, float neckArea, int from, int step, float rati
 
 Status findNeck(const Body& b, NeckInfo* nk) {
   const float H = b.H;
-  const int y0 = layerOf(b, 0.80f * H), y1 = std::min(b.topLayer, layerOf(b, 0.93f * H));
+  const int y0 = layerOf(b, 0.75f * H), y1 = std::min(b.topLayer, layerOf(b, 0.93f * H));
   int bestA = 1 << 30;
   for (int y = y0; y <= y1; ++y) {
     const int a = b.trunkArea(y);
@@ -1701,19 +1713,30 @@ Status findNeck(const Body& b, NeckInfo* nk) {
   nk->area = float(b.trunkArea(nk->layer));
   nk->centre = compCentroid(b, nk->layer, b.trunk[size_t(nk->layer)]);
   nk->neckY0 = areaCrossing(b, nk->area, nk->layer, -1, 1.6f, std::max(1, layerOf(b, 0.78f * H)));
-  nk->topY = layerY(b, b.topLayer) + 0.5f * b.g.h;
+  nk->topY = std::min(layerY(b, b.topLayer) + 0.5f * b.g.h, H);  // the vertex, under any headwear
   nk->headY0 = std::max(nk->neckY0 + 0.03f * H, nk->topY - 0.09f * H);
   return Status::success();
 }
 
-// Front-view silhouette top per x column, below the head's top region.
+// Front-view silhouette top per x column, below the head's top region: the top of the column's run of
+// body voxels that reaches down to 0.80 H or below (a hat's brim above the shoulders is another run).
 std::vector<float> silhouetteTop(const Body& b) {
   const Grid& g = b.g;
-  std::vector<float> topAt(size_t(g.nx), 0.0f);
+  std::vector<uint8_t> filled(size_t(g.nx) * size_t(g.ny), 0);  // front view: any voxel in the row
   for (int z = 0; z < g.nz; ++z)
-    for (int y = 0; y < std::min(g.ny, layerOf(b, 0.92f * b.H)); ++y)
+    for (int y = 0; y < g.ny; ++y)
       for (int x = 0; x < g.nx; ++x)
-        if (g.v[g.idx(x, y, z)]) topAt[size_t(x)] = std::max(topAt[size_t(x)], layerY(b, y) + 0.5f * g.h);
+        if (g.v[g.idx(x, y, z)]) filled[size_t(y) * size_t(g.nx) + size_t(x)] = 1;
+  std::vector<float> topAt(size_t(g.nx), 0.0f);
+  const int yTop = std::min(g.ny, layerOf(b, 0.92f * b.H)), yLow = layerOf(b, 0.80f * b.H);
+  for (int x = 0; x < g.nx; ++x) {
+    int y = -1;
+    for (int k = std::min(yLow, yTop - 1); k >= 0 && y < 0; --k)
+      if (filled[size_t(k) * size_t(g.nx) + size_t(x)]) y = k;
+    if (y < 0) continue;
+    while (y + 1 < yTop && filled[size_t(y + 1) * size_t(g.nx) + size_t(x)]) ++y;
+    topAt[size_t(x)] = layerY(b, y) + 0.5f * g.h;
+  }
   return topAt;
 }
 
@@ -1725,27 +1748,72 @@ float shoulderTopAt(const Body& b, const std::vector<float>& topAt, float mid) {
   return 0.5f * (topAt[size_t(i0)] + topAt[size_t(i1)]);
 }
 
+// The head from the top of the shoulders up (the front-view silhouette 0.09 H either side of the midline):
+// past the neck its slices widen through the jaw and narrow to the crown; a hat's brim or a cap's visor
+// makes a slice 1.3 x wider or deeper than every head slice below it (0.08 H or more above the
+// shoulders). The head's breadth is its widest slice below any such headwear.
+struct HeadShape {
+  float shoulders = 0;   // the top of the shoulders
+  float breadth = 0;     // the head's widest slice (x)
+  int headwear = -1;     // the first layer of headwear, -1: none
+};
+
+HeadShape headShape(const Body& b) {
+  HeadShape hs;
+  hs.shoulders = shoulderTopAt(b, silhouetteTop(b), b.midlineX);
+  float maxD = 0;
+  for (int y = layerOf(b, hs.shoulders + 0.04f * b.H); y <= b.topLayer; ++y) {
+    const Comp2 c = b.trunkSlice(y);
+    if (!c.area) break;
+    const float w = b.g.h * float(c.umax - c.umin + 1), d = b.g.h * float(c.vmax - c.vmin + 1);
+    if (layerY(b, y) > hs.shoulders + 0.08f * b.H && (w > 1.3f * hs.breadth || d > 1.3f * maxD)) { hs.headwear = y; break; }
+    hs.breadth = std::max(hs.breadth, w);
+    maxD = std::max(maxD, d);
+  }
+  return hs;
+}
+
+// Under headwear the skull's top is not the file's top: it lies kHeadRuler x the head's breadth above the
+// shoulders. Returns its height, or a negative number when there is no headwear.
+float skullTopUnderHeadwear(const Body& b) {
+  const HeadShape hs = headShape(b);
+  if (hs.headwear < 0) return -1.0f;
+  const float top = hs.shoulders + kHeadRuler * hs.breadth;
+  return top < layerY(b, b.topLayer) - 0.01f * b.H ? top : -1.0f;
+}
+
 // Chest: the body model's chest joint is the game_engine rig's spine_03 head (~T12, tools/
 // build_body_pack.py), on average kChestFraction (0.42, rig_mapping.h: the rigged importer's definition
 // too) of the way from the pelvis to the neck (0.36-0.45); its height follows the pelvis: 1.548 pelvis
-// height - 0.167 H (4.6 mm); depth 0.25 of the trunk's on the midline.
+// height - 0.167 H (4.6 mm); its depth the mean of two cues: 0.25 of the trunk's depth on the midline
+// (the spine behind the trunk's centre: right for an even trunk, 2.0 cm RMS and up to 3.7 cm on the 9
+// training bodies of placeHangingShoulders in 4 poses, where breasts and belly move the front) and
+// 0.016 H behind the pelvis joint (the lumbar curve: 1.1 cm RMS there, up to 1.8 cm); the mean 1.5 cm.
 void placeChest(const Body& b, JointPositions* J) {
   const float H = b.H;
   const glm::vec3 nk = (*J)[jointIndex(Joint::Neck)], pv = (*J)[jointIndex(Joint::Pelvis)];
   const float cy = std::clamp(1.548f * pv.y - 0.167f * H, pv.y + 0.3f * (nk.y - pv.y), pv.y + 0.55f * (nk.y - pv.y));
-  (*J)[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, b.midlineZ(cy, kChestZ));
+  const float z = 0.5f * (b.midlineZ(cy, 0.25f) + pv.z - 0.016f * H);
+  (*J)[jointIndex(Joint::Chest)] = glm::vec3(0.5f * (pv.x + nk.x), cy, z);
+}
+
+// The neck joint's depth: kNeckZ of the way from the back to the front of the neck's narrowest slice.
+float neckDepth(const Body& b, const NeckInfo& nk) {
+  const Comp2 c = b.trunkSlice(nk.layer);
+  return b.g.origin.z + b.g.h * (float(c.vmin) + kNeckZ * float(c.vmax + 1 - c.vmin));
 }
 
 // Neck (C7) 0.0177 H above the top of the shoulders (5.7 mm on the training bodies; the slices alone,
-// neckY0, give 11 mm); the skull base the mean of 0.091 H below the vertex and 0.059 H above the neck
-// (MakeHuman sd 0.0045 / 0.0059 H), at 0.386 of the head's depth on the midline (sd 0.012). The chest
-// follows the pelvis.
+// neckY0, give 11 mm), its depth neckDepth; the skull base the mean of 0.936 head breadths below the
+// vertex (0.091 H for the body model's heads, sd 0.031 breadths on the 9 training bodies of
+// placeHangingShoulders: a larger head has a lower skull base from its top) and 0.059 H above the neck
+// (MakeHuman sd 0.0059 H), at kHeadZ of the head's depth on the midline. The chest follows the pelvis.
 void refineNeckAndHead(const Body& b, const NeckInfo& nk, const std::vector<float>& topAt, JointPositions* J) {
   const float H = b.H;
   const float shoulderTop = shoulderTopAt(b, topAt, (*J)[jointIndex(Joint::Chest)].x);
   const float neckY = std::clamp(shoulderTop + 0.0177f * H, nk.neckY0 - 0.04f * H, nk.neckY0 + 0.04f * H);
-  const float headY = std::max(neckY + 0.03f * H, 0.5f * (nk.topY - 0.091f * H + neckY + 0.059f * H));
-  (*J)[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, neckY, b.trunkZ(neckY + 0.01f * H, kNeckZ));
+  const float headY = std::max(neckY + 0.03f * H, 0.5f * (nk.topY - 0.936f * headShape(b).breadth + neckY + 0.059f * H));
+  (*J)[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, neckY, neckDepth(b, nk));
   (*J)[jointIndex(Joint::Head)] = glm::vec3(nk.centre.x, headY, b.midlineZAll(headY, kHeadZ));
   placeChest(b, J);
 }
@@ -2464,6 +2532,20 @@ void writeSkinAndLabels(const std::vector<DenseWeights>& w, const std::vector<gl
   }
 }
 
+// Stages 2-5 with the body's height in the file (`fileHeight`, 0: the body's bounding box).
+Status analyseBody(const TriangleMesh& scan, const ScanRigOptions& options, const CoarseModel& cm, const UpAxisChoice& up,
+                   float fileHeight, ScanFrame* f, Body* b, NeckInfo* nk, ScanRigInfo* info) {
+  *f = ScanFrame{};
+  *b = Body{};
+  *nk = NeckInfo{};
+  Status s = placeInFrame(scan, options, cm, canonicalRotation(cm, up), fileHeight, f, info);
+  if (!s.ok()) return s;
+  buildBody(scan, *f, options.voxelFraction, b);
+  s = segmentLegsAndTrunk(b);
+  if (!s.ok()) return s;
+  return findNeck(*b, nk);
+}
+
 }  // namespace
 
 // ===================================================================================== the driver
@@ -2490,21 +2572,21 @@ Status rigScan(const TriangleMesh& file, const ScanRigOptions& options, Avatar* 
   if (!s.ok()) return s;
   info.upAxis = char('x' + up.axis);
   info.upSign = up.sign;
-  // 2. Units and scale: the avatar frame.
+  // 2-5. The avatar frame, the voxel body, legs, crotch, trunk and neck; again at the skull's height when a
+  // hat stands above it (the stature is the floor to the crown).
   ScanFrame f;
-  s = placeInFrame(scan, options, cm, canonicalRotation(cm, up), &f, &info);
-  if (!s.ok()) return s;
-  // 3-4. Fine voxels, their horizontal slices, the legs, the crotch and the trunk.
   Body b;
-  buildBody(scan, f, options.voxelFraction, &b);
-  s = segmentLegsAndTrunk(&b);
-  if (!s.ok()) return s;
-  // 5-6. Neck, head, legs, pelvis and chest; then the neck and head on the shoulders' silhouette.
   NeckInfo nk;
-  s = findNeck(b, &nk);
+  s = analyseBody(scan, options, cm, up, 0, &f, &b, &nk, &info);
   if (!s.ok()) return s;
+  const float skullTop = skullTopUnderHeadwear(b);
+  if (skullTop > 0) {
+    s = analyseBody(scan, options, cm, up, skullTop / f.scale, &f, &b, &nk, &info);
+    if (!s.ok()) return s;
+  }
+  // 6. Legs, pelvis and chest; then the neck and head on the shoulders' silhouette.
   JointPositions J{};
-  J[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, nk.neckY0, b.trunkZ(nk.neckY0 + 0.01f * b.H, kNeckZ));
+  J[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, nk.neckY0, neckDepth(b, nk));
   J[jointIndex(Joint::Head)] = glm::vec3(nk.centre.x, nk.headY0, b.trunkZ(nk.headY0 - 0.01f * b.H, kHeadZ));
   placeLegsAndPelvis(b, &J);
   placeChest(b, &J);
@@ -2540,6 +2622,8 @@ Status rigScan(const TriangleMesh& file, const ScanRigOptions& options, Avatar* 
   a.joints = J;
   a.anthropometry.stature_m = b.H;
   if (armsCut) a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
+  if (skullTop > 0)
+    a.warnings.push_back("headwear above the head: the stature is taken to the skull's top, estimated from the head's breadth");
   if (layers)
     a.warnings.push_back("left out " + std::to_string(layers) + " open surface(s) beside the closed body (clothing or helper " +
                          "layers, " + std::to_string(layerTriangles) + " triangles)");
