@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -50,11 +52,9 @@ RigErrors rigAndCompare(const ScanCase& c) {
   if (!s.ok()) return r;
   r.ok = true;
   r.stature_m = a.anthropometry.stature_m;
-  if (std::getenv("SCAN_DEBUG")) { std::printf("  stature %.4f scale %.5f true %.5f\n", r.stature_m, info.scale, c.metresPerUnit); for (auto& w : a.warnings) std::printf("  warn: %s\n", w.c_str()); }
   for (int j = 0; j < kJointCount; ++j) {
     const glm::vec3 want = info.rotation * (c.joints[size_t(j)] - info.fileOrigin) * c.metresPerUnit;
     r.error[size_t(j)] = glm::length(a.joints[size_t(j)] - want);
-    if (std::getenv("SCAN_DEBUG")) { const glm::vec3 d = a.joints[size_t(j)] - want; std::printf("  %-10s d %+6.1f %+6.1f %+6.1f cm\n", jointName(jointAt(j)), 100*d.x, 100*d.y, 100*d.z); }
     if (r.error[size_t(j)] > r.worst) { r.worst = r.error[size_t(j)]; r.worstJoint = j; }
   }
   return r;
@@ -94,51 +94,61 @@ void writeForViewing(const ScanCase& c) {
   }
 }
 
+// The cases made from one reference body (support/scan_cases.h): legs pressed together along their
+// length with the arms at rest and with the arms hanging against the trunk; a top hat, the file
+// normalised to height 1 and centred (the stature given as a user would); a 1.35 x larger head, also
+// normalised to height 1.
+std::vector<ScanCase> wildCases(const ReferenceBody& rb) {
+  const Avatar body = calibratedBody(rb);
+  const float H = body.anthropometry.stature_m;
+  const std::string name = rb.name;
+  std::vector<ScanCase> cases;
+  Pose legs = restPose();
+  pressLegsTogether(body, &legs);
+  cases.push_back(fromPosed(name + " legs together", posedBody(body, legs)));
+  Pose down = legs;
+  armsAgainstTrunk(body, 15.0f, &down);
+  cases.push_back(fromPosed(name + " legs together, arms against the trunk", posedBody(body, down)));
+  ScanCase hat = fromPosed(name + " top hat, height 1", posedBody(body, restPose()));
+  addTopHat(&hat.mesh, hat.joints, H);
+  normaliseToHeightOne(&hat, H);
+  cases.push_back(hat);
+  PosedBody big = posedBody(body, restPose());
+  enlargeHead(body, 1.35f, &big.mesh);
+  ScanCase head = fromPosed(name + " large head, height 1", big);
+  Aabb box;
+  for (const glm::vec3& q : head.mesh.positions) box.expand(q);
+  normaliseToHeightOne(&head, box.size().y);
+  cases.push_back(head);
+  return cases;
+}
+
 }  // namespace
 
-TEST(ScanRiggingWild, Explore) {
+TEST(ScanRiggingWild, BodiesStandingAsScansCome) {
   REQUIRE_BODY_DATA();
-  for (const ReferenceBody& rb : kReferenceBodies) {
-    const Avatar body = calibratedBody(rb);
-    const float H = body.anthropometry.stature_m;
-    std::vector<ScanCase> cases;
-    {
-      Pose p = restPose();
-      pressLegsTogether(body, &p);
-      cases.push_back(fromPosed(std::string(rb.name) + "_legs_together", posedBody(body, p)));
-      armsAtSides(body, 3.0f, 15.0f, &p);
-      cases.push_back(fromPosed(std::string(rb.name) + "_legs_together_arms_down", posedBody(body, p)));
-    }
-    {
-      Pose p = restPose();
-      pressLegsTogether(body, &p);
-      foldArms(body, &p);
-      cases.push_back(fromPosed(std::string(rb.name) + "_arms_folded", posedBody(body, p)));
-    }
-    {
-      ScanCase c = fromPosed(std::string(rb.name) + "_top_hat_h1", posedBody(body, restPose()));
-      addTopHat(&c.mesh, c.joints, H);
-      normaliseToHeightOne(&c, H);
-      cases.push_back(c);
-    }
-    {
-      PosedBody pb = posedBody(body, restPose());
-      enlargeHead(body, 1.35f, &pb.mesh);
-      ScanCase c = fromPosed(std::string(rb.name) + "_large_head_h1", pb);
-      Aabb box;
-      for (const glm::vec3& q : c.mesh.positions) box.expand(q);
-      normaliseToHeightOne(&c, box.size().y);
-      cases.push_back(c);
-    }
-    {
-      Pose p = restPose();
-      sitDown(body, &p);
-      cases.push_back(fromPosed(std::string(rb.name) + "_sitting", posedBody(body, p)));
-    }
-    for (const ScanCase& c : cases) {
+  for (const ReferenceBody& rb : kReferenceBodies)
+    for (const ScanCase& c : wildCases(rb)) {
       writeForViewing(c);
-      std::printf("%s\n", errorLine(c.name, rigAndCompare(c)).c_str());
+      const RigErrors r = rigAndCompare(c);
+      std::printf("%s\n", errorLine(c.name, r).c_str());
+      expectRigged(c.name, r);
     }
+}
+
+// A body that is not standing is refused with its reason, not rigged as if it stood.
+TEST(ScanRiggingWild, SittingBodyIsRefused) {
+  REQUIRE_BODY_DATA();
+  for (const ReferenceBody& rb : {kP5Woman, kP95Man}) {
+    const Avatar body = calibratedBody(rb);
+    Pose p = restPose();
+    sitDown(body, &p);
+    const ScanCase c = fromPosed(std::string(rb.name) + " sitting", posedBody(body, p));
+    writeForViewing(c);
+    const RigErrors r = rigAndCompare(c);
+    std::printf("%s\n", errorLine(c.name, r).c_str());
+    EXPECT_FALSE(r.ok) << c.name;
+    EXPECT_NE(r.message.find("standing"), std::string::npos) << c.name << ": " << r.message;
   }
 }
 

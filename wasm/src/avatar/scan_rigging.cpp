@@ -73,8 +73,6 @@
 #include "chairfit/avatar/scan_rigging.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -682,12 +680,14 @@ int bestOverlap(const Body& b, int from, int label, int to) {
 }
 
 // Geodesic (26-neighbour chamfer) distances inside the body voxels from `src`, up to `maxD`.
-std::vector<float> geodesic(const Grid& g, const std::vector<uint8_t>& mask, size_t src, float maxD) {
+std::vector<float> geodesic(const Grid& g, const std::vector<uint8_t>& mask, const std::vector<size_t>& sources, float maxD) {
   std::vector<float> d(g.v.size(), std::numeric_limits<float>::infinity());
   using Item = std::pair<float, size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
-  d[src] = 0;
-  q.push({0.0f, src});
+  for (size_t src : sources) {
+    d[src] = 0;
+    q.push({0.0f, src});
+  }
   const size_t sz = size_t(g.nx) * size_t(g.ny);
   while (!q.empty()) {
     const auto [dc, c] = q.top();
@@ -709,7 +709,9 @@ std::vector<float> geodesic(const Grid& g, const std::vector<uint8_t>& mask, siz
   return d;
 }
 
-// Traces one arm from its fingertip by geodesic level sets; `side` +1 = left (+X), -1 = right.
+std::vector<float> geodesic(const Grid& g, const std::vector<uint8_t>& mask, size_t src, float maxD) {
+  return geodesic(g, mask, std::vector<size_t>{src}, maxD);
+}
 
 // ------------------------------------------------------------------------------------ one arm's trace
 
@@ -2073,6 +2075,147 @@ bool freeHandsFromThighs(Body* b) {
   return any;
 }
 
+// ------------------------------------------------------------------------ arms folded across the trunk
+
+// An arm whose hand lies on the trunk or the other arm (folded across the belly, hands clasped) has no
+// free fingertip to trace from. Traced from above instead: the arm apart from the trunk (`armOnly`: the
+// body outside the trunk's opening, below 0.72 H) is followed by geodesic level sets from its slice just
+// below the armpit (0.70-0.72 H, lateral of 0.06 H) down the upper arm, round the elbow and along the
+// forearm, until the rings reach the other arm or the hand (their area doubles) or 0.40 H of arm. The
+// elbow is the sharpest turn of that centre line (over 45 degrees; straighter arms are traced from the
+// hand), at the meeting point of the upper-arm and forearm axes moved 0.0064 H out of the bend as for a
+// bent elbow (traceArm); the wrist lies 0.139 H along the forearm axis (the forearm prior of
+// wristAndElbow); the shoulder on the upper-arm axis at the height 0.040 H below the top of the shoulders
+// (shoulderOnAxis), within 0.11-0.20 H of the elbow; the hanging-arm rules refine it (placeHangingShoulders).
+// The rings of a folded arm from its slice just below the armpit (see traceFoldedArm).
+struct FoldedRings {
+  ArmRings rings;                 // centres and areas
+  std::vector<size_t> voxels;     // the seed's, then each ring's
+  std::vector<size_t> ringStart;  // per ring: its first voxel in `voxels`
+};
+
+bool foldedRings(const Body& b, const std::vector<uint8_t>& armOnly, int side, glm::vec3 chestCentre, FoldedRings* fr) {
+  const Grid& g = b.g;
+  const float H = b.H;
+  const size_t sz = size_t(g.nx) * size_t(g.ny);
+  std::vector<size_t> seed;
+  for (int y = layerOf(b, 0.70f * H); y <= layerOf(b, 0.72f * H); ++y)
+    for (int z = 0; z < g.nz; ++z)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t q = g.idx(x, y, z);
+        if (armOnly[q] && float(side) * (g.centre(x, y, z).x - chestCentre.x) > 0.06f * H) seed.push_back(q);
+      }
+  if (seed.size() < 4) return false;
+  const std::vector<float> dt = geodesic(g, armOnly, seed, 0.45f * H);
+  fr->voxels = seed;
+  std::vector<uint8_t> mark(g.v.size(), 0);
+  for (size_t q : seed) mark[q] = 1;
+  std::vector<size_t> prev(seed), ring;
+  std::vector<float>& area = fr->rings.area;
+  for (int k = 1; float(k) * g.h < 0.40f * H; ++k) {
+    growRing(g, armOnly, dt, 0.45f * H, k, prev, &mark, &ring);
+    if (ring.empty()) break;
+    glm::vec3 c(0);
+    for (size_t q : ring) c += g.centre(int(q % size_t(g.nx)), int((q / size_t(g.nx)) % size_t(g.ny)), int(q / sz));
+    c /= float(ring.size());
+    if (area.size() > size_t(0.15f * H / g.h)) {
+      std::vector<float> recent(area.end() - long(std::min<size_t>(area.size(), size_t(0.06f * H / g.h))), area.end());
+      std::sort(recent.begin(), recent.end());
+      if (float(ring.size()) > 2.0f * recent[recent.size() / 2]) break;
+    }
+    fr->rings.cen.push_back(c);
+    area.push_back(float(ring.size()));
+    fr->ringStart.push_back(fr->voxels.size());
+    fr->voxels.insert(fr->voxels.end(), ring.begin(), ring.end());
+    prev = ring;
+  }
+  return fr->rings.cen.size() >= size_t(0.15f * H / g.h);
+}
+
+// A folded arm's elbow corner on its centre line: where the line leaves the upper arm's (fitted 0.01-0.05
+// H below the seed) by 0.025 H, then the point farthest from the chord from the seed to 0.08 H past that
+// departure. The upper-arm axis (toward the shoulder) and forearm axis either side; false for a bend
+// under 45 degrees or a forearm not crossing toward the other side.
+struct FoldedAxes { float sCorner = 0; glm::vec3 cu{0}, du{0}, cf{0}, df{0}; };
+
+bool foldedAxes(const CentreLine& L, float H, int side, FoldedAxes* ax) {
+  const size_t n = L.n();
+  glm::vec3 cu, du;
+  if (!L.lineThrough(0.01f * H, 0.05f * H, &cu, &du)) return false;
+  float sDepart = -1;
+  for (size_t i = 0; i < n && sDepart < 0; ++i) {
+    const glm::vec3 d = L.sm[i] - cu;
+    if (L.arc[i] > 0.05f * H && glm::length(d - du * glm::dot(d, du)) > 0.025f * H) sDepart = L.arc[i];
+  }
+  if (sDepart < 0 || sDepart > 0.18f * H) return false;
+  const float sEnd = std::min(L.arc[n - 1], sDepart + 0.08f * H);
+  const glm::vec3 p0 = L.atArc(0), chord = glm::normalize(L.atArc(sEnd) - p0);
+  float far = -1;
+  ax->sCorner = sDepart;
+  for (size_t i = 0; i < n && L.arc[i] <= sEnd; ++i) {
+    const glm::vec3 d = L.sm[i] - p0;
+    const float dist = glm::length(d - chord * glm::dot(d, chord));
+    if (dist > far) { far = dist; ax->sCorner = L.arc[i]; }
+  }
+  if (!L.lineThrough(0.0f, ax->sCorner - 0.02f * H, &ax->cu, &ax->du) ||
+      !L.lineThrough(ax->sCorner + 0.02f * H, std::min(L.arc[n - 1], ax->sCorner + 0.10f * H), &ax->cf, &ax->df))
+    return false;
+  const float bend = std::acos(std::clamp(glm::dot(ax->du, ax->df), -1.0f, 1.0f)) * 57.2957795f;
+  ax->du = -ax->du;  // toward the shoulder (the centre line runs down the arm)
+  return bend >= 45.0f && float(side) * ax->df.x <= -0.5f;
+}
+
+ArmResult traceFoldedArm(const Body& b, const std::vector<uint8_t>& armOnly, int side, glm::vec3 chestCentre,
+                         const std::vector<float>& topAt) {
+  ArmResult r;
+  const float H = b.H;
+  FoldedRings fr;
+  if (!foldedRings(b, armOnly, side, chestCentre, &fr)) return r;
+  const CentreLine L = centreLineOf(fr.rings, b.g, H);
+  FoldedAxes ax;
+  if (!foldedAxes(L, H, side, &ax)) return r;
+  const glm::vec3 w = ax.cu - ax.cf;
+  const float bb = glm::dot(ax.du, ax.df), dd = glm::dot(ax.du, w), ee = glm::dot(ax.df, w), den = 1 - bb * bb;
+  if (den < 1e-4f) return r;
+  const float t1 = (bb * ee - dd) / den, t2 = (ee - bb * dd) / den;
+  const glm::vec3 meet = 0.5f * ((ax.cu + ax.du * t1) + (ax.cf + ax.df * t2));
+  glm::vec3 bendN = ax.df - ax.du * glm::dot(ax.df, ax.du);
+  bendN = glm::length(bendN) > 1e-3f ? glm::normalize(bendN) : glm::vec3(0);
+  r.elbow = meet - 0.0064f * H * bendN;
+  r.wrist = r.elbow + 0.139f * H * ax.df;
+  r.tip = r.wrist + 0.10f * H * ax.df;
+  const float shoulderTop = shoulderTopAt(b, topAt, chestCentre.x);
+  const float t = ax.du.y > 0.3f ? (shoulderTop - 0.040f * H - r.elbow.y) / ax.du.y : 0.157f * H;
+  r.shoulder = r.elbow + ax.du * std::clamp(t, 0.11f * H, 0.20f * H) + H * glm::vec3(0.0007f * float(side), 0.001f, 0.0025f);
+  r.junction = L.sm[0];
+  r.abductionDeg = std::acos(std::clamp(glm::dot(-ax.du, glm::vec3(0, -1, 0)), -1.0f, 1.0f)) * 57.2957795f;
+  r.upperArmSeen = ax.sCorner / H;
+  // The arm's voxels: the rings up to the hand (0.20 H past the elbow); beyond, they may be the other arm.
+  size_t keep = fr.voxels.size();
+  for (size_t i = 0; i < fr.ringStart.size() && i < L.n(); ++i)
+    if (L.arc[i] > ax.sCorner + 0.20f * H) { keep = fr.ringStart[i]; break; }
+  fr.voxels.resize(keep);
+  r.voxels = std::move(fr.voxels);
+  r.ok = true;
+  return r;
+}
+
+// The body outside the trunk's opening (ball 0.045 H, as armsFreedFromTrunk), off the legs, between the
+// crotch and 0.72 H: the arms (and slivers) wherever they lie on the trunk.
+std::vector<uint8_t> armsApartFromTrunk(const Body& b) {
+  const Grid& g = b.g;
+  const std::vector<uint8_t> opened = openedBody(g, g.v, 0.045f * b.H / g.h);
+  std::vector<uint8_t> out(g.v.size(), 0);
+  const int y0 = b.crotchLayer, y1 = layerOf(b, 0.72f * b.H);
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = y0; y <= y1; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        const size_t i = g.idx(x, y, z);
+        out[i] = g.v[i] && !opened[i] && b.part[i] != 2 && b.part[i] != 3;
+      }
+  return out;
+}
+
 // The body eroded by one voxel (6-neighbourhood).
 std::vector<uint8_t> erode(const Grid& g, const std::vector<uint8_t>& in) {
   std::vector<uint8_t> o(in.size(), 0);
@@ -2141,40 +2284,103 @@ std::vector<uint8_t> cutArmContacts(const Body& b, const std::vector<uint8_t>& m
 // Traces both arms. Where an arm touches the trunk through a thin contact, eroding the body by 1 or 2
 // voxels breaks it; failing that, the concavity cut, then the cut body eroded by 1. *armsCut: a cut was
 // needed (the joints are less sure).
-Status traceArms(Body* b, const std::vector<float>& topAt, glm::vec3 chestC, ArmResult arms[2], bool* armsCut) {
-  const std::vector<uint8_t> mask(b->g.v.begin(), b->g.v.end());
-  std::vector<uint8_t> eroded[2];  // made when needed
-  std::vector<uint8_t> freed, cut;
+// The masks of the trace levels, made when first needed.
+struct ArmMasks {
+  std::vector<uint8_t> full, eroded[2], freed, cut, apart;
   bool handsFreed = false;
-  *armsCut = false;
-  for (int side = 0; side < 2; ++side) {
-    int cutLevel = 0;  // the level of the trace kept: the one that saw the most of the upper arm
-    for (int level = 0; level <= 5; ++level) {
-      if (level == 1 && !handsFreed) { handsFreed = true; if (freeHandsFromThighs(b)) --level; continue; }
-      const std::vector<uint8_t>* m2 = nullptr;
-      if (level == 1 || level == 2) {
-        if (eroded[level - 1].empty()) eroded[level - 1] = erode(b->g, level == 1 ? mask : eroded[0]);
-        m2 = &eroded[level - 1];
-      } else if (level == 3) {
-        if (freed.empty()) freed = armsFreedFromTrunk(*b);
-        m2 = &freed;
-      } else if (level >= 4) {
-        if (cut.empty()) cut = cutArmContacts(*b, mask);
-        if (level == 5) cut = erode(b->g, cut);
-        m2 = &cut;
+};
+
+// One arm, level after level until one sees 0.07 H of the upper arm (else the trace that saw most):
+// 0 the body; 6 the folded-arm trace; 1, 2 the body eroded by 1 and 2 voxels (thin contacts broken);
+// 3 the arms freed from the trunk's skin under them; 4, 5 the concavity cut, then eroded by 1. Hands
+// on the thighs are given back to the arms before level 1 (then level 0 again). *level: the one kept.
+ArmResult traceOneArm(Body* b, ArmMasks* m, int side, glm::vec3 chestC, const std::vector<float>& topAt, int* level) {
+  const int sgn = side == 0 ? 1 : -1;
+  ArmResult best;
+  static const int kOrder[] = {0, 6, 1, 2, 3, 4, 5};
+  for (int lv : kOrder) {
+    if (lv == 1 && !m->handsFreed) {
+      m->handsFreed = true;
+      if (freeHandsFromThighs(b)) {
+        ArmResult a = traceArm(*b, m->full, nullptr, true, sgn, chestC, topAt);
+        if (a.ok && (!best.ok || a.upperArmSeen > best.upperArmSeen)) { best = std::move(a); *level = 0; }
+        if (best.ok && best.upperArmSeen >= 0.07f) break;
       }
-      ArmResult a = traceArm(*b, mask, m2, level != 3, side == 0 ? 1 : -1, chestC, topAt);
-      if (!a.ok || (arms[side].ok && a.upperArmSeen <= arms[side].upperArmSeen)) continue;
-      arms[side] = std::move(a);
-      cutLevel = level;
-      if (arms[side].upperArmSeen >= 0.07f) break;
     }
-    *armsCut = *armsCut || (arms[side].ok && cutLevel >= 4);
+    const std::vector<uint8_t>* m2 = nullptr;
+    if (lv == 1 || lv == 2) {
+      if (m->eroded[lv - 1].empty()) m->eroded[lv - 1] = erode(b->g, lv == 1 ? m->full : m->eroded[0]);
+      m2 = &m->eroded[lv - 1];
+    } else if (lv == 3) {
+      if (m->freed.empty()) m->freed = armsFreedFromTrunk(*b);
+      m2 = &m->freed;
+    } else if (lv == 4 || lv == 5) {
+      if (m->cut.empty()) m->cut = cutArmContacts(*b, m->full);
+      if (lv == 5) m->cut = erode(b->g, m->cut);
+      m2 = &m->cut;
+    } else if (lv == 6 && m->apart.empty()) {
+      m->apart = armsApartFromTrunk(*b);
+    }
+    ArmResult a = lv == 6 ? traceFoldedArm(*b, m->apart, sgn, chestC, topAt) : traceArm(*b, m->full, m2, lv != 3, sgn, chestC, topAt);
+    if (!a.ok || (best.ok && a.upperArmSeen <= best.upperArmSeen)) continue;
+    best = std::move(a);
+    *level = lv;
+    if (best.upperArmSeen >= 0.07f || lv == 6) break;
+  }
+  return best;
+}
+
+// Arms folded across the trunk: each hand rests on the other arm, whose trace it spoils. Each arm is
+// traced again without the voxels within 0.035 H (a hand's half-width) of the other's hand (its wrist to
+// 0.10 H beyond); twice, so that the trace the other hand spoiled improves in turn.
+void refineFoldedArms(const Body& b, const std::vector<uint8_t>& apart, glm::vec3 chestC, const std::vector<float>& topAt,
+                      ArmResult arms[2]) {
+  const Grid& g = b.g;
+  const float r = 0.035f * b.H;
+  for (int pass = 0; pass < 2; ++pass)
+    for (int side = 0; side < 2; ++side) {
+      const ArmResult& o = arms[1 - side];
+      const glm::vec3 a = o.wrist, d = o.tip - o.wrist;
+      const float len2 = std::max(glm::dot(d, d), 1e-12f);
+      std::vector<uint8_t> mask = apart;
+      for (size_t i = 0; i < mask.size(); ++i) {
+        if (!mask[i]) continue;
+        const glm::vec3 p = g.centre(int(i % size_t(g.nx)), int((i / size_t(g.nx)) % size_t(g.ny)), int(i / (size_t(g.nx) * g.ny)));
+        const float t = std::clamp(glm::dot(p - a, d) / len2, 0.0f, 1.0f);
+        if (glm::length(p - (a + d * t)) < r) mask[i] = 0;
+      }
+      ArmResult again = traceFoldedArm(b, mask, side == 0 ? 1 : -1, chestC, topAt);
+      if (again.ok) arms[side] = std::move(again);
+    }
+}
+
+// Traces both arms (traceOneArm); folded arms refined together. *armsCut: the concavity cut was needed,
+// *folded: an arm was traced from above (the joints are less sure either way).
+Status traceArms(Body* b, const std::vector<float>& topAt, glm::vec3 chestC, ArmResult arms[2], bool* armsCut,
+                 bool* folded) {
+  ArmMasks m;
+  m.full.assign(b->g.v.begin(), b->g.v.end());
+  int level[2] = {0, 0};
+  for (int side = 0; side < 2; ++side) {
+    arms[side] = traceOneArm(b, &m, side, chestC, topAt, &level[side]);
     if (!arms[side].ok)
       return invalid(std::string("cannot trace the ") + (side == 0 ? "left" : "right") +
                      " arm (arms pressed to the body, or not a standing person)");
-    for (size_t q : arms[side].voxels) b->part[q] = uint8_t(4 + side);
   }
+  if (level[0] == 6 && level[1] == 6) {
+    refineFoldedArms(*b, m.apart, chestC, topAt, arms);
+    // Folded arms give no second cue: traces that disagree with a body's symmetry are refused.
+    const float H = b->H;
+    const glm::vec3 sl = arms[0].shoulder, sr = arms[1].shoulder;
+    const float ul = glm::length(sl - arms[0].elbow), ur = glm::length(sr - arms[1].elbow);
+    if (std::fabs((sl.x - chestC.x) + (sr.x - chestC.x)) > 0.03f * H || std::fabs(sl.y - sr.y) > 0.03f * H ||
+        std::min(ul, ur) < 0.12f * H || std::max(ul, ur) > 0.20f * H)
+      return invalid("the arms are folded across the trunk and cannot be told apart: rig a scan with the arms free");
+  }
+  *armsCut = level[0] == 4 || level[0] == 5 || level[1] == 4 || level[1] == 5;
+  *folded = level[0] == 6 || level[1] == 6;
+  for (int side = 0; side < 2; ++side)
+    for (size_t q : arms[side].voxels) b->part[q] = uint8_t(4 + side);
   return Status::success();
 }
 
@@ -2546,6 +2752,112 @@ Status analyseBody(const TriangleMesh& scan, const ScanRigOptions& options, cons
   return findNeck(*b, nk);
 }
 
+// Stages 0-5 of a scan: its body's surface (open layers left out), the avatar frame, the voxel body, the
+// legs, crotch, trunk and neck; again at the skull's height when a hat stands above it (the stature is
+// the floor to the crown).
+struct ScanBody {
+  TriangleMesh withoutLayers;         // the file less its open layers, when it has some
+  const TriangleMesh* mesh = nullptr;  // the body's surface: the file or withoutLayers
+  size_t layers = 0, layerTriangles = 0;
+  ScanFrame f;
+  Body b;
+  NeckInfo nk;
+  float skullTop = -1;                // under headwear: the skull's top (avatar frame), else < 0
+};
+
+Status analyseScan(const TriangleMesh& file, const ScanRigOptions& options, ScanBody* sb, ScanRigInfo* info) {
+  const std::vector<uint32_t> kept = bodyTriangles(file, &sb->layers, &sb->layerTriangles);
+  if (sb->layers) sb->withoutLayers = compacted(file, kept);
+  sb->mesh = sb->layers ? &sb->withoutLayers : &file;
+  CoarseModel cm;
+  Status s = buildCoarseModel(*sb->mesh, &cm);
+  if (!s.ok()) return s;
+  UpAxisChoice up;
+  s = chooseUpAxis(cm, options.up, &up);
+  if (!s.ok()) return s;
+  info->upAxis = char('x' + up.axis);
+  info->upSign = up.sign;
+  s = analyseBody(*sb->mesh, options, cm, up, 0, &sb->f, &sb->b, &sb->nk, info);
+  if (!s.ok()) return s;
+  sb->skullTop = skullTopUnderHeadwear(sb->b);
+  if (sb->skullTop > 0) return analyseBody(*sb->mesh, options, cm, up, sb->skullTop / sb->f.scale, &sb->f, &sb->b, &sb->nk, info);
+  return Status::success();
+}
+
+// Stages 6-7: legs, pelvis and chest, the neck and head on the shoulders' silhouette, then the arms, traced
+// from the fingertips (or from above when folded); shoulders refined on the trunk unless the arms had to
+// be cut free; hips and chest again where the arms lie against the trunk.
+struct ScanJoints {
+  JointPositions J{};
+  ArmResult arms[2];
+  bool armsCut = false, folded = false;
+};
+
+Status placeJoints(ScanBody* sb, ScanJoints* sj, ScanRigInfo* info) {
+  Body& b = sb->b;
+  const NeckInfo& nk = sb->nk;
+  JointPositions& J = sj->J;
+  J[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, nk.neckY0, neckDepth(b, nk));
+  J[jointIndex(Joint::Head)] = glm::vec3(nk.centre.x, nk.headY0, b.trunkZ(nk.headY0 - 0.01f * b.H, kHeadZ));
+  placeLegsAndPelvis(b, &J);
+  placeChest(b, &J);
+  const glm::vec3 chestC = J[jointIndex(Joint::Chest)];
+  const std::vector<float> topAt = silhouetteTop(b);
+  refineNeckAndHead(b, nk, topAt, &J);
+  Status s = traceArms(&b, topAt, chestC, sj->arms, &sj->armsCut, &sj->folded);
+  if (!s.ok()) return s;
+  if (!sj->armsCut) {
+    refineShoulderHeightAndDepth(b, topAt, chestC.x, sj->arms);
+    refineShoulderSpacing(b, chestC.x, sj->arms);
+    placeHangingShoulders(b, chestC.x, sj->arms);
+  }
+  if (markArmsOnTrunk(&b)) {
+    placeLegsAndPelvis(b, &J);
+    placeChest(b, &J);
+  }
+  placeArms(sj->arms, &J, info);
+  return Status::success();
+}
+
+// The warnings of a rigged scan.
+std::vector<std::string> scanWarnings(const ScanBody& sb, const ScanJoints& sj) {
+  std::vector<std::string> w;
+  if (sj.armsCut) w.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
+  if (sj.folded) w.push_back("the arms are folded across the trunk: the arm joints may be several cm off");
+  if (sb.skullTop > 0)
+    w.push_back("headwear above the head: the stature is taken to the skull's top, estimated from the head's breadth");
+  if (sb.layers)
+    w.push_back("left out " + std::to_string(sb.layers) + " open surface(s) beside the closed body (clothing or helper " +
+                "layers, " + std::to_string(sb.layerTriangles) + " triangles)");
+  return w;
+}
+
+// Stage 8 and the avatar: centred on the feet (x = z = 0 at the ankles' mid-point), skin weights along
+// the chains smoothed over the surface, labels from the dominant joint, and the file-to-avatar transform.
+void writeAvatar(ScanBody* sb, ScanJoints* sj, const ScanRigOptions& options, Avatar* out, ScanRigInfo* info) {
+  JointPositions& J = sj->J;
+  const glm::vec3 feet = 0.5f * (J[jointIndex(Joint::LAnkle)] + J[jointIndex(Joint::RAnkle)]);
+  const glm::vec3 shift(-feet.x, 0, -feet.z);
+  for (glm::vec3& p : sb->f.P) p += shift;
+  for (glm::vec3& j : J) j += shift;
+  sb->b.g.origin += shift;
+  Avatar a;
+  a.source = AvatarSource::Scan;
+  a.mesh.positions = sb->f.P;
+  a.mesh.indices = sb->mesh->indices;
+  a.joints = J;
+  a.anthropometry.stature_m = sb->b.H;
+  a.warnings = scanWarnings(*sb, *sj);
+  std::vector<DenseWeights> w = chainWeights(weightContext(sb->b, sb->nk, J, sj->arms, shift, options.weightBlend), sb->f.P);
+  smoothWeights(sb->f.P, sb->mesh->indices, sb->b.H, &w);
+  writeSkinAndLabels(w, sb->f.P, sb->b.H, &a);
+  // avatar = R (file - c0) scale + t  =>  fileOrigin = c0 - R^T t / scale.
+  info->rotation = sb->f.R;
+  info->scale = sb->f.scale;
+  info->fileOrigin = sb->f.c0 - glm::transpose(sb->f.R) * (sb->f.floorShift + shift) / sb->f.scale;
+  *out = std::move(a);
+}
+
 }  // namespace
 
 // ===================================================================================== the driver
@@ -2555,87 +2867,13 @@ Status rigScan(const TriangleMesh& file, const ScanRigOptions& options, Avatar* 
   Status s = checkScanInput(file, options);
   if (!s.ok()) return s;
   ScanRigInfo info;
-  // 0. The body's shells: open layers beside a closed body are left out.
-  size_t layers = 0, layerTriangles = 0;
-  TriangleMesh withoutLayers;
-  {
-    std::vector<uint32_t> kept = bodyTriangles(file, &layers, &layerTriangles);
-    if (layers) withoutLayers = compacted(file, kept);
-  }
-  const TriangleMesh& scan = layers ? withoutLayers : file;
-  // 1. Up axis and facing, on a coarse voxel model in the file's frame.
-  CoarseModel cm;
-  s = buildCoarseModel(scan, &cm);
+  ScanBody sb;
+  s = analyseScan(file, options, &sb, &info);  // 0-5
   if (!s.ok()) return s;
-  UpAxisChoice up;
-  s = chooseUpAxis(cm, options.up, &up);
+  ScanJoints sj;
+  s = placeJoints(&sb, &sj, &info);  // 6-7
   if (!s.ok()) return s;
-  info.upAxis = char('x' + up.axis);
-  info.upSign = up.sign;
-  // 2-5. The avatar frame, the voxel body, legs, crotch, trunk and neck; again at the skull's height when a
-  // hat stands above it (the stature is the floor to the crown).
-  ScanFrame f;
-  Body b;
-  NeckInfo nk;
-  s = analyseBody(scan, options, cm, up, 0, &f, &b, &nk, &info);
-  if (!s.ok()) return s;
-  const float skullTop = skullTopUnderHeadwear(b);
-  if (skullTop > 0) {
-    s = analyseBody(scan, options, cm, up, skullTop / f.scale, &f, &b, &nk, &info);
-    if (!s.ok()) return s;
-  }
-  // 6. Legs, pelvis and chest; then the neck and head on the shoulders' silhouette.
-  JointPositions J{};
-  J[jointIndex(Joint::Neck)] = glm::vec3(nk.centre.x, nk.neckY0, neckDepth(b, nk));
-  J[jointIndex(Joint::Head)] = glm::vec3(nk.centre.x, nk.headY0, b.trunkZ(nk.headY0 - 0.01f * b.H, kHeadZ));
-  placeLegsAndPelvis(b, &J);
-  placeChest(b, &J);
-  const glm::vec3 chestC = J[jointIndex(Joint::Chest)];
-  const std::vector<float> topAt = silhouetteTop(b);
-  refineNeckAndHead(b, nk, topAt, &J);
-  // 7. Arms, traced from the fingertips; shoulders refined on the trunk unless the arms had to be cut free.
-  ArmResult arms[2];
-  bool armsCut = false;
-  s = traceArms(&b, topAt, chestC, arms, &armsCut);
-  if (!s.ok()) return s;
-  if (!armsCut) {
-    refineShoulderHeightAndDepth(b, topAt, chestC.x, arms);
-    refineShoulderSpacing(b, chestC.x, arms);
-    placeHangingShoulders(b, chestC.x, arms);
-  }
-  // Arms lying against the trunk widened its slices: the hips and the chest again without them.
-  if (markArmsOnTrunk(&b)) {
-    placeLegsAndPelvis(b, &J);
-    placeChest(b, &J);
-  }
-  placeArms(arms, &J, &info);
-  // Centre on the feet: x = z = 0 at the ankles' mid-point.
-  const glm::vec3 feet = 0.5f * (J[jointIndex(Joint::LAnkle)] + J[jointIndex(Joint::RAnkle)]);
-  const glm::vec3 shift(-feet.x, 0, -feet.z);
-  for (glm::vec3& p : f.P) p += shift;
-  for (glm::vec3& j : J) j += shift;
-  b.g.origin += shift;
-  Avatar a;
-  a.source = AvatarSource::Scan;
-  a.mesh.positions = f.P;
-  a.mesh.indices = scan.indices;
-  a.joints = J;
-  a.anthropometry.stature_m = b.H;
-  if (armsCut) a.warnings.push_back("the arms touch the trunk: the shoulder and elbow joints may be several cm off");
-  if (skullTop > 0)
-    a.warnings.push_back("headwear above the head: the stature is taken to the skull's top, estimated from the head's breadth");
-  if (layers)
-    a.warnings.push_back("left out " + std::to_string(layers) + " open surface(s) beside the closed body (clothing or helper " +
-                         "layers, " + std::to_string(layerTriangles) + " triangles)");
-  // 8. Skin weights along the chains, smoothed over the surface; labels from the dominant joint.
-  std::vector<DenseWeights> w = chainWeights(weightContext(b, nk, J, arms, shift, options.weightBlend), f.P);
-  smoothWeights(f.P, scan.indices, b.H, &w);
-  writeSkinAndLabels(w, f.P, b.H, &a);
-  // avatar = R (file - c0) scale + t  =>  fileOrigin = c0 - R^T t / scale.
-  info.rotation = f.R;
-  info.scale = f.scale;
-  info.fileOrigin = f.c0 - glm::transpose(f.R) * (f.floorShift + shift) / f.scale;
-  *out = std::move(a);
+  writeAvatar(&sb, &sj, options, out, &info);  // 8
   if (infoOut) *infoOut = info;
   return Status::success();
 }
