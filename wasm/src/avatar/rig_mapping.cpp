@@ -562,90 +562,99 @@ class GeometryMapper {
     const glm::vec3 pp = bones_[c.pelvis].position;
     const glm::vec3 up = glm::normalize(bones_[c.chest].position - pp);
     m->bone[jointIndex(Joint::Pelvis)] = c.pelvis;
-
-    // Head chain: the neck is its first bone; the head the heaviest bone after it (the last without weights).
-    const Chain h = chainFrom(c.head);
-    if (h.nodes.size() >= 2) {
-      m->bone[jointIndex(Joint::Neck)] = h.nodes[0];
-      int head = h.nodes.back();
-      float bestW = 0;
-      for (size_t i = 1; i < h.nodes.size(); ++i)
-        if (bones_[h.nodes[i]].weight > bestW) { bestW = bones_[h.nodes[i]].weight; head = h.nodes[i]; }
-      m->bone[jointIndex(Joint::Head)] = head;
-    } else {
-      m->bone[jointIndex(Joint::Head)] = h.nodes[0];
-    }
-
-    // Legs.
-    for (int k = 0; k < 2; ++k) {
-      const Chain leg = chainFrom(c.legs[k]);
-      const auto& nd = leg.nodes;
-      if (nd.size() < 3) return false;
-      const float h0 = height(bones_[nd[0]].position, up);
-      float hMin = h0;
-      for (int b : nd) hMin = std::min(hMin, height(bones_[b].position, up));
-      const float span = h0 - hMin;
-      if (!(span > 0)) return false;
-      auto frac = [&](int b) { return (h0 - height(bones_[b].position, up)) / span; };
-      size_t knee = 1;
-      for (size_t i = 1; i < nd.size(); ++i)
-        if (std::fabs(frac(nd[i]) - 0.5f) < std::fabs(frac(nd[knee]) - 0.5f)) knee = i;
-      if (knee + 1 >= nd.size()) return false;
-      size_t ankle = knee + 1;
-      for (size_t i = knee + 1; i < nd.size(); ++i)
-        if (std::fabs(frac(nd[i]) - 0.92f) < std::fabs(frac(nd[ankle]) - 0.92f)) ankle = i;
-      const Joint L = k == 0 ? Joint::LHip : Joint::RHip;
-      m->bone[jointIndex(L)] = nd[0];
-      m->bone[jointIndex(L) + 1] = nd[knee];
-      m->bone[jointIndex(L) + 2] = nd[ankle];
-      m->bone[jointIndex(L) + 3] = ankle + 1 < nd.size() ? nd[ankle + 1] : -1;
-    }
-
-    // Arms.
+    assignHead(c.head, m);
+    for (int k = 0; k < 2; ++k)
+      if (!assignLeg(c.legs[k], k == 0 ? Joint::LHip : Joint::RHip, up, m)) return false;
     const float stature = height(bones_[m->bone[jointIndex(Joint::Head)]].position, up) -
                           std::min(height(bones_[m->bone[jointIndex(Joint::LAnkle)]].position, up),
                                    height(bones_[m->bone[jointIndex(Joint::RAnkle)]].position, up));
-    for (int k = 0; k < 2; ++k) {
-      const Chain arm = chainFrom(c.arms[k]);
-      const auto& nd = arm.nodes;
-      auto offAxis = [&](int b) {
-        const glm::vec3 r = bones_[b].position - pp;
-        return glm::length(r - glm::dot(r, up) * up);
-      };
-      size_t sh = 0;
-      while (sh + 1 < nd.size() && offAxis(nd[sh]) < 0.06f * stature) ++sh;
-      if (sh + 2 >= nd.size()) {
-        if (nd.size() < 3) return false;
-        sh = nd.size() - 3;
-      }
-      std::vector<float> along(nd.size(), 0.0f);  // path length from the shoulder
-      for (size_t i = sh + 1; i < nd.size(); ++i)
-        along[i] = along[i - 1] + glm::length(bones_[nd[i]].position - bones_[nd[i - 1]].position);
-      size_t wrist = 0;
-      for (size_t i = sh + 2; i < nd.size(); ++i)
-        if (liveChildren(nd[i]).size() >= 2) { wrist = i; break; }
-      size_t elbow = sh + 1;
-      if (wrist) {
-        for (size_t i = sh + 1; i < wrist; ++i)
-          if (std::fabs(along[i] - 0.55f * along[wrist]) < std::fabs(along[elbow] - 0.55f * along[wrist])) elbow = i;
-      } else {
-        const float total = along.back();
-        for (size_t i = sh + 1; i + 1 < nd.size(); ++i)
-          if (std::fabs(along[i] - 0.55f * total) < std::fabs(along[elbow] - 0.55f * total)) elbow = i;
-        if (elbow + 1 >= nd.size()) return false;
-        const float upper = along[elbow];
-        wrist = elbow + 1;
-        for (size_t i = elbow + 1; i < nd.size(); ++i)
-          if (std::fabs(along[i] - along[elbow] - 0.8f * upper) < std::fabs(along[wrist] - along[elbow] - 0.8f * upper)) wrist = i;
-      }
-      const Joint L = k == 0 ? Joint::LShoulder : Joint::RShoulder;
-      m->bone[jointIndex(L)] = nd[sh];
-      m->bone[jointIndex(L) + 1] = nd[elbow];
-      m->bone[jointIndex(L) + 2] = nd[wrist];
-    }
+    for (int k = 0; k < 2; ++k)
+      if (!assignArm(c.arms[k], k == 0 ? Joint::LShoulder : Joint::RShoulder, pp, up, stature, m)) return false;
     m->sidesFromNames = false;
     m->convention = "geometry";
     return checkAndFinish(bones_, m);
+  }
+
+  // Head chain: the neck is its first bone; the head the heaviest bone after it (the last without weights).
+  void assignHead(int chainStart, RigMapping* m) const {
+    const Chain h = chainFrom(chainStart);
+    if (h.nodes.size() < 2) {
+      m->bone[jointIndex(Joint::Head)] = h.nodes[0];
+      return;
+    }
+    m->bone[jointIndex(Joint::Neck)] = h.nodes[0];
+    int head = h.nodes.back();
+    float bestW = 0;
+    for (size_t i = 1; i < h.nodes.size(); ++i)
+      if (bones_[h.nodes[i]].weight > bestW) { bestW = bones_[h.nodes[i]].weight; head = h.nodes[i]; }
+    m->bone[jointIndex(Joint::Head)] = head;
+  }
+
+  // A leg chain: hip, the knee nearest half its height span, the ankle nearest 0.92 of it, the toe after.
+  bool assignLeg(int chainStart, Joint hip, const glm::vec3& up, RigMapping* m) const {
+    const Chain leg = chainFrom(chainStart);
+    const auto& nd = leg.nodes;
+    if (nd.size() < 3) return false;
+    const float h0 = height(bones_[nd[0]].position, up);
+    float hMin = h0;
+    for (int b : nd) hMin = std::min(hMin, height(bones_[b].position, up));
+    const float span = h0 - hMin;
+    if (!(span > 0)) return false;
+    auto frac = [&](int b) { return (h0 - height(bones_[b].position, up)) / span; };
+    size_t knee = 1;
+    for (size_t i = 1; i < nd.size(); ++i)
+      if (std::fabs(frac(nd[i]) - 0.5f) < std::fabs(frac(nd[knee]) - 0.5f)) knee = i;
+    if (knee + 1 >= nd.size()) return false;
+    size_t ankle = knee + 1;
+    for (size_t i = knee + 1; i < nd.size(); ++i)
+      if (std::fabs(frac(nd[i]) - 0.92f) < std::fabs(frac(nd[ankle]) - 0.92f)) ankle = i;
+    m->bone[jointIndex(hip)] = nd[0];
+    m->bone[jointIndex(hip) + 1] = nd[knee];
+    m->bone[jointIndex(hip) + 2] = nd[ankle];
+    m->bone[jointIndex(hip) + 3] = ankle + 1 < nd.size() ? nd[ankle + 1] : -1;
+    return true;
+  }
+
+  // An arm chain: the shoulder is the first bone 0.06 stature off the trunk's axis; the wrist the first
+  // bone with two live children (the hand's fingers) or 0.8 of the upper arm past the elbow; the elbow at
+  // 0.55 of the way to the wrist.
+  bool assignArm(int chainStart, Joint shoulder, const glm::vec3& pp, const glm::vec3& up, float stature, RigMapping* m) const {
+    const Chain arm = chainFrom(chainStart);
+    const auto& nd = arm.nodes;
+    auto offAxis = [&](int b) {
+      const glm::vec3 r = bones_[b].position - pp;
+      return glm::length(r - glm::dot(r, up) * up);
+    };
+    size_t sh = 0;
+    while (sh + 1 < nd.size() && offAxis(nd[sh]) < 0.06f * stature) ++sh;
+    if (sh + 2 >= nd.size()) {
+      if (nd.size() < 3) return false;
+      sh = nd.size() - 3;
+    }
+    std::vector<float> along(nd.size(), 0.0f);  // path length from the shoulder
+    for (size_t i = sh + 1; i < nd.size(); ++i)
+      along[i] = along[i - 1] + glm::length(bones_[nd[i]].position - bones_[nd[i - 1]].position);
+    size_t wrist = 0;
+    for (size_t i = sh + 2; i < nd.size(); ++i)
+      if (liveChildren(nd[i]).size() >= 2) { wrist = i; break; }
+    size_t elbow = sh + 1;
+    if (wrist) {
+      for (size_t i = sh + 1; i < wrist; ++i)
+        if (std::fabs(along[i] - 0.55f * along[wrist]) < std::fabs(along[elbow] - 0.55f * along[wrist])) elbow = i;
+    } else {
+      const float total = along.back();
+      for (size_t i = sh + 1; i + 1 < nd.size(); ++i)
+        if (std::fabs(along[i] - 0.55f * total) < std::fabs(along[elbow] - 0.55f * total)) elbow = i;
+      if (elbow + 1 >= nd.size()) return false;
+      const float upper = along[elbow];
+      wrist = elbow + 1;
+      for (size_t i = elbow + 1; i < nd.size(); ++i)
+        if (std::fabs(along[i] - along[elbow] - 0.8f * upper) < std::fabs(along[wrist] - along[elbow] - 0.8f * upper)) wrist = i;
+    }
+    m->bone[jointIndex(shoulder)] = nd[sh];
+    m->bone[jointIndex(shoulder) + 1] = nd[elbow];
+    m->bone[jointIndex(shoulder) + 2] = nd[wrist];
+    return true;
   }
 
   const std::vector<RigBone>& bones_;

@@ -158,6 +158,72 @@ struct SkinnedMesh {
   bool morphTargets = false;
 };
 
+// The influence sets JOINTS_n / WEIGHTS_n of a primitive: unsigned integer joints, float or normalised
+// integer weights (spec 3.7.3.1), one entry per vertex.
+Status influenceViews(const tinygltf::Model& model, const tinygltf::Primitive& prim, const std::string& label, size_t count,
+                      std::vector<AccessorView>* jv, std::vector<AccessorView>* wv) {
+  for (int set = 0;; ++set) {
+    auto ji = prim.attributes.find("JOINTS_" + std::to_string(set));
+    auto wi = prim.attributes.find("WEIGHTS_" + std::to_string(set));
+    if (ji == prim.attributes.end() && wi == prim.attributes.end()) break;
+    if (ji == prim.attributes.end() || wi == prim.attributes.end())
+      return invalid(label + " has JOINTS_" + std::to_string(set) + " without WEIGHTS_" + std::to_string(set) + " or the reverse");
+    AccessorView a, b;
+    Status s = viewAccessor(model, ji->second, "JOINTS_" + std::to_string(set) + " of " + label, &a);
+    if (!s.ok()) return s;
+    s = viewAccessor(model, wi->second, "WEIGHTS_" + std::to_string(set) + " of " + label, &b);
+    if (!s.ok()) return s;
+    if (a.components != 4 || b.components != 4) return invalid("JOINTS/WEIGHTS of " + label + " are not VEC4");
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      return invalid("JOINTS_" + std::to_string(set) + " of " + label + " are not unsigned integers");
+    if (b.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && b.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+        b.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
+      return invalid("WEIGHTS_" + std::to_string(set) + " of " + label + " are not float, unsigned byte or unsigned short");
+    if (b.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) b.normalized = true;  // integer weights are normalised (spec 3.7.3.1)
+    if (a.count != count || b.count != count) return invalid("JOINTS/WEIGHTS of " + label + " do not have one entry per vertex");
+    jv->push_back(a);
+    wv->push_back(b);
+  }
+  if (jv->empty()) return invalid(label + " is skinned but a primitive has no JOINTS_0/WEIGHTS_0");
+  return Status::success();
+}
+
+// Vertex i's influences appended to `out` (normalised; none: bound to the skin's first joint, as what a
+// renderer would do is undefined).
+Status appendInfluences(const std::vector<AccessorView>& jv, const std::vector<AccessorView>& wv, size_t i, const SkinData& skin,
+                        const std::string& label, SkinnedMesh* out) {
+  const size_t first = out->infWeight.size();
+  float sum = 0;
+  for (size_t set = 0; set < jv.size(); ++set)
+    for (int k = 0; k < 4; ++k) {
+      const double w = wv[set].get(i, k);
+      if (!std::isfinite(w) || w < 0) return invalid("WEIGHTS of " + label + " hold a negative or NaN weight (vertex " + std::to_string(i) + ")");
+      if (w <= 0) continue;
+      const double j = jv[set].get(i, k);
+      if (j >= static_cast<double>(skin.joints.size()))
+        return invalid("JOINTS of " + label + " name joint " + std::to_string(static_cast<uint64_t>(j)) + " but the skin has " +
+                       std::to_string(skin.joints.size()));
+      out->infMatrix.push_back(skin.matrixBase + static_cast<int>(j));
+      out->infNode.push_back(skin.joints[static_cast<size_t>(j)]);
+      out->infWeight.push_back(static_cast<float>(w));
+      sum += static_cast<float>(w);
+    }
+  if (!(sum > 1e-6f)) {
+    out->infMatrix.resize(first);
+    out->infNode.resize(first);
+    out->infWeight.resize(first);
+    out->infMatrix.push_back(skin.matrixBase);
+    out->infNode.push_back(skin.joints[0]);
+    out->infWeight.push_back(1.0f);
+    ++out->zeroWeightVertices;
+  } else {
+    for (size_t k = first; k < out->infWeight.size(); ++k) out->infWeight[k] /= sum;
+  }
+  out->infStart.push_back(static_cast<uint32_t>(out->infWeight.size()));
+  return Status::success();
+}
+
 Status readSkinnedPrimitives(const tinygltf::Model& model, int nodeIndex, const SkinData& skin, uint64_t maxTriangles,
                              SkinnedMesh* out) {
   const auto& node = model.nodes[nodeIndex];
@@ -173,34 +239,9 @@ Status readSkinnedPrimitives(const tinygltf::Model& model, int nodeIndex, const 
     Status s = viewAccessor(model, posIt->second, "POSITION of " + label, &pos);
     if (!s.ok()) return s;
     if (pos.components != 3) return invalid("POSITION of " + label + " is not a VEC3");
-    // Influence sets JOINTS_n / WEIGHTS_n.
     std::vector<AccessorView> jv, wv;
-    for (int set = 0;; ++set) {
-      auto ji = prim.attributes.find("JOINTS_" + std::to_string(set));
-      auto wi = prim.attributes.find("WEIGHTS_" + std::to_string(set));
-      if (ji == prim.attributes.end() && wi == prim.attributes.end()) break;
-      if (ji == prim.attributes.end() || wi == prim.attributes.end())
-        return invalid(label + " has JOINTS_" + std::to_string(set) + " without WEIGHTS_" + std::to_string(set) + " or the reverse");
-      AccessorView a, b;
-      s = viewAccessor(model, ji->second, "JOINTS_" + std::to_string(set) + " of " + label, &a);
-      if (!s.ok()) return s;
-      s = viewAccessor(model, wi->second, "WEIGHTS_" + std::to_string(set) + " of " + label, &b);
-      if (!s.ok()) return s;
-      if (a.components != 4 || b.components != 4) return invalid("JOINTS/WEIGHTS of " + label + " are not VEC4");
-      if (a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
-          a.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
-        return invalid("JOINTS_" + std::to_string(set) + " of " + label + " are not unsigned integers");
-      if (b.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && b.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
-          b.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT)
-        return invalid("WEIGHTS_" + std::to_string(set) + " of " + label + " are not float, unsigned byte or unsigned short");
-      if (b.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) b.normalized = true;  // integer weights are normalised (spec 3.7.3.1)
-      if (a.count != pos.count || b.count != pos.count)
-        return invalid("JOINTS/WEIGHTS of " + label + " do not have one entry per vertex");
-      jv.push_back(a);
-      wv.push_back(b);
-    }
-    if (jv.empty()) return invalid(label + " is skinned but a primitive has no JOINTS_0/WEIGHTS_0");
-
+    s = influenceViews(model, prim, label, pos.count, &jv, &wv);
+    if (!s.ok()) return s;
     const uint32_t base = static_cast<uint32_t>(out->raw.size());
     if (out->raw.size() + pos.count > maxTriangles * 3)
       return Status::error(StatusCode::TooLarge, "more than " + std::to_string(maxTriangles * 3) + " vertices");
@@ -209,37 +250,9 @@ Status readSkinnedPrimitives(const tinygltf::Model& model, int nodeIndex, const 
       if (!finite(p)) return invalid(label + " has a NaN or infinite vertex position (vertex " + std::to_string(i) + ")");
       out->raw.push_back(p);
       out->vertexMeshNode.push_back(nodeIndex);
-      const size_t first = out->infWeight.size();
-      float sum = 0;
-      for (size_t set = 0; set < jv.size(); ++set)
-        for (int k = 0; k < 4; ++k) {
-          const double w = wv[set].get(i, k);
-          if (!std::isfinite(w) || w < 0) return invalid("WEIGHTS of " + label + " hold a negative or NaN weight (vertex " + std::to_string(i) + ")");
-          if (w <= 0) continue;
-          const double j = jv[set].get(i, k);
-          if (j >= static_cast<double>(skin.joints.size()))
-            return invalid("JOINTS of " + label + " name joint " + std::to_string(static_cast<uint64_t>(j)) + " but the skin has " +
-                           std::to_string(skin.joints.size()));
-          out->infMatrix.push_back(skin.matrixBase + static_cast<int>(j));
-          out->infNode.push_back(skin.joints[static_cast<size_t>(j)]);
-          out->infWeight.push_back(static_cast<float>(w));
-          sum += static_cast<float>(w);
-        }
-      if (!(sum > 1e-6f)) {
-        // No influence: bound to the skin's first joint (what a renderer would do is undefined).
-        out->infMatrix.resize(first);
-        out->infNode.resize(first);
-        out->infWeight.resize(first);
-        out->infMatrix.push_back(skin.matrixBase);
-        out->infNode.push_back(skin.joints[0]);
-        out->infWeight.push_back(1.0f);
-        ++out->zeroWeightVertices;
-      } else {
-        for (size_t k = first; k < out->infWeight.size(); ++k) out->infWeight[k] /= sum;
-      }
-      out->infStart.push_back(static_cast<uint32_t>(out->infWeight.size()));
+      s = appendInfluences(jv, wv, i, skin, label, out);
+      if (!s.ok()) return s;
     }
-
     std::vector<uint32_t> tris;
     s = primitiveTriangles(model, prim, pos.count, label, &tris);
     if (!s.ok()) return s;
@@ -630,181 +643,235 @@ class Importer {
     return hm;
   }
 
-  Status buildAvatar() {
-    Component& body = components_[body_];
+  // ---- building the avatar: one stage per function, the state in RigState ----
+
+  // What the stages of buildAvatar pass along.
+  struct RigState {
     SkinnedMesh mesh;
-    Status s = readComponentMesh(body, &mesh);
-    if (!s.ok()) return s;
-    if (mesh.indices.empty()) return invalid("the skinned mesh has no triangles");
-    if (mesh.zeroWeightVertices)
-      out_->warnings.push_back(std::to_string(mesh.zeroWeightVertices) + " vertices had no skin weight; bound to the skin's first joint");
-    if (mesh.morphTargets) out_->warnings.push_back("morph targets ignored: the mesh is read without them");
-
-    // Spec reading, or three.js's (mesh node transform applied) when only that one fits the skeleton.
-    std::vector<glm::vec3> pos = skinPositions(mesh, jointMatrices_, graph_, false);
+    std::vector<glm::vec3> pos;            // skinned default-pose positions, file frame
     std::map<int, int> boneOfNode;
-    std::vector<int> jointNodes = body.jointNodes;
-    for (size_t i = 0; i < jointNodes.size(); ++i) boneOfNode[jointNodes[i]] = static_cast<int>(i);
-    HumanoidMap humanoid = vrmHumanoid(&boneOfNode, &jointNodes);
-    std::vector<RigBone> bones = bonesOf(jointNodes, &mesh, &boneOfNode);
-    for (auto& [name, node] : humanoid.bones) node = boneOfNode[node];
-
-    Aabb jointBox;
-    for (const auto& b : bones) jointBox.expand(b.position);
-    bool meshTransformDiffers = false;
-    for (int m : body.meshNodes) meshTransformDiffers |= graph_.world[m] != glm::mat4(1.0f);
-    if (meshTransformDiffers) {
-      auto misfit = [&](const std::vector<glm::vec3>& p) {
-        const float r = maxSide(jointBox) / std::max(1e-20f, maxSide(boundsOf(p)));
-        return std::fabs(std::log(std::max(r, 1e-20f) / 0.85f));
-      };
-      std::vector<glm::vec3> alt = skinPositions(mesh, jointMatrices_, graph_, true);
-      if (misfit(alt) + std::log(2.0f) < misfit(pos)) {
-        pos.swap(alt);
-        out_->warnings.push_back("the skinned mesh fits its skeleton only with its node transform applied (as three.js reads it, "
-                                 "not as glTF skinning specifies): read that way");
-      }
-    }
-
-    // Two bodies on one skeleton.
-    {
-      const auto clusters = bodyClusters(pos, mesh.indices);
-      float tallest = 0;
-      for (const auto& c : clusters) tallest = std::max(tallest, maxSide(c));
-      int big = 0;
-      for (const auto& c : clusters) big += maxSide(c) >= 0.6f * tallest;
-      if (big >= 2) return invalid("two people in one file");
-    }
-
-    // Two skeletons under one root joint: two bones named as a pelvis, neither above the other, each with a body below.
-    {
-      std::vector<int> below(bones.size(), 0);
-      for (size_t b = 0; b < bones.size(); ++b)
-        for (int p = bones[b].parent, guard = 0; p >= 0 && guard <= int(bones.size()); p = bones[p].parent, ++guard) ++below[p];
-      std::vector<int> pelvises;
-      for (size_t b = 0; b < bones.size(); ++b)
-        if (below[b] >= 10 && parseBoneName(bones[b].name, RigConvention::Generic).role == BoneRole::Pelvis) pelvises.push_back(int(b));
-      auto above = [&](int a, int b) {
-        for (int p = bones[b].parent, guard = 0; p >= 0 && guard <= int(bones.size()); p = bones[p].parent, ++guard)
-          if (p == a) return true;
-        return false;
-      };
-      for (size_t i = 0; i < pelvises.size(); ++i)
-        for (size_t j = i + 1; j < pelvises.size(); ++j)
-          if (!above(pelvises[i], pelvises[j]) && !above(pelvises[j], pelvises[i])) return invalid("two people in one file");
-    }
-
+    std::vector<int> jointNodes;
+    HumanoidMap humanoid;
+    std::vector<RigBone> bones;
     RigMapping map;
-    s = mapRig(bones, humanoid.bones.empty() ? nullptr : &humanoid, &map);
-    if (!s.ok()) return s;
-
-    // Folded weights per vertex (18 floats), before orientation: feet vertices are needed for the facing.
-    const size_t nv = pos.size();
-    std::vector<int> infBone(mesh.infNode.size(), -1);
-    for (size_t k = 0; k < infBone.size(); ++k) {
-      auto it = boneOfNode.find(mesh.infNode[k]);
-      if (it != boneOfNode.end()) infBone[k] = it->second;
-    }
-    std::vector<std::array<float, kJointCount>> folded(nv);
-    auto fold = [&] {
-      for (size_t v = 0; v < nv; ++v) {
-        folded[v].fill(0.0f);
-        for (uint32_t k = mesh.infStart[v]; k < mesh.infStart[v + 1]; ++k)
-          folded[v][infBone[k] >= 0 ? jointIndex(map.foldedInto[infBone[k]]) : 0] += mesh.infWeight[k];
-      }
-    };
-    fold();
-    auto dominant = [&](size_t v) {
+    std::vector<int> infBone;              // per influence: its bone (-1: none)
+    std::vector<std::array<float, kJointCount>> folded;  // per vertex: weights folded onto the 18 joints
+    glm::mat3 Rup{1.0f};                   // file -> upright (R_ adds the facing)
+    Aabb box;                              // of the used vertices, upright and facing +Z, file units
+    float scale = 1.0f;
+    glm::vec3 shift{0.0f};
+    glm::vec3 jp(Joint j) const { return bones[map.bone[jointIndex(j)]].position; }
+    bool has(Joint j) const { return map.bone[jointIndex(j)] >= 0; }
+    Joint dominant(size_t v) const {
       return jointAt(static_cast<int>(std::max_element(folded[v].begin(), folded[v].end()) - folded[v].begin()));
-    };
+    }
+  };
 
-    // Joint positions in the file frame (from the bones; missing chest, neck, toes estimated below).
-    auto jp = [&](Joint j) { return bones[map.bone[jointIndex(j)]].position; };
-    auto has = [&](Joint j) { return map.bone[jointIndex(j)] >= 0; };
-    const glm::vec3 ankles = 0.5f * (jp(Joint::LAnkle) + jp(Joint::RAnkle));
-    glm::vec3 up = jp(Joint::Head) - ankles;
+  Status buildAvatar() {
+    RigState st;
+    Status s = readBodyMesh(&st);
+    if (!s.ok()) return s;
+    collectBones(&st);
+    chooseMeshReading(&st);
+    s = checkOnePerson(st);
+    if (!s.ok()) return s;
+    s = mapRig(st.bones, st.humanoid.bones.empty() ? nullptr : &st.humanoid, &st.map);
+    if (!s.ok()) return s;
+    foldWeights(&st);
+    s = orientUpright(&st);
+    if (!s.ok()) return s;
+    orientFacing(&st);
+    s = chooseScale(&st);
+    if (!s.ok()) return s;
+    writeMeshAndJoints(st);
+    writeSkin(st);
+    s = checkStandingAndFit(st);
+    if (!s.ok()) return s;
+    Avatar& a = *out_;
+    labelVertices(&a);
+    a.anthropometry.stature_m = st.box.size().y * st.scale;  // top of the head to the floor (y = 0)
+    float armAngle = 0;
+    a.warnings.push_back(std::string("rest pose: ") + armPoseName(classifyArmPose(a.joints, &armAngle)));
+    for (size_t b = 0; b < st.bones.size(); ++b)
+      if (!st.map.mapped[b]) a.unmapped.push_back(st.bones[b].name);
+    return Status::success();
+  }
+
+  // The body's skinned mesh, with warnings for unweighted vertices and morph targets.
+  Status readBodyMesh(RigState* st) {
+    Status s = readComponentMesh(components_[body_], &st->mesh);
+    if (!s.ok()) return s;
+    if (st->mesh.indices.empty()) return invalid("the skinned mesh has no triangles");
+    if (st->mesh.zeroWeightVertices)
+      out_->warnings.push_back(std::to_string(st->mesh.zeroWeightVertices) + " vertices had no skin weight; bound to the skin's first joint");
+    if (st->mesh.morphTargets) out_->warnings.push_back("morph targets ignored: the mesh is read without them");
+    return Status::success();
+  }
+
+  // The skinned positions (spec reading) and the bones: the skeleton's joints, the VRM humanoid's.
+  void collectBones(RigState* st) {
+    st->pos = skinPositions(st->mesh, jointMatrices_, graph_, false);
+    st->jointNodes = components_[body_].jointNodes;
+    for (size_t i = 0; i < st->jointNodes.size(); ++i) st->boneOfNode[st->jointNodes[i]] = static_cast<int>(i);
+    st->humanoid = vrmHumanoid(&st->boneOfNode, &st->jointNodes);
+    st->bones = bonesOf(st->jointNodes, &st->mesh, &st->boneOfNode);
+    for (auto& [name, node] : st->humanoid.bones) node = st->boneOfNode[node];
+  }
+
+  // Spec reading, or three.js's (mesh node transform applied) when only that one fits the skeleton.
+  void chooseMeshReading(RigState* st) {
+    Aabb jointBox;
+    for (const auto& b : st->bones) jointBox.expand(b.position);
+    bool meshTransformDiffers = false;
+    for (int m : components_[body_].meshNodes) meshTransformDiffers |= graph_.world[m] != glm::mat4(1.0f);
+    if (!meshTransformDiffers) return;
+    auto misfit = [&](const std::vector<glm::vec3>& p) {
+      const float r = maxSide(jointBox) / std::max(1e-20f, maxSide(boundsOf(p)));
+      return std::fabs(std::log(std::max(r, 1e-20f) / 0.85f));
+    };
+    std::vector<glm::vec3> alt = skinPositions(st->mesh, jointMatrices_, graph_, true);
+    if (misfit(alt) + std::log(2.0f) < misfit(st->pos)) {
+      st->pos.swap(alt);
+      out_->warnings.push_back("the skinned mesh fits its skeleton only with its node transform applied (as three.js reads it, "
+                               "not as glTF skinning specifies): read that way");
+    }
+  }
+
+  // Two bodies on one skeleton, or two skeletons under one root joint (two bones named as a pelvis,
+  // neither above the other, each with a body below).
+  Status checkOnePerson(const RigState& st) const {
+    const auto clusters = bodyClusters(st.pos, st.mesh.indices);
+    float tallest = 0;
+    for (const auto& c : clusters) tallest = std::max(tallest, maxSide(c));
+    int big = 0;
+    for (const auto& c : clusters) big += maxSide(c) >= 0.6f * tallest;
+    if (big >= 2) return invalid("two people in one file");
+    const auto& bones = st.bones;
+    std::vector<int> below(bones.size(), 0);
+    for (size_t b = 0; b < bones.size(); ++b)
+      for (int p = bones[b].parent, guard = 0; p >= 0 && guard <= int(bones.size()); p = bones[p].parent, ++guard) ++below[p];
+    std::vector<int> pelvises;
+    for (size_t b = 0; b < bones.size(); ++b)
+      if (below[b] >= 10 && parseBoneName(bones[b].name, RigConvention::Generic).role == BoneRole::Pelvis) pelvises.push_back(int(b));
+    auto above = [&](int a, int b) {
+      for (int p = bones[b].parent, guard = 0; p >= 0 && guard <= int(bones.size()); p = bones[p].parent, ++guard)
+        if (p == a) return true;
+      return false;
+    };
+    for (size_t i = 0; i < pelvises.size(); ++i)
+      for (size_t j = i + 1; j < pelvises.size(); ++j)
+        if (!above(pelvises[i], pelvises[j]) && !above(pelvises[j], pelvises[i])) return invalid("two people in one file");
+    return Status::success();
+  }
+
+  // Weights per vertex folded onto the 18 joints (before orientation: the feet are needed for the facing).
+  void foldWeights(RigState* st) {
+    const auto& mesh = st->mesh;
+    if (st->infBone.empty()) {
+      st->infBone.assign(mesh.infNode.size(), -1);
+      for (size_t k = 0; k < st->infBone.size(); ++k) {
+        auto it = st->boneOfNode.find(mesh.infNode[k]);
+        if (it != st->boneOfNode.end()) st->infBone[k] = it->second;
+      }
+      st->folded.resize(st->pos.size());
+    }
+    for (size_t v = 0; v < st->pos.size(); ++v) {
+      st->folded[v].fill(0.0f);
+      for (uint32_t k = mesh.infStart[v]; k < mesh.infStart[v + 1]; ++k)
+        st->folded[v][st->infBone[k] >= 0 ? jointIndex(st->map.foldedInto[st->infBone[k]]) : 0] += mesh.infWeight[k];
+    }
+  }
+
+  // Upright: the head above the ankles, turned from upside down, from a Z-up export (a mesh node's
+  // rotation or a node named as Z-up), and straightened when it leans over 8 degrees.
+  Status orientUpright(RigState* st) {
+    const glm::vec3 ankles = 0.5f * (st->jp(Joint::LAnkle) + st->jp(Joint::RAnkle));
+    glm::vec3 up = st->jp(Joint::Head) - ankles;
     if (!(glm::length(up) > 1e-9f)) return invalid("the skeleton is degenerate: the head and the ankles coincide");
     up = glm::normalize(up);
-
-    // ---- up axis ----
     glm::mat3 R0(1.0f);
     const float cos45 = 0.7071f;
     if (up.y < -cos45) {
       R0 = glm::mat3(glm::rotate(glm::mat4(1.0f), kPi, glm::vec3(0, 0, 1)));
       out_->warnings.push_back("the body was upside down in the file; turned upright");
-    } else if (up.y < cos45) {
-      bool explained = false;
-      for (int m : body.meshNodes) {
-        const glm::mat3 r = rotationPart(graph_.world[m]);
-        if ((r * up).y > 0.866f) {
-          R0 = r;
-          explained = true;
-          out_->warnings.push_back("the body is horizontal under glTF skinning, but its mesh node's ancestors rotate it upright "
-                                   "(a Z-up export): turned upright");
-          break;
-        }
-      }
-      if (!explained && up.z > 0.866f) {
-        std::string zupName;
-        auto scanUp = [&](int node) {
-          for (int p = node; p >= 0 && zupName.empty(); p = graph_.parent[p])
-            if (namesZUp(model_.nodes[p].name)) zupName = model_.nodes[p].name;
-        };
-        for (int m : body.meshNodes) scanUp(m);
-        scanUp(jointNodes[map.bone[jointIndex(Joint::Pelvis)]]);
-        if (!zupName.empty()) {
-          R0 = glm::mat3(glm::rotate(glm::mat4(1.0f), -kPi / 2, glm::vec3(1, 0, 0)));
-          explained = true;
-          out_->warnings.push_back("Z-up export (node '" + zupName + "'): turned upright");
-        }
-      }
-      if (!explained) return invalid("the person is lying down; stand the avatar up");
+    } else if (up.y < cos45 && !uprightFromExport(*st, up, &R0)) {
+      return invalid("the person is lying down; stand the avatar up");
     }
-    glm::vec3 u1 = R0 * up;
+    const glm::vec3 u1 = R0 * up;
     const float lean = std::acos(std::clamp(u1.y, -1.0f, 1.0f)) * kDeg;
-    glm::mat3 Rup = R0;
+    st->Rup = R0;
     if (lean > 8.0f) {
-      Rup = rotationBetween(u1, glm::vec3(0, 1, 0)) * R0;
+      st->Rup = rotationBetween(u1, glm::vec3(0, 1, 0)) * R0;
       out_->warnings.push_back("the body leaned " + fmt("%.0f", lean) + " degrees in the file; straightened");
     }
+    return Status::success();
+  }
 
-    // ---- facing ----
-    auto footDirection = [&](int side) {  // horizontal, in the Rup frame
-      const Joint ankle = side < 0 ? Joint::LAnkle : Joint::RAnkle;
-      const Joint toe = side < 0 ? Joint::LToe : Joint::RToe;
-      glm::vec3 d(0);
-      const glm::vec3 a = Rup * jp(ankle);
-      const float tiny = 0.01f * glm::length(jp(Joint::LHip) - jp(Joint::LAnkle));
-      if (has(toe)) {
-        const glm::vec3 h = horizontal(Rup * jp(toe) - a);
-        if (glm::length(h) > tiny) d += glm::normalize(h);
+  // A horizontal body explained by the export: a mesh node's ancestors rotate it upright, or a node named
+  // as Z-up (with the body along +Z). Sets *R0 and warns; false when nothing explains it.
+  bool uprightFromExport(const RigState& st, glm::vec3 up, glm::mat3* R0) {
+    for (int m : components_[body_].meshNodes) {
+      const glm::mat3 r = rotationPart(graph_.world[m]);
+      if ((r * up).y > 0.866f) {
+        *R0 = r;
+        out_->warnings.push_back("the body is horizontal under glTF skinning, but its mesh node's ancestors rotate it upright "
+                                 "(a Z-up export): turned upright");
+        return true;
       }
-      glm::vec3 c(0);
-      int count = 0;
-      for (size_t v = 0; v < nv; ++v) {
-        const Joint dj = dominant(v);
-        if (dj == ankle || dj == toe) { c += pos[v]; ++count; }
-      }
-      if (count > 0) {
-        const glm::vec3 h = horizontal(Rup * (c / float(count)) - a);
-        if (glm::length(h) > tiny) d += glm::normalize(h);
-      }
-      return d;
+    }
+    if (!(up.z > 0.866f)) return false;
+    std::string zupName;
+    auto scanUp = [&](int node) {
+      for (int p = node; p >= 0 && zupName.empty(); p = graph_.parent[p])
+        if (namesZUp(model_.nodes[p].name)) zupName = model_.nodes[p].name;
     };
-    glm::vec3 fFoot = footDirection(-1) + footDirection(1);
+    for (int m : components_[body_].meshNodes) scanUp(m);
+    scanUp(st.jointNodes[st.map.bone[jointIndex(Joint::Pelvis)]]);
+    if (zupName.empty()) return false;
+    *R0 = glm::mat3(glm::rotate(glm::mat4(1.0f), -kPi / 2, glm::vec3(1, 0, 0)));
+    out_->warnings.push_back("Z-up export (node '" + zupName + "'): turned upright");
+    return true;
+  }
+
+  // A foot's horizontal direction in the upright frame: ankle to toe bone, and ankle to the centroid of
+  // the vertices the foot moves. side -1 left, +1 right.
+  glm::vec3 footDirection(const RigState& st, int side) const {
+    const Joint ankle = side < 0 ? Joint::LAnkle : Joint::RAnkle;
+    const Joint toe = side < 0 ? Joint::LToe : Joint::RToe;
+    glm::vec3 d(0);
+    const glm::vec3 a = st.Rup * st.jp(ankle);
+    const float tiny = 0.01f * glm::length(st.jp(Joint::LHip) - st.jp(Joint::LAnkle));
+    if (st.has(toe)) {
+      const glm::vec3 h = horizontal(st.Rup * st.jp(toe) - a);
+      if (glm::length(h) > tiny) d += glm::normalize(h);
+    }
+    glm::vec3 c(0);
+    int count = 0;
+    for (size_t v = 0; v < st.pos.size(); ++v) {
+      const Joint dj = st.dominant(v);
+      if (dj == ankle || dj == toe) { c += st.pos[v]; ++count; }
+    }
+    if (count > 0) {
+      const glm::vec3 h = horizontal(st.Rup * (c / float(count)) - a);
+      if (glm::length(h) > tiny) d += glm::normalize(h);
+    }
+    return d;
+  }
+
+  // Facing +Z: from the feet and, with named sides, the hips (names mirrored relative to the body are
+  // swapped); snapped to a file axis within 8 degrees; then left at +X when the sides come from geometry.
+  void orientFacing(RigState* st) {
+    glm::vec3 fFoot = footDirection(*st, -1) + footDirection(*st, 1);
     const bool footOk = glm::length(fFoot) > 0.5f;
     if (footOk) fFoot = glm::normalize(fFoot);
-    auto hipForward = [&] {
-      const glm::vec3 left = horizontal(Rup * (jp(Joint::LHip) - jp(Joint::RHip)));
-      const glm::vec3 f = glm::cross(left, glm::vec3(0, 1, 0));
-      return glm::length(f) > 1e-12f ? glm::normalize(f) : glm::vec3(0);
-    };
     glm::vec3 forward(0, 0, 1);
-    if (map.sidesFromNames) {
-      glm::vec3 fHip = hipForward();
+    if (st->map.sidesFromNames) {
+      const glm::vec3 left = horizontal(st->Rup * (st->jp(Joint::LHip) - st->jp(Joint::RHip)));
+      glm::vec3 fHip = glm::cross(left, glm::vec3(0, 1, 0));
+      fHip = glm::length(fHip) > 1e-12f ? glm::normalize(fHip) : glm::vec3(0);
       if (footOk && glm::dot(fHip, fFoot) < -0.2f) {
-        swapSides(bones, &map);
-        fold();
+        swapSides(st->bones, &st->map);
+        foldWeights(st);
         fHip = -fHip;
         out_->warnings.push_back("left and right bone names are mirrored relative to the body (the toes point the other way): "
                                  "sides taken from the geometry");
@@ -817,142 +884,139 @@ class Importer {
     } else {
       out_->warnings.push_back("facing direction unknown (no feet found): kept the file's +Z");
     }
-    // Snap to a file axis within 8 degrees (a symmetric stance should not be turned by toe-out).
-    {
-      const float ang = std::atan2(forward.x, forward.z);
-      const float snapped = std::round(ang / (kPi / 2)) * (kPi / 2);
-      const float use = std::fabs(ang - snapped) * kDeg <= 8.0f ? snapped : ang;
-      const glm::mat3 Rf = glm::mat3(glm::rotate(glm::mat4(1.0f), -use, glm::vec3(0, 1, 0)));
-      R_ = Rf * Rup;
-      const float turn = use * kDeg <= -179.5f ? 180.0f : use * kDeg;  // report (-180, 180]
-      if (std::fabs(turn) > 1.0f)
-        out_->warnings.push_back("turned " + fmt("%.0f", turn) + " degrees about the vertical to face +Z");
-    }
-    if (!map.sidesFromNames) {
-      // Left is +X when facing +Z.
-      const bool swapLegs = (R_ * (jp(Joint::LHip) - jp(Joint::RHip))).x < 0;
-      const bool swapArms = (R_ * (jp(Joint::LShoulder) - jp(Joint::RShoulder))).x < 0;
+    const float ang = std::atan2(forward.x, forward.z);
+    const float snapped = std::round(ang / (kPi / 2)) * (kPi / 2);
+    const float use = std::fabs(ang - snapped) * kDeg <= 8.0f ? snapped : ang;
+    R_ = glm::mat3(glm::rotate(glm::mat4(1.0f), -use, glm::vec3(0, 1, 0))) * st->Rup;
+    const float turn = use * kDeg <= -179.5f ? 180.0f : use * kDeg;  // report (-180, 180]
+    if (std::fabs(turn) > 1.0f) out_->warnings.push_back("turned " + fmt("%.0f", turn) + " degrees about the vertical to face +Z");
+    if (!st->map.sidesFromNames) {
+      const bool swapLegs = (R_ * (st->jp(Joint::LHip) - st->jp(Joint::RHip))).x < 0;
+      const bool swapArms = (R_ * (st->jp(Joint::LShoulder) - st->jp(Joint::RShoulder))).x < 0;
       if (swapLegs || swapArms) {
-        swapSides(bones, &map, swapArms, swapLegs);
-        fold();
+        swapSides(st->bones, &st->map, swapArms, swapLegs);
+        foldWeights(st);
       }
     }
+  }
 
-    // ---- units ----
-    for (auto& p : pos) p = R_ * p;
-    const Aabb box = usedBounds(pos, mesh.indices);
-    const float h = box.max.y - box.min.y;
+  // Units: the given stature, or the unit that makes the body's height a human stature (warned), or the
+  // default stature; then the floor and the pelvis over the origin.
+  Status chooseScale(RigState* st) {
+    for (auto& p : st->pos) p = R_ * p;
+    st->box = usedBounds(st->pos, st->mesh.indices);
+    const float h = st->box.max.y - st->box.min.y;
     if (!(h > 1e-9f)) return invalid("the body has no height");
-    float scale = 1.0f;
     if (opt_.stature_m > 0) {
-      scale = opt_.stature_m / h;
-      if (std::fabs(scale - 1.0f) > 0.01f)
-        out_->warnings.push_back("scaled by " + fmt("%.4g", scale) + " to the given stature " + fmt("%.2f", opt_.stature_m) +
+      st->scale = opt_.stature_m / h;
+      if (std::fabs(st->scale - 1.0f) > 0.01f)
+        out_->warnings.push_back("scaled by " + fmt("%.4g", st->scale) + " to the given stature " + fmt("%.2f", opt_.stature_m) +
                                  " m (the body is " + fmt("%.4g", h) + " tall in the file)");
     } else if (h < opt_.minStature_m || h > opt_.maxStature_m) {
-      struct Unit { float factor; const char* name; };
-      static const Unit kUnits[] = {{0.01f, "centimetres"}, {0.1f, "1:10 (decimetres)"}, {0.001f, "millimetres"},
-                                    {10.0f, "10:1"},        {100.0f, "100:1"},           {0.0254f, "inches"}};
-      bool found = false;
-      for (const auto& u : kUnits)
-        if (h * u.factor >= opt_.minStature_m && h * u.factor <= opt_.maxStature_m) {
-          scale = u.factor;
-          found = true;
-          out_->warnings.push_back("units: the body is " + fmt("%.4g", h) + " tall in the file: read as " + u.name +
-                                   " (scaled by " + fmt("%g", u.factor) + ")");
-          break;
-        }
-      if (!found) {
-        scale = opt_.defaultStature_m / h;
-        out_->warnings.push_back("units: the body is " + fmt("%.4g", h) + " tall in the file, which fits no unit: scaled to " +
-                                 fmt("%.2f", opt_.defaultStature_m) + " m; give the stature for a true size");
-      }
+      st->scale = unitScale(h);
     }
-    const glm::vec3 pelvis = R_ * jp(Joint::Pelvis);
-    const glm::vec3 shift(-pelvis.x * scale, -box.min.y * scale, -pelvis.z * scale);
-    auto place = [&](const glm::vec3& fileP) { return R_ * fileP * scale + shift; };
+    const glm::vec3 pelvis = R_ * st->jp(Joint::Pelvis);
+    st->shift = glm::vec3(-pelvis.x * st->scale, -st->box.min.y * st->scale, -pelvis.z * st->scale);
+    return Status::success();
+  }
 
-    // ---- the avatar ----
+  // A body height out of the human range read in the unit that fits (warned), else scaled to the default.
+  float unitScale(float h) {
+    struct Unit { float factor; const char* name; };
+    static const Unit kUnits[] = {{0.01f, "centimetres"}, {0.1f, "1:10 (decimetres)"}, {0.001f, "millimetres"},
+                                  {10.0f, "10:1"},        {100.0f, "100:1"},           {0.0254f, "inches"}};
+    for (const auto& u : kUnits)
+      if (h * u.factor >= opt_.minStature_m && h * u.factor <= opt_.maxStature_m) {
+        out_->warnings.push_back("units: the body is " + fmt("%.4g", h) + " tall in the file: read as " + u.name +
+                                 " (scaled by " + fmt("%g", u.factor) + ")");
+        return u.factor;
+      }
+    out_->warnings.push_back("units: the body is " + fmt("%.4g", h) + " tall in the file, which fits no unit: scaled to " +
+                             fmt("%.2f", opt_.defaultStature_m) + " m; give the stature for a true size");
+    return opt_.defaultStature_m / h;
+  }
+
+  // The avatar's mesh (zero-area triangles skipped) and joints; a missing neck or chest estimated.
+  void writeMeshAndJoints(const RigState& st) {
     Avatar& a = *out_;
     a.source = AvatarSource::Rigged;
-    a.mappedFrom = map.convention;
+    a.mappedFrom = st.map.convention;
+    const size_t nv = st.pos.size();
     a.mesh.positions.resize(nv);
-    for (size_t v = 0; v < nv; ++v) a.mesh.positions[v] = pos[v] * scale + shift;
+    for (size_t v = 0; v < nv; ++v) a.mesh.positions[v] = st.pos[v] * st.scale + st.shift;
+    const auto& idx = st.mesh.indices;
     size_t degenerate = 0;
-    for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
-      const glm::vec3& p0 = a.mesh.positions[mesh.indices[t]];
-      const glm::vec3 e = glm::cross(a.mesh.positions[mesh.indices[t + 1]] - p0, a.mesh.positions[mesh.indices[t + 2]] - p0);
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+      const glm::vec3& p0 = a.mesh.positions[idx[t]];
+      const glm::vec3 e = glm::cross(a.mesh.positions[idx[t + 1]] - p0, a.mesh.positions[idx[t + 2]] - p0);
       if (!(glm::length(e) > 1e-14f)) { ++degenerate; continue; }
-      a.mesh.indices.insert(a.mesh.indices.end(), {mesh.indices[t], mesh.indices[t + 1], mesh.indices[t + 2]});
+      a.mesh.indices.insert(a.mesh.indices.end(), {idx[t], idx[t + 1], idx[t + 2]});
     }
     if (degenerate) a.warnings.push_back("skipped " + std::to_string(degenerate) + " zero-area triangles");
-
     for (int j = 0; j < kJointCount; ++j)
-      if (map.bone[j] >= 0) a.joints[j] = place(bones[map.bone[j]].position);
+      if (st.map.bone[j] >= 0) a.joints[j] = R_ * st.bones[st.map.bone[j]].position * st.scale + st.shift;
     auto J = [&](Joint j) -> glm::vec3& { return a.joints[jointIndex(j)]; };
-    if (!has(Joint::Neck)) {
+    if (!st.has(Joint::Neck)) {
       J(Joint::Neck) = J(Joint::Pelvis) + 0.83f * (J(Joint::Head) - J(Joint::Pelvis));
       a.warnings.push_back("no neck bone: neck joint estimated between the pelvis and the head");
     }
-    if (!has(Joint::Chest)) {
+    if (!st.has(Joint::Chest)) {
       J(Joint::Chest) = J(Joint::Pelvis) + kChestFraction * (J(Joint::Neck) - J(Joint::Pelvis));
       a.warnings.push_back("no spine bone between the pelvis and the neck: chest joint estimated");
     }
+  }
 
-    // Folded skin: top four, renormalised.
+  // Folded skin: the top four, renormalised; a missing toe estimated from the foot mesh.
+  void writeSkin(const RigState& st) {
+    Avatar& a = *out_;
+    const size_t nv = st.pos.size();
     a.skin.joints.resize(nv);
     a.skin.weights.resize(nv);
     for (size_t v = 0; v < nv; ++v) {
+      const auto& f = st.folded[v];
       std::array<int, kJointCount> order;
       std::iota(order.begin(), order.end(), 0);
       std::partial_sort(order.begin(), order.begin() + 4, order.end(),
-                        [&](int x, int y) { return folded[v][x] > folded[v][y] || (folded[v][x] == folded[v][y] && x < y); });
+                        [&](int x, int y) { return f[x] > f[y] || (f[x] == f[y] && x < y); });
       float sum = 0;
-      for (int k = 0; k < 4; ++k) sum += folded[v][order[k]];
+      for (int k = 0; k < 4; ++k) sum += f[order[k]];
       for (int k = 0; k < 4; ++k) {
         a.skin.joints[v][k] = static_cast<uint8_t>(order[k]);
-        a.skin.weights[v][k] = sum > 0 ? folded[v][order[k]] / sum : (k == 0 ? 1.0f : 0.0f);
+        a.skin.weights[v][k] = sum > 0 ? f[order[k]] / sum : (k == 0 ? 1.0f : 0.0f);
       }
     }
     for (int side : {-1, 1}) {
       const Joint toe = side < 0 ? Joint::LToe : Joint::RToe;
       const Joint ankle = side < 0 ? Joint::LAnkle : Joint::RAnkle;
-      if (has(toe)) continue;
+      if (st.has(toe)) continue;
       estimateToe(ankle, toe);
       a.warnings.push_back(std::string("no toe bone: ") + jointName(toe) + " estimated from the foot mesh");
     }
+  }
 
-    // Standing rest pose: head above pelvis above ankles.
+  // A standing rest pose (head above pelvis above ankles), and a skin that fits its skeleton: each joint
+  // near the vertices it moves (inverse bind matrices that do not match the joints put the mesh far away).
+  Status checkStandingAndFit(const RigState& st) const {
+    const Avatar& a = *out_;
+    auto J = [&](Joint j) { return a.joints[jointIndex(j)]; };
     if (!(J(Joint::Head).y > J(Joint::Pelvis).y && J(Joint::Pelvis).y > std::max(J(Joint::LAnkle).y, J(Joint::RAnkle).y)))
       return invalid("the rest pose is not standing (the pelvis is not between the head and the ankles)");
-
-    // The skin must fit the skeleton: each joint near the vertices it moves (inverse bind matrices that do
-    // not match the joints put the mesh far from them).
-    {
-      std::array<glm::vec3, kJointCount> sum{};
-      std::array<int, kJointCount> count{};
-      for (size_t v = 0; v < nv; ++v) {
-        sum[a.skin.joints[v][0]] += a.mesh.positions[v];
-        ++count[a.skin.joints[v][0]];
-      }
-      const float stature = box.size().y * scale;
-      int used = 0, far = 0;
-      for (int j = 0; j < kJointCount; ++j) {
-        if (!count[j]) continue;
-        ++used;
-        far += glm::length(sum[j] / float(count[j]) - a.joints[j]) > 0.25f * stature;
-      }
-      if (used > 0 && 2 * far > used)
-        return invalid("the skinned mesh does not fit its skeleton (" + std::to_string(far) + " of " + std::to_string(used) +
-                       " joints are far from the vertices they move): inconsistent inverse bind matrices");
+    std::array<glm::vec3, kJointCount> sum{};
+    std::array<int, kJointCount> count{};
+    for (size_t v = 0; v < a.mesh.positions.size(); ++v) {
+      sum[a.skin.joints[v][0]] += a.mesh.positions[v];
+      ++count[a.skin.joints[v][0]];
     }
-
-    labelVertices(&a);
-    a.anthropometry.stature_m = box.size().y * scale;  // top of the head to the floor (y = 0)
-    float armAngle = 0;
-    a.warnings.push_back(std::string("rest pose: ") + armPoseName(classifyArmPose(a.joints, &armAngle)));
-    for (size_t b = 0; b < bones.size(); ++b)
-      if (!map.mapped[b]) a.unmapped.push_back(bones[b].name);
+    const float stature = st.box.size().y * st.scale;
+    int used = 0, far = 0;
+    for (int j = 0; j < kJointCount; ++j) {
+      if (!count[j]) continue;
+      ++used;
+      far += glm::length(sum[j] / float(count[j]) - a.joints[j]) > 0.25f * stature;
+    }
+    if (used > 0 && 2 * far > used)
+      return invalid("the skinned mesh does not fit its skeleton (" + std::to_string(far) + " of " + std::to_string(used) +
+                     " joints are far from the vertices they move): inconsistent inverse bind matrices");
     return Status::success();
   }
 
