@@ -130,6 +130,26 @@ describe('chairfit avatar <file>', () => {
     expect(j.joints.head[1]).toBeGreaterThan(j.joints.pelvis[1]);
   });
 
+  it('rigs a scan normalised to height 1 and centred, with the stature given', async () => {
+    const body = await bodyTriangles({ sex: 'female', stature_m: 1.63, mass_kg: 60 });
+    const ys = body.positions.filter((_, i) => i % 3 === 1);
+    const h = Math.max(...ys) - Math.min(...ys);
+    const mid = (Math.max(...ys) + Math.min(...ys)) / 2;
+    const file = write('height1.obj', toObj([{ ...body, transform: ([x, y, z]) => [x / h, (y - mid) / h, z / h] }]));
+    const refused = chairfit('avatar', file);
+    expect(refused.code).toBe(2);
+    expect(refused.stderr).toMatch(/normalised to height 1: give your stature/);
+    const r = chairfit('avatar', file, '--stature-cm', '163', '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const j = JSON.parse(r.stdout);
+    expect(j.source).toBe('scan');
+    expect(j.anthropometry.stature_m).toBeCloseTo(1.63, 3);
+    // The body at its true size: the knees about 0.27 of the stature up (Drillis & Contini 0.285).
+    expect(j.joints.l_knee[1]).toBeGreaterThan(0.22 * 1.63);
+    expect(j.joints.l_knee[1]).toBeLessThan(0.32 * 1.63);
+    expect(j.joints.head[1]).toBeGreaterThan(j.joints.neck[1]);
+  });
+
   it('reads the corpus avatars (rigged glTF)', () => {
     const f = join(ROOT, '..', 'shared', 'corpus', 'avatars', 'CesiumMan.glb');
     if (!existsSync(f)) return console.log('skipped: ../shared/corpus is absent');
