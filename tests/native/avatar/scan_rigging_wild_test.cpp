@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "chairfit/avatar/avatar_import.h"
 #include "chairfit/avatar/scan_rigging.h"
 #include "chairfit/io/mesh_io.h"
 #include "support/generated.h"
@@ -215,4 +216,12 @@ TEST(ScanRiggingWild, MakeHumanBaseMeshWithHelpers) {
   const RigErrors r = rigAndCompare(c);
   std::printf("%s\n", errorLine(c.name, r).c_str());
   expectRigged(c.name, r);
+  // Imported as the CLI and the app do: the avatar is the body alone (no helper surface, no ground marker
+  // cube below the soles), so its measured stature is the body group's height (16.66 dm).
+  Avatar a;
+  ASSERT_TRUE(importAvatar(objBytes.data(), objBytes.size(), {}, AvatarImportOptions{}, &a).ok());
+  float lo = 1e30f, hi = -1e30f;
+  for (uint32_t v : groups.at("body")) { lo = std::min(lo, obj.positions[v].y); hi = std::max(hi, obj.positions[v].y); }
+  EXPECT_NEAR(a.anthropometry.stature_m, 0.1f * (hi - lo), 0.005f);
+  EXPECT_LT(a.mesh.positions.size(), obj.positions.size());
 }

@@ -1332,6 +1332,29 @@ std::vector<uint8_t> verticesOnBody(const CoarseModel& cm) {
   return onBody;
 }
 
+// Debris: shells apart from the body (a scanner's stray blobs, MakeHuman's ground marker cube between the
+// feet), fewer than half of whose vertices lie next to the body's coarse voxels. Returns the triangles of
+// the other shells and sets *dropped.
+std::vector<uint32_t> bodyShellTriangles(const TriangleMesh& m, const CoarseModel& cm, size_t* dropped) {
+  const Shells sh = findShells(m);
+  const std::vector<uint8_t> onBody = verticesOnBody(cm);
+  std::vector<size_t> near(sh.triangles.size(), 0), all(sh.triangles.size(), 0);
+  for (size_t t = 0; t < m.triangleCount(); ++t)
+    for (int c = 0; c < 3; ++c) {
+      ++all[sh.ofTriangle[t]];
+      near[sh.ofTriangle[t]] += onBody[m.indices[3 * t + size_t(c)]];
+    }
+  std::vector<uint32_t> kept;
+  *dropped = 0;
+  for (size_t k = 0; k < all.size(); ++k) *dropped += 2 * near[k] < all[k];
+  if (!*dropped) return kept;
+  for (size_t t = 0; t < m.triangleCount(); ++t)
+    if (2 * near[sh.ofTriangle[t]] >= all[sh.ofTriangle[t]])
+      for (int c = 0; c < 3; ++c) kept.push_back(m.indices[3 * t + size_t(c)]);
+  return kept;
+}
+
+
 // ====================================================================== stage 2: units and scale
 
 // The scan in the avatar frame (before centring on the feet): metres, Y up, facing +Z, feet on y = 0.
@@ -2758,7 +2781,7 @@ Status analyseBody(const TriangleMesh& scan, const ScanRigOptions& options, cons
 struct ScanBody {
   TriangleMesh withoutLayers;         // the file less its open layers, when it has some
   const TriangleMesh* mesh = nullptr;  // the body's surface: the file or withoutLayers
-  size_t layers = 0, layerTriangles = 0;
+  size_t layers = 0, layerTriangles = 0, debrisShells = 0;
   ScanFrame f;
   Body b;
   NeckInfo nk;
@@ -2775,6 +2798,16 @@ Status analyseScan(const TriangleMesh& file, const ScanRigOptions& options, Scan
   UpAxisChoice up;
   s = chooseUpAxis(cm, options.up, &up);
   if (!s.ok()) return s;
+  if (cm.order.size() > 1) {  // (after the two-people check)
+    std::vector<uint32_t> body = bodyShellTriangles(*sb->mesh, cm, &sb->debrisShells);
+    if (sb->debrisShells) {
+      sb->withoutLayers = compacted(*sb->mesh, body);
+      sb->mesh = &sb->withoutLayers;
+      cm = CoarseModel{};
+      s = buildCoarseModel(*sb->mesh, &cm);
+      if (!s.ok()) return s;
+    }
+  }
   info->upAxis = char('x' + up.axis);
   info->upSign = up.sign;
   s = analyseBody(*sb->mesh, options, cm, up, 0, &sb->f, &sb->b, &sb->nk, info);
@@ -2829,6 +2862,7 @@ std::vector<std::string> scanWarnings(const ScanBody& sb, const ScanJoints& sj) 
   if (sb.layers)
     w.push_back("left out " + std::to_string(sb.layers) + " open surface(s) beside the closed body (clothing or helper " +
                 "layers, " + std::to_string(sb.layerTriangles) + " triangles)");
+  if (sb.debrisShells) w.push_back("left out " + std::to_string(sb.debrisShells) + " piece(s) apart from the body");
   return w;
 }
 
