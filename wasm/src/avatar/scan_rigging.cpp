@@ -4,15 +4,26 @@
 // slices along its curve skeleton and segmentation lines are put where slice properties change (centre,
 // radius, curvature). We do the same on a solid voxel model of the scan, with two kinds of slices:
 //   * horizontal slices (the body stands, so the legs, trunk, neck and head have a vertical skeleton): 2D
-//     connected components of each voxel layer, tracked layer to layer. The crotch is where the two leg
-//     components merge into one trunk component; the neck is the smallest trunk-top slice.
+//     connected components of each voxel layer, tracked layer to layer. Legs apart are two components;
+//     legs pressed together one component of two lobes, split at the thinnest column between them; the
+//     crotch is where the lobes end (their ratio rises into the pelvis); the neck is the smallest
+//     trunk-top slice.
 //   * limb-axis slices for the arms, pose-free: level sets of the geodesic (chamfer) distance from the
 //     fingertip inside the voxel body are cross-sections perpendicular to the arm, whatever the arm's angle
 //     or elbow bend; their centroids are the arm's curve skeleton (the centre line a thinning algorithm
 //     would give, Mao et al. ref [43], without its spurs) and their voxel counts the cross-section areas.
 //     The armpit is where the level set stops being a ring around the arm and spills into the trunk
 //     (Xiao, Siebert & Werghi 2003, "A discrete Reeb graph approach for the segmentation of human body
-//     scans", 3DIM).
+//     scans", 3DIM). Arms lying on the trunk are first freed by a morphological opening of the body (the
+//     trunk's own solid, Serra 1982, "Image Analysis and Mathematical Morphology"; by Euclidean distance
+//     transforms, Felzenszwalb & Huttenlocher 2012); arms folded across it are traced from below the
+//     armpit instead of from a fingertip.
+// The stages (rigScan): 0 the body's surface: open layers beside a closed body (a MakeHuman export's
+// tights, skirt and hair helpers; clothes, hair cards) left out; 1 the up axis and facing on a coarse
+// voxel model, refusals (not a person, two people, lying), pieces apart from the body left out; 2 units
+// and scale; 3 the fine voxel body (three-axis winding vote) and its slices; 4 legs, crotch, trunk; 5 the
+// neck, and headwear (the stature then runs to the skull's top: stages 2-5 again); 6 leg joints, pelvis,
+// chest, neck and head; 7 the arms; 8 skin weights and labels.
 // Joints then come from slice properties, segmentation lines and the centre lines, combined with
 // anthropometric priors (fractions of stature H) by least squares or weighted means. Priors and weights
 // are fitted on a training set of 24 bodies of the project's body model (buildCalibratedBody: 12 women
@@ -20,33 +31,39 @@
 // tests/native/avatar/scan_rigging_test.cpp) against the MakeHuman MPFB2 (CC0) game_engine rig joints they carry
 // (tools/build_body_pack.py), so that a scan gets the same anatomical joint centres as the body model;
 // the sd / leave-one-out RMS on those bodies is quoted with each rule below, and the procedural mannequin
-// (tests/native/support/mannequin.h) checks them on other shapes and poses. Drillis & Contini 1966 ("Body
-// segment parameters", NYU report 1166-03; in Winter, "Biomechanics and Motor Control of Human Movement",
-// 4th ed., Fig 4.1) for comparison:
-//   crotch: where the two leg slices merge, moved up while the merged slice is still two lobes (touching
-//         thighs: thinner between the thigh centres than half a thigh);
+// (tests/native/support/mannequin.h) checks them on other shapes and poses. The rules for scans as they
+// come (legs together, arms on the trunk, larger heads, hats) are fitted on 9 more bodies of the model
+// (women 1.56-1.74 m, men 1.68-1.92 m, BMI 19-31, none of them test bodies) posed so (placeHangingShoulders).
+// Drillis & Contini 1966 ("Body segment parameters", NYU report 1166-03; in Winter, "Biomechanics and
+// Motor Control of Human Movement", 4th ed., Fig 4.1) for comparison:
+//   crotch: where the lobes' ratio last rises through 0.6 (trackLegs);
 //   hips: above the crotch by 0.316 x the hips' width less 0.139 x the waist's (a wide pelvis over a narrow
-//         waist has a deep crotch); 0.0655 H either side of the trunk's centre; in depth 0.564 of the way
-//         from the back of the hips to the front of the knee; pelvis 0.0088 H above, 0.0049 H in front;
+//         waist has a deep crotch; arms lying on the trunk left out of both); 0.0655 H either side of the
+//         trunk's centre; in depth 0.564 of the way from the back of the hips to the front of the knee;
+//         pelvis 0.0088 H above, 0.0049 H in front;
 //   knees: 0.340 x the crotch height + 0.111 H, on the leg slice's centroid (+0.0024 H lateral);
-//   ankles: from the narrowest slice of the lower shank, on the shank's centre line; toe (ball of the
-//         foot): on the sole, 0.72 of the foot from the heel;
+//   ankles: from the narrowest slice of the lower shank, on the shank's centre line carried down (a shank
+//         slanting with the feet together); toe (ball of the foot): on the sole, 0.72 of the foot from
+//         the heel;
 //   neck (C7): 0.0177 H above the front-view silhouette top 0.09 H either side of the midline (the top of
-//         the shoulders); head (skull base): the mean of 0.091 H below the vertex and 0.059 H above the
-//         neck; chest (the body model's chest joint: game_engine spine_03's head, ~T12): 1.548 x the pelvis
-//         height - 0.167 H, 0.36-0.45 of the way from the pelvis to the neck;
+//         the shoulders), in depth in the neck's narrowest slice; head (skull base): the mean of 0.936
+//         head breadths below the vertex and 0.059 H above the neck; chest (the body model's chest joint:
+//         game_engine spine_03's head, ~T12): 1.548 x the pelvis height - 0.167 H, 0.36-0.45 of the way
+//         from the pelvis to the neck;
 //   arms (centre line from the fingertip): wrist at the mean of 0.1055 H and the narrowest slice; elbow
 //         0.139 H further, averaged, when bent, with where the forearm and upper-arm axes meet, then off
 //         the centre line toward the outside of the bend; shoulder on the upper-arm axis by least squares on
 //         the upper-arm length prior, the arm's length to the armpit junction and the silhouette top; in
-//         the A pose refined on the trunk (height, depth, spacing).
+//         the A pose refined on the trunk (height, depth, spacing), hanging from the body's outline.
 // Arms: the fingertip is the body voxel farthest from the shoulder region on each side (off the legs).
-// A trace whose shoulder lands more than 0.09 H from the shoulder region, or that reaches the trunk before
-// the elbow, is retried in the body eroded by 1 and 2 voxels (breaks thin arm-trunk contacts), then with
-// each slice cut at its front-view concavity between arm and trunk (arms pressed to the sides; warned).
-// Up axis: the signed axis (of X, Y, Z) along which the shape shows two similar legs in the bottom 10-30%
-// and one small head in the top 3-10%, and is slender (thickness < 0.45 of the height); X up means the
-// person is lying down (no file convention has X up). Four legs and two heads: two people.
+// A trace whose shoulder lands more than 0.09 H from the shoulder region, or that sees less than 0.07 H
+// of the upper arm, is retried: as a folded arm, with hands resting on the thighs given back to the arm,
+// in the body eroded by 1 and 2 voxels (breaks thin arm-trunk contacts), with the trunk's skin under the
+// arms taken away, then with each slice cut at its front-view concavity between arm and trunk (warned);
+// the trace that saw most of the upper arm is kept.
+// Up axis: the signed axis (of X, Y, Z) along which the shape shows two similar legs (or two lobes) in the
+// bottom 10-30% and one head in the top 3-10%, and is slender (thickness < 0.45 of the height); X up means
+// the person is lying down (no file convention has X up). Four legs and two heads: two people.
 // Facing: the feet point forward: the foot slices (bottom 3.5%) reach further forward than back from the
 // shank slices (8-16%); with feet too small to tell, the file's +Z (Y up) or -Y (Z up) is kept. The lateral
 // axis is the major horizontal principal axis of the body (snapped to a file axis within 10 degrees).
@@ -64,12 +81,13 @@
 // the buttocks), chest / back (in front of / behind the spine) and waist. On the training bodies 95% of
 // the vertices get the body model's label (the rest along the part borders); the seated measurements of
 // a body model's bare mesh rigged as a scan are within 1 cm of the body model's own on the test bodies.
-// Not handled: hands on the thighs or arms pressed to the trunk along their length (the arm is not
-// separable; arms pressed at the armpit only are cut apart, with shoulders off by up to ~5 cm), legs
-// touching from the knees down, sitting or crouching scans, a person lying along Z in a Y-up file (it
-// looks like a standing person in a Z-up file), cartoon proportions (CesiumMan: a head 0.2 H wide). Bodies
-// heavier than the training set (BMI above ~33) lose accuracy: thighs that touch lower the crotch, and
-// with it the hips and knees (up to ~4 cm at BMI 35-37; seated measurements up to ~4 cm off).
+// Not handled: arms folded across the trunk are rigged only when the two arms' traces agree with the
+// body's symmetry, and then with wrists and elbows up to ~5 cm off (the arm under the other is spoiled by
+// the hand resting on it; refused otherwise); sitting or crouching scans (refused); a person lying along Z
+// in a Y-up file (it looks like a standing person in a Z-up file), cartoon proportions (CesiumMan: a head
+// 0.2 H wide), headwear that follows the skull (a beanie: the stature includes it). Bodies heavier than the
+// training sets (BMI above ~33) lose accuracy; with the arms against wide hips (a 1.74 m, 88 kg woman)
+// shoulders and elbows are off by up to ~4 cm.
 #include "chairfit/avatar/scan_rigging.h"
 
 #include <algorithm>
@@ -2416,8 +2434,10 @@ float abductionFade(float abd) {
 // Arms hanging by the trunk (under 15 degrees from it, faded out by 25): the upper arm's centre line is
 // short and bent by the contact there, so the shoulder follows the trunk instead: its depth as in the A
 // pose (below), and its lateral place 0.0288 H inside the body's outline at its height (the deltoid over
-// the humeral head: sd 0.0037 H against 0.0100 H for the arm axis, on 9 bodies of the body model, 1.56-1.92
-// m, BMI 19-31, standing with the arms 3 and 10 degrees out, none of them the test bodies).
+// the humeral head: sd 0.0037 H against 0.0100 H for the arm axis, on 9 bodies of the body model standing
+// with the arms 3 and 10 degrees out; none of them test bodies). These 9 training bodies (the calibrated
+// body model, sex / stature / mass): women 1.56 m 55 kg, 1.62 m 75 kg, 1.70 m 62 kg, 1.74 m 88 kg; men
+// 1.68 m 65 kg, 1.72 m 95 kg, 1.80 m 75 kg, 1.84 m 100 kg, 1.92 m 90 kg.
 float hangingWeight(float abductionDeg) { return 1.0f - smoothstep01((abductionDeg - 15.0f) / 10.0f); }
 
 void placeHangingShoulders(const Body& b, float mid, ArmResult arms[2]) {

@@ -1,9 +1,12 @@
 // Rigging a raw 3D body scan: units, axes and facing normalised, the paper's 18 joints found from the
 // shape alone, per-vertex body-part labels and smooth skin weights (Mao et al. 2021, Sec 4.1 "pose-free
 // segmentation": cross-section slices and segmentation lines; method, sources and limits in
-// scan_rigging.cpp). Input: one person standing in a T, A or relaxed arms-down pose, any units, Y or Z up,
-// facing any horizontal direction. Output: an Avatar in the rest-pose convention of avatar.h (metres, Y up,
-// facing +Z, feet on y = 0, x = z = 0 at the ankles' mid-point). Native time ~0.1 s for a 50k-triangle scan.
+// scan_rigging.cpp). Input: one person standing in a T, A or relaxed arms-down pose, legs apart or pressed
+// together, arms free or lying against the trunk (hands on the thighs too), any units (or normalised to
+// height 1 with the stature given), Y or Z up, facing any horizontal direction; a hat or cap above the
+// head, open clothing or helper layers beside a closed body (a MakeHuman export) and stray pieces are
+// allowed. Output: an Avatar in the rest-pose convention of avatar.h (metres, Y up, facing +Z, feet on
+// y = 0, x = z = 0 at the ankles' mid-point). Native time ~0.1-0.4 s for a 50k-triangle scan.
 #pragma once
 #include <string>
 
@@ -53,13 +56,15 @@ struct ScanRigInfo {
 };
 
 // Rigs `scan` (one closed or nearly closed surface; holes such as missing soles are tolerated, parts may
-// overlap). Errors (InvalidInput, one line): no triangles; NaN coordinates; not a
-// person ("this does not look like a standing person ..."); "two people in one file"; "the person is
-// lying down"; "the scan is normalised to height 1: give your stature" (height 0.9-1.1 and no
-// stature_m); units that give no plausible stature; legs or arms that cannot be separated. The Avatar gets
-// source = Scan, mesh (transformed; vertex order and triangles kept), joints, skin (4 slots), vertexParts,
-// anthropometry.stature_m and warnings; other measurements stay 0 for the anthropometry module. `info`
-// (optional) gets the units, axes, pose and the file-to-avatar transform.
+// overlap). Errors (InvalidInput, one line): no triangles; NaN coordinates; not a standing person ("this
+// does not look like a standing person ...", a sitting one included); "two people in one file"; "the
+// person is lying down"; "the scan is normalised to height 1: give your stature" (height 0.9-1.1 and no
+// stature_m); units that give no plausible stature; legs or arms that cannot be separated ("the arms are
+// folded across the trunk and cannot be told apart ..."). The Avatar gets source = Scan, mesh
+// (transformed; the file's vertex order and triangles, less any open layers and stray pieces left out,
+// which a warning names), joints, skin (4 slots), vertexParts, anthropometry.stature_m (the floor to the
+// skull's top, under any headwear) and warnings; other measurements stay 0 for the anthropometry module.
+// `info` (optional) gets the units, axes, pose and the file-to-avatar transform.
 Status rigScan(const TriangleMesh& scan, const ScanRigOptions& options, Avatar* out, ScanRigInfo* info = nullptr);
 
 }  // namespace chairfit
