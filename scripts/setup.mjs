@@ -15,10 +15,11 @@ const quiet = process.argv.includes('--quiet');
 const log = (m) => { if (!quiet) console.log(`setup: ${m}`); };
 const t0 = Date.now();
 
-// Debian 12 packages: the C++ toolchain and libraries, emscripten, chromium for the browser tests, and
-// redis-server for the job queue (`chairfit queue`; its tests start their own on a free port).
+// Debian 12 packages: the C++ toolchain and libraries, emscripten, chromium for the browser tests,
+// redis-server for the job queue (`chairfit queue`; its tests start their own on a free port) and stb (tests only:
+// the scan-rigging test reads the anny wheel, a zip, with its DEFLATE decoder).
 const APT_PACKAGES = ['cmake', 'ninja-build', 'g++', 'libgtest-dev', 'googletest', 'emscripten', 'libglm-dev',
-  'libtinygltf-dev', 'nlohmann-json3-dev', 'chromium', 'python3', 'python3-pip', 'redis-server'];
+  'libtinygltf-dev', 'nlohmann-json3-dev', 'chromium', 'python3', 'python3-pip', 'redis-server', 'libstb-dev'];
 
 function missingAptPackages() {
   const r = spawnSync('dpkg-query', ['-W', '-f=${Package} ${db:Status-Status}\n', ...APT_PACKAGES], { encoding: 'utf8' });
