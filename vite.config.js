@@ -1,5 +1,6 @@
 // Vite: the app lives in web/, static files (the generated catalogue, the body pack) in public/, the site
-// goes to dist/. Three entries: the app (index.html), the example product page, and the embed script with a
+// goes to dist/. Four entries: the app (index.html), the example product page, the example 60-product
+// category page (shop.html), and the embed script with a
 // fixed name (dist/chairfit-embed.js, the one script tag a store adds; its chunks, worker and wasm are
 // hashed in assets/). After the build, dist/sw.js is written with the list of every file (offline).
 import { fileURLToPath } from 'node:url';
@@ -21,6 +22,7 @@ export default defineConfig({
       input: {
         index: here('./web/index.html'),
         'example-product': here('./web/example-product.html'),
+        shop: here('./web/shop.html'),
         'chairfit-embed': here('./web/src/embed/chairfit-embed.ts'),
       },
       // The embed script keeps its name (pages link to it); every other chunk is content-hashed.

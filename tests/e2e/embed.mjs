@@ -21,7 +21,7 @@ import { canvasPixels } from './support/page.mjs';
 const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const OUT = join(ROOT, 'tests', 'e2e', 'out');
 const HARD_TIMEOUT_MS = 240_000;
-/** the embed view's clear colour (web/src/embed/EmbedViewer.ts EMBED_CLEAR_COLOUR) */
+/** the embed view's clear colour (web/src/embed/ProductView.ts EMBED_CLEAR_COLOUR) */
 const EMBED_CLEAR = '#f1f3f6';
 process.chdir(ROOT);
 
@@ -179,27 +179,31 @@ try {
     check('the body typed in the element is saved under chairfit.bodies', !!stored && Math.abs(stored.stature_m - 1.81) < 1e-6 && stored.mass_kg === 80, JSON.stringify(stored));
     const tSwitch = Date.now();
     await page.selectOption('#model', 'dining');
-    await page.waitForFunction(() => window.__scores.length >= 2, null, { timeout: 90_000 }).catch(() => {});
-    const second = await page.evaluate(() => window.__scores[1] ?? null);
+    // The new body alone refits the office chair too (every fitted card follows the page's body); the
+    // dining chair's fit is the one asked for here.
+    await page.waitForFunction(() => window.__scores.some((s) => s.chair.file === 'dining.glb'), null, { timeout: 90_000 }).catch(() => {});
+    const second = await page.evaluate(() => window.__scores.find((s) => s.chair.file === 'dining.glb') ?? null);
     check('a new chair attribute reruns the fit (with the new body)', !!second && second.chair.file === 'dining.glb' && Math.abs(second.body.stature_m - 1.81) < 0.005 &&
       Object.keys(second.pose.joints).length === 18, second ? `${second.chair.file}, ${second.body.stature_m} m, ${secs(tSwitch)} s` : 'no second event');
 
     // units="imperial": the form and the words change, nothing is refitted.
+    const scoresBefore = await page.evaluate(() => window.__scores.length);
     await page.check('#imperial');
     await page.waitForFunction(() => !!document.querySelector('chair-fit').shadowRoot.querySelector('#height-ft'), null, { timeout: 5_000 }).catch(() => {});
     const imperial = await page.evaluate(() => {
       const root = document.querySelector('chair-fit').shadowRoot;
       return { ft: root.querySelector('#height-ft')?.value, inches: root.querySelector('#height-in')?.value, lb: root.querySelector('#weight')?.value,
         heading: root.querySelector('.summary h3')?.textContent ?? '', n: window.__scores.length };
-    });
+    }).then((r) => ({ ...r, before: scoresBefore }));
     check('units="imperial" shows ft, in and lb and keeps the fit', imperial.ft === '5' && imperial.inches === '11.5' && imperial.lb === '176.4' &&
-      /5 ft 11\.5 in, 176\.4 lb/.test(imperial.heading) && imperial.n === 2, JSON.stringify(imperial));
+      /5 ft 11\.5 in, 176\.4 lb/.test(imperial.heading) && imperial.n === imperial.before, JSON.stringify(imperial));
     await page.screenshot({ path: join(OUT, 'embed-example-imperial.png'), fullPage: true });
 
     // Errors, each in an element of its own.
     const errors = await page.evaluate(async () => {
       const make = (attrs) => {
         const el = document.createElement('chair-fit');
+        el.setAttribute('loading', 'eager');  // each says its problem without being scrolled to
         for (const [k, v] of Object.entries(attrs)) el.setAttribute(k, v);
         el.style.maxWidth = '420px';
         document.querySelector('.fit-box').append(el);

@@ -2,12 +2,16 @@
 // WebGL renderer on a canvas in its container, a perspective camera, a hemisphere light with a key and a
 // fill light, orbit controls when the view has them, rendering on demand (after a change, a resize or a
 // camera move, never every frame), GLB parsing where only the latest parse may be shown, and dispose().
-// The drawing buffer is preserved so that tests can read the pixels right after a render.
+// A stage has its own renderer (the app's large views), or draws through the page's one shared renderer
+// into a 2D canvas of its own (`surface: 'shared'`, every <chair-fit> card: PageRenderer.ts), so that a
+// page of many views uses one WebGL context. Either way tests can read the pixels right after a render
+// (an own renderer preserves its drawing buffer; a 2D canvas keeps its picture).
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { disposeTree } from './disposeTree';
 import { Latest } from './LatestOnly';
+import { PageRenderer, type SharedView } from './PageRenderer';
 
 type Vec3 = readonly [number, number, number];
 
@@ -42,6 +46,10 @@ export interface StageOptions {
   canvasClass?: string;
   /** the canvas's accessible text to begin with */
   label: string;
+  /** 'own' (default): a WebGL renderer of its own; 'shared': the page's one renderer, drawn into a 2D canvas */
+  surface?: 'own' | 'shared';
+  /** the scene reflects a neutral room (PBR product materials need it); shared surfaces only */
+  environment?: number;
 }
 
 const GLTF_LOADER = new GLTFLoader();
@@ -122,9 +130,14 @@ export function viewDirection(forward: THREE.Vector3, azimuth_deg: number, eleva
 }
 
 
-export class Stage {
+export class Stage implements SharedView {
+  /** the renderer that draws this stage (the page's shared one for a 'shared' surface) */
   readonly renderer: THREE.WebGLRenderer;
   readonly canvas: HTMLCanvasElement;
+  /** the background colour (sRGB); setClearColour changes it */
+  readonly clearColour: THREE.Color;
+  private readonly shared: PageRenderer | null;
+  private readonly environmentIntensity: number;
   readonly scene = new THREE.Scene();
   readonly camera: THREE.PerspectiveCamera;
   readonly keyLight: THREE.DirectionalLight;
@@ -137,11 +150,21 @@ export class Stage {
   private moved = false;
 
   constructor(readonly container: HTMLElement, options: StageOptions) {
-    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true,
-      ...(options.powerPreference ? { powerPreference: options.powerPreference } : {}) });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
-    this.renderer.setClearColor(new THREE.Color(options.clearColour), 1);
-    this.canvas = this.renderer.domElement;
+    this.clearColour = new THREE.Color(options.clearColour);
+    this.environmentIntensity = options.environment ?? 0;
+    if (options.surface === 'shared') {
+      this.shared = PageRenderer.shared();
+      this.renderer = this.shared.renderer;
+      this.canvas = document.createElement('canvas');
+      this.shared.register(this);
+    } else {
+      this.shared = null;
+      this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true,
+        ...(options.powerPreference ? { powerPreference: options.powerPreference } : {}) });
+      this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+      this.renderer.setClearColor(this.clearColour, 1);
+      this.canvas = this.renderer.domElement;
+    }
     if (options.canvasClass) this.canvas.className = options.canvasClass;
     this.canvas.tabIndex = 0;
     this.canvas.setAttribute('role', 'img');
@@ -162,6 +185,9 @@ export class Stage {
       controls.addEventListener('change', () => this.requestRender());
       controls.addEventListener('start', () => { this.moved = true; });
       this.controls = controls;
+      // Without panning the arrow keys have nothing to do in OrbitControls (it turns only with Shift):
+      // they turn the view, as the view's accessible text says.
+      if (!options.orbit.pan) this.canvas.addEventListener('keydown', (e) => this.turnByKey(e));
     }
 
     this.resizeObserver = new ResizeObserver(() => this.resize());
@@ -204,9 +230,28 @@ export class Stage {
     this.canvas.setAttribute('aria-label', text);
   }
 
-  /** Renders synchronously (the drawing buffer is preserved, so tests can read it straight after). */
+  /** Renders synchronously (tests can read the canvas straight after). */
   renderNow(): void {
-    this.renderer.render(this.scene, this.camera);
+    if (this.shared) {
+      if (this.environmentIntensity > 0) {
+        this.scene.environment = this.shared.environment();  // made again after a lost context came back; null on software GL
+        this.scene.environmentIntensity = this.environmentIntensity;
+      }
+      this.shared.draw(this.scene, this.camera, this.canvas, this.clearColour);
+    } else this.renderer.render(this.scene, this.camera);
+  }
+
+  /** Draws again (the page's renderer calls it after a lost WebGL context came back). */
+  redraw(): void {
+    this.renderNow();
+  }
+
+  /** Sets the background colour (any CSS colour three.js reads) and draws again. */
+  setClearColour(colour: string): void {
+    const before = this.clearColour.getHex();
+    this.clearColour.set(colour);
+    if (!this.shared) this.renderer.setClearColor(this.clearColour, 1);
+    if (this.clearColour.getHex() !== before) this.requestRender();
   }
 
   /** Renders at the next animation frame (once, however often it is asked for before). */
@@ -239,25 +284,61 @@ export class Stage {
 
   /** WebGL renderer string, for tests and for the page. */
   describeGpu(): string {
+    if (this.shared) return this.shared.describeGpu();
     const gl = this.renderer.getContext();
     const ext = gl.getExtension('WEBGL_debug_renderer_info');
     return String(ext ? gl.getParameter(ext.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
   }
 
-  /** Frees the renderer and the controls and takes the canvas out of the page. */
+  /**
+   * Frees the renderer (an own one; a shared one stays for the other views, which is why the caller
+   * disposes the scene's geometries, materials and textures) and the controls, and takes the canvas out.
+   */
   dispose(): void {
     this.resizeObserver.disconnect();
     this.dropParses();
     this.controls?.dispose();
-    this.renderer.dispose();
+    if (this.shared) {
+      this.shared.unregister(this);
+      this.canvas.width = 0;  // gives the picture's memory back at once
+      this.canvas.height = 0;
+    } else {
+      this.renderer.dispose();
+    }
     this.canvas.remove();
+  }
+
+  /** An arrow key turns the view 15° about the target (left/right) or tilts it (up/down), within the polar limit. */
+  private turnByKey(e: KeyboardEvent): void {
+    const controls = this.controls;
+    const step = THREE.MathUtils.degToRad(15);
+    const turn: Record<string, [number, number]> = { ArrowLeft: [step, 0], ArrowRight: [-step, 0], ArrowUp: [0, -step], ArrowDown: [0, step] };
+    const d = turn[e.key];
+    if (!controls || !d || e.shiftKey || e.ctrlKey || e.metaKey || e.altKey) return;
+    e.preventDefault();
+    const offset = this.camera.position.clone().sub(controls.target);
+    const sph = new THREE.Spherical().setFromVector3(offset);
+    sph.theta += d[0];
+    sph.phi = THREE.MathUtils.clamp(sph.phi + d[1], 0.05, controls.maxPolarAngle);
+    this.camera.position.copy(controls.target).add(new THREE.Vector3().setFromSpherical(sph));
+    this.camera.lookAt(controls.target);
+    this.moved = true;
+    controls.update();
+    this.requestRender();
   }
 
   /** Sizes the drawing buffer to the container and the camera to its aspect, then calls onResize. */
   resize(): void {
     const w = Math.max(1, this.container.clientWidth);
     const h = Math.max(1, this.container.clientHeight);
-    this.renderer.setSize(w, h, false);
+    if (this.shared) {
+      const ratio = Math.min(window.devicePixelRatio || 1, 2);
+      const pw = Math.round(w * ratio), ph = Math.round(h * ratio);
+      if (this.canvas.width !== pw) this.canvas.width = pw;
+      if (this.canvas.height !== ph) this.canvas.height = ph;
+    } else {
+      this.renderer.setSize(w, h, false);
+    }
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
     this.onResize();  // resizing clears the canvas: draw again before the next paint

@@ -23,18 +23,23 @@ export const CHROMIUM = {
 export const DESKTOP = { viewport: { width: 1280, height: 800 }, deviceScaleFactor: 1 };
 
 /**
- * A run of checks: `check(name, ok, detail)` prints one line and counts it; `secs(from)` is the time
- * since `from` (default: the run's start); `finish()` prints the totals and exits (1 on any failure).
- * With hardTimeoutMs, a run still going after it fails and exits.
+ * A run of checks: `check(name, ok, detail)` prints one line and counts it; `skip(name, reason)` prints a
+ * SKIP line (a check that needs data this machine lacks, such as ../shared/corpus) and counts it apart;
+ * `secs(from)` is the time since `from` (default: the run's start); `finish()` prints the totals and exits
+ * (1 on any failure). With hardTimeoutMs, a run still going after it fails and exits.
  */
 export function checkRun(hardTimeoutMs = 0) {
   const t0 = Date.now();
-  let passed = 0, failed = 0;
+  let passed = 0, failed = 0, skipped = 0;
   const secs = (from = t0) => ((Date.now() - from) / 1000).toFixed(1);
   const check = (name, ok, detail = '') => {
     if (ok) passed++; else failed++;
     console.log(`${ok ? 'PASS' : 'FAIL'} ${name}${detail ? ` (${detail})` : ''} [${secs()} s]`);
     return ok;
+  };
+  const skip = (name, reason) => {
+    skipped++;
+    console.log(`SKIP ${name} (${reason}) [${secs()} s]`);
   };
   const guard = hardTimeoutMs > 0 ? setTimeout(() => {
     console.log(`FAIL the whole run took over ${hardTimeoutMs / 1000} s`);
@@ -44,10 +49,10 @@ export function checkRun(hardTimeoutMs = 0) {
   const finish = () => {
     if (guard) clearTimeout(guard);
     console.log(`total ${secs()} s`);
-    console.log(`${passed} passed, ${failed} failed`);
+    console.log(`${passed} passed, ${failed} failed${skipped ? `, ${skipped} skipped` : ''}`);
     process.exit(failed > 0 ? 1 : 0);
   };
-  return { check, secs, finish };
+  return { check, skip, secs, finish };
 }
 
 /** A TCP port free on 127.0.0.1 right now (several checkouts may run their browser tests at once). */

@@ -1,45 +1,79 @@
-// The element's compact body form (sex, height, weight), shown when the page gives no `body` attribute: it
-// holds the shopper's stored body (BodyStore: localStorage under the app's key, so the app on the same
-// site shows the same body), saves valid numbers as they are typed, and says what to fix beside the fields.
-import { BodyStore } from '../BodyStore';
-import { bodyFormOf, readBodyForm, type BodyForm, type BodyValues, type FieldKey, type Sex } from '../bodyProfile';
+// The compact body form (sex, height, weight) of a card without a body bar on the page, and of the
+// <chair-fit-body> bar itself: it holds the page's one body (PageBody: localStorage under the app's key, so
+// the app on the same site shows the same body), saves valid numbers as they are typed (every card of the
+// page hears of it at once), and says what to fix beside the fields, in the card's language.
+import { LIMITS, bodyFormOf, readBodyForm, type BodyForm, type BodyValues, type FieldKey, type Sex } from '../bodyProfile';
 import { h } from '../dom';
-import { localUnits, type UnitSystem } from '../units';
+import { feetInchesToMetres, kgToPounds, parseNumber, rangeIn, type UnitSystem } from '../units';
+import type { Measures } from '../words/Measures';
+import type { Words } from '../words/Words';
+import { PageBody } from './PageBody';
 
 export interface EmbedBodyFormEvents {
   /** Enter in a field: try the chair on */
   submit: () => void;
-  /** the shopper switched units with the form's link (saved in the store) */
-  unitsChanged: () => void;
 }
 
 export class EmbedBodyForm {
   readonly fieldset: HTMLFieldSetElement = h('fieldset', { class: 'body-form', hidden: true });
-  private storeInstance: BodyStore | null = null;
   private units: UnitSystem = 'metric';
+  private words!: Words;
+  private measures!: Measures;
   private errors: Partial<Record<FieldKey, string>> = {};
 
   /** `root` is the element's shadow root (the fields are looked up by id there). */
-  constructor(private readonly root: ShadowRoot, private readonly on: EmbedBodyFormEvents) {}
-
-  /** The shopper's stored bodies, read on first use. */
-  get store(): BodyStore {
-    this.storeInstance ??= new BodyStore(undefined, localUnits());
-    return this.storeInstance;
+  constructor(private readonly root: ShadowRoot, private readonly on: EmbedBodyFormEvents) {
+    this.fieldset.setAttribute('part', 'form');
   }
 
-  /** Builds the form again with the stored body in `units`; `unitsLink` offers the other units (no units attribute). */
-  render(units: UnitSystem, unitsLink: boolean): void {
-    this.units = units;
+  /** The page's body. */
+  get body(): PageBody {
+    return PageBody.shared();
+  }
+
+  /** Builds the form again with the page's body in `measures`' units; `unitsLink` offers the other units. */
+  render(words: Words, measures: Measures, unitsLink: boolean): void {
+    this.words = words;
+    this.measures = measures;
+    this.units = measures.units;
     this.errors = {};
-    const values = bodyFormOf(this.store.selected, units);
+    const values = bodyFormOf(this.body.values, this.units);
     const form = this.fieldset;
     form.replaceChildren();
-    const row = h('div', { class: 'row' }, this.sexField(values.sex), this.heightField(values), this.weightField(values, units));
+    const row = h('div', { class: 'row' }, this.sexField(values.sex), this.heightField(values), this.weightField(values));
     const errors = h('div', { class: 'errors' });
     errors.setAttribute('aria-live', 'polite');
-    form.append(h('legend', { textContent: 'Your body' }), row, errors);
-    if (unitsLink) form.append(this.unitsLink(units));
+    form.append(h('legend', { textContent: words.yourBody }), row, errors);
+    if (unitsLink) form.append(this.unitsLink());
+  }
+
+  /**
+   * Shows the page's body as it is now (another form or tab changed it) without building the form again:
+   * the field being typed in keeps what is typed; the units stay (a change of units renders the form).
+   */
+  refresh(): void {
+    if (!this.words) return;
+    const values = bodyFormOf(this.body.values, this.units);
+    const active = this.root.activeElement;
+    const set = (id: string, value: string): void => {
+      const input = this.root.getElementById(id) as HTMLInputElement | null;
+      if (input && input !== active && input.value !== value) input.value = value;
+    };
+    if ('cm' in values.height) set('height-cm', values.height.cm);
+    else { set('height-ft', values.height.ft); set('height-in', values.height.in); }
+    set('weight', values.weight);
+    for (const radio of this.fieldset.querySelectorAll<HTMLInputElement>('input[name="sex"]')) radio.checked = radio.value === values.sex;
+  }
+
+  /** The units the form is in now. */
+  get unitsShown(): UnitSystem {
+    return this.units;
+  }
+
+  /** True while one of the form's fields has the focus (a change from elsewhere then waits). */
+  get editing(): boolean {
+    const active = this.root.activeElement;
+    return active !== null && this.fieldset.contains(active);
   }
 
   /**
@@ -47,10 +81,9 @@ export class EmbedBodyForm {
    * age (the form does not ask for them); null when a field needs fixing.
    */
   read(): BodyValues | null {
-    const reading = readBodyForm(this.readFields(), this.units);
+    const reading = this.check();
     this.showErrors(reading.errors);
-    if (!reading.values) return null;
-    return { ...reading.values, measurements: { ...this.store.selected.measurements } };
+    return reading.values;
   }
 
   /** Moves the focus to the first field marked invalid. */
@@ -58,13 +91,18 @@ export class EmbedBodyForm {
     (this.fieldset.querySelector('[aria-invalid="true"]') as HTMLElement | null)?.focus();
   }
 
+  /** Moves the focus to the first field. */
+  focus(): void {
+    (this.fieldset.querySelector('input:checked, input') as HTMLElement | null)?.focus();
+  }
+
   private sexField(sex: Sex): HTMLElement {
     const field = h('div', { class: 'field' });
-    const label = h('span', { class: 'label', id: 'sex-label', textContent: 'Sex' });
+    const label = h('span', { class: 'label', id: 'sex-label', textContent: this.words.sex });
     const seg = h('div', { class: 'segmented' });
     seg.setAttribute('role', 'radiogroup');
     seg.setAttribute('aria-labelledby', 'sex-label');
-    for (const [value, text] of [['female', 'Female'], ['male', 'Male']] as [Sex, string][]) {
+    for (const [value, text] of [['female', this.words.female], ['male', this.words.male]] as [Sex, string][]) {
       const input = h('input', { type: 'radio', name: 'sex', value, checked: sex === value });
       input.addEventListener('change', () => this.changed());
       seg.append(h('label', {}, input, text));
@@ -76,29 +114,30 @@ export class EmbedBodyForm {
   private heightField(values: BodyForm): HTMLElement {
     const field = h('div', { class: 'field' });
     const unit = (text: string): HTMLElement => h('span', { class: 'unit', textContent: text });
+    const w = this.words;
     if ('cm' in values.height) {
-      field.append(h('label', { class: 'label', htmlFor: 'height-cm', textContent: 'Height' }),
-        h('div', { class: 'pair' }, this.numberInput('height-cm', values.height.cm, 'Height in centimetres'), unit('cm')));
+      field.append(h('label', { class: 'label', htmlFor: 'height-cm', textContent: w.height }),
+        h('div', { class: 'pair' }, this.numberInput('height-cm', values.height.cm, w.heightInCentimetres), unit('cm')));
     } else {
-      const ft = this.numberInput('height-ft', values.height.ft, 'Height, feet', 'short');
-      const inches = this.numberInput('height-in', values.height.in, 'Height, inches', 'short');
-      field.append(h('label', { class: 'label', htmlFor: 'height-ft', textContent: 'Height' }), h('div', { class: 'pair' }, ft, unit('ft'), inches, unit('in')));
+      const ft = this.numberInput('height-ft', values.height.ft, w.heightFeet, 'short');
+      const inches = this.numberInput('height-in', values.height.in, w.heightInches, 'short');
+      field.append(h('label', { class: 'label', htmlFor: 'height-ft', textContent: w.height }), h('div', { class: 'pair' }, ft, unit('ft'), inches, unit('in')));
     }
     return field;
   }
 
-  private weightField(values: BodyForm, units: UnitSystem): HTMLElement {
-    const weight = this.numberInput('weight', values.weight, `Weight in ${units === 'metric' ? 'kilograms' : 'pounds'}`);
-    return h('div', { class: 'field' }, h('label', { class: 'label', htmlFor: 'weight', textContent: 'Weight' }),
-      h('div', { class: 'pair' }, weight, h('span', { class: 'unit', textContent: units === 'metric' ? 'kg' : 'lb' })));
+  private weightField(values: BodyForm): HTMLElement {
+    const weight = this.numberInput('weight', values.weight, this.words.weightIn(this.units));
+    return h('div', { class: 'field' }, h('label', { class: 'label', htmlFor: 'weight', textContent: this.words.weight }),
+      h('div', { class: 'pair' }, weight, h('span', { class: 'unit', textContent: this.units === 'metric' ? 'kg' : 'lb' })));
   }
 
-  private unitsLink(units: UnitSystem): HTMLElement {
-    const other: UnitSystem = units === 'metric' ? 'imperial' : 'metric';
-    const link = h('button', { type: 'button', class: 'link', textContent: other === 'imperial' ? 'Use ft, in and lb' : 'Use cm and kg' });
+  private unitsLink(): HTMLElement {
+    const other: UnitSystem = this.units === 'metric' ? 'imperial' : 'metric';
+    const link = h('button', { type: 'button', class: 'link', textContent: other === 'imperial' ? this.words.useImperial : this.words.useMetric });
+    link.setAttribute('part', 'button');
     link.addEventListener('click', () => {
-      this.store.units = other;
-      this.on.unitsChanged();
+      this.body.setUnits(other);
       (this.fieldset.querySelector('.link') as HTMLElement | null)?.focus();
     });
     return link;
@@ -107,27 +146,71 @@ export class EmbedBodyForm {
   private numberInput(id: string, value: string, label: string, size = ''): HTMLInputElement {
     const input = h('input', { id, value, inputMode: 'decimal', autocomplete: 'off', class: size });
     input.setAttribute('aria-label', label);
+    input.setAttribute('part', 'input');
     input.addEventListener('input', () => this.changed(false));
     input.addEventListener('change', () => this.changed());
     input.addEventListener('keydown', (e) => { if (e.key === 'Enter') { e.preventDefault(); this.on.submit(); } });
     return input;
   }
 
-  /** The fields' text as the app's BodyForm (the age from the stored body: the embed does not ask for it). */
+  /** The fields' text as the app's BodyForm (the age from the stored body: the form does not ask for it). */
   private readFields(): BodyForm {
     const q = (id: string): string => (this.root.getElementById(id) as HTMLInputElement | null)?.value ?? '';
     const sex = (this.root.querySelector('input[name="sex"]:checked') as HTMLInputElement | null)?.value === 'male' ? 'male' : 'female';
     const height = this.units === 'metric' ? { cm: q('height-cm') } : { ft: q('height-ft'), in: q('height-in') };
-    return { sex, height, weight: q('weight'), age: String(this.store.selected.age_years), measurements: {} };
+    return { sex, height, weight: q('weight'), age: String(this.body.values.age_years), measurements: {} };
+  }
+
+  /** The app's reading of the fields (its ranges and parsing), its sentences in the card's language. */
+  private check(): { values: BodyValues | null; errors: Partial<Record<FieldKey, string>> } {
+    const form = this.readFields();
+    const reading = readBodyForm(form, this.units);
+    if (this.words.lang === 'en') return { values: reading.values && this.withMeasurements(reading.values), errors: reading.errors };
+    const errors: Partial<Record<FieldKey, string>> = {};
+    if (reading.errors.height) errors.height = this.heightProblem(form.height);
+    if (reading.errors.weight) errors.weight = this.weightProblem(form);
+    return { values: reading.values && this.withMeasurements(reading.values), errors };
+  }
+
+  private withMeasurements(values: BodyValues): BodyValues {
+    return { ...values, measurements: { ...this.body.values.measurements } };
+  }
+
+  private heightProblem(height: BodyForm['height']): string {
+    const w = this.words;
+    const [lo, hi] = rangeIn(LIMITS.stature_m[0], LIMITS.stature_m[1], this.units, 'length');
+    if ('cm' in height) {
+      if (height.cm.trim() === '') return w.heightEmpty(this.units);
+      if (!Number.isFinite(parseNumber(height.cm))) return w.heightNotNumber(this.units);
+    } else {
+      if (height.ft.trim() === '' && height.in.trim() === '') return w.heightEmpty(this.units);
+      const ft = parseNumber(height.ft), inches = height.in.trim() === '' ? 0 : parseNumber(height.in);
+      if (!Number.isInteger(ft) || !Number.isFinite(inches)) return w.heightNotNumber(this.units);
+      if (inches < 0 || inches >= 12) return w.inchesRange;
+    }
+    return w.heightRange(this.measures.lengthLimit(lo), this.measures.lengthLimit(hi));
+  }
+
+  private weightProblem(form: BodyForm): string {
+    const w = this.words;
+    const text = form.weight;
+    if (text.trim() === '') return w.weightEmpty(this.units);
+    const x = parseNumber(text);
+    if (!Number.isFinite(x)) return w.weightNotNumber(this.units);
+    const [lo, hi] = rangeIn(LIMITS.mass_kg[0], LIMITS.mass_kg[1], this.units, 'mass');
+    const kg = this.units === 'metric' ? x : x / kgToPounds(1);
+    if (kg < lo - 1e-9 || kg > hi + 1e-9) return w.weightRange(this.measures.massLimit(lo), this.measures.massLimit(hi));
+    // In range, yet refused: the height and weight together are outside the body model's BMI range.
+    const h = form.height;
+    const stature = 'cm' in h ? parseNumber(h.cm) / 100 : feetInchesToMetres(parseNumber(h.ft), h.in.trim() === '' ? 0 : parseNumber(h.in));
+    const bmi = kg / (stature * stature);
+    return w.bmiRange(this.measures.mass(kg), this.measures.length(stature), this.measures.number(bmi, 1, 1), LIMITS.bmi[0], LIMITS.bmi[1]);
   }
 
   /** Checks the form; valid numbers are saved at once. `showErrors` false while typing (only clears fixed ones). */
   private changed(showErrors = true): void {
-    const reading = readBodyForm(this.readFields(), this.units);
-    if (reading.values) {
-      // The stored measurements stay with the body: the embed only changes what it shows.
-      this.store.update(this.store.selected.id, { ...reading.values, measurements: { ...this.store.selected.measurements } });
-    }
+    const reading = this.check();
+    if (reading.values) this.body.update(reading.values);
     const errors = showErrors ? reading.errors : Object.fromEntries(Object.entries(this.errors).filter(([k]) => k in reading.errors));
     this.showErrors(errors);
   }
