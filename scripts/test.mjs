@@ -3,7 +3,8 @@
 //   2. the same GoogleTest binary built with emscripten, run under node
 //   3. vitest: the wasm module loaded in node (CLI, worker handlers, JS wrapper)
 //   4. the browser: a production build served locally and driven in Debian's chromium (playwright-core):
-//      the app (run.mjs), then the embed on the example page and offline use (embed.mjs)
+//      the app (run.mjs), then the embed on the example page and offline use (embed.mjs), then 60 embeds
+//      on one category page (shop.mjs), and the element as a developer uses it (element.mjs)
 import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 import { spawnSync } from 'node:child_process';
@@ -38,6 +39,8 @@ layer('vitest', process.execPath, [join(ROOT, 'node_modules', 'vitest', 'vitest.
 if (layer('vite build', process.execPath, [join(ROOT, 'node_modules', 'vite', 'bin', 'vite.js'), 'build', '--config', 'vite.config.js', '--logLevel', 'warn'])) {
   layer('browser e2e', process.execPath, [join(ROOT, 'tests', 'e2e', 'run.mjs')]);
   layer('browser e2e: embed, offline', process.execPath, [join(ROOT, 'tests', 'e2e', 'embed.mjs')]);
+  layer('browser e2e: 60 embeds on a shop page', process.execPath, [join(ROOT, 'tests', 'e2e', 'shop.mjs')]);
+  layer('browser e2e: the element\'s API, words, styles, CDN, results', process.execPath, [join(ROOT, 'tests', 'e2e', 'element.mjs')]);
 }
 
 const failed = results.filter((r) => !r.ok);

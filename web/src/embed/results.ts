@@ -38,7 +38,7 @@ export async function fitPicture(canvas: HTMLCanvasElement | null, c: ResultCont
   const verdict = scores ? c.words.verdict(scores.verdict) : null;
   const picture = drawSnapshot(viewImage(canvas), {
     title: c.title, score: scores?.total ?? null, verdict, lines: c.summary.slice(0, 3),
-    footer: `chairfit · ${new Date().toLocaleDateString(c.measures.locale)}`,
+    footer: `chairfit · ${new Date().toLocaleDateString(c.measures.locale, { dateStyle: 'long' })}`,
   });
   return snapshotPng(picture);
 }
@@ -131,24 +131,24 @@ function chairRows(c: ResultContext): string {
 const REPORT_CSS = `
 @page { size: A4 portrait; margin: 12mm; }
 * { box-sizing: border-box; }
-body { margin: 0; font: 10.5pt/1.35 system-ui, "Noto Sans", "Liberation Sans", Arial, sans-serif; color: #1b2230; }
-h1 { font-size: 17pt; margin: 0 0 4mm; }
-h2 { font-size: 12pt; margin: 4mm 0 2mm; }
-.top { display: grid; grid-template-columns: 1.25fr 1fr; gap: 6mm; align-items: start; }
+body { margin: 0; font: 9.5pt/1.3 system-ui, "Noto Sans", "Liberation Sans", Arial, sans-serif; color: #1b2230; }
+h1 { font-size: 16pt; margin: 0 0 3mm; }
+h2 { font-size: 11pt; margin: 3mm 0 1.5mm; }
+.top { display: grid; grid-template-columns: 1.15fr 1fr; gap: 5mm; align-items: start; }
 .picture { width: 100%; border: 1px solid #d8dde5; border-radius: 2mm; }
-.score { padding: 3mm 4mm; border-radius: 2mm; background: #eef1f5; }
-.score strong { font-size: 22pt; }
+.score { padding: 2mm 3mm; border-radius: 2mm; background: #eef1f5; }
+.score strong { font-size: 20pt; }
 table { border-collapse: collapse; width: 100%; }
-th, td { text-align: left; padding: 1mm 2mm 1mm 0; border-bottom: 1px solid #e3e7ee; vertical-align: top; }
-th { font-weight: 500; color: #4f5968; width: 58%; }
-.tables { display: grid; grid-template-columns: 1fr 1fr; gap: 6mm; }
-ul { margin: 0; padding-left: 5mm; }
-li { margin: 0 0 1mm; }
-.pressure { display: grid; grid-template-columns: 55mm 1fr; gap: 5mm; align-items: center; }
-.pressure img { width: 55mm; border: 1px solid #d8dde5; }
-.ramp { height: 3mm; width: 60mm; background: linear-gradient(90deg, ${PRESSURE_RAMP.join(', ')}); margin: 1mm 0; }
-footer { margin-top: 4mm; color: #4f5968; font-size: 8.5pt; }
-@media screen { body { max-width: 190mm; margin: 8mm auto; } }
+th, td { text-align: left; padding: 0.7mm 1.5mm 0.7mm 0; border-bottom: 1px solid #e3e7ee; vertical-align: top; }
+th { font-weight: 500; color: #4f5968; width: 60%; }
+.numbers { display: grid; grid-template-columns: 1fr 1fr 0.8fr; gap: 5mm; align-items: start; }
+ul { margin: 0; padding-left: 4.5mm; }
+li { margin: 0 0 0.8mm; }
+.pressure img { display: block; max-width: 100%; max-height: 48mm; border: 1px solid #d8dde5; }
+.pressure p { margin: 1mm 0; }
+.ramp { height: 2.5mm; width: 100%; background: linear-gradient(90deg, ${PRESSURE_RAMP.join(', ')}); }
+footer { margin-top: 3mm; color: #4f5968; font-size: 8pt; }
+@media screen { body { max-width: 186mm; margin: 8mm auto; } }
 `;
 
 /**
@@ -177,16 +177,16 @@ export async function fitReportHtml(canvas: HTMLCanvasElement | null, c: ResultC
     const map = pressureMapCanvas(c.fit.chairMesh, c.fit.pressure.chair, top);
     if (map) {
       const png = await dataUrl(await snapshotPng(map));
-      pressure = `<div class="pressure"><img alt="${escape(w.reportPressure)}" src="${png}"><div><p>${escape(w.pressurePeak(m.pressure(summary.seatPeak_kPa)))}</p>` +
-        `<div class="ramp"></div><p>${escape(w.pressureLegend(m.pressure(top)))}</p></div></div>`;
+      pressure = `<img alt="${escape(w.reportPressure)}" src="${png}"><p>${escape(w.pressurePeak(m.pressure(summary.seatPeak_kPa)))}</p>` +
+        `<div class="ramp"></div><p>${escape(w.pressureLegend(m.pressure(top)))}</p>`;
     }
   }
   return `<!doctype html><html lang="${w.lang}"><head><meta charset="utf-8"><title>${escape(w.reportTitle(c.productName))}</title><style>${REPORT_CSS}</style></head><body>` +
     `<h1>${escape(w.reportTitle(c.productName))}</h1>` +
     `<div class="top"><div>${picture}</div><div><h2>${escape(w.reportScore)}</h2>${scoreBlock}<h2>${escape(w.reportReasons)}</h2><ul>${reasons.slice(0, 12).map((r) => `<li>${escape(r)}</li>`).join('')}</ul></div></div>` +
-    `<div class="tables"><div><h2>${escape(w.reportBody)}</h2><table>${bodyRows(c)}</table></div><div><h2>${escape(w.reportChair)}</h2><table>${chairRows(c)}</table></div></div>` +
-    `<h2>${escape(w.reportPressure)}</h2>${pressure}` +
-    `<footer>${escape(w.reportMadeBy(new Date().toLocaleDateString(m.locale)))}</footer></body></html>`;
+    `<div class="numbers"><div><h2>${escape(w.reportBody)}</h2><table>${bodyRows(c)}</table></div><div><h2>${escape(w.reportChair)}</h2><table>${chairRows(c)}</table></div>` +
+    `<div class="pressure"><h2>${escape(w.reportPressure)}</h2>${pressure}</div></div>` +
+    `<footer>${escape(w.reportMadeBy(new Date().toLocaleDateString(m.locale, { dateStyle: 'long' })))}</footer></body></html>`;
 }
 
 /** Prints an HTML document from a hidden frame of its own (the page around it is not printed). */
