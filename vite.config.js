@@ -5,7 +5,7 @@
 // hashed in assets/). After the build, dist/sw.js is written with the list of every file (offline).
 import { fileURLToPath } from 'node:url';
 import { defineConfig } from 'vite';
-import { EMBED_SCRIPT, embedEntry, serviceWorker } from './scripts/vite-plugins.mjs';
+import { EMBED_SCRIPT, embedEntry, embedTypes, serviceWorker } from './scripts/vite-plugins.mjs';
 
 const here = (p) => fileURLToPath(new URL(p, import.meta.url));
 
@@ -15,7 +15,7 @@ export default defineConfig({
   base: './',
   // Several pages, no client-side routes: an unknown path is a 404 (in the dev server and preview too).
   appType: 'mpa',
-  plugins: [embedEntry(), serviceWorker(here('./web/sw/sw.js'))],
+  plugins: [embedEntry(), embedTypes(here('.')), serviceWorker(here('./web/sw/sw.js'))],
   build: {
     outDir: '../dist', emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 1000,
     rolldownOptions: {

@@ -1,6 +1,8 @@
 // The build's own Vite plugins (vite.config.js):
 //   embedEntry()    the dev server answers /chairfit-embed.js (the embed's one script, a fixed name in the
 //                   build) from web/src/embed/chairfit-embed.ts, so pages use the same tag in both
+//   embedTypes()    the build puts the embed's custom-elements.json and chairfit-embed.d.ts beside
+//                   chairfit-embed.js, for the editors and frameworks of the shops that copy dist/
 //   serviceWorker() after the build, writes dist/sw.js: web/sw/sw.js with the list of every file written
 //                   (dist/ minus sw.js and source maps) and a version hashed from their contents; the
 //                   glTF decoders are listed apart, cached when first used rather than on install
@@ -20,6 +22,19 @@ export function embedEntry(source = '/src/embed/chairfit-embed.ts') {
         if (req.url && req.url.split('?')[0].endsWith(`/${EMBED_SCRIPT}`)) req.url = source;
         next();
       });
+    },
+  };
+}
+
+/** Emits custom-elements.json and the embed's types (web/types/chairfit-embed.d.ts) into the build. */
+export function embedTypes(root) {
+  return {
+    name: 'chairfit-embed-types',
+    apply: 'build',
+    generateBundle() {
+      for (const [fileName, from] of [['custom-elements.json', 'custom-elements.json'], ['chairfit-embed.d.ts', 'web/types/chairfit-embed.d.ts']]) {
+        this.emitFile({ type: 'asset', fileName, source: readFileSync(join(root, from), 'utf8') });
+      }
     },
   };
 }
