@@ -390,6 +390,12 @@ export async function corpusFits({ page, check, OUT, timings }) {
       rows.push({ name: chair.name, opened: false, error: opened.error });
       continue;
     }
+    // A model that does not look drawn in metres is asked about first: the suggested scale (issue: never
+    // fitted as is without saying so).
+    if (await page.locator('.scale:not([hidden]) .apply').count()) {
+      await page.locator('.scale:not([hidden]) .apply').click();
+      await page.waitForFunction(() => !window.__app.busy && !document.querySelector('.scale:not([hidden])'), null, { timeout: 60_000 }).catch(() => {});
+    }
     const r = await tryIt(page, 120_000);
     const pose = await page.evaluate(() => window.__app.fit.report?.pose ?? null);
     const chairReport = await page.evaluate(() => window.__app.report);
@@ -410,14 +416,14 @@ export async function corpusFits({ page, check, OUT, timings }) {
       seatHeight_m: seat?.designParameters?.seatHeight_m ?? null, forward: chairReport?.forward,
       buttocksSeat_cm2: Math.round(buttocks * 1e4), buttocksTouch: buttocks > 0, maxPenetration_m: pose.maxPenetration_m, penetrationOk: pose.maxPenetration_m < 0.02,
       converged: pose.converged, support: pose.support, knees: Math.round((pose.angles_deg.l_knee + pose.angles_deg.r_knee) / 2),
-      pelvis: pose.joints.pelvis, warnings: (chairReport?.warnings ?? []).map((w) => w.code),
+      pelvis: pose.joints.pelvis, warnings: (chairReport?.warnings ?? []).map((w) => w.code), scale: chairReport?.scale?.factor ?? 1,
     };
     rows.push(row);
     check(`corpus ${chair.name}: seated`, true,
       `seat ${row.seat + 1}/${row.seats} (height ${row.seatHeight_m?.toFixed(3)} m), buttocks touch the seat: ${row.buttocksTouch ? 'yes' : 'NO'} (${row.buttocksSeat_cm2} cm²), ` +
       `max penetration ${(row.maxPenetration_m * 100).toFixed(1)} cm ${row.penetrationOk ? '< 2 cm' : '>= 2 cm (!)'}, converged ${row.converged}, ` +
       `feet ${row.support.feetOnFloor ? 'on the floor' : 'off the floor'}, back ${row.support.backOnBackrest ? 'on the backrest' : 'free'}, knees ${row.knees}°, ${r.seconds.toFixed(1)} s` +
-      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}`);
+      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}${row.scale !== 1 ? `, scaled x ${row.scale.toFixed(3)}` : ''}`);
   }
   if (seconds.length) {
     const sorted = [...seconds].sort((a, b) => a - b);

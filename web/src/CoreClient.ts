@@ -4,6 +4,7 @@
 // same worker, so the wasm and the body model are loaded once.
 import type { AvatarReport, BodyParams, ChairDesign, ChairReport, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import type { FitResultReport } from './fitReport';
+import type { ScaleChoice } from './ScaleChoice';
 import {
   ownBuffer,
   type ChairMeshData,
@@ -163,14 +164,16 @@ export class CoreClient {
 
   /**
    * Analyses a chair file in the worker. The bytes' buffers are transferred (the caller must not use them
-   * afterwards); a view into a larger buffer is copied first.
+   * afterwards); a view into a larger buffer is copied first. `scale` (ScaleChoice.ts) sizes a model not
+   * drawn in metres; without it the model is analysed as drawn.
    */
   analyseChair(bytes: Uint8Array, fileName: string, externals: Record<string, Uint8Array> = {},
-    options: RequestOptions | ((p: ProgressResponse) => void) = {}): Promise<AnalysedChair> {
+    options: (RequestOptions & { scale?: ScaleChoice | null }) | ((p: ProgressResponse) => void) = {}): Promise<AnalysedChair> {
     const opts = typeof options === 'function' ? { onProgress: options } : options;
     const own = ownBuffer(bytes);
     const { ext, transfer } = ownExternals(externals, [own.buffer]);
-    return this.request((id) => ({ type: 'analyseChair', id, bytes: own, fileName, externals: ext }), transfer, opts)
+    const scale = scaleFields('scale' in opts ? opts.scale : null);
+    return this.request((id) => ({ type: 'analyseChair', id, bytes: own, fileName, externals: ext, ...scale }), transfer, opts)
       .then((r) => {
         if (r.request !== 'analyseChair') throw mismatch(r);
         return { report: r.report, mesh: r.mesh, elapsed_ms: r.elapsed_ms };
@@ -222,9 +225,9 @@ export class CoreClient {
   /**
    * Seats `body` (numbers, or an avatar file) on seat `seat` (default 0) of the chair. The chair's and the
    * avatar's buffers are transferred (pass copies to keep them). A body from numbers needs loadBodyData
-   * first. Progress: "loading-core", "decompressing", "fitting".
+   * first. `scale` as for analyseChair. Progress: "loading-core", "decompressing", "fitting".
    */
-  fitChair(chair: FitChairFile, body: FitBodyInput, options: RequestOptions & { seat?: number } = {}): Promise<FitResult> {
+  fitChair(chair: FitChairFile, body: FitBodyInput, options: RequestOptions & { seat?: number; scale?: ScaleChoice | null } = {}): Promise<FitResult> {
     const own = ownBuffer(chair.bytes);
     const { ext, transfer } = ownExternals(chair.externals ?? {}, [own.buffer]);
     let sentBody: FitBodyInput = body;
@@ -234,8 +237,9 @@ export class CoreClient {
       sentBody = { ...body, bytes, externals: ownExternals(body.externals, transfer).ext };
     }
     const seat = options.seat;
+    const scale = scaleFields(options.scale ?? null);
     return this.request((id) => ({ type: 'fitChair', id, bytes: own, fileName: chair.fileName, externals: ext, body: sentBody,
-      ...(seat !== undefined ? { seat } : {}) }), transfer, options)
+      ...(seat !== undefined ? { seat } : {}), ...scale }), transfer, options)
       .then((r) => {
         if (r.request !== 'fitChair') throw mismatch(r);
         return { report: r.report, glb: r.glb, chairMesh: r.chairMesh, pressure: r.pressure ?? null, elapsed_ms: r.elapsed_ms };
@@ -392,6 +396,14 @@ export class CoreClient {
     this.pending.clear();
     for (const p of all) p.reject(err);
   }
+}
+
+/** The request fields of a scale choice (only those it sets; none for null: the model as drawn). */
+function scaleFields(choice: ScaleChoice | null | undefined): ScaleChoice {
+  const out: ScaleChoice = {};
+  if (choice?.scale !== undefined) out.scale = choice.scale;
+  if (choice?.realSeatHeight_m !== undefined) out.realSeatHeight_m = choice.realSeatHeight_m;
+  return out;
 }
 
 function ownExternals(externals: Record<string, Uint8Array>, transfer: Transferable[]): { ext: Record<string, Uint8Array>; transfer: Transferable[] } {

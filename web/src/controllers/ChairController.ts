@@ -1,6 +1,9 @@
 // "The chair": the first demo chair straight away, another from the catalogue or a file of the user's own,
 // analysed in the worker, drawn in the 3D view (ChairViewer, with its Reset view button) and its measured
 // design parameters listed (ParameterPanel). Owns the chair shown; only the latest chair asked for is shown.
+// A model that does not look drawn in metres (the core's suspectScale warning) is asked about (ScalePrompt:
+// the suggested scale, as drawn, or the seat height the product page states) and analysed again at the
+// size chosen; the fits use the same choice, and nothing is fitted before it is made.
 import type { ChairReport } from '../../../wasm/js/chairfit.js';
 import type { AppState } from '../AppState';
 import type { Catalogue } from '../Catalogue';
@@ -11,7 +14,15 @@ import { resendWhenCancelled, type AnalysedChair, type CoreClient } from '../Cor
 import { LatestOnly, type Ticket } from '../LatestOnly';
 import { readableMessage } from '../messages';
 import { copyModelFile, type ModelFile } from '../modelFiles';
+import { BodyStore } from '../BodyStore';
 import { ParameterPanel } from '../ParameterPanel';
+import { scaleQuestion, type ScaleChoice } from '../ScaleChoice';
+import { ScalePrompt } from '../ScalePrompt';
+import '../ScalePrompt.css';
+import { localUnits } from '../units';
+import { Measures } from '../words/Measures';
+import { wordsFor } from '../words/Words';
+import '../words/en';
 import type { ChairMeshData } from '../protocol';
 import { Signal } from '../Signal';
 
@@ -22,6 +33,8 @@ export interface ChairSource extends ModelFile {
   title: string;
   catalogueId: string | null;
   report: ChairReport;
+  /** the size chosen for a model not drawn in metres (null: as drawn, the model looked right) */
+  scale: ScaleChoice | null;
 }
 
 export interface ChairHosts {
@@ -33,7 +46,7 @@ export interface ChairHosts {
   drop: HTMLElement;
 }
 
-interface Analysis { file: ModelFile; title: string }
+interface Analysis { file: ModelFile; title: string; scale: ScaleChoice | null }
 
 export class ChairController {
   /** dispatched when another chair is shown */
@@ -43,6 +56,7 @@ export class ChairController {
   /** the 3D view, or null without WebGL */
   readonly viewer: ChairViewer | null = null;
   private readonly panel: ParameterPanel;
+  private readonly scalePrompt = new ScalePrompt();
   private readonly list: CatalogueList;
   private shown: ChairSource | null = null;
   private reading = false;
@@ -52,6 +66,7 @@ export class ChairController {
   constructor(hosts: ChairHosts, private readonly client: CoreClient, private readonly app: AppState,
     private readonly catalogue: Catalogue, isAvatarDrop: (target: EventTarget | null) => boolean) {
     this.panel = new ParameterPanel(hosts.panel);
+    hosts.panel.before(this.scalePrompt.box);
     try {
       this.viewer = new ChairViewer(hosts.viewer, hosts.legend);
       app.gpu = this.viewer.describeGpu();
@@ -67,7 +82,9 @@ export class ChairController {
       isAvatarDrop);
     this.analyses = new LatestOnly((a: Analysis, ticket: Ticket) => resendWhenCancelled(() => {
       const copy = copyModelFile(a.file);
-      return this.client.analyseChair(copy.bytes, copy.fileName, copy.externals, (p) => { if (ticket()) this.panel.setStatus(p.message); });
+      return this.client.analyseChair(copy.bytes, copy.fileName, copy.externals, {
+        scale: a.scale, onProgress: (p) => { if (ticket()) this.panel.setStatus(p.message); },
+      });
     }, ticket), { dropStale: true });
   }
 
@@ -79,6 +96,11 @@ export class ChairController {
   /** True while a chair is being read. */
   get busy(): boolean {
     return this.reading;
+  }
+
+  /** Why nothing can be fitted on the chair shown yet (its size is asked about), or null. */
+  get waitingFor(): string | null {
+    return this.scalePrompt.shown ? 'Choose the size of the model first (under the chair).' : null;
   }
 
   /** A check that turns false as soon as another chair is asked for or shown. */
@@ -114,14 +136,15 @@ export class ChairController {
   }
 
   /** Analyses a chair file and shows it, unless another chair is asked for or shown meanwhile. */
-  async open(file: ModelFile, title: string, catalogueId: string | null): Promise<void> {
+  async open(file: ModelFile, title: string, catalogueId: string | null, scale: ScaleChoice | null = null): Promise<void> {
     const key = catalogueId !== null ? `catalogue:${catalogueId}` : `file:${file.fileName}:${file.bytes.byteLength}`;
     const kept = copyModelFile(file);
+    this.scalePrompt.hide();
     this.setReading(true);
     this.panel.setStatus(`Analysing ${title}…`);
     let outcome;
     try {
-      outcome = await this.analyses.run({ file: kept, title });
+      outcome = await this.analyses.run({ file: kept, title, scale });
     } catch (err) {
       this.fail(`Could not open ${file.fileName}`, readableMessage(err, file.fileName));
       this.setReading(false);
@@ -136,12 +159,23 @@ export class ChairController {
     this.panel.clearError();
     this.panel.showReport(report, title, elapsed_ms);
     this.list.setSelected(catalogueId);
-    this.shown = { ...kept, key, title, catalogueId, report };
+    this.shown = { ...kept, key: scale ? `${key}:scale:${JSON.stringify(scale)}` : key, title, catalogueId, report, scale };
     this.app.report = report;
     this.app.chair = title;
     this.app.error = null;
+    this.askScale(kept, title, catalogueId, report, scale);
     this.setReading(false);
     this.changed.dispatch();
+  }
+
+  /** The size question for a model analysed as drawn that does not look drawn in metres. */
+  private askScale(file: ModelFile, title: string, catalogueId: string | null, report: ChairReport, scale: ScaleChoice | null): void {
+    const question = scale ? null : scaleQuestion(report);
+    if (!question) return;
+    const units = new BodyStore(undefined, localUnits()).units;  // the app's saved choice, read now
+    this.scalePrompt.show(question, wordsFor('en'), new Measures(navigator.language || 'en', units), (choice) => {
+      void this.open(file, title, catalogueId, choice);
+    });
   }
 
   /**
@@ -150,6 +184,7 @@ export class ChairController {
    */
   showMade(source: ChairSource, mesh: ChairMeshData): void {
     this.analyses.supersede();
+    this.scalePrompt.hide();
     this.viewer?.showChair(mesh, source.report, source.title, { keepView: true });
     this.panel.clearError();
     this.panel.showReport(source.report, source.title);

@@ -155,7 +155,7 @@ export class DesignerController {
     const kindName = this.catalogue.byKind(design.kind)?.name ?? design.kind;
     const title = `Your design (${kindName.toLowerCase()})`;
     const chair: ChairSource = {
-      key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair,
+      key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair, scale: null,
     };
     this.chair.showMade(chair, fit.chairMesh);  // a chair still being read from the catalogue must not replace the design
     this.shown.dispatch();

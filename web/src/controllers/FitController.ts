@@ -72,7 +72,7 @@ export class FitController {
   /** The fit bar says what Try it would seat on what, or why it cannot now. */
   updateTarget(): void {
     const chair = this.chair.current;
-    const reading = this.chair.busy ? 'Reading the chair…' : null;
+    const reading = this.chair.busy ? 'Reading the chair…' : this.chair.waitingFor;
     const blocked = this.jobs.blocking() ?? (!chair ? (reading ?? 'Choose a chair first.') : reading ?? (this.body.readingFile ? 'Reading your avatar…' : null));
     this.bar.setTarget(this.body.current().name, chair?.title ?? null, chair?.report.seats.length ?? 0, blocked);
   }
@@ -80,7 +80,7 @@ export class FitController {
   /** Seats the current body on seat `seat` of the chair shown. */
   async run(seat: number): Promise<void> {
     const chair = this.chair.current;
-    if (!chair || this.fitting || this.jobs.kind) return;
+    if (!chair || this.fitting || this.jobs.kind || this.chair.waitingFor) return;
     const body = this.body.current();
     const t0 = performance.now();
     this.setFitting(true);
@@ -97,7 +97,7 @@ export class FitController {
         await this.body.bodyData();
       }
       stage('Seating the body on the chair…');
-      const result = await this.client.fitChair(copyModelFile(chair), input, { seat, onProgress: (p) => stage(STAGES[p.stage] ?? p.message) });
+      const result = await this.client.fitChair(copyModelFile(chair), input, { seat, scale: chair.scale, onProgress: (p) => stage(STAGES[p.stage] ?? p.message) });
       stage('Drawing the result…');
       await this.show(this.remember(chair, body.key, body.name, result, seat), t0);
       this.app.fit.state = 'done';

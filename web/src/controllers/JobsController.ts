@@ -45,7 +45,7 @@ export class JobsController {
   /** Each job's button says what it would do, or why it cannot start now. */
   updateTargets(): void {
     const blocked = (mine: JobKind): string | null => this.jobs.blocking(mine) ?? (this.fit.busy ? 'Wait for the fit to finish.' : null);
-    this.family.setTarget(this.chair.current?.title ?? null, this.body.store.bodies.length, blocked('family') ?? (this.chair.busy ? 'Reading the chair…' : null));
+    this.family.setTarget(this.chair.current?.title ?? null, this.body.store.bodies.length, blocked('family') ?? (this.chair.busy ? 'Reading the chair…' : this.chair.waitingFor));
     this.ranking.setTarget(this.body.current().name, this.catalogue.entries.length, blocked('ranking') ?? (this.body.readingFile ? 'Reading your avatar…' : null));
   }
 
@@ -57,7 +57,7 @@ export class JobsController {
   /** Seats every saved body on the chair shown, one after the other; a table of what each fit found. */
   private async compareBodies(): Promise<void> {
     const chair = this.chair.current;
-    if (!chair || this.jobs.kind || this.fit.busy) return;
+    if (!chair || this.jobs.kind || this.fit.busy || this.chair.waitingFor) return;
     const store = this.body.store;
     const bodies = store.bodies.map((b) => ({ id: b.id, name: b.name, key: bodyKeyOf(b), params: bodyParamsOf(b) }));
     const controller = this.jobs.start('family');
@@ -68,7 +68,7 @@ export class JobsController {
     try {
       await this.body.bodyData();
       const { outcomes, cancelled } = await runBatch(bodies, async (b) => {
-        const result = await this.client.fitChair(copyModelFile(chair), { params: b.params }, { seat, signal: controller.signal });
+        const result = await this.client.fitChair(copyModelFile(chair), { params: b.params }, { seat, scale: chair.scale, signal: controller.signal });
         this.fit.remember(chair, b.key, b.name, result, seat);
         return result;
       }, { signal: controller.signal, onStart: (i, n, b) => this.family.setProgress(i, n, b.name) });
@@ -101,7 +101,7 @@ export class JobsController {
         const fileName = this.catalogue.fileName(entry);
         const bytes = await this.catalogue.bytes(entry);
         const result = await this.client.fitChair({ bytes: bytes.slice(), fileName }, body.input(), { seat: 0, signal: controller.signal });
-        const source: ChairSource = { key: `catalogue:${entry.id}`, title: entry.name, fileName, bytes, externals: {}, catalogueId: entry.id, report: result.report.chair };
+        const source: ChairSource = { key: `catalogue:${entry.id}`, title: entry.name, fileName, bytes, externals: {}, catalogueId: entry.id, report: result.report.chair, scale: null };
         this.fit.remember(source, body.key, body.name, result, 0);
         return result;
       }, { signal: controller.signal, onStart: (i, n, e) => this.ranking.setProgress(i, n, e.name) });

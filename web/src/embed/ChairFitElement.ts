@@ -17,6 +17,8 @@ import { readableMessage } from '../messages';
 import { copyModelFile } from '../modelFiles';
 import type { ChairMeshData } from '../protocol';
 import { pressureScaleTop } from '../pressureColours';
+import { appliedScaleOf, scaleChoiceFromAttributes, scaleFactorOf, scaleQuestion, type ScaleChoice } from '../ScaleChoice';
+import { ScalePrompt } from '../ScalePrompt';
 import { saveBlob, snapshotFileName } from '../snapshot';
 import type { UnitSystem } from '../units';
 import { Measures } from '../words/Measures';
@@ -91,6 +93,9 @@ export class ChairFitElement extends HTMLElement {
 
   private readonly ui: CardUi;
   private readonly form: EmbedBodyForm;
+  private readonly scalePrompt: ScalePrompt;
+  /** the shopper's answer to the size question for this chair (the attributes, when given, decide instead) */
+  private shopperScale: ScaleChoice | null = null;
   private view: ProductView | null = null;
   private chairData: CardChair | null = null;
   private fitShown: CardFit | null = null;
@@ -122,6 +127,7 @@ export class ChairFitElement extends HTMLElement {
     const shadow = this.attachShadow({ mode: 'open' });
     this.form = new EmbedBodyForm(shadow, { submit: () => { void this.tryIt(); } });
     this.ui = new CardUi(this.form.fieldset);
+    this.scalePrompt = new ScalePrompt(this.ui.scaleBox);
     const style = document.createElement('style');
     style.textContent = css;
     shadow.append(style, this.ui.root);
@@ -225,6 +231,8 @@ export class ChairFitElement extends HTMLElement {
 
   private newChair(): CardChair {
     this.fits.supersede();  // a fit of the previous chair no longer counts
+    if (this.getAttribute('chair')?.trim() !== this.chairData?.attr) this.shopperScale = null;
+    this.scalePrompt.hide();
     this.fitShown = null;
     this.view?.clearFit();
     this.renderSummary();
@@ -291,8 +299,9 @@ export class ChairFitElement extends HTMLElement {
     const client = CoreClient.shared();
     return resendWhenCancelled(() => {
       const copy = copyModelFile(file);
-      return client.analyseChair(copy.bytes, copy.fileName, copy.externals, (p) => {
-        if (ticket()) this.progress(p.stage, this.words.progress(p.stage, file.fileName));
+      return client.analyseChair(copy.bytes, copy.fileName, copy.externals, {
+        scale: this.scaleChoice(),
+        onProgress: (p) => { if (ticket()) this.progress(p.stage, this.words.progress(p.stage, file.fileName)); },
       });
     }, ticket);
   }
@@ -311,7 +320,33 @@ export class ChairFitElement extends HTMLElement {
       c.loadEventSent = true;
       this.dispatchEvent(new CustomEvent<LoadDetail>('load', { detail: { url: c.file.url, report: c.report } }));
     }
+    if (this.askScale()) return;
     if ((this.wantFit && !this.fitShown) || this.fitStale) void this.tryIt();
+  }
+
+  /** The scale the worker is told: the store's attributes, else the shopper's answer, else none (as drawn). */
+  private scaleChoice(): ScaleChoice | null {
+    return scaleChoiceFromAttributes(this.getAttribute('scale'), this.getAttribute('real-seat-height-cm')) ?? this.shopperScale;
+  }
+
+  /** A model that does not look drawn in metres, with no choice made: the question (true while it is open). */
+  private askScale(): boolean {
+    const report = this.chairData?.report;
+    const question = report && !this.scaleChoice() ? scaleQuestion(report) : null;
+    if (!question) { this.scalePrompt.hide(); return false; }
+    if (!this.scalePrompt.shown) {
+      this.scalePrompt.show(question, this.words, this.measures, (choice) => {
+        this.shopperScale = choice;
+        const c = this.chairData;
+        if (!c) return;
+        c.report = null;  // analysed again at the chosen size; the file and the drawing stay
+        this.fitShown = null;
+        this.view?.clearFit();
+        this.renderSummary();
+        this.load(true);
+      });
+    }
+    return true;
   }
 
   private crossOriginMode(): CrossOrigin {
@@ -333,7 +368,9 @@ export class ChairFitElement extends HTMLElement {
     const m = this.measures;
     const seats = this.chairData?.report?.seatCount ?? 1;
     const variant = this.variantWanted();
-    const line = p ? this.words.seatLine(m.length(p.seatHeight_m), m.length(p.seatDepth_m), m.length(p.seatWidth_m), seats) : '';
+    const applied = this.chairData?.report ? appliedScaleOf(this.chairData.report) : null;
+    const scaled = applied && (applied.from !== 'as-drawn' || this.scaleChoice()) ? ` ${this.words.scaleApplied(applied.from as 'as-drawn', m.number(applied.factor, 2, 2))}` : '';
+    const line = p ? `${this.words.seatLine(m.length(p.seatHeight_m), m.length(p.seatDepth_m), m.length(p.seatWidth_m), seats)}${scaled}` : '';
     this.ui.chairLine.textContent = variant >= 0 && this.productVariants[variant] ? `${line} ${this.words.variantLine(this.productVariants[variant])}` : line;
   }
 
@@ -537,6 +574,11 @@ export class ChairFitElement extends HTMLElement {
       return;
     }
     this.wantFit = true;
+    if (this.scalePrompt.shown) {
+      this.setStatus(this.words.scaleFirst);
+      (this.ui.scaleBox.querySelector('input:checked') as HTMLElement | null)?.focus();
+      return;
+    }
     const c = this.chairData;
     if (!c || !c.report || !c.file) {
       // Not loaded (far, still loading, or failed): the fit starts once the chair is in.
@@ -569,7 +611,9 @@ export class ChairFitElement extends HTMLElement {
     await client.ensureBodyData(() => fetchBodyData(assets.base));
     if (!ticket()) return null;
     this.progress('fitting', this.words.seatingBody);
+    const scale = this.scaleChoice();
     return resendWhenCancelled(() => client.fitChair(copyModelFile(file), { params }, {
+      scale,
       onProgress: (p) => { if (ticket()) this.progress(p.stage, this.words.progress(p.stage, file.fileName)); },
     }), ticket);
   }
@@ -714,12 +758,6 @@ export class ChairFitElement extends HTMLElement {
 }
 
 reflectAttributes(ChairFitElement.prototype, CHAIR_FIT);
-
-/** The scale the analysis applied to the file (1: as drawn). */
-function scaleFactorOf(report: ChairReport): number {
-  const f = (report as { scale?: { factor?: unknown } }).scale?.factor;
-  return typeof f === 'number' && Number.isFinite(f) && f > 0 ? f : 1;
-}
 
 function sameParams(a: BodyParams, b: BodyParams): boolean {
   return a.sex === b.sex && Math.abs(a.stature_m - b.stature_m) < 1e-4 && Math.abs(a.mass_kg - b.mass_kg) < 1e-3;

@@ -97,6 +97,7 @@ export interface Words {
   scaleApply: string;
   scaleApplied(from: 'as-drawn' | 'factor' | 'auto' | 'real-seat-height', factor: string): string;
   scaleStatedRange(low: string, high: string): string;
+  scaleFirst: string;
   // the printed report
   reportTitle(chair: string): string;
   reportBody: string;

@@ -88,6 +88,7 @@ export const de: Words = {
   scaleApply: 'Diese Größe verwenden',
   scaleApplied: (from, factor) => (from === 'as-drawn' ? 'Im eigenen Maßstab des Modells gezeichnet.' : `Auf echte Größe skaliert (× ${factor}).`),
   scaleStatedRange: (low, high) => `Bitte eine Sitzhöhe zwischen ${low} und ${high} angeben.`,
+  scaleFirst: 'Bitte wählen Sie zuerst die Größe des Modells (oben).',
   reportTitle: (chair) => `So passt ${chair}`,
   reportBody: 'Der Körper',
   reportChair: 'Der Stuhl',

@@ -86,6 +86,7 @@ export const en: Words = {
   scaleApply: 'Use this size',
   scaleApplied: (from, factor) => (from === 'as-drawn' ? 'Drawn at the model’s own scale.' : `Scaled × ${factor} to real size.`),
   scaleStatedRange: (low, high) => `Give a seat height between ${low} and ${high}.`,
+  scaleFirst: 'Choose the size of the model first (above).',
   reportTitle: (chair) => `How ${chair} fits`,
   reportBody: 'The body',
   reportChair: 'The chair',
