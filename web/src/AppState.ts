@@ -3,6 +3,8 @@
 import type { AvatarReport, ChairDesign, ChairReport } from '../../wasm/js/chairfit.js';
 import { CLEAR_COLOUR } from './constants';
 import type { FitResultReport } from './fitReport';
+import type { PressureMapPanel } from './pressureMap';
+import type { SnapshotCaption } from './snapshot';
 
 /** The body shown, for the e2e tests. */
 export interface BodyState {
@@ -44,6 +46,23 @@ export interface AppState {
   family: FamilyState;
   ranking: RankingState;
   designer: DesignerState;
+  share: ShareState;
+}
+
+/** Results that travel (links, pictures, the report, downloads), for the e2e tests. */
+export interface ShareState {
+  /** the link the page was opened with (or a new fragment), once read */
+  opened: { state: 'opening' | 'done' | 'failed'; error: string | null; body: string | null; chair: string | null } | null;
+  /** the last link made with "Copy a link" */
+  link: string | null;
+  pictures: number;
+  lastPicture: { fileName: string; width: number; height: number; bytes: number; caption: SnapshotCaption } | null;
+  /** times "Print the report" was used */
+  printed: number;
+  /** what the print report holds now */
+  report: { title: string; picture: boolean; pressureMap: PressureMapPanel[] | null } | null;
+  /** files offered for download, by name */
+  downloads: string[];
 }
 
 /** "Compare my saved bodies", for the e2e tests. */
@@ -120,5 +139,6 @@ export function initialAppState(): AppState {
     family: { state: 'idle', chair: null, rows: [], seconds: null },
     ranking: { state: 'idle', body: null, rows: [], by: null, seconds: null },
     designer: { active: false, kind: null, design: null, state: 'idle', refits: 0, lastRefit_ms: null, measuredSeatHeight_m: null, error: null, suggestion: null, applied: 0 },
+    share: { opened: null, link: null, pictures: 0, lastPicture: null, printed: 0, report: null, downloads: [] },
   };
 }

@@ -7,6 +7,7 @@ import { PartLegend } from './PartLegend';
 import { pressureColourAttribute } from './pressureColours';
 import { Stage, frameView, viewDirection } from './Stage';
 import type { ChairReport } from '../../wasm/js/chairfit.js';
+import type { SnapshotSource } from './snapshot';
 import {
   BODY_COLOUR,
   CAMERA_FOV_DEG,
@@ -79,6 +80,7 @@ export class ChairViewer {
   private pressureChair: THREE.Mesh | null = null;
   private bodyPressure: { values: Float32Array; top: number } | null = null;
   private pressureShown = false;
+  private bodyStale = false;
   private readonly pressureMaterial = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.85, metalness: 0 });
   // See-through, so the seat's map shows under the body; the body's own loaded skin is coloured too.
   private readonly bodyPressureMaterial = new THREE.MeshStandardMaterial({ vertexColors: true, roughness: 0.72, metalness: 0, transparent: true, opacity: 0.45, depthWrite: false });
@@ -141,10 +143,8 @@ export class ChairViewer {
     solid.receiveShadow = true;
     group.add(solid);
     const triCount = mesh.indices.length / 3;
-    if (triCount <= MAX_OUTLINE_TRIANGLES) {
-      const edges = new THREE.EdgesGeometry(geometry, 28);
-      group.add(new THREE.LineSegments(edges, this.outlineMaterial));
-    }
+    // The crease outline (a few hundred ms on a big chair) is added after the chair is first drawn.
+    if (triCount <= MAX_OUTLINE_TRIANGLES) this.addOutlineSoon(group, geometry);
     this.stage.scene.add(group);
     this.chair = group;
     this.positions = mesh.positions;
@@ -206,6 +206,15 @@ export class ChairViewer {
     this.describe(description);
     this.placeLight();
     this.frameOrKeep(keepView);
+  }
+
+  /** Adds the crease outline to `group` once the frame showing it without one is on screen (if it is still shown). */
+  private addOutlineSoon(group: THREE.Group, geometry: THREE.BufferGeometry): void {
+    requestAnimationFrame(() => setTimeout(() => {
+      if (this.chair !== group) return;
+      group.add(new THREE.LineSegments(new THREE.EdgesGeometry(geometry, 28), this.outlineMaterial));
+      this.requestRender();
+    }, 0));
   }
 
   /** Frames the scene again, unless `keep` and the user moved the view (then it is drawn as they left it). */
@@ -275,6 +284,7 @@ export class ChairViewer {
 
   /** Draws the seated body faded (its fit is for another body or chair than those chosen now), or solid again. */
   setBodyStale(stale: boolean): void {
+    this.bodyStale = stale;
     this.bodyMaterial.transparent = stale;
     this.bodyMaterial.opacity = stale ? 0.38 : 1;
     this.bodyMaterial.depthWrite = !stale;
@@ -314,6 +324,32 @@ export class ChairViewer {
   /** Renders synchronously (the drawing buffer is preserved, so tests can read it straight after). */
   renderNow(): void {
     this.stage.renderNow();
+  }
+
+  /**
+   * The view as the user sees it (same camera, same aspect), drawn again at `width` device pixels across
+   * (at least the canvas's own), with a seated body solid even while its fit is marked stale: a copy for a
+   * picture of the fit (snapshot.ts). The canvas is drawn back at its own size afterwards.
+   */
+  capture(width = 1600): SnapshotSource {
+    const renderer = this.stage.renderer;
+    const cssW = Math.max(1, this.stage.container.clientWidth), cssH = Math.max(1, this.stage.container.clientHeight);
+    const ratio = renderer.getPixelRatio();
+    const k = Math.min(4, Math.max(ratio, width / cssW));
+    const stale = this.bodyStale;
+    if (stale) this.setBodyStale(false);
+    renderer.setPixelRatio(k);
+    renderer.setSize(cssW, cssH, false);
+    this.stage.renderNow();
+    const copy = document.createElement('canvas');
+    copy.width = this.canvas.width;
+    copy.height = this.canvas.height;
+    copy.getContext('2d')?.drawImage(this.canvas, 0, 0);
+    renderer.setPixelRatio(ratio);
+    renderer.setSize(cssW, cssH, false);
+    if (stale) this.setBodyStale(true);
+    this.stage.renderNow();
+    return { image: copy, width: copy.width, height: copy.height };
   }
 
   requestRender(): void {

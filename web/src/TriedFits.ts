@@ -10,6 +10,8 @@ import type { ChairSource } from './controllers/ChairController';
 export interface PressureOverlay {
   positions: Float32Array;
   indices: Uint32Array;
+  /** one part code per triangle (PART_CODES) */
+  parts: Uint8Array;
   chairKpa: Float32Array;
   bodyKpa: Float32Array;
   /** the colour map's top (kPa): the highest peak, rounded up to 5 kPa (the legend shows the same scale) */
@@ -39,7 +41,7 @@ export function seatTitle(title: string, seat: number, seats: number): string {
 export function overlayOf(result: Pick<FitResult, 'report' | 'chairMesh' | 'pressure'>): PressureOverlay | null {
   const p = pressureOf(result.report);
   if (!result.pressure || !p) return null;
-  return { positions: result.chairMesh.positions, indices: result.chairMesh.indices, chairKpa: result.pressure.chair, bodyKpa: result.pressure.body, top: pressureScaleTop(p) };
+  return { positions: result.chairMesh.positions, indices: result.chairMesh.indices, parts: result.chairMesh.parts, chairKpa: result.pressure.chair, bodyKpa: result.pressure.body, top: pressureScaleTop(p) };
 }
 
 export class TriedFits {

@@ -191,6 +191,22 @@ export function bodyParamsOf(values: BodyValues): BodyParams {
   return { sex: values.sex, stature_m: values.stature_m, mass_kg: values.mass_kg, age_years: values.age_years, ...values.measurements };
 }
 
+/** The identity of a body from numbers (the fits made for it are kept under it): "numbers:<params>". */
+export function bodyKeyOf(params: BodyParams): string {
+  return `numbers:${JSON.stringify(params)}`;
+}
+
+/** The numbers of a body from its key (bodyKeyOf), as BodyValues; null for another kind of body (a file). */
+export function valuesOfBodyKey(key: string): BodyValues | null {
+  if (!key.startsWith('numbers:')) return null;
+  let p: Partial<BodyParams> & Record<string, unknown>;
+  try { p = JSON.parse(key.slice('numbers:'.length)) as typeof p; } catch { return null; }
+  if ((p.sex !== 'female' && p.sex !== 'male') || typeof p.stature_m !== 'number' || typeof p.mass_kg !== 'number') return null;
+  const measurements: Partial<Record<MeasurementKey, number>> = {};
+  for (const m of MEASUREMENTS) if (typeof p[m.key] === 'number') measurements[m.key] = p[m.key] as number;
+  return { sex: p.sex, stature_m: p.stature_m, mass_kg: p.mass_kg, age_years: typeof p.age_years === 'number' ? p.age_years : NaN, measurements };
+}
+
 /** True when two bodies would build the same (to 0.1 mm, 1 g, 0.01 year). */
 export function sameBody(a: BodyValues, b: BodyValues): boolean {
   const close = (x: number | undefined, y: number | undefined, eps: number): boolean =>

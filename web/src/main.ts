@@ -14,6 +14,7 @@ import { ChairController } from './controllers/ChairController';
 import { DesignerController } from './controllers/DesignerController';
 import { FitController } from './controllers/FitController';
 import { JobsController } from './controllers/JobsController';
+import { ShareController } from './controllers/ShareController';
 
 function byId(id: string): HTMLElement {
   const e = document.getElementById(id);
@@ -27,7 +28,9 @@ const client = CoreClient.shared();
 const catalogue = new Catalogue();
 const jobs = new JobLock();
 
-const body = new BodyController(byId('body'), client, app);
+let firstChairShown: () => void = () => {};
+const firstChair = new Promise<void>((resolve) => { firstChairShown = resolve; });
+const body = new BodyController(byId('body'), client, app, firstChair);
 const chair = new ChairController({
   panel: byId('panel'), viewer: byId('viewer'), legend: byId('legend'), resetView: byId('reset-view'), catalogue: byId('catalogue'), drop: byId('drop'),
 }, client, app, catalogue, (target) => body.ownsDrop(target));
@@ -45,12 +48,15 @@ function updateTargets(): void {
 }
 for (const s of [chair.activity, body.activity, fit.activity, jobs.changed]) s.add(updateTargets);
 for (const s of [chair.changed, body.changed]) s.add(() => { updateTargets(); void fit.chairOrBodyChanged(); });
+const share = new ShareController({ actions: byId('keep'), report: byId('print-report'), notice: byId('link-notice') }, app, chair, body, fit, designer, catalogue);
 designer.shown.add(() => tools.markRanked(null));
 
 async function start(): Promise<void> {
   body.start();  // the saved body: built once the worker has the body data
-  await chair.start();
+  // A link's catalogue chair is shown first (not the office chair and then that one).
+  await chair.start(ShareController.catalogueOfLink(location.hash)).finally(firstChairShown);
   app.ready = true;
+  await share.openLink(location.hash);  // a shared fit: its body, its chair, the fit made again
 }
 
 void start();

@@ -9,7 +9,7 @@ import { AvatarDrop } from '../AvatarDrop';
 import { BodyPanel } from '../BodyPanel';
 import { BodyPreview } from '../BodyPreview';
 import { BodyStore } from '../BodyStore';
-import { MEASUREMENTS, bodyParamsOf, sameBody, type BodyProfile, type BodyValues } from '../bodyProfile';
+import { MEASUREMENTS, bodyKeyOf, bodyParamsOf, sameBody, type BodyProfile, type BodyValues } from '../bodyProfile';
 import { BODY_DEBOUNCE_MS, BODY_PACK_URL } from '../constants';
 import { CoreError, isCancelled, resendWhenCancelled, type BodyData, type BodyResult, type CoreClient } from '../CoreClient';
 import { Debounce } from '../Debounce';
@@ -67,7 +67,13 @@ export class BodyController {
   private readonly imports: LatestOnly<AvatarFile, BodyResult>;
   private importing = false;
 
-  constructor(host: HTMLElement, private readonly client: CoreClient, private readonly app: AppState) {
+  /**
+   * `firstChair` settles once the page's first chair is shown: the body data (a 2.7 MB pack the worker reads
+   * for about a second) is fetched at once but sent to the worker only then, so that the first view waits
+   * for the chair's analysis alone.
+   */
+  constructor(host: HTMLElement, private readonly client: CoreClient, private readonly app: AppState,
+    private readonly firstChair: Promise<unknown> = Promise.resolve()) {
     this.panel = new BodyPanel(host, this.store, {
       onValues: (values, profile, immediate) => this.request(values, profile, immediate),
       onInvalid: () => { this.debounce.cancel(); this.updateBusy(); },
@@ -109,7 +115,11 @@ export class BodyController {
 
   /** Resolves once the worker has the body data (a body from numbers needs it). */
   bodyData(): Promise<void> {
-    return this.client.ensureBodyData(fetchBodyData);
+    return this.client.ensureBodyData(async () => {
+      const data = await fetchBodyData();
+      await this.firstChair.catch(() => undefined);
+      return data;
+    });
   }
 
   /** The body a fit would seat now: the avatar file in use, or the selected body's numbers. */
@@ -122,7 +132,7 @@ export class BodyController {
       };
     }
     const params = bodyParamsOf(this.store.selected);
-    return { key: `numbers:${JSON.stringify(params)}`, name: this.store.selected.name, fileName: null, input: () => ({ params }) };
+    return { key: bodyKeyOf(params), name: this.store.selected.name, fileName: null, input: () => ({ params }) };
   }
 
   /** True while an avatar file is being read. */
@@ -133,6 +143,26 @@ export class BodyController {
   /** Selects a saved body (as if picked in the list). */
   select(id: string): void {
     this.panel.selectBody(id);
+  }
+
+  /**
+   * Makes `values` the body in use (a body from a shared link): the saved body with the same numbers when
+   * there is one, otherwise a new saved body named `name` (or "name 2", ...). Returns its name.
+   */
+  adopt(values: BodyValues, name: string): string {
+    if (this.usingFile) this.useNumbers();
+    const same = this.store.bodies.find((b) => sameBody(b, values));
+    if (same) {
+      if (same.id !== this.store.selected.id) this.panel.selectBody(same.id);
+      return same.name;
+    }
+    const names = new Set(this.store.bodies.map((b) => b.name));
+    let free = name;
+    for (let n = 2; names.has(free); n++) free = `${name} ${n}`;
+    const added = this.store.add(free);
+    this.store.update(added.id, values);
+    this.panel.selectBody(added.id);
+    return added.name;
   }
 
   /** True when `target` is in the avatar's drop zone (a drop there is not a chair). */

@@ -1,7 +1,7 @@
 // "The chair": the first demo chair straight away, another from the catalogue or a file of the user's own,
 // analysed in the worker, drawn in the 3D view (ChairViewer, with its Reset view button) and its measured
 // design parameters listed (ParameterPanel). Owns the chair shown; only the latest chair asked for is shown.
-import type { ChairReport } from '../../../wasm/js/chairfit.js';
+import type { ChairDesign, ChairReport } from '../../../wasm/js/chairfit.js';
 import type { AppState } from '../AppState';
 import type { Catalogue } from '../Catalogue';
 import { CatalogueList, type CatalogueEntry } from '../CatalogueList';
@@ -22,6 +22,8 @@ export interface ChairSource extends ModelFile {
   title: string;
   catalogueId: string | null;
   report: ChairReport;
+  /** the design a designed chair was made from (a link can carry it) */
+  design?: ChairDesign;
 }
 
 export interface ChairHosts {
@@ -86,13 +88,13 @@ export class ChairController {
     return this.analyses.mark();
   }
 
-  /** Lists the catalogue and shows its office chair (or the first); says why when there is none. */
-  async start(): Promise<void> {
+  /** Lists the catalogue and shows chair `firstId` (default its office chair, or the first); says why when there is none. */
+  async start(firstId: string | null = null): Promise<void> {
     try {
       const entries = await this.catalogue.load();
       this.list.setEntries([...entries]);
       this.activity.dispatch();
-      const first = entries.find((e) => e.id === 'office') ?? entries[0];
+      const first = entries.find((e) => e.id === firstId) ?? entries.find((e) => e.id === 'office') ?? entries[0];
       if (first) await this.openCatalogue(first);
       else this.fail('No demo chairs', 'The demo catalogue is empty.');
     } catch (err) {

@@ -42,6 +42,9 @@ export class DesignerController {
   private readonly debounce = new Debounce<DesignRequest>(DESIGN_DEBOUNCE_MS, (r) => { void this.refit(r); });
   /** at most one design is made and fitted at a time; a newer one waits and replaces any waiting before it */
   private readonly runs: LatestOnly<DesignRequest, DesignRun>;
+  private readonly tabs: Tabs;
+  /** true while openDesign switches to the designer tab (the design it opens replaces the one the tab would load) */
+  private opening = false;
 
   constructor(private readonly hosts: DesignerHosts, private readonly client: CoreClient, private readonly app: AppState,
     private readonly chair: ChairController, private readonly body: BodyController, private readonly fit: FitController,
@@ -52,7 +55,7 @@ export class DesignerController {
       onSuggest: (forAll) => { void this.suggest(forAll); },
       onCancelSuggest: () => this.jobs.cancel('suggest'),
     });
-    new Tabs(hosts.tabs, (id) => { void this.toggled(id === 'tab-designer'); });
+    this.tabs = new Tabs(hosts.tabs, (id) => { void this.toggled(id === 'tab-designer'); });
     this.runs = new LatestOnly((r: DesignRequest, ticket: Ticket) => resendWhenCancelled(() => this.makeAndFit(r.design), ticket), { dropStale: true });
     catalogue.loaded.add(() => this.panel.setKinds(catalogue.kinds(), 'office'));
   }
@@ -64,10 +67,26 @@ export class DesignerController {
     this.panel.setSuggestTarget(store.selected.name, store.bodies.length, this.jobs.blocking('suggest') ?? (this.fit.busy ? 'Wait for the fit to finish.' : null));
   }
 
+  /** Opens `design` (a shared link's) in designer mode and makes and fits it with the body in use. */
+  async openDesign(design: ChairDesign): Promise<void> {
+    this.opening = true;
+    try { this.tabs.select('tab-designer'); } finally { this.opening = false; }
+    this.app.designer.active = true;
+    this.hosts.picker?.classList.add('designing');
+    this.panel.setKinds(this.catalogue.kinds(), design.kind);
+    this.panel.setDesign(design);
+    this.panel.clearSuggestion();
+    this.panel.clearError();
+    this.app.designer = { ...this.app.designer, kind: design.kind, design, state: 'waiting', error: null, suggestion: null };
+    this.debounce.cancel();
+    this.runs.supersede();
+    await this.refit({ design, chairStill: this.chair.mark() });
+  }
+
   private async toggled(on: boolean): Promise<void> {
     this.app.designer.active = on;
     this.hosts.picker?.classList.toggle('designing', on);
-    if (!on) return;
+    if (!on || this.opening) return;
     const current = this.chair.current;
     const chairKind = this.catalogue.entries.find((e) => e.id === current?.catalogueId)?.kind ?? null;
     const showingDesign = current?.key.startsWith('design:') ?? false;
@@ -155,7 +174,7 @@ export class DesignerController {
     const kindName = this.catalogue.byKind(design.kind)?.name ?? design.kind;
     const title = `Your design (${kindName.toLowerCase()})`;
     const chair: ChairSource = {
-      key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair,
+      key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair, design: made.design,
     };
     this.chair.showMade(chair, fit.chairMesh);  // a chair still being read from the catalogue must not replace the design
     this.shown.dispatch();

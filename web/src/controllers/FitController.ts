@@ -32,6 +32,8 @@ const STAGES: Partial<Record<ProgressResponse['stage'], string>> = {
 export class FitController {
   /** dispatched when a fit starts or ends */
   readonly activity = new Signal();
+  /** dispatched when another fit is shown, or the one shown goes stale or fresh */
+  readonly shownChanged = new Signal();
   readonly tried = new TriedFits();
   private readonly bar: FitBar;
   private readonly card: FitCard;
@@ -57,6 +59,11 @@ export class FitController {
   /** True while a fit runs. */
   get busy(): boolean {
     return this.fitting;
+  }
+
+  /** The fit on the card and in the 3D view, or null before the first. */
+  get shown(): TriedFit | null {
+    return this.shownFit;
   }
 
   /** The seat chosen in the bar (0-based). */
@@ -101,7 +108,7 @@ export class FitController {
       stage('Drawing the result…');
       await this.show(this.remember(chair, body.key, body.name, result, seat), t0);
       this.app.fit.state = 'done';
-      this.card.reveal();
+      this.revealResult();
     } catch (err) {
       this.failed(err, chair, body.fileName, seat);
     } finally {
@@ -173,6 +180,7 @@ export class FitController {
     const entries = this.tried.forBody(f.bodyKey);
     this.comparison.show(f.bodyName, entries, f.chairKey);
     this.app.fit.compared = entries.length;
+    this.shownChanged.dispatch();
   }
 
   private failed(err: unknown, chair: ChairSource, avatarFile: string | null, seat: number): void {
@@ -188,6 +196,20 @@ export class FitController {
     this.app.fit.state = 'failed';
     this.app.fit.error = `${problem.title}: ${problem.detail}`;
     this.app.lastError = this.app.fit.error;
+  }
+
+  /**
+   * Brings the result into sight: on a wide screen the page is scrolled so that the card starts under the
+   * header (the 3D view stays beside it); on a narrow one the card is scrolled to when it is out of sight.
+   */
+  private revealResult(): void {
+    const card = this.hosts.card;
+    if (!window.matchMedia('(min-width: 901px)').matches) { this.card.reveal(); return; }
+    const header = document.querySelector('.top')?.getBoundingClientRect().height ?? 0;
+    const top = card.getBoundingClientRect().top;
+    if (top <= header + 1) return;
+    const smooth = !window.matchMedia('(prefers-reduced-motion: reduce)').matches;
+    window.scrollBy({ top: top - header, behavior: smooth ? 'smooth' : 'auto' });
   }
 
   private cancel(): void {

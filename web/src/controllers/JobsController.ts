@@ -4,7 +4,7 @@
 import type { AppState } from '../AppState';
 import { runBatch } from '../batch';
 import { BodyComparison, type BodyRow } from '../BodyComparison';
-import { bodyParamsOf, type BodyProfile } from '../bodyProfile';
+import { bodyKeyOf, bodyParamsOf } from '../bodyProfile';
 import type { Catalogue } from '../Catalogue';
 import { CatalogueRanking, type RankedChair } from '../CatalogueRanking';
 import type { CoreClient } from '../CoreClient';
@@ -21,7 +21,6 @@ export interface JobsHosts {
   ranking: HTMLElement;
 }
 
-const bodyKeyOf = (b: BodyProfile): string => `numbers:${JSON.stringify(bodyParamsOf(b))}`;
 
 export class JobsController {
   private readonly family: BodyComparison;
@@ -59,7 +58,7 @@ export class JobsController {
     const chair = this.chair.current;
     if (!chair || this.jobs.kind || this.fit.busy) return;
     const store = this.body.store;
-    const bodies = store.bodies.map((b) => ({ id: b.id, name: b.name, key: bodyKeyOf(b), params: bodyParamsOf(b) }));
+    const bodies = store.bodies.map((b) => ({ id: b.id, name: b.name, key: bodyKeyOf(bodyParamsOf(b)), params: bodyParamsOf(b) }));
     const controller = this.jobs.start('family');
     const seat = Math.min(this.fit.seat, Math.max(0, chair.report.seats.length - 1));
     const t0 = performance.now();
