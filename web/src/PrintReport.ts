@@ -91,6 +91,30 @@ export class PrintReport {
     for (const s of description.support) sits.appendChild(el('li', s.ok ? 'yes' : 'no', `${s.ok ? '✓' : '✗'} ${s.text}`));
     score.appendChild(sits);
     top.appendChild(score);
+    const pressure = pressureOf(report);
+    if (pressure) {
+      const section = el('section', 'report-pressure');
+      section.appendChild(el('h2', undefined, 'Pressure'));
+      if (d.pressureMap) {
+        const img = el('img', 'report-map');
+        img.src = d.pressureMap;
+        img.alt = 'Pressure map of the seat from above and of the backrest from the front';
+        section.appendChild(img);
+      }
+      const scaleTop = pressureScaleTop(pressure);
+      const ramp = el('div', 'report-ramp');
+      ramp.style.background = `linear-gradient(to right, ${PRESSURE_RAMP.join(', ')})`;
+      const ticks = el('div', 'report-ticks');
+      for (const f of [0, 0.5, 1]) ticks.appendChild(el('span', undefined, `${(scaleTop * f).toFixed(1)} kPa`));
+      const facts = [`seat peak ${pressure.seatPeak_kPa.toFixed(1)} kPa`];
+      if (typeof pressure.seatMean_kPa === 'number') facts.push(`mean ${pressure.seatMean_kPa.toFixed(1)} kPa`);
+      if (typeof pressure.seatContact_m2 === 'number') facts.push(`over ${Math.round(pressure.seatContact_m2 * 1e4)} cm²`);
+      const back = Number(pressure.backPeak_kPa);
+      if (Number.isFinite(back) && back > 0) facts.push(`backrest peak ${back.toFixed(1)} kPa`);
+      section.append(ramp, ticks, el('p', 'report-facts', `${facts.join(', ')}. Grey: no contact.`));
+      top.appendChild(section);
+    }
+
     parts.push(top);
 
     if (scores && scores.checklist.length > 0) {
@@ -111,30 +135,6 @@ export class PrintReport {
     const columns = el('section', 'report-columns');
     columns.append(this.bodyTable(d), this.chairTable(d), this.poseTable(description));
     parts.push(columns);
-
-    const pressure = pressureOf(report);
-    if (pressure) {
-      const section = el('section', 'report-pressure');
-      section.appendChild(el('h2', undefined, 'Pressure on the seat and the backrest'));
-      if (d.pressureMap) {
-        const img = el('img', 'report-map');
-        img.src = d.pressureMap;
-        img.alt = 'Pressure map of the seat from above and of the backrest from the front';
-        section.appendChild(img);
-      }
-      const top = pressureScaleTop(pressure);
-      const ramp = el('div', 'report-ramp');
-      ramp.style.background = `linear-gradient(to right, ${PRESSURE_RAMP.join(', ')})`;
-      const ticks = el('div', 'report-ticks');
-      for (const f of [0, 0.5, 1]) ticks.appendChild(el('span', undefined, `${(top * f).toFixed(1)} kPa`));
-      const facts = [`seat peak ${pressure.seatPeak_kPa.toFixed(1)} kPa`];
-      if (typeof pressure.seatMean_kPa === 'number') facts.push(`mean ${pressure.seatMean_kPa.toFixed(1)} kPa`);
-      if (typeof pressure.seatContact_m2 === 'number') facts.push(`over ${Math.round(pressure.seatContact_m2 * 1e4)} cm²`);
-      const back = Number(pressure.backPeak_kPa);
-      if (Number.isFinite(back) && back > 0) facts.push(`backrest peak ${back.toFixed(1)} kPa`);
-      section.append(ramp, ticks, el('p', undefined, `${facts.join(', ')}. Grey: no contact.`));
-      parts.push(section);
-    }
 
     const foot = el('footer', 'report-foot');
     foot.appendChild('url' in d.link ? el('p', 'report-link', `Open this fit again: ${d.link.url}`) : el('p', undefined, d.link.why));

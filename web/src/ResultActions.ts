@@ -29,7 +29,7 @@ function button(id: string, text: string, primary = false): HTMLButtonElement {
 export class ResultActions {
   private readonly link = button('share-link', 'Copy a link to this fit', true);
   private readonly picture = button('save-picture', 'Save a picture');
-  private readonly print = button('print-report', 'Print the report');
+  private readonly print = button('print-the-report', 'Print the report');
   private readonly glb = button('download-glb', 'Seated body (.glb)');
   private readonly json = button('download-json', 'Result (.json)');
   private readonly linkNote = el('p', 'muted small');

@@ -32,6 +32,8 @@ export const SHARED_BODY_NAME = 'From a link';
 export class ShareController {
   private readonly actions: ResultActions;
   private readonly printReport: PrintReport;
+  /** the fit the print report holds */
+  private reportFor: TriedFit | null = null;
 
   constructor(private readonly hosts: ShareHosts, private readonly app: AppState, private readonly chair: ChairController,
     private readonly body: BodyController, private readonly fit: FitController, private readonly designer: DesignerController,
@@ -46,8 +48,9 @@ export class ShareController {
     this.printReport = new PrintReport(hosts.report);
     fit.shownChanged.add(() => this.update());
     chair.changed.add(() => this.update());
-    // Ctrl+P (or the browser's menu) prints the report of the fit shown, made fresh.
-    window.addEventListener('beforeprint', () => this.fillReport());
+    // Ctrl+P (or the browser's menu) prints the report of the fit shown: made now unless it is made already
+    // (the print layout may have hidden the 3D view by then, so a picture made now could be empty).
+    window.addEventListener('beforeprint', () => { if (this.fit.shown !== this.reportFor) this.fillReport(); });
     window.addEventListener('hashchange', () => { void this.openLink(location.hash); });
   }
 
@@ -118,6 +121,7 @@ export class ShareController {
   /** Why the 3D view does not show this fit (a picture needs it), or null. */
   private viewBlocked(f: TriedFit): string | null {
     if (!this.chair.viewer) return 'The picture and the report need the 3D view, which this browser cannot show.';
+    if (this.chair.viewer.canvas.clientWidth === 0) return 'The picture and the report need the 3D view on the screen.';
     if (this.chair.current?.key !== f.chair.key || !this.chair.viewer.hasBody) return `The picture and the report are of the fit in the 3D view: pick ${f.chairTitle} again (in the chairs tried) to make them.`;
     return null;
   }
@@ -197,6 +201,7 @@ export class ShareController {
       avatarFile: values ? null : f.bodyName, units: this.body.store.units, picture, pressureMap: map ? map.canvas.toDataURL('image/png') : null,
       link: url ? { url } : { why: this.linkBlocked(f) ?? '' }, made: new Date(),
     });
+    this.reportFor = f;
     this.app.share.report = { title: `${f.bodyName} on ${f.chairTitle}`, picture: picture !== null, pressureMap: map?.panels ?? null };
     return true;
   }
