@@ -4,7 +4,7 @@
 import { AVATAR_FILES, findModel, readModelFiles, type ModelFile } from './modelFiles';
 import { feetInchesToMetres, metresToFeetInches, parseNumber, trimNumber, type UnitSystem } from './units';
 import { el } from './dom';
-import { dragHasFiles, fileZone } from './FileZone';
+import { dragHasFiles, dropEntries, droppedFiles, fileZone } from './FileZone';
 
 export class AvatarDrop {
   readonly input: HTMLInputElement;
@@ -34,8 +34,9 @@ export class AvatarDrop {
     heading.id = 'avatar-heading';
     root.setAttribute('aria-labelledby', heading.id);
     const { zone, input } = fileZone({
-      id: 'avatar-file', accept: '.glb,.gltf,.bin,.obj,.ply,model/gltf-binary,model/gltf+json', button: 'Choose an avatar file', buttonClass: 'button',
-      dropText: 'Or drop it here. ',
+      id: 'avatar-file', accept: '.glb,.gltf,.bin,.obj,.ply,.png,.jpg,.jpeg,.webp,.ktx2,model/gltf-binary,model/gltf+json,image/*', button: 'Choose an avatar file', buttonClass: 'button',
+      folderButton: 'Choose a folder',
+      dropText: 'Or drop it here (or its folder). ',
       help: 'A rigged avatar (GLB, or glTF with its .bin) or a standing scan (OBJ, PLY). It stays on this device: read in this page, never uploaded.',
     }, (files) => { void this.accept(files, 0); });
     this.zone = zone;
@@ -79,8 +80,11 @@ export class AvatarDrop {
       if (!dragHasFiles(e)) return;
       e.preventDefault();
       this.endDrag();
-      const files = [...(e.dataTransfer?.files ?? [])];
-      if (files.length) void this.accept(files, 0);
+      if (!e.dataTransfer) return;
+      const entries = dropEntries(e.dataTransfer);  // in the event: the browser empties the drop after it
+      const list = [...e.dataTransfer.files];
+      void droppedFiles(entries, list).then((files) => { if (files.length) void this.accept(files, 0); },
+        (err: unknown) => this.onError(list[0]?.name ?? 'the drop', `the folder could not be read (${err instanceof Error ? err.message : String(err)})`));
     });
   }
 

@@ -1,7 +1,7 @@
 // Open a chair of your own: drop a .glb (or a .gltf together with its .bin files) or choose it with the
 // file button. Files are read in the browser and handed to the worker; they are never uploaded.
 import { el } from './dom';
-import { dragHasFiles, fileZone } from './FileZone';
+import { dragHasFiles, dropEntries, droppedFiles, fileZone } from './FileZone';
 import { CHAIR_FILES, findModel, readModelFiles, type ModelFile } from './modelFiles';
 
 export type ChairFile = ModelFile;
@@ -20,8 +20,9 @@ export class ChairDrop {
     private readonly elsewhere: (target: EventTarget | null) => boolean = () => false) {
     root.classList.add('chair-drop');
     const { zone, input } = fileZone({
-      id: 'chair-file', accept: '.glb,.gltf,.bin,model/gltf-binary,model/gltf+json', button: 'Choose a .glb or .gltf file', buttonClass: 'button primary',
-      dropText: 'Or drop it here (a .gltf together with its .bin files). ', help: 'Files stay on this device: they are analysed in this page and never uploaded.',
+      id: 'chair-file', accept: '.glb,.gltf,.bin,.png,.jpg,.jpeg,.webp,.ktx2,model/gltf-binary,model/gltf+json,image/*', button: 'Choose a .glb or .gltf file', buttonClass: 'button primary',
+      folderButton: 'Choose a folder',
+      dropText: 'Or drop it here: a .glb, or a .gltf with its .bin and texture files, or their folder. ', help: 'Files stay on this device: they are analysed in this page and never uploaded.',
     }, (files) => { void this.accept(files); });
     this.zone = zone;
     this.input = input;
@@ -44,8 +45,11 @@ export class ChairDrop {
       if (this.elsewhere(e.target)) { this.endDrag(); return; }
       e.preventDefault();
       this.endDrag();
-      const files = [...(e.dataTransfer?.files ?? [])];
-      if (files.length) void this.accept(files);
+      if (!e.dataTransfer) return;
+      const entries = dropEntries(e.dataTransfer);  // in the event: the browser empties the drop after it
+      const list = [...e.dataTransfer.files];
+      void droppedFiles(entries, list).then((files) => { if (files.length) void this.accept(files); },
+        (err: unknown) => this.onError(list[0]?.name ?? 'the drop', `the folder could not be read (${err instanceof Error ? err.message : String(err)})`));
     });
   }
 

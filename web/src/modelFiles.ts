@@ -51,6 +51,11 @@ export function externalUrisOf(gltfBytes: Uint8Array): string[] {
   }
 }
 
+/** A URI with its %-escapes decoded (as written when it has none or bad ones). */
+function decodedUri(uri: string): string {
+  try { return decodeURIComponent(uri); } catch { return uri; }
+}
+
 /** The model among the files (the first that matches), or undefined. */
 export const findModel = (files: File[], kind: ModelKind): File | undefined => files.find((f) => kind.pattern.test(f.name));
 
@@ -61,7 +66,8 @@ export const findModel = (files: File[], kind: ModelKind): File | undefined => f
 export async function readModelFiles(files: File[], kind: ModelKind): Promise<ModelFile> {
   const model = findModel(files, kind);
   if (!model) {
-    const names = files.map((f) => f.name).join(', ') || 'nothing';
+    const shown = files.slice(0, 3).map((f) => f.name).join(', ');
+    const names = files.length > 3 ? `${shown} and ${files.length - 3} other files` : shown || 'nothing';
     throw new Error(`${names}: ${kind.notAModel}`);
   }
   for (const f of files) {
@@ -75,7 +81,13 @@ export async function readModelFiles(files: File[], kind: ModelKind): Promise<Mo
     for (const uri of externalUrisOf(bytes)) {
       const want = lower(baseName(uri));
       const match = others.find((f) => lower(f.name) === want);
-      if (match) externals[uri] = new Uint8Array(await match.arrayBuffer());
+      if (match) {
+        const bytes = new Uint8Array(await match.arrayBuffer());
+        externals[uri] = bytes;
+        // glTF loaders ask for the file by its decoded path ("dining chair.bin" for "dining%20chair.bin"): give both.
+        const decoded = decodedUri(uri);
+        if (decoded !== uri) externals[decoded] = bytes;
+      }
       else missing.push(baseName(uri));
     }
     if (missing.length > 0) {
