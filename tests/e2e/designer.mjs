@@ -87,7 +87,7 @@ export async function designerChecks({ page, check, OUT, timings }) {
   await page.waitForFunction(() => !['running', 'idle'].includes(window.__app.family.state), null, { timeout: 120_000 }).catch(() => {});
   timings.family_s = (Date.now() - tFamily) / 1000;
   check('while comparing: a progress bar counting the bodies, the body in words, a Cancel button', during.shown && during.max === String(saved.length) &&
-    /^Seating .+ \(1 of \d+\)…$/.test(during.stage) && during.cancel, JSON.stringify(during));
+    /^Seating .+ \(\d+ of \d+\)…$/.test(during.stage) && during.cancel, JSON.stringify(during));
   const fam = await state(page, 'family');
   const rows = await page.locator('[data-testid="family-table"] tbody tr').evaluateAll((trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent.replace(/\s+/g, ' ').trim())));
   const header = (await page.locator('[data-testid="family-table"] thead th').allTextContents()).map(clean);

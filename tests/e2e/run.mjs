@@ -11,7 +11,8 @@
 // the .bin is missing), Draco- and meshopt-compressed chairs open (the decoders are fetched from the origin,
 // only then) and a corrupt Draco file gives a readable error, the page fits 375 px, a fit on every chair of
 // ../shared/corpus/chairs (screenshots fit-<name>.png; numbers recorded, not asserted), no console errors,
-// no request outside the origin.
+// no request outside the origin; the app on a laptop and a phone with an axe-core audit and forced colours
+// (tests/e2e/layout.mjs); results that travel: links, the picture, the printed report (tests/e2e/share.mjs).
 // Screenshots go to tests/e2e/out/. Prints one line per check and "N passed, N failed"; exit 1 on failure.
 import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -254,6 +255,8 @@ try {
   await page.screenshot({ path: join(OUT, 'mobile-375-fit.png') });
 
   await (await import('./designer.mjs')).designerChecks({ page, check, OUT, timings });  // family, catalogue ranking, designer
+  await (await import('./layout.mjs')).layoutChecks({ page, check, OUT, timings });  // laptop, phone, axe-core, forced colours, multi-file glTF
+  await (await import('./share.mjs')).shareChecks({ page, check, OUT, timings });  // links, the picture, the printed report, GLB, JSON
   // --- 5b. a fit on each corpus chair, at the desktop size ---------------------------------------------
   await page.setViewportSize({ width: 1280, height: 800 });
   const corpus = await corpusFits({ page, check, OUT, timings });

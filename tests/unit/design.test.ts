@@ -4,7 +4,7 @@
 import { describe, expect, it } from 'vitest';
 import type { ChairDesign, DesignSuggestion } from '../../wasm/js/chairfit.js';
 import {
-  DESIGN_SLIDERS, designKey, designProblem, formatDesignValue, materialOptions, parseChange, sameDesign, slidersFor, snap, summariseSuggestion,
+  DESIGN_SLIDERS, combineSuggestions, designKey, designProblem, formatDesignValue, materialOptions, otherStarts, parseChange, sameDesign, slidersFor, snap, summariseSuggestion,
 } from '../../web/src/design';
 
 // The generator's defaults as defaultChairDesign returns them (float32 noise and all).
@@ -102,5 +102,37 @@ describe('designProblem', () => {
     expect(designProblem('chairfit generator: chair design: seatHeight_m = 0.05 is outside [0.15, 1]')).toBe('The seat height of 5.0 cm is outside 15.0 cm to 100.0 cm.');
     expect(designProblem('chairfit generator: chair design: back recline (seatToBackAngle_deg - 90 + seatAngle_deg) = 55 is outside [0, 50]'))
       .toBe('The backrest would lean 55.0° back from upright (the seat-to-back angle less 90°, plus the seat tilt); chairs are made from 0° to 50°.');
+  });
+});
+
+describe('suggestions searched from several designs at once', () => {
+  const office = { kind: 'office', seatHeight_m: 0.46, seatDepth_m: 0.45, seatWidth_m: 0.48 } as unknown as ChairDesign;
+  const moved = { ...office, seatHeight_m: 0.52 } as ChairDesign;
+  const candidate = (design: ChairDesign, meanScore: number, scores: number[]) => ({ design, meanScore, scores });
+  const search = (start: ChairDesign, best: ChairDesign, startScore: number, bestScore: number, changed: string[]) =>
+    ({ start: candidate(start, startScore, [startScore]), best: candidate(best, bestScore, [bestScore]), evaluations: 12, changed, history: [startScore, bestScore] });
+
+  it('other starts: the kind\'s standard designs that differ from the sliders\', each once', () => {
+    expect(otherStarts(office, [office, null, { ...office }])).toEqual([]);
+    expect(otherStarts(moved, [office, office, { ...office, kind: 'dining' } as ChairDesign])).toEqual([office]);
+  });
+
+  it('the best design any search found wins, said as the change from the sliders\' design', () => {
+    const fromSliders = search(moved, { ...moved, seatHeight_m: 0.49 } as ChairDesign, 60, 70, ['seatHeight_m 0.52 -> 0.49']);
+    const fromStandard = search(office, { ...office, seatHeight_m: 0.43, seatDepth_m: 0.42 } as ChairDesign, 65, 78, ['seatHeight_m 0.46 -> 0.43', 'seatDepth_m 0.45 -> 0.42']);
+    const s = combineSuggestions([fromSliders, fromStandard]);
+    expect(s?.from).toBe(1);
+    expect(s?.start.design).toBe(moved);
+    expect(s?.best.meanScore).toBe(78);
+    expect(s?.changed).toEqual(['seatHeight_m 0.52 -> 0.43', 'seatDepth_m 0.45 -> 0.42']);
+    expect(s?.evaluations).toBe(24);
+    expect(summariseSuggestion(s!).changes.map((c) => c.change?.key)).toEqual(['seatHeight_m', 'seatDepth_m']);
+  });
+
+  it('a tie, or a search that failed, leaves the sliders\' search\'s answer', () => {
+    const a = search(moved, moved, 60, 60, []);
+    expect(combineSuggestions([a, search(office, office, 60, 60, [])])?.from).toBe(0);
+    expect(combineSuggestions([a, null])?.changed).toEqual([]);
+    expect(combineSuggestions([null, a])).toBeNull();
   });
 });

@@ -71,6 +71,8 @@ export interface FamilyState {
   chair: string | null;
   rows: { name: string; feetOnFloor: boolean | null; backSupported: boolean | null; knees: string | null; score: number | null; issue: string | null; error: string | null }[];
   seconds: number | null;
+  /** workers the fits were spread over */
+  workers: number | null;
 }
 
 /** "Rank the catalogue for me", for the e2e tests. */
@@ -81,6 +83,8 @@ export interface RankingState {
   rows: { id: string; name: string; score: number | null; error: string | null }[];
   by: 'score' | 'support' | null;
   seconds: number | null;
+  /** workers the fits were spread over */
+  workers: number | null;
 }
 
 /** Designer mode, for the e2e tests. */
@@ -98,7 +102,9 @@ export interface DesignerState {
   /** the seat height the core measured on the design shown, m */
   measuredSeatHeight_m: number | null;
   error: string | null;
-  suggestion: { state: 'running' | 'done' | 'cancelled' | 'failed'; bodies: string[]; changed: string[]; before: number | null; after: number | null; seconds: number | null; error: string | null } | null;
+  suggestion: { state: 'running' | 'done' | 'cancelled' | 'failed'; bodies: string[]; changed: string[]; before: number | null; after: number | null; seconds: number | null; error: string | null;
+    /** designs searched from (in parallel); which one gave the suggestion (0: the sliders') */
+    starts?: number; from?: number } | null;
   /** suggestions applied to the sliders */
   applied: number;
 }
@@ -136,8 +142,8 @@ export function initialAppState(): AppState {
     ready: false, busy: false, report: null, chair: null, error: null, lastError: null, clearColour: CLEAR_COLOUR, gpu: '',
     body: null, bodyBusy: false, bodyUpdates: 0, bodyError: null,
     fit: { state: 'idle', stage: '', error: null, shown: null, report: null, stale: false, results: 0, roundTrip_ms: null, compared: 0 },
-    family: { state: 'idle', chair: null, rows: [], seconds: null },
-    ranking: { state: 'idle', body: null, rows: [], by: null, seconds: null },
+    family: { state: 'idle', chair: null, rows: [], seconds: null, workers: null },
+    ranking: { state: 'idle', body: null, rows: [], by: null, seconds: null, workers: null },
     designer: { active: false, kind: null, design: null, state: 'idle', refits: 0, lastRefit_ms: null, measuredSeatHeight_m: null, error: null, suggestion: null, applied: 0 },
     share: { opened: null, link: null, pictures: 0, lastPicture: null, printed: 0, report: null, downloads: [] },
   };

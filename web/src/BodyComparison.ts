@@ -3,7 +3,7 @@
 // issue when the fit is rated, otherwise what the fit found (feet on the floor, back supported, the knee
 // angle); nothing is made up. A body's name opens its fit.
 import { fitFacts, mainIssue, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
-import type { ProgressRow } from './ProgressRow';
+import { PooledProgressText, type ProgressRow } from './ProgressRow';
 import { buildToolSection } from './ToolSection';
 import { el, headerCell } from './dom';
 
@@ -42,16 +42,20 @@ export class BodyComparison {
     const running = this.progress.running;
     this.button.disabled = running || blocked !== null || !chair;
     this.intro.textContent = blocked ?? (chair
-      ? `Seats each of your ${bodies} saved ${bodies === 1 ? 'body' : 'bodies'} on ${chair}, one after the other.`
+      ? `Seats each of your ${bodies} saved ${bodies === 1 ? 'body' : 'bodies'} on ${chair}.`
       : 'Choose a chair first.');
   }
 
-  /** Shows body `index` (0-based) of `total` being seated. */
-  setProgress(index: number, total: number, name: string): void {
+  /**
+   * Shows the comparison running: `done` of `total` bodies seated, the bodies being seated now (one per
+   * worker) and how many have started (null: as said before).
+   */
+  setProgress(done: number, total: number, running: readonly string[], started: number | null): void {
     this.note.textContent = '';
     this.button.disabled = true;
-    this.progress.step(index, total, `Seating ${name} (${index + 1} of ${total})…`);
+    this.progress.step(done, total, this.line.text(running, total, started));
   }
+  private readonly line = new PooledProgressText('Seating');
 
   /** The table, one row per body; `cancelled` notes the bodies that did not run. */
   show(chair: string, rows: readonly BodyRow[], cancelled: boolean, selectedId: string | null): void {

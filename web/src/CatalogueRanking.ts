@@ -3,7 +3,7 @@
 // the score where the fits are rated; otherwise by what the fits found, said so on the page (no score
 // made up). Each row shows that chair with its fit.
 import { SUPPORT_ORDER_TEXT, fitSummary, mainIssue, rankFits, scoresOf, verdictLabel, type FitResultReport } from './fitReport';
-import type { ProgressRow } from './ProgressRow';
+import { PooledProgressText, type ProgressRow } from './ProgressRow';
 import { buildToolSection } from './ToolSection';
 import { el } from './dom';
 
@@ -49,11 +49,13 @@ export class CatalogueRanking {
       : 'Waiting for the catalogue and your body…');
   }
 
-  setProgress(index: number, total: number, name: string): void {
+  /** `done` of `total` chairs fitted, the chairs being fitted now (one per worker), how many started (null: as before). */
+  setProgress(done: number, total: number, running: readonly string[], started: number | null): void {
     this.note.textContent = '';
     this.button.disabled = true;
-    this.progress.step(index, total, `Seating you on ${name} (${index + 1} of ${total})…`);
+    this.progress.step(done, total, this.line.text(running, total, started));
   }
+  private readonly line = new PooledProgressText('Seating you on');
 
   /** The ranking of the chairs that ran (best first); `current` marks the chair shown. */
   show(body: string, rows: RankedChair[], cancelled: boolean, total: number, current: string | null): void {

@@ -4,6 +4,24 @@
 
 import { el } from './dom';
 
+/** A list of names in words: "A", "A and B", "A, B and C". */
+export function namesText(names: readonly string[]): string {
+  return names.length <= 1 ? (names[0] ?? '') : `${names.slice(0, -1).join(', ')} and ${names[names.length - 1]}`;
+}
+
+/**
+ * The line of a job spread over several workers: what runs now and the count started so far, e.g.
+ * `${verb} Office chair and Armchair (4 of 10)…`; `started` null keeps the count said before.
+ */
+export class PooledProgressText {
+  private started = 0;
+  constructor(private readonly verb: string) {}
+  text(running: readonly string[], total: number, started: number | null): string {
+    if (started !== null) this.started = started;
+    return running.length > 0 ? `${this.verb} ${namesText(running)} (${this.started} of ${total})…` : `Starting (0 of ${total})…`;
+  }
+}
+
 export class ProgressRow {
   readonly root: HTMLElement;
   readonly cancelButton: HTMLButtonElement;

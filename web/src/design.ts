@@ -200,6 +200,38 @@ export function summariseSuggestion(s: DesignSuggestion): SuggestionSummary {
   };
 }
 
+/** The other designs a suggestion also searches from, in parallel (the kind's standard designs), without repeats. */
+export function otherStarts(start: ChairDesign, candidates: readonly (ChairDesign | null | undefined)[]): ChairDesign[] {
+  const out: ChairDesign[] = [];
+  for (const c of candidates) {
+    if (!c || c.kind !== start.kind || sameDesign(c, start) || out.some((o) => sameDesign(o, c))) continue;
+    out.push(c);
+  }
+  return out;
+}
+
+/** A change line as the core writes it ("seatHeight_m 0.46 -> 0.43": %.3g). */
+const changeLine = (key: string, a: number, b: number): string => `${key} ${Number(a.toPrecision(3))} -> ${Number(b.toPrecision(3))}`;
+
+/**
+ * One suggestion from searches started at different designs (the first at the sliders' design): the best
+ * design any found (by the search's own objective; a tie goes to the first), the sliders' design and
+ * score as the start, and the change from the sliders' design to it. Null when none gave an answer.
+ */
+export function combineSuggestions(searches: readonly (DesignSuggestion | null)[]): (DesignSuggestion & { from: number }) | null {
+  const first = searches[0];
+  if (!first) return null;
+  let from = 0;
+  searches.forEach((s, i) => { if (s && s.best.meanScore > (searches[from] as DesignSuggestion).best.meanScore) from = i; });
+  const best = (searches[from] as DesignSuggestion).best;
+  const changed = from === 0 ? first.changed : DESIGN_SLIDERS
+    .filter((k) => typeof first.start.design[k.key] === 'number' && typeof best.design[k.key] === 'number' &&
+      Math.abs((first.start.design[k.key] as number) - (best.design[k.key] as number)) > 1e-4)
+    .map((k) => changeLine(k.key, first.start.design[k.key] as number, best.design[k.key] as number));
+  const evaluations = searches.reduce((n, s) => n + (s?.evaluations ?? 0), 0);
+  return { ...first, best, changed, evaluations, from };
+}
+
 /** Plain names of the design fields the generator's messages name. */
 const FIELD_WORDS: Record<string, string> = {
   seatHeight_m: 'the seat height', seatDepth_m: 'the seat depth', seatWidth_m: 'the seat width', seatAngle_deg: 'the seat tilt',

@@ -9,6 +9,7 @@ import { initialAppState } from './AppState';
 import { Catalogue } from './Catalogue';
 import { CoreClient } from './CoreClient';
 import { JobLock } from './JobLock';
+import { WorkerPool } from './WorkerPool';
 import { BodyController } from './controllers/BodyController';
 import { ChairController } from './controllers/ChairController';
 import { DesignerController } from './controllers/DesignerController';
@@ -36,9 +37,10 @@ const chair = new ChairController({
 }, client, app, catalogue, (target) => body.ownsDrop(target));
 const fit = new FitController({ bar: byId('fit-bar'), card: byId('fit'), pressureToggle: byId('pressure-toggle') as HTMLButtonElement },
   client, app, chair, body, jobs);
-const tools = new JobsController({ family: byId('family'), ranking: byId('ranking') }, client, app, chair, body, fit, jobs, catalogue);
+const pool = new WorkerPool(client, () => CoreClient.create());
+const tools = new JobsController({ family: byId('family'), ranking: byId('ranking') }, pool, app, chair, body, fit, jobs, catalogue);
 const designer = new DesignerController({ panel: byId('designer'), tabs: byId('picker-tabs'), picker: document.querySelector('.chair-picker') },
-  client, app, chair, body, fit, jobs, catalogue);
+  client, pool, app, chair, body, fit, jobs, catalogue);
 
 /** Every button that starts something says what it would do, or why it cannot now. */
 function updateTargets(): void {

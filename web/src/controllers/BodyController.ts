@@ -116,11 +116,19 @@ export class BodyController {
   /** Resolves once the worker has the body data (a body from numbers needs it). */
   bodyData(): Promise<void> {
     return this.client.ensureBodyData(async () => {
-      const data = await fetchBodyData();
+      const data = await this.fetchedBodyData();
       await this.firstChair.catch(() => undefined);
       return data;
     });
   }
+
+  /** The body data, fetched once for the page (the pool's workers get it from here); a failed fetch is tried again. */
+  readonly fetchedBodyData = (): Promise<BodyData> => {
+    this.bodyDataFetch ??= fetchBodyData();
+    this.bodyDataFetch.catch(() => { this.bodyDataFetch = null; });
+    return this.bodyDataFetch;
+  };
+  private bodyDataFetch: Promise<BodyData> | null = null;
 
   /** The body a fit would seat now: the avatar file in use, or the selected body's numbers. */
   current(): FitBody {

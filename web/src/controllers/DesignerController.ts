@@ -5,9 +5,9 @@ import type { ChairDesign } from '../../../wasm/js/chairfit.js';
 import type { AppState } from '../AppState';
 import type { Catalogue } from '../Catalogue';
 import { DESIGN_DEBOUNCE_MS, SUGGEST_EVALUATIONS, SUGGEST_MAX_BODIES } from '../constants';
-import { isCancelled, resendWhenCancelled, type CoreClient, type FitResult, type GeneratedChair } from '../CoreClient';
+import { CoreError, isCancelled, resendWhenCancelled, type CoreClient, type FitResult, type GeneratedChair } from '../CoreClient';
 import { Debounce } from '../Debounce';
-import { designKey, designProblem, summariseSuggestion } from '../design';
+import { combineSuggestions, designKey, designProblem, otherStarts, summariseSuggestion } from '../design';
 import { DesignerPanel } from '../DesignerPanel';
 import { bodyParamsOf } from '../bodyProfile';
 import { JOB_WAIT, type JobLock } from '../JobLock';
@@ -15,6 +15,7 @@ import { LatestOnly, type Ticket } from '../LatestOnly';
 import { fitProblemText, readableMessage } from '../messages';
 import { Signal } from '../Signal';
 import { Tabs } from '../Tabs';
+import type { WorkerPool } from '../WorkerPool';
 import type { BodyController } from './BodyController';
 import type { ChairController, ChairSource } from './ChairController';
 import type { FitController } from './FitController';
@@ -46,7 +47,7 @@ export class DesignerController {
   /** true while openDesign switches to the designer tab (the design it opens replaces the one the tab would load) */
   private opening = false;
 
-  constructor(private readonly hosts: DesignerHosts, private readonly client: CoreClient, private readonly app: AppState,
+  constructor(private readonly hosts: DesignerHosts, private readonly client: CoreClient, private readonly pool: WorkerPool, private readonly app: AppState,
     private readonly chair: ChairController, private readonly body: BodyController, private readonly fit: FitController,
     private readonly jobs: JobLock, private readonly catalogue: Catalogue) {
     this.panel = new DesignerPanel(hosts.panel, {
@@ -199,12 +200,25 @@ export class DesignerController {
     this.panel.setSuggesting(`Trying up to ${SUGGEST_EVALUATIONS} designs for ${who}, each made and fitted…`);
     const t0 = performance.now();
     try {
-      await this.body.bodyData();
-      const s = await this.client.suggestDesign(design, bodies.map((b) => b.params), { maxEvaluations: SUGGEST_EVALUATIONS, signal: controller.signal });
+      // The search is one chain of moves (each from the best so far): it runs in one worker. The pool's
+      // other workers search from the kind's standard design at the same time, when the sliders have moved
+      // from it; the best design found wins, said as a change from the sliders.
+      const starts = [design, ...otherStarts(design, [this.catalogue.byKind(design.kind)?.design as ChairDesign | undefined,
+        await this.client.defaultChairDesign(design.kind).catch(() => null)])].slice(0, this.pool.size);
+      if (starts.length > 1) this.panel.setSuggesting(`Trying up to ${SUGGEST_EVALUATIONS} designs for ${who} from your design, and as many from the standard ${design.kind} design at the same time…`);
+      const params = bodies.map((b) => b.params);
+      const { outcomes, cancelled } = await this.pool.run(starts, (client, start) => client.suggestDesign(start, params,
+        { maxEvaluations: SUGGEST_EVALUATIONS, signal: controller.signal }), { signal: controller.signal, bodyData: this.body.fetchedBodyData });
+      if (cancelled) throw new CoreError('cancelled', 'chairfit: cancelled');
+      const first = outcomes.find((o) => o.item === design);
+      if (!first || !first.ok) throw first && !first.ok ? first.error : new Error('the search gave no answer');
+      const s = combineSuggestions(starts.map((st) => { const o = outcomes.find((x) => x.item === st); return o && o.ok ? o.value : null; }));
+      if (!s) throw new Error('the search gave no answer');
       const seconds = (performance.now() - t0) / 1000;
       const summary = summariseSuggestion(s);
       this.panel.showSuggestion(summary, who, seconds, () => this.apply(s.best.design));
-      this.app.designer.suggestion = { state: 'done', bodies: bodies.map((b) => b.name), changed: s.changed, before: summary.before, after: summary.after, seconds, error: null };
+      this.app.designer.suggestion = { state: 'done', bodies: bodies.map((b) => b.name), changed: s.changed, before: summary.before, after: summary.after, seconds, error: null,
+        starts: starts.length, from: s.from };
     } catch (err) {
       const cancelled = isCancelled(err) || controller.signal.aborted;
       const text = cancelled ? 'Suggestion cancelled: the sliders are as they were.' : `The search did not work: ${readableMessage(err, '')}`;

@@ -1,13 +1,13 @@
 // The long jobs beside "Try it": every saved body seated on the chair shown (BodyComparison) and the
-// catalogue ranked for the body (CatalogueRanking). One job at a time (JobLock), each many fits in the
-// page's one worker; Cancel stops the worker, and every fit made is kept for the comparison and Try it.
+// catalogue ranked for the body (CatalogueRanking). One job at a time (JobLock), each many fits spread
+// over the pool of workers (WorkerPool); Cancel stops them, and every fit made is kept for the comparison
+// and Try it.
 import type { AppState } from '../AppState';
-import { runBatch } from '../batch';
 import { BodyComparison, type BodyRow } from '../BodyComparison';
 import { bodyKeyOf, bodyParamsOf } from '../bodyProfile';
 import type { Catalogue } from '../Catalogue';
 import { CatalogueRanking, type RankedChair } from '../CatalogueRanking';
-import type { CoreClient } from '../CoreClient';
+import type { WorkerPool } from '../WorkerPool';
 import { fitFacts, mainIssue, rankFits, scoresOf, type FitResultReport } from '../fitReport';
 import type { JobLock, JobKind } from '../JobLock';
 import { fitProblemText, readableMessage } from '../messages';
@@ -26,7 +26,7 @@ export class JobsController {
   private readonly family: BodyComparison;
   private readonly ranking: CatalogueRanking;
 
-  constructor(hosts: JobsHosts, private readonly client: CoreClient, private readonly app: AppState,
+  constructor(hosts: JobsHosts, private readonly pool: WorkerPool, private readonly app: AppState,
     private readonly chair: ChairController, private readonly body: BodyController, private readonly fit: FitController,
     private readonly jobs: JobLock, private readonly catalogue: Catalogue) {
     this.family = new BodyComparison(hosts.family, {
@@ -62,20 +62,25 @@ export class JobsController {
     const controller = this.jobs.start('family');
     const seat = Math.min(this.fit.seat, Math.max(0, chair.report.seats.length - 1));
     const t0 = performance.now();
-    this.app.family = { state: 'running', chair: chair.title, rows: [], seconds: null };
-    this.family.setProgress(0, bodies.length, bodies[0]?.name ?? '');
+    let ended = 0;
+    this.app.family = { state: 'running', chair: chair.title, rows: [], seconds: null, workers: null };
+    this.family.setProgress(0, bodies.length, [], 0);
     try {
-      await this.body.bodyData();
-      const { outcomes, cancelled } = await runBatch(bodies, async (b) => {
-        const result = await this.client.fitChair(copyModelFile(chair), { params: b.params }, { seat, signal: controller.signal });
+      const { outcomes, cancelled, workers } = await this.pool.run(bodies, async (client, b) => {
+        const result = await client.fitChair(copyModelFile(chair), { params: b.params }, { seat, signal: controller.signal });
         this.fit.remember(chair, b.key, b.name, result, seat);
         return result;
-      }, { signal: controller.signal, onStart: (i, n, b) => this.family.setProgress(i, n, b.name) });
+      }, {
+        signal: controller.signal, bodyData: this.body.fetchedBodyData,
+        onStart: (i, n, _b, running) => this.family.setProgress(ended, n, running.map((r) => r.name), i + 1),
+        onEnd: (done, n, running) => { ended = done; this.family.setProgress(done, n, running.map((r) => r.name), null); },
+      });
+      this.app.family.workers = workers;
       const rows: BodyRow[] = outcomes.map((o) => o.ok
         ? { bodyId: o.item.id, name: o.item.name, report: o.value.report, error: null }
         : { bodyId: o.item.id, name: o.item.name, report: null, error: fitProblemText(o.error, chair) });
       this.family.show(chair.title, rows, cancelled, store.selected.id);
-      this.app.family = { state: cancelled ? 'cancelled' : 'done', chair: chair.title, seconds: (performance.now() - t0) / 1000, rows: rows.map(familyRow) };
+      this.app.family = { state: cancelled ? 'cancelled' : 'done', chair: chair.title, seconds: (performance.now() - t0) / 1000, rows: rows.map(familyRow), workers };
     } catch (err) {
       this.family.showMessage(`The bodies could not be compared: ${readableMessage(err, '')}`);
       this.app.family.state = 'failed';
@@ -92,25 +97,29 @@ export class JobsController {
     const body = this.body.current();
     const controller = this.jobs.start('ranking');
     const t0 = performance.now();
-    this.app.ranking = { state: 'running', body: body.name, rows: [], by: null, seconds: null };
-    this.ranking.setProgress(0, entries.length, entries[0].name);
+    let ended = 0;
+    this.app.ranking = { state: 'running', body: body.name, rows: [], by: null, seconds: null, workers: null };
+    this.ranking.setProgress(0, entries.length, [], 0);
     try {
-      if ('params' in body.input()) await this.body.bodyData();
-      const { outcomes, cancelled } = await runBatch(entries, async (entry) => {
+      const { outcomes, cancelled, workers } = await this.pool.run(entries, async (client, entry) => {
         const fileName = this.catalogue.fileName(entry);
         const bytes = await this.catalogue.bytes(entry);
-        const result = await this.client.fitChair({ bytes: bytes.slice(), fileName }, body.input(), { seat: 0, signal: controller.signal });
+        const result = await client.fitChair({ bytes: bytes.slice(), fileName }, body.input(), { seat: 0, signal: controller.signal });
         const source: ChairSource = { key: `catalogue:${entry.id}`, title: entry.name, fileName, bytes, externals: {}, catalogueId: entry.id, report: result.report.chair };
         this.fit.remember(source, body.key, body.name, result, 0);
         return result;
-      }, { signal: controller.signal, onStart: (i, n, e) => this.ranking.setProgress(i, n, e.name) });
+      }, {
+        signal: controller.signal, bodyData: 'params' in body.input() ? this.body.fetchedBodyData : undefined,
+        onStart: (i, n, _e, running) => this.ranking.setProgress(ended, n, running.map((r) => r.name), i + 1),
+        onEnd: (done, n, running) => { ended = done; this.ranking.setProgress(done, n, running.map((r) => r.name), null); },
+      });
       const rows: RankedChair[] = outcomes.map((o) => o.ok
         ? { id: o.item.id, name: o.item.name, report: o.value.report, error: null }
         : { id: o.item.id, name: o.item.name, report: null, error: fitProblemText(o.error, { fileName: this.catalogue.fileName(o.item), title: o.item.name }) });
       this.ranking.show(body.name, rows, cancelled, entries.length, this.chair.current?.catalogueId ?? null);
       const { ranked, by } = rankFits(rows.filter((r) => r.report !== null) as (RankedChair & { report: FitResultReport })[]);
       this.app.ranking = {
-        state: cancelled ? 'cancelled' : 'done', body: body.name, by, seconds: (performance.now() - t0) / 1000,
+        state: cancelled ? 'cancelled' : 'done', body: body.name, by, seconds: (performance.now() - t0) / 1000, workers,
         rows: [...ranked, ...rows.filter((r) => r.report === null)].map((r) => ({ id: r.id, name: r.name, score: r.report ? scoresOf(r.report)?.total ?? null : null, error: r.error })),
       };
     } catch (err) {
