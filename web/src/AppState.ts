@@ -3,6 +3,8 @@
 import type { AvatarReport, ChairDesign, ChairReport } from '../../wasm/js/chairfit.js';
 import { CLEAR_COLOUR } from './constants';
 import type { FitResultReport } from './fitReport';
+import type { PressureMapPanel } from './pressureMap';
+import type { SnapshotCaption } from './snapshot';
 
 /** The body shown, for the e2e tests. */
 export interface BodyState {
@@ -44,6 +46,23 @@ export interface AppState {
   family: FamilyState;
   ranking: RankingState;
   designer: DesignerState;
+  share: ShareState;
+}
+
+/** Results that travel (links, pictures, the report, downloads), for the e2e tests. */
+export interface ShareState {
+  /** the link the page was opened with (or a new fragment), once read */
+  opened: { state: 'opening' | 'done' | 'failed'; error: string | null; body: string | null; chair: string | null } | null;
+  /** the last link made with "Copy a link" */
+  link: string | null;
+  pictures: number;
+  lastPicture: { fileName: string; width: number; height: number; bytes: number; caption: SnapshotCaption } | null;
+  /** times "Print the report" was used */
+  printed: number;
+  /** what the print report holds now */
+  report: { title: string; picture: boolean; pressureMap: PressureMapPanel[] | null } | null;
+  /** files offered for download, by name */
+  downloads: string[];
 }
 
 /** "Compare my saved bodies", for the e2e tests. */
@@ -52,6 +71,8 @@ export interface FamilyState {
   chair: string | null;
   rows: { name: string; feetOnFloor: boolean | null; backSupported: boolean | null; knees: string | null; score: number | null; issue: string | null; error: string | null }[];
   seconds: number | null;
+  /** workers the fits were spread over */
+  workers: number | null;
 }
 
 /** "Rank the catalogue for me", for the e2e tests. */
@@ -62,6 +83,8 @@ export interface RankingState {
   rows: { id: string; name: string; score: number | null; error: string | null }[];
   by: 'score' | 'support' | null;
   seconds: number | null;
+  /** workers the fits were spread over */
+  workers: number | null;
 }
 
 /** Designer mode, for the e2e tests. */
@@ -79,7 +102,9 @@ export interface DesignerState {
   /** the seat height the core measured on the design shown, m */
   measuredSeatHeight_m: number | null;
   error: string | null;
-  suggestion: { state: 'running' | 'done' | 'cancelled' | 'failed'; bodies: string[]; changed: string[]; before: number | null; after: number | null; seconds: number | null; error: string | null } | null;
+  suggestion: { state: 'running' | 'done' | 'cancelled' | 'failed'; bodies: string[]; changed: string[]; before: number | null; after: number | null; seconds: number | null; error: string | null;
+    /** designs searched from (in parallel); which one gave the suggestion (0: the sliders') */
+    starts?: number; from?: number } | null;
   /** suggestions applied to the sliders */
   applied: number;
 }
@@ -117,8 +142,9 @@ export function initialAppState(): AppState {
     ready: false, busy: false, report: null, chair: null, error: null, lastError: null, clearColour: CLEAR_COLOUR, gpu: '',
     body: null, bodyBusy: false, bodyUpdates: 0, bodyError: null,
     fit: { state: 'idle', stage: '', error: null, shown: null, report: null, stale: false, results: 0, roundTrip_ms: null, compared: 0 },
-    family: { state: 'idle', chair: null, rows: [], seconds: null },
-    ranking: { state: 'idle', body: null, rows: [], by: null, seconds: null },
+    family: { state: 'idle', chair: null, rows: [], seconds: null, workers: null },
+    ranking: { state: 'idle', body: null, rows: [], by: null, seconds: null, workers: null },
     designer: { active: false, kind: null, design: null, state: 'idle', refits: 0, lastRefit_ms: null, measuredSeatHeight_m: null, error: null, suggestion: null, applied: 0 },
+    share: { opened: null, link: null, pictures: 0, lastPicture: null, printed: 0, report: null, downloads: [] },
   };
 }

@@ -9,11 +9,13 @@ import { initialAppState } from './AppState';
 import { Catalogue } from './Catalogue';
 import { CoreClient } from './CoreClient';
 import { JobLock } from './JobLock';
+import { WorkerPool } from './WorkerPool';
 import { BodyController } from './controllers/BodyController';
 import { ChairController } from './controllers/ChairController';
 import { DesignerController } from './controllers/DesignerController';
 import { FitController } from './controllers/FitController';
 import { JobsController } from './controllers/JobsController';
+import { ShareController } from './controllers/ShareController';
 
 function byId(id: string): HTMLElement {
   const e = document.getElementById(id);
@@ -27,15 +29,18 @@ const client = CoreClient.shared();
 const catalogue = new Catalogue();
 const jobs = new JobLock();
 
-const body = new BodyController(byId('body'), client, app);
+let firstChairShown: () => void = () => {};
+const firstChair = new Promise<void>((resolve) => { firstChairShown = resolve; });
+const body = new BodyController(byId('body'), client, app, firstChair);
 const chair = new ChairController({
   panel: byId('panel'), viewer: byId('viewer'), legend: byId('legend'), resetView: byId('reset-view'), catalogue: byId('catalogue'), drop: byId('drop'),
 }, client, app, catalogue, (target) => body.ownsDrop(target));
 const fit = new FitController({ bar: byId('fit-bar'), card: byId('fit'), pressureToggle: byId('pressure-toggle') as HTMLButtonElement },
   client, app, chair, body, jobs);
-const tools = new JobsController({ family: byId('family'), ranking: byId('ranking') }, client, app, chair, body, fit, jobs, catalogue);
+const pool = new WorkerPool(client, () => CoreClient.create());
+const tools = new JobsController({ family: byId('family'), ranking: byId('ranking') }, pool, app, chair, body, fit, jobs, catalogue);
 const designer = new DesignerController({ panel: byId('designer'), tabs: byId('picker-tabs'), picker: document.querySelector('.chair-picker') },
-  client, app, chair, body, fit, jobs, catalogue);
+  client, pool, app, chair, body, fit, jobs, catalogue);
 
 /** Every button that starts something says what it would do, or why it cannot now. */
 function updateTargets(): void {
@@ -45,12 +50,15 @@ function updateTargets(): void {
 }
 for (const s of [chair.activity, body.activity, fit.activity, jobs.changed]) s.add(updateTargets);
 for (const s of [chair.changed, body.changed]) s.add(() => { updateTargets(); void fit.chairOrBodyChanged(); });
+const share = new ShareController({ actions: byId('keep'), report: byId('print-report'), notice: byId('link-notice') }, app, chair, body, fit, designer, catalogue);
 designer.shown.add(() => tools.markRanked(null));
 
 async function start(): Promise<void> {
   body.start();  // the saved body: built once the worker has the body data
-  await chair.start();
+  // A link's catalogue chair is shown first (not the office chair and then that one).
+  await chair.start(ShareController.catalogueOfLink(location.hash)).finally(firstChairShown);
   app.ready = true;
+  await share.openLink(location.hash);  // a shared fit: its body, its chair, the fit made again
 }
 
 void start();

@@ -4,7 +4,7 @@
 // A model that does not look drawn in metres (the core's suspectScale warning) is asked about (ScalePrompt:
 // the suggested scale, as drawn, or the seat height the product page states) and analysed again at the
 // size chosen; the fits use the same choice, and nothing is fitted before it is made.
-import type { ChairReport } from '../../../wasm/js/chairfit.js';
+import type { ChairDesign, ChairReport } from '../../../wasm/js/chairfit.js';
 import type { AppState } from '../AppState';
 import type { Catalogue } from '../Catalogue';
 import { CatalogueList, type CatalogueEntry } from '../CatalogueList';
@@ -35,6 +35,8 @@ export interface ChairSource extends ModelFile {
   report: ChairReport;
   /** the size chosen for a model not drawn in metres (null: as drawn, the model looked right) */
   scale: ScaleChoice | null;
+  /** the design a designed chair was made from (a link can carry it) */
+  design?: ChairDesign;
 }
 
 export interface ChairHosts {
@@ -108,13 +110,13 @@ export class ChairController {
     return this.analyses.mark();
   }
 
-  /** Lists the catalogue and shows its office chair (or the first); says why when there is none. */
-  async start(): Promise<void> {
+  /** Lists the catalogue and shows chair `firstId` (default its office chair, or the first); says why when there is none. */
+  async start(firstId: string | null = null): Promise<void> {
     try {
       const entries = await this.catalogue.load();
       this.list.setEntries([...entries]);
       this.activity.dispatch();
-      const first = entries.find((e) => e.id === 'office') ?? entries[0];
+      const first = entries.find((e) => e.id === firstId) ?? entries.find((e) => e.id === 'office') ?? entries[0];
       if (first) await this.openCatalogue(first);
       else this.fail('No demo chairs', 'The demo catalogue is empty.');
     } catch (err) {

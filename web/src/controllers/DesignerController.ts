@@ -5,9 +5,9 @@ import type { ChairDesign } from '../../../wasm/js/chairfit.js';
 import type { AppState } from '../AppState';
 import type { Catalogue } from '../Catalogue';
 import { DESIGN_DEBOUNCE_MS, SUGGEST_EVALUATIONS, SUGGEST_MAX_BODIES } from '../constants';
-import { isCancelled, resendWhenCancelled, type CoreClient, type FitResult, type GeneratedChair } from '../CoreClient';
+import { CoreError, isCancelled, resendWhenCancelled, type CoreClient, type FitResult, type GeneratedChair } from '../CoreClient';
 import { Debounce } from '../Debounce';
-import { designKey, designProblem, summariseSuggestion } from '../design';
+import { combineSuggestions, designKey, designProblem, otherStarts, summariseSuggestion } from '../design';
 import { DesignerPanel } from '../DesignerPanel';
 import { bodyParamsOf } from '../bodyProfile';
 import { JOB_WAIT, type JobLock } from '../JobLock';
@@ -15,6 +15,7 @@ import { LatestOnly, type Ticket } from '../LatestOnly';
 import { fitProblemText, readableMessage } from '../messages';
 import { Signal } from '../Signal';
 import { Tabs } from '../Tabs';
+import type { WorkerPool } from '../WorkerPool';
 import type { BodyController } from './BodyController';
 import type { ChairController, ChairSource } from './ChairController';
 import type { FitController } from './FitController';
@@ -42,8 +43,11 @@ export class DesignerController {
   private readonly debounce = new Debounce<DesignRequest>(DESIGN_DEBOUNCE_MS, (r) => { void this.refit(r); });
   /** at most one design is made and fitted at a time; a newer one waits and replaces any waiting before it */
   private readonly runs: LatestOnly<DesignRequest, DesignRun>;
+  private readonly tabs: Tabs;
+  /** true while openDesign switches to the designer tab (the design it opens replaces the one the tab would load) */
+  private opening = false;
 
-  constructor(private readonly hosts: DesignerHosts, private readonly client: CoreClient, private readonly app: AppState,
+  constructor(private readonly hosts: DesignerHosts, private readonly client: CoreClient, private readonly pool: WorkerPool, private readonly app: AppState,
     private readonly chair: ChairController, private readonly body: BodyController, private readonly fit: FitController,
     private readonly jobs: JobLock, private readonly catalogue: Catalogue) {
     this.panel = new DesignerPanel(hosts.panel, {
@@ -52,7 +56,7 @@ export class DesignerController {
       onSuggest: (forAll) => { void this.suggest(forAll); },
       onCancelSuggest: () => this.jobs.cancel('suggest'),
     });
-    new Tabs(hosts.tabs, (id) => { void this.toggled(id === 'tab-designer'); });
+    this.tabs = new Tabs(hosts.tabs, (id) => { void this.toggled(id === 'tab-designer'); });
     this.runs = new LatestOnly((r: DesignRequest, ticket: Ticket) => resendWhenCancelled(() => this.makeAndFit(r.design), ticket), { dropStale: true });
     catalogue.loaded.add(() => this.panel.setKinds(catalogue.kinds(), 'office'));
   }
@@ -64,10 +68,26 @@ export class DesignerController {
     this.panel.setSuggestTarget(store.selected.name, store.bodies.length, this.jobs.blocking('suggest') ?? (this.fit.busy ? 'Wait for the fit to finish.' : null));
   }
 
+  /** Opens `design` (a shared link's) in designer mode and makes and fits it with the body in use. */
+  async openDesign(design: ChairDesign): Promise<void> {
+    this.opening = true;
+    try { this.tabs.select('tab-designer'); } finally { this.opening = false; }
+    this.app.designer.active = true;
+    this.hosts.picker?.classList.add('designing');
+    this.panel.setKinds(this.catalogue.kinds(), design.kind);
+    this.panel.setDesign(design);
+    this.panel.clearSuggestion();
+    this.panel.clearError();
+    this.app.designer = { ...this.app.designer, kind: design.kind, design, state: 'waiting', error: null, suggestion: null };
+    this.debounce.cancel();
+    this.runs.supersede();
+    await this.refit({ design, chairStill: this.chair.mark() });
+  }
+
   private async toggled(on: boolean): Promise<void> {
     this.app.designer.active = on;
     this.hosts.picker?.classList.toggle('designing', on);
-    if (!on) return;
+    if (!on || this.opening) return;
     const current = this.chair.current;
     const chairKind = this.catalogue.entries.find((e) => e.id === current?.catalogueId)?.kind ?? null;
     const showingDesign = current?.key.startsWith('design:') ?? false;
@@ -155,7 +175,7 @@ export class DesignerController {
     const kindName = this.catalogue.byKind(design.kind)?.name ?? design.kind;
     const title = `Your design (${kindName.toLowerCase()})`;
     const chair: ChairSource = {
-      key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair, scale: null,
+      key: designKey(made.design), title, fileName: `${design.kind}-design.glb`, bytes: made.glb, externals: {}, catalogueId: null, report: fit.report.chair, scale: null, design: made.design,
     };
     this.chair.showMade(chair, fit.chairMesh);  // a chair still being read from the catalogue must not replace the design
     this.shown.dispatch();
@@ -180,12 +200,25 @@ export class DesignerController {
     this.panel.setSuggesting(`Trying up to ${SUGGEST_EVALUATIONS} designs for ${who}, each made and fitted…`);
     const t0 = performance.now();
     try {
-      await this.body.bodyData();
-      const s = await this.client.suggestDesign(design, bodies.map((b) => b.params), { maxEvaluations: SUGGEST_EVALUATIONS, signal: controller.signal });
+      // The search is one chain of moves (each from the best so far): it runs in one worker. The pool's
+      // other workers search from the kind's standard design at the same time, when the sliders have moved
+      // from it; the best design found wins, said as a change from the sliders.
+      const starts = [design, ...otherStarts(design, [this.catalogue.byKind(design.kind)?.design as ChairDesign | undefined,
+        await this.client.defaultChairDesign(design.kind).catch(() => null)])].slice(0, this.pool.size);
+      if (starts.length > 1) this.panel.setSuggesting(`Trying up to ${SUGGEST_EVALUATIONS} designs for ${who} from your design, and as many from the standard ${design.kind} design at the same time…`);
+      const params = bodies.map((b) => b.params);
+      const { outcomes, cancelled } = await this.pool.run(starts, (client, start) => client.suggestDesign(start, params,
+        { maxEvaluations: SUGGEST_EVALUATIONS, signal: controller.signal }), { signal: controller.signal, bodyData: this.body.fetchedBodyData });
+      if (cancelled) throw new CoreError('cancelled', 'chairfit: cancelled');
+      const first = outcomes.find((o) => o.item === design);
+      if (!first || !first.ok) throw first && !first.ok ? first.error : new Error('the search gave no answer');
+      const s = combineSuggestions(starts.map((st) => { const o = outcomes.find((x) => x.item === st); return o && o.ok ? o.value : null; }));
+      if (!s) throw new Error('the search gave no answer');
       const seconds = (performance.now() - t0) / 1000;
       const summary = summariseSuggestion(s);
       this.panel.showSuggestion(summary, who, seconds, () => this.apply(s.best.design));
-      this.app.designer.suggestion = { state: 'done', bodies: bodies.map((b) => b.name), changed: s.changed, before: summary.before, after: summary.after, seconds, error: null };
+      this.app.designer.suggestion = { state: 'done', bodies: bodies.map((b) => b.name), changed: s.changed, before: summary.before, after: summary.after, seconds, error: null,
+        starts: starts.length, from: s.from };
     } catch (err) {
       const cancelled = isCancelled(err) || controller.signal.aborted;
       const text = cancelled ? 'Suggestion cancelled: the sliders are as they were.' : `The search did not work: ${readableMessage(err, '')}`;
