@@ -4,7 +4,7 @@
 #include <algorithm>
 
 #include "chairfit/chair/chair_generator.h"
-#include "chairfit/rating/ergonomic_rating.h"
+#include "chairfit/rating/design_search.h"
 
 namespace chairfit {
 
