@@ -13,7 +13,11 @@ const BODY = { sex: 'female', stature_m: 1.63, mass_kg: 60 };
 describe('jobRequest', () => {
   it('turns a job into a fit request', () => {
     expect(jobRequest({ id: 'a', chair: 'c.glb', body: BODY, seat: 1, material: 'wood' }))
-      .toEqual({ id: 'a', chair: 'c.glb', body: BODY, avatar: null, options: { seat: 1, material: 'wood' } });
+      .toEqual({ id: 'a', chair: 'c.glb', body: BODY, avatar: null, options: { seat: 1, material: 'wood', requireScale: true } });
+    // A chair's scale: the suggested factor, a factor, or a stated seat height; none of them refuses a suspect-scale chair.
+    expect(jobRequest({ id: 'a', chair: 'c.glb', body: BODY, scale: 'auto' }).options).toEqual({ scale: 'auto' });
+    expect(jobRequest({ id: 'a', chair: 'c.glb', body: BODY, scale: 0.66 }).options).toEqual({ scale: 0.66 });
+    expect(jobRequest({ id: 'a', chair: 'c.glb', body: BODY, realSeatHeight_m: 0.45 }).options).toEqual({ realSeatHeight_m: 0.45 });
     expect(jobRequest({ id: 3, chair: 'c.glb', avatar: 'me.glb' }).avatar).toEqual({ file: 'me.glb', stature_m: 0 });
     expect(jobRequest({ id: 3, chair: 'c.glb', avatar: { file: 'me.glb', stature_m: 1.7 } }).avatar).toEqual({ file: 'me.glb', stature_m: 1.7 });
   });
@@ -29,7 +33,10 @@ describe('jobRequest', () => {
     [{ id: 1, chair: 'c.glb', body: { sex: 'male', mass_kg: 80 } }, /needs "stature_m"/],
     [{ id: 1, chair: 'c.glb', body: { ...BODY, stature_cm: 163 } }, /unknown field "stature_cm" \(did you mean "stature_m"\?\)/],
     [{ id: 1, chair: 'c.glb', body: BODY, seat: -1 }, /"seat" must be a seat number/],
-    [{ id: 1, chair: 'c.glb', body: BODY, scale: 0 }, /"scale" must be a positive number/],
+    [{ id: 1, chair: 'c.glb', body: BODY, scale: 0 }, /"scale" must be "auto" or a positive number/],
+    [{ id: 1, chair: 'c.glb', body: BODY, scale: 'big' }, /"scale" must be "auto" or a positive number/],
+    [{ id: 1, chair: 'c.glb', body: BODY, realSeatHeight_m: -1 }, /"realSeatHeight_m" must be a positive number/],
+    [{ id: 1, chair: 'c.glb', body: BODY, scale: 'auto', realSeatHeight_m: 0.45 }, /not both/],
     [{ id: 1, chair: 'c.glb', body: BODY, bodyy: 1 }, /unknown field "bodyy" \(did you mean "body"\?\)/],
   ])('refuses %j', (job, message) => {
     expect(() => jobRequest(job)).toThrow(message);

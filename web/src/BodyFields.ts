@@ -91,6 +91,7 @@ export class BodyFields {
   readonly form = el('form', 'body-form');
   /** the optional measurements */
   readonly details = el('details', 'measurements');
+  private readonly summary = el('summary', undefined, 'I know my measurements');
   readonly unitRadios: Record<UnitSystem, HTMLInputElement>;
   readonly sexRadios: Record<Sex, HTMLInputElement>;
   private readonly heightMetric = numberField('height', 'Height', [['body-height-cm', 'cm', 'Height in centimetres']]);
@@ -111,7 +112,7 @@ export class BodyFields {
     for (const i of this.heightImperial.inputs) i.classList.add('short');
     this.age.inputs[0].inputMode = 'numeric';
 
-    const summary = el('summary', undefined, 'I know my measurements');
+    const summary = this.summary;
     const help = el('p', 'muted small', 'Optional, seated, without shoes. Leave a field empty to use the value that goes with your height and weight.');
     this.details.append(summary, help);
     for (const m of MEASUREMENTS) {
@@ -166,7 +167,11 @@ export class BodyFields {
       f.inputs[0].value = text.measurements[key] ?? '';
       f.unit[0].textContent = units === 'metric' ? 'cm' : 'in';
     }
-    if (Object.keys(values.measurements).length > 0) this.details.open = true;
+    // Measurements given are shown open, except on a phone (below 560 px the chairs and Try it come first, within
+    // the first screen); there the summary says how many are given.
+    const given = Object.keys(values.measurements).length;
+    this.summary.textContent = given > 0 ? `I know my measurements (${given} given)` : 'I know my measurements';
+    if (given > 0 && !window.matchMedia('(max-width: 559px)').matches) this.details.open = true;
     this.displayed = this.text();
   }
 
