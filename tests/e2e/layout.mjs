@@ -159,7 +159,11 @@ export async function layoutChecks({ page, check, OUT, timings }) {
   await page.emulateMedia({ forcedColors: 'none' });
 
   // --- a phone: 375 x 812 -----------------------------------------------------------------------------------
+  // A phone visitor arrives on the page: loaded at 375 x 812 (the saved bodies kept), not a laptop page narrowed
+  // with the panels the earlier checks opened.
   await page.setViewportSize({ width: 375, height: 812 });
+  await page.reload({ waitUntil: 'load' });
+  await page.waitForFunction(() => window.__app && window.__app.ready && !window.__app.busy, null, { timeout: 45_000 });
   await frames(page);
   await page.evaluate(() => window.scrollTo(0, 0));
   await frames(page);
