@@ -128,11 +128,11 @@ std::string vertexMessage(const char* what, size_t i) {
   return std::string("skinning: ") + what + " at vertex " + std::to_string(i);
 }
 
-}  // namespace
+// ---- Skinner::build, stage by stage ----
 
-Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJoints, const SkinWeights& skin,
-                      const SkinnerOptions& options) {
-  *this = Skinner();
+// The inputs a build refuses: weights not one per vertex, a bad index, non-finite positions or joints, sigma.
+Status checkSkinInputs(const TriangleMesh& restMesh, const JointPositions& restJoints, const SkinWeights& skin,
+                       const SkinnerOptions& options) {
   const size_t nv = restMesh.positions.size();
   if (skin.joints.size() != nv || skin.weights.size() != nv)
     return Status::error(StatusCode::InvalidInput, "skinning: skin weights must have one entry per vertex (" +
@@ -148,9 +148,14 @@ Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJo
       return Status::error(StatusCode::InvalidInput, std::string("skinning: non-finite rest joint ") + jointName(jointAt(j)));
   if (!(options.sigma > 0) || !std::isfinite(options.sigma))
     return Status::error(StatusCode::InvalidInput, "skinning: sigma must be positive");
+  return Status::success();
+}
 
-  // Normalised, merged, descending influences.
-  std::vector<Influences> inf(nv);
+// Each vertex's influences normalised, merged and in descending order of weight.
+Status normaliseInfluences(const SkinWeights& skin, std::vector<VertexInfluences>* out) {
+  const size_t nv = skin.weights.size();
+  std::vector<VertexInfluences>& inf = *out;
+  inf.assign(nv, VertexInfluences{});
   for (size_t i = 0; i < nv; ++i) {
     float acc[kJointCount] = {};
     for (int s = 0; s < 4; ++s) {
@@ -160,7 +165,7 @@ Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJo
       if (skin.joints[i][s] >= kJointCount) return Status::error(StatusCode::InvalidInput, vertexMessage("joint index out of range", i));
       acc[skin.joints[i][s]] += w;
     }
-    Influences& v = inf[i];
+    VertexInfluences& v = inf[i];
     double sum = 0;
     for (int j = 0; j < kJointCount; ++j)
       if (acc[j] > 0) {
@@ -179,125 +184,155 @@ Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJo
         std::swap(v.joint[b], v.joint[b - 1]);
       }
   }
+  return Status::success();
+}
 
-  // Surface elements: each triangle, or where its corners' weights differ by more than maxWeightStep
-  // (Euclidean), its n x n sub-triangles with linearly interpolated weights (Le & Hodgins subdivide the
-  // mesh likewise so that the discrete integral sees the weights change gradually).
-  const size_t nt = restMesh.triangleCount();
-  const float step = options.maxWeightStep;
-  const int maxSub = 8;
-  struct Element { uint8_t count; uint8_t joint[12]; float weight[12]; };
-  size_t elementCount = 0;
-  auto forEachElement = [&](size_t t, auto&& fn) {
-    const float area = restMesh.triangleArea(t);
-    if (!(area > 0)) return;
-    float w[3][kJointCount] = {};
-    uint8_t used[kJointCount] = {};
+// A surface element's influences (a sub-triangle's interpolated weights over up to 12 joints).
+struct Element {
+  uint8_t count;
+  uint8_t joint[12];
+  float weight[12];
+};
+
+// The surface elements of triangle t, each passed to fn(area, centroid, element): the triangle, or where its
+// corners' weights differ by more than maxWeightStep (Euclidean), its n x n sub-triangles with linearly
+// interpolated weights (Le & Hodgins subdivide the mesh likewise so that the discrete integral sees the
+// weights change gradually). Elements with fewer than two influences are in no pair list and are skipped.
+template <class Fn>
+void forEachElement(const TriangleMesh& restMesh, const std::vector<VertexInfluences>& inf, float step, size_t t, Fn&& fn) {
+  constexpr int kMaxSubdivision = 8;
+  const float area = restMesh.triangleArea(t);
+  if (!(area > 0)) return;
+  float w[3][kJointCount] = {};
+  uint8_t used[kJointCount] = {};
+  for (int c = 0; c < 3; ++c) {
+    const VertexInfluences& v = inf[restMesh.indices[t * 3 + c]];
+    for (int k = 0; k < v.count; ++k) { w[c][v.joint[k]] = v.weight[k]; used[v.joint[k]] = 1; }
+  }
+  Element e{};
+  uint8_t joints[12];
+  int nj = 0;
+  for (int j = 0; j < kJointCount; ++j)
+    if (used[j]) joints[nj++] = static_cast<uint8_t>(j);
+  if (nj < 2) return;  // one influence: in no pair list
+  int n = 1;
+  if (step > 0) {
+    float d2max = 0;
     for (int c = 0; c < 3; ++c) {
-      const Influences& v = inf[restMesh.indices[t * 3 + c]];
-      for (int k = 0; k < v.count; ++k) { w[c][v.joint[k]] = v.weight[k]; used[v.joint[k]] = 1; }
-    }
-    Element e{};
-    uint8_t joints[12];
-    int nj = 0;
-    for (int j = 0; j < kJointCount; ++j)
-      if (used[j]) joints[nj++] = static_cast<uint8_t>(j);
-    if (nj < 2) return;  // one influence: in no pair list
-    int n = 1;
-    if (step > 0) {
-      float d2max = 0;
-      for (int c = 0; c < 3; ++c) {
-        float d2 = 0;
-        for (int k = 0; k < nj; ++k) {
-          const float d = w[c][joints[k]] - w[(c + 1) % 3][joints[k]];
-          d2 += d * d;
-        }
-        d2max = std::max(d2max, d2);
-      }
-      n = std::min(maxSub, std::max(1, static_cast<int>(std::ceil(std::sqrt(d2max) / step - 1e-4f))));
-    }
-    const glm::vec3 p0 = restMesh.vertex(t, 0), p1 = restMesh.vertex(t, 1), p2 = restMesh.vertex(t, 2);
-    const float subArea = area / float(n * n);
-    auto emit = [&](float b0, float b1) {  // an element by its centroid's barycentric coordinates
-      const float b2 = 1.0f - b0 - b1;
-      e.count = 0;
+      float d2 = 0;
       for (int k = 0; k < nj; ++k) {
-        const int j = joints[k];
-        const float wj = b0 * w[0][j] + b1 * w[1][j] + b2 * w[2][j];
-        if (wj > 0) { e.joint[e.count] = static_cast<uint8_t>(j); e.weight[e.count] = wj; ++e.count; }
+        const float d = w[c][joints[k]] - w[(c + 1) % 3][joints[k]];
+        d2 += d * d;
       }
-      if (e.count >= 2) fn(subArea, b0 * p0 + b1 * p1 + b2 * p2, e);
-    };
-    if (n == 1) { emit(1.0f / 3, 1.0f / 3); return; }
-    const float inv = 1.0f / (3.0f * n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; i + j < n; ++j) {
-        emit((3 * i + 1) * inv, (3 * j + 1) * inv);                      // upward sub-triangle
-        if (i + j + 2 <= n) emit((3 * i + 2) * inv, (3 * j + 2) * inv);  // downward
-      }
+      d2max = std::max(d2max, d2);
+    }
+    n = std::min(kMaxSubdivision, std::max(1, static_cast<int>(std::ceil(std::sqrt(d2max) / step - 1e-4f))));
+  }
+  const glm::vec3 p0 = restMesh.vertex(t, 0), p1 = restMesh.vertex(t, 1), p2 = restMesh.vertex(t, 2);
+  const float subArea = area / float(n * n);
+  auto emit = [&](float b0, float b1) {  // an element by its centroid's barycentric coordinates
+    const float b2 = 1.0f - b0 - b1;
+    e.count = 0;
+    for (int k = 0; k < nj; ++k) {
+      const int j = joints[k];
+      const float wj = b0 * w[0][j] + b1 * w[1][j] + b2 * w[2][j];
+      if (wj > 0) { e.joint[e.count] = static_cast<uint8_t>(j); e.weight[e.count] = wj; ++e.count; }
+    }
+    if (e.count >= 2) fn(subArea, b0 * p0 + b1 * p1 + b2 * p2, e);
   };
+  if (n == 1) { emit(1.0f / 3, 1.0f / 3); return; }
+  const float inv = 1.0f / (3.0f * n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      emit((3 * i + 1) * inv, (3 * j + 1) * inv);                      // upward sub-triangle
+      if (i + j + 2 <= n) emit((3 * i + 2) * inv, (3 * j + 2) * inv);  // downward
+    }
+}
 
-  // Per-pair element lists (two passes: count, fill).
-  double totalArea = 0;
-  for (size_t t = 0; t < nt; ++t) totalArea += restMesh.triangleArea(t);
-  PairLists lists;
-  lists.offset.assign(kPairSlots + 1, 0);
+// The pair lists as they are gathered: the exact entries of unbinned pairs (pair-major, pair p at
+// [fillAt[p], fillAt[p] + exactCount[p])) and the grid cells of binned ones (double sums per cell).
+struct PairGathering {
+  struct Cell { double m = 0, ma = 0, mb = 0, mx = 0, my = 0, mz = 0; };
+  int grid = 0;
+  std::vector<uint8_t> binned;                // per pair slot
+  std::vector<uint32_t> exactCount, fillAt;   // per pair slot (fillAt has one more)
+  PairLists exact;                            // offset unused
+  std::vector<std::vector<Cell>> cells;       // per binned pair, grid x grid
+};
+
+// How many elements each joint pair's list gets (the first of two passes over the elements).
+std::vector<uint32_t> countPairElements(const TriangleMesh& restMesh, const std::vector<VertexInfluences>& inf, float step,
+                                        size_t* elementCount) {
   std::vector<uint32_t> counts(kPairSlots, 0);
-  for (size_t t = 0; t < nt; ++t)
-    forEachElement(t, [&](float, const glm::vec3&, const Element& el) {
-      ++elementCount;
+  for (size_t t = 0; t < restMesh.triangleCount(); ++t)
+    forEachElement(restMesh, inf, step, t, [&](float, const glm::vec3&, const Element& el) {
+      ++*elementCount;
       for (int x = 0; x < el.count; ++x)
         for (int y = x + 1; y < el.count; ++y) ++counts[pairSlot(el.joint[x], el.joint[y])];
     });
-  stats_.elements = elementCount;
+  return counts;
+}
 
-  // Pairs to bin: the grid replaces their triangles.
-  const int grid = std::max(0, options.binResolution);
-  std::vector<uint8_t> binned(kPairSlots, 0);
+// Which pairs to bin (more than binMinElements elements: a grid over their weights replaces them), and room for
+// the exact entries of the others.
+PairGathering planPairLists(const std::vector<uint32_t>& counts, const SkinnerOptions& options, size_t* binnedPairs) {
+  PairGathering g;
+  g.grid = std::max(0, options.binResolution);
+  g.binned.assign(kPairSlots, 0);
   for (int p = 0; p < kPairSlots; ++p)
-    if (grid > 0 && counts[p] > static_cast<uint32_t>(std::max(0, options.binMinElements))) {
-      binned[p] = 1;
-      ++stats_.binnedPairs;
+    if (g.grid > 0 && counts[p] > static_cast<uint32_t>(std::max(0, options.binMinElements))) {
+      g.binned[p] = 1;
+      ++*binnedPairs;
     }
-
-  // Exact entries first (pair-major), binned pairs accumulated in double cells then appended.
-  std::vector<uint32_t> exactCount(kPairSlots, 0);
-  for (int p = 0; p < kPairSlots; ++p) exactCount[p] = binned[p] ? 0 : counts[p];
-  std::vector<uint32_t> fillAt(kPairSlots + 1, 0);
-  for (int p = 0; p < kPairSlots; ++p) fillAt[p + 1] = fillAt[p] + exactCount[p];
-  const size_t exactTotal = fillAt[kPairSlots];
-  std::vector<float> ea(exactTotal), eb(exactTotal), em(exactTotal), ex(exactTotal), ey(exactTotal), ez(exactTotal);
-  struct Cell { double m = 0, ma = 0, mb = 0, mx = 0, my = 0, mz = 0; };
-  std::vector<std::vector<Cell>> cells(kPairSlots);
+  g.exactCount.assign(kPairSlots, 0);
+  for (int p = 0; p < kPairSlots; ++p) g.exactCount[p] = g.binned[p] ? 0 : counts[p];
+  g.fillAt.assign(kPairSlots + 1, 0);
+  for (int p = 0; p < kPairSlots; ++p) g.fillAt[p + 1] = g.fillAt[p] + g.exactCount[p];
+  const size_t exactTotal = g.fillAt[kPairSlots];
+  for (std::vector<float>* v : {&g.exact.a, &g.exact.b, &g.exact.m, &g.exact.mx, &g.exact.my, &g.exact.mz}) v->resize(exactTotal);
+  g.cells.resize(kPairSlots);
   for (int p = 0; p < kPairSlots; ++p)
-    if (binned[p]) cells[p].resize(static_cast<size_t>(grid) * grid);
-  std::vector<uint32_t> cursor(fillAt.begin(), fillAt.end() - 1);
-  for (size_t t = 0; t < nt; ++t)
-    forEachElement(t, [&](float area, const glm::vec3& centroid, const Element& el) {
+    if (g.binned[p]) g.cells[p].resize(static_cast<size_t>(g.grid) * g.grid);
+  return g;
+}
+
+// The second pass: each element's pairs written as exact entries or added into their pair's grid cell.
+void gatherPairEntries(const TriangleMesh& restMesh, const std::vector<VertexInfluences>& inf, float step, PairGathering* g) {
+  std::vector<uint32_t> cursor(g->fillAt.begin(), g->fillAt.end() - 1);
+  const int grid = g->grid;
+  PairLists& ex = g->exact;
+  for (size_t t = 0; t < restMesh.triangleCount(); ++t)
+    forEachElement(restMesh, inf, step, t, [&](float area, const glm::vec3& centroid, const Element& el) {
       for (int x = 0; x < el.count; ++x)
         for (int y = x + 1; y < el.count; ++y) {
           const int p = pairSlot(el.joint[x], el.joint[y]);
           const float a = el.weight[x], b = el.weight[y];
           const float m = area * a * b;
-          if (!binned[p]) {
+          if (!g->binned[p]) {
             const uint32_t e = cursor[p]++;
-            ea[e] = a; eb[e] = b; em[e] = m;
-            ex[e] = m * centroid.x; ey[e] = m * centroid.y; ez[e] = m * centroid.z;
+            ex.a[e] = a; ex.b[e] = b; ex.m[e] = m;
+            ex.mx[e] = m * centroid.x; ex.my[e] = m * centroid.y; ex.mz[e] = m * centroid.z;
           } else {
             const int ia = std::min(grid - 1, static_cast<int>(a * grid));
             const int ib = std::min(grid - 1, static_cast<int>(b * grid));
-            Cell& c = cells[p][static_cast<size_t>(ia) * grid + ib];
+            PairGathering::Cell& c = g->cells[p][static_cast<size_t>(ia) * grid + ib];
             c.m += m; c.ma += double(m) * a; c.mb += double(m) * b;
             c.mx += double(m) * centroid.x; c.my += double(m) * centroid.y; c.mz += double(m) * centroid.z;
           }
         }
     });
-  // Final layout: per pair, its exact entries or its non-empty cells.
+}
+
+// The final layout: per pair, its exact entries or its non-empty cells (each cell one entry at its
+// mass-weighted mean weights).
+PairLists layOutPairLists(const PairGathering& g) {
+  PairLists lists;
+  lists.offset.assign(kPairSlots + 1, 0);
   for (int p = 0; p < kPairSlots; ++p) {
-    size_t n = exactCount[p];
-    if (binned[p]) {
+    size_t n = g.exactCount[p];
+    if (g.binned[p]) {
       n = 0;
-      for (const Cell& c : cells[p]) n += c.m > 0;
+      for (const PairGathering::Cell& c : g.cells[p]) n += c.m > 0;
     }
     lists.offset[p + 1] = lists.offset[p] + static_cast<uint32_t>(n);
   }
@@ -306,16 +341,17 @@ Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJo
   lists.mx.resize(total); lists.my.resize(total); lists.mz.resize(total);
   for (int p = 0; p < kPairSlots; ++p) {
     uint32_t o = lists.offset[p];
-    if (!binned[p]) {
-      const uint32_t s = fillAt[p], n = exactCount[p];
-      std::copy(ea.begin() + s, ea.begin() + s + n, lists.a.begin() + o);
-      std::copy(eb.begin() + s, eb.begin() + s + n, lists.b.begin() + o);
-      std::copy(em.begin() + s, em.begin() + s + n, lists.m.begin() + o);
-      std::copy(ex.begin() + s, ex.begin() + s + n, lists.mx.begin() + o);
-      std::copy(ey.begin() + s, ey.begin() + s + n, lists.my.begin() + o);
-      std::copy(ez.begin() + s, ez.begin() + s + n, lists.mz.begin() + o);
+    if (!g.binned[p]) {
+      const uint32_t s = g.fillAt[p], n = g.exactCount[p];
+      const PairLists& ex = g.exact;
+      std::copy(ex.a.begin() + s, ex.a.begin() + s + n, lists.a.begin() + o);
+      std::copy(ex.b.begin() + s, ex.b.begin() + s + n, lists.b.begin() + o);
+      std::copy(ex.m.begin() + s, ex.m.begin() + s + n, lists.m.begin() + o);
+      std::copy(ex.mx.begin() + s, ex.mx.begin() + s + n, lists.mx.begin() + o);
+      std::copy(ex.my.begin() + s, ex.my.begin() + s + n, lists.my.begin() + o);
+      std::copy(ex.mz.begin() + s, ex.mz.begin() + s + n, lists.mz.begin() + o);
     } else {
-      for (const Cell& c : cells[p]) {
+      for (const PairGathering::Cell& c : g.cells[p]) {
         if (!(c.m > 0)) continue;
         lists.a[o] = float(c.ma / c.m); lists.b[o] = float(c.mb / c.m); lists.m[o] = float(c.m);
         lists.mx[o] = float(c.mx); lists.my[o] = float(c.my); lists.mz[o] = float(c.mz);
@@ -323,73 +359,113 @@ Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJo
       }
     }
   }
-  stats_.pairEntries = total;
+  return lists;
+}
 
-  // One CoR per distinct multi-influence weight vector, computed in the order of their joint sets so
-  // that consecutive queries read the same pair lists from cache.
+// The distinct multi-influence weight vectors (one CoR each), with a representative vertex each, the set of
+// every vertex (UINT32_MAX: one influence), and the order to compute them in: by joint set, so that
+// consecutive queries read the same pair lists from cache.
+struct WeightSets {
+  std::vector<uint32_t> representative;
+  std::vector<uint32_t> ofVertex;
+  std::vector<uint32_t> order;
+};
+
+WeightSets groupWeightSets(const std::vector<VertexInfluences>& inf) {
+  WeightSets ws;
   std::unordered_map<WeightKey, uint32_t, WeightKeyHash> setOf;
-  std::vector<uint32_t> setRep;                // a vertex with the set's weights
-  std::vector<uint32_t> setOfVertex(nv, UINT32_MAX);
-  for (size_t i = 0; i < nv; ++i) {
-    const Influences& v = inf[i];
+  ws.ofVertex.assign(inf.size(), UINT32_MAX);
+  for (size_t i = 0; i < inf.size(); ++i) {
+    const VertexInfluences& v = inf[i];
     if (v.count < 2) continue;
     WeightKey key{};
     key.count = v.count;
     for (int s = 0; s < v.count; ++s) { key.joint[s] = v.joint[s]; std::memcpy(&key.bits[s], &v.weight[s], 4); }
-    auto found = setOf.emplace(key, static_cast<uint32_t>(setRep.size()));
-    if (found.second) setRep.push_back(static_cast<uint32_t>(i));
-    setOfVertex[i] = found.first->second;
+    auto found = setOf.emplace(key, static_cast<uint32_t>(ws.representative.size()));
+    if (found.second) ws.representative.push_back(static_cast<uint32_t>(i));
+    ws.ofVertex[i] = found.first->second;
   }
-  std::vector<uint32_t> order(setRep.size());
-  std::vector<uint32_t> jointSetKey(setRep.size());
-  for (size_t s = 0; s < setRep.size(); ++s) {
-    order[s] = static_cast<uint32_t>(s);
-    const Influences& v = inf[setRep[s]];
+  const size_t n = ws.representative.size();
+  ws.order.resize(n);
+  std::vector<uint32_t> jointSetKey(n);
+  for (size_t s = 0; s < n; ++s) {
+    ws.order[s] = static_cast<uint32_t>(s);
+    const VertexInfluences& v = inf[ws.representative[s]];
     uint8_t js[4] = {255, 255, 255, 255};
     std::copy(v.joint, v.joint + v.count, js);
     std::sort(js, js + 4);
     jointSetKey[s] = (uint32_t(js[0]) << 24) | (uint32_t(js[1]) << 16) | (uint32_t(js[2]) << 8) | js[3];
   }
-  std::sort(order.begin(), order.end(), [&](uint32_t x, uint32_t y) {
+  std::sort(ws.order.begin(), ws.order.end(), [&](uint32_t x, uint32_t y) {
     return jointSetKey[x] != jointSetKey[y] ? jointSetKey[x] < jointSetKey[y] : x < y;
   });
+  return ws;
+}
 
+// Le & Hodgins eq. 4 for one weight vector: the CoR as the similarity-weighted mean of the elements' centroids
+// over every pair of its joints. False when the similarity mass is below `threshold` (LBS for that vertex).
+bool centreOfRotation(const VertexInfluences& v, const PairLists& lists, float invSigma2, double threshold, glm::vec3* cor,
+                      size_t* kernels) {
+  double num[3] = {0, 0, 0}, den = 0;
+  for (int x = 0; x < v.count; ++x)
+    for (int y = x + 1; y < v.count; ++y) {
+      // The pair's lower joint carries list weight `a`.
+      int j = v.joint[x], k = v.joint[y];
+      float wj = v.weight[x], wk = v.weight[y];
+      if (j > k) { std::swap(j, k); std::swap(wj, wk); }
+      const int p = pairSlot(j, k);
+      const uint32_t b0 = lists.offset[p], b1 = lists.offset[p + 1];
+      double sums[4];
+      pairSums(lists, b0, b1, wj, wk, invSigma2, sums);
+      *kernels += b1 - b0;
+      const double f = double(wj) * wk;
+      num[0] += f * sums[0];
+      num[1] += f * sums[1];
+      num[2] += f * sums[2];
+      den += f * sums[3];
+    }
+  if (!(den > threshold && den > 0)) return false;
+  *cor = glm::vec3(float(num[0] / den), float(num[1] / den), float(num[2] / den));
+  return true;
+}
+
+}  // namespace
+
+// Checks the input, normalises the influences, gathers the surface elements into one list per joint pair
+// (binned where long), then computes one CoR per distinct weight vector (Le & Hodgins Sec 4.2).
+Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJoints, const SkinWeights& skin,
+                      const SkinnerOptions& options) {
+  *this = Skinner();
+  Status s = checkSkinInputs(restMesh, restJoints, skin, options);
+  std::vector<VertexInfluences> inf;
+  if (s.ok()) s = normaliseInfluences(skin, &inf);
+  if (!s.ok()) return s;
+  const size_t nv = restMesh.positions.size(), nt = restMesh.triangleCount();
+  const float step = options.maxWeightStep;
+
+  double totalArea = 0;
+  for (size_t t = 0; t < nt; ++t) totalArea += restMesh.triangleArea(t);
+  const std::vector<uint32_t> counts = countPairElements(restMesh, inf, step, &stats_.elements);
+  PairGathering gathering = planPairLists(counts, options, &stats_.binnedPairs);
+  gatherPairEntries(restMesh, inf, step, &gathering);
+  const PairLists lists = layOutPairLists(gathering);
+  gathering = PairGathering();
+  stats_.pairEntries = lists.offset[kPairSlots];
+
+  const WeightSets sets = groupWeightSets(inf);
   const float invSigma2 = 1.0f / (options.sigma * options.sigma);
   const double threshold = options.minSimilarity * totalArea;
-  std::vector<glm::vec3> setCor(setRep.size(), glm::vec3(0));
-  std::vector<uint8_t> setOk(setRep.size(), 0);
+  std::vector<glm::vec3> setCor(sets.representative.size(), glm::vec3(0));
+  std::vector<uint8_t> setOk(sets.representative.size(), 0);
   size_t kernels = 0;
-  for (uint32_t s : order) {
-    const Influences& v = inf[setRep[s]];
-    double num[3] = {0, 0, 0}, den = 0;
-    for (int x = 0; x < v.count; ++x)
-      for (int y = x + 1; y < v.count; ++y) {
-        // The pair's lower joint carries list weight `a`.
-        int j = v.joint[x], k = v.joint[y];
-        float wj = v.weight[x], wk = v.weight[y];
-        if (j > k) { std::swap(j, k); std::swap(wj, wk); }
-        const int p = pairSlot(j, k);
-        const uint32_t b0 = lists.offset[p], b1 = lists.offset[p + 1];
-        double sums[4];
-        pairSums(lists, b0, b1, wj, wk, invSigma2, sums);
-        kernels += b1 - b0;
-        const double f = double(wj) * wk;
-        num[0] += f * sums[0];
-        num[1] += f * sums[1];
-        num[2] += f * sums[2];
-        den += f * sums[3];
-      }
-    if (den > threshold && den > 0) {
-      setOk[s] = 1;
-      setCor[s] = glm::vec3(float(num[0] / den), float(num[1] / den), float(num[2] / den));
-    }
-  }
+  for (uint32_t k : sets.order)
+    setOk[k] = centreOfRotation(inf[sets.representative[k]], lists, invSigma2, threshold, &setCor[k], &kernels);
   cor_.assign(nv, glm::vec3(0));
   hasCor_.assign(nv, 0);
   for (size_t i = 0; i < nv; ++i) {
-    const uint32_t s = setOfVertex[i];
-    if (s == UINT32_MAX || !setOk[s]) continue;
-    cor_[i] = setCor[s];
+    const uint32_t k = sets.ofVertex[i];
+    if (k == UINT32_MAX || !setOk[k]) continue;
+    cor_[i] = setCor[k];
     hasCor_[i] = 1;
     ++stats_.centers;
   }
@@ -399,7 +475,7 @@ Status Skinner::build(const TriangleMesh& restMesh, const JointPositions& restJo
   restJoints_ = restJoints;
   stats_.vertices = nv;
   stats_.triangles = nt;
-  stats_.weightSets = setRep.size();
+  stats_.weightSets = sets.representative.size();
   stats_.kernelEvaluations = kernels;
   return Status::success();
 }
@@ -427,7 +503,7 @@ void Skinner::deform(const JointPositions& posed, const JointRotations& global, 
   }
   const bool cor = method == SkinningMethod::OptimizedCentersOfRotation;
   for (size_t i = 0; i < nv; ++i) {
-    const Influences& inf = influences_[i];
+    const VertexInfluences& inf = influences_[i];
     const glm::vec3& v = rest_[i];
     if (!cor || !hasCor_[i]) {
       glm::vec3 d(0);

@@ -81,6 +81,14 @@ struct SkinnerStats {
 //
 // Deformation: O(V * influences) per pose, single-threaded, no allocation once `out` has its size.
 // Both methods are computed in displacement form, so the rest pose returns the rest mesh bit for bit.
+// A vertex's influences as the skinner keeps them: duplicate joints merged, weights normalised to sum 1,
+// at most four, in descending order of weight.
+struct VertexInfluences {
+  uint8_t count = 0;
+  uint8_t joint[4] = {0, 0, 0, 0};
+  float weight[4] = {0, 0, 0, 0};  // normalised, descending
+};
+
 class Skinner {
  public:
   // Validates and precomputes. Errors (InvalidInput): weights not one entry per vertex, an index out of
@@ -106,13 +114,8 @@ class Skinner {
   bool centerOfRotation(size_t vertex, glm::vec3* out) const;
 
  private:
-  struct Influences {
-    uint8_t count = 0;
-    uint8_t joint[4] = {0, 0, 0, 0};
-    float weight[4] = {0, 0, 0, 0};  // normalised, descending
-  };
   std::vector<glm::vec3> rest_;
-  std::vector<Influences> influences_;
+  std::vector<VertexInfluences> influences_;
   std::vector<glm::vec3> cor_;       // per vertex
   std::vector<uint8_t> hasCor_;      // per vertex
   JointPositions restJoints_{};
