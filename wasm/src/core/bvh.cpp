@@ -241,7 +241,133 @@ struct BuildTask {
 };
 constexpr uint32_t kNoParent = 0xffffffffu;
 
+// ---- TriangleBvh::build, stage by stage ----
+
+// A usable triangle as the build sorts it: its box, centroid and index. Kept contiguous so that each node's
+// pass over its range is sequential; partitioned in place as the tree grows.
+struct BuildRecord {
+  Aabb box;
+  glm::vec3 centroid;
+  uint32_t triangle;
+};
+
+// The triangles the tree holds: those the mask keeps, with indices in range and not degenerate.
+std::vector<BuildRecord> buildRecords(const TriangleMesh& mesh, const std::vector<uint8_t>* triangleMask) {
+  const size_t triangleCount = mesh.triangleCount();
+  const size_t vertexCount = mesh.vertexCount();
+  std::vector<BuildRecord> records;
+  records.reserve(triangleCount);
+  for (size_t t = 0; t < triangleCount; ++t) {
+    if (triangleMask && (t >= triangleMask->size() || (*triangleMask)[t] == 0)) continue;
+    const uint32_t* idx = &mesh.indices[t * 3];
+    if (idx[0] >= vertexCount || idx[1] >= vertexCount || idx[2] >= vertexCount) continue;
+    const glm::vec3 a = mesh.positions[idx[0]], b = mesh.positions[idx[1]], c = mesh.positions[idx[2]];
+    if (isDegenerateTriangle(a, b, c)) continue;
+    BuildRecord r;
+    r.box.min = glm::min(a, glm::min(b, c));
+    r.box.max = glm::max(a, glm::max(b, c));
+    r.centroid = (a + b + c) * (1.0f / 3.0f);
+    r.triangle = static_cast<uint32_t>(t);
+    records.push_back(r);
+  }
+  return records;
+}
+
+// The binned SAH's working arrays, made once per build and reused at every node.
+struct SahScratch {
+  struct Bin {
+    Aabb box;
+    uint32_t count = 0;
+  };
+  Bin binned[3][kMaxBins];
+  float rightArea[kMaxBins];
+  uint32_t rightCount[kMaxBins];
+};
+
+// A node's split plane: between bins `bin` and bin + 1 of `axis` (axis -1: none found), with the binning's
+// origin and scale so that the partition puts each triangle in the bin the cost was counted for.
+struct SahSplit {
+  int axis = -1, bin = -1;
+  glm::vec3 origin{0}, scale{0};
+  int bins = 0;
+  int binOf(const BuildRecord& r, int a) const {
+    return std::min(bins - 1, static_cast<int>((r.centroid[a] - origin[a]) * scale[a]));
+  }
+};
+
+// Binned SAH (Wald 2007): centroids into `bins` equal bins per axis, in one pass for the three axes; then the
+// bins - 1 planes per axis from prefix sweeps. An axis on which the centroids are flat (or too close for the
+// bin scale to be finite) has no candidate; so has every axis when the SAH is not `allowed` (too deep).
+SahSplit findSahSplit(const BuildRecord* first, const BuildRecord* last, const Aabb& centroidBox, int bins, bool allowed,
+                      SahScratch* scratch) {
+  SahSplit split;
+  split.bins = bins;
+  split.origin = centroidBox.min;
+  const glm::vec3 extent = centroidBox.max - centroidBox.min;
+  bool active[3] = {false, false, false};
+  if (allowed) {
+    for (int axis = 0; axis < 3; ++axis) {
+      split.scale[axis] = static_cast<float>(bins) / extent[axis];
+      active[axis] = extent[axis] > 0 && split.scale[axis] <= FLT_MAX;
+      for (int b = 0; b < bins; ++b) scratch->binned[axis][b] = SahScratch::Bin{};
+    }
+  }
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!active[axis]) continue;
+    SahScratch::Bin* axisBins = scratch->binned[axis];
+    const float lo = centroidBox.min[axis], sc = split.scale[axis];
+    for (const BuildRecord* r = first; r != last; ++r) {
+      SahScratch::Bin& bin = axisBins[std::min(bins - 1, static_cast<int>((r->centroid[axis] - lo) * sc))];
+      expandBox(&bin.box, r->box);
+      ++bin.count;
+    }
+  }
+  float bestCost = INFINITY;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (!active[axis]) continue;
+    const SahScratch::Bin* axisBins = scratch->binned[axis];
+    Aabb sweep;
+    uint32_t n = 0;
+    for (int b = bins - 1; b > 0; --b) {
+      expandBox(&sweep, axisBins[b].box);
+      n += axisBins[b].count;
+      scratch->rightArea[b] = surfaceArea(sweep);
+      scratch->rightCount[b] = n;
+    }
+    sweep = Aabb{};
+    n = 0;
+    for (int b = 0; b < bins - 1; ++b) {  // the plane between bins b and b + 1
+      expandBox(&sweep, axisBins[b].box);
+      n += axisBins[b].count;
+      if (n == 0 || scratch->rightCount[b + 1] == 0) continue;
+      const float cost = surfaceArea(sweep) * n + scratch->rightArea[b + 1] * scratch->rightCount[b + 1];
+      if (cost < bestCost) {
+        bestCost = cost;
+        split.axis = axis;
+        split.bin = b;
+      }
+    }
+  }
+  return split;
+}
+
+// Partitions a node's records at the split, or, with none (too deep for the SAH, or every centroid in one
+// point), at the median of the centroids' widest axis (equal centroids ordered by triangle index). Returns
+// the first record of the right half.
+BuildRecord* partitionRecords(BuildRecord* first, BuildRecord* last, const SahSplit& split, const Aabb& centroidBox) {
+  if (split.axis >= 0)
+    return std::partition(first, last, [&](const BuildRecord& r) { return split.binOf(r, split.axis) <= split.bin; });
+  const glm::vec3 extent = centroidBox.max - centroidBox.min;
+  const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+  BuildRecord* middle = first + (last - first) / 2;
+  std::nth_element(first, middle, last, [axis](const BuildRecord& l, const BuildRecord& r) {
+    return l.centroid[axis] < r.centroid[axis] || (l.centroid[axis] == r.centroid[axis] && l.triangle < r.triangle);
+  });
+  return middle;
+}
+
 }  // namespace
+
 
 bool isDegenerateTriangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c) {
   if (!finite3(a) || !finite3(b) || !finite3(c)) return true;
@@ -280,34 +406,12 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh, const std::vector<uint8_t>& t
   build(options, &triangleMask);
 }
 
+// Top down, depth first with an explicit stack (left child right after its parent): each node's box, then a
+// leaf or a split (findSahSplit, partitionRecords); finally the triangles packed in the leaves' order.
 void TriangleBvh::build(const BvhBuildOptions& options, const std::vector<uint8_t>* triangleMask) {
   const uint32_t maxLeaf = static_cast<uint32_t>(std::clamp(options.maxLeafTriangles, 1, 255));
   const int bins = std::clamp(options.sahBins, 2, kMaxBins);
-
-  // The usable triangles with their boxes and centroids, contiguous so that each node's pass over its
-  // range is sequential; partitioned in place as the tree grows.
-  struct Record {
-    Aabb box;
-    glm::vec3 centroid;
-    uint32_t triangle;
-  };
-  const size_t triangleCount = mesh_.triangleCount();
-  const size_t vertexCount = mesh_.vertexCount();
-  std::vector<Record> records;
-  records.reserve(triangleCount);
-  for (size_t t = 0; t < triangleCount; ++t) {
-    if (triangleMask && (t >= triangleMask->size() || (*triangleMask)[t] == 0)) continue;
-    const uint32_t* idx = &mesh_.indices[t * 3];
-    if (idx[0] >= vertexCount || idx[1] >= vertexCount || idx[2] >= vertexCount) continue;
-    const glm::vec3 a = mesh_.positions[idx[0]], b = mesh_.positions[idx[1]], c = mesh_.positions[idx[2]];
-    if (isDegenerateTriangle(a, b, c)) continue;
-    Record r;
-    r.box.min = glm::min(a, glm::min(b, c));
-    r.box.max = glm::max(a, glm::max(b, c));
-    r.centroid = (a + b + c) * (1.0f / 3.0f);
-    r.triangle = static_cast<uint32_t>(t);
-    records.push_back(r);
-  }
+  std::vector<BuildRecord> records = buildRecords(mesh_, triangleMask);
   nodes_.clear();
   order_.clear();
   packed_.clear();
@@ -315,14 +419,7 @@ void TriangleBvh::build(const BvhBuildOptions& options, const std::vector<uint8_
   if (records.empty()) return;
   nodes_.reserve(2 * (records.size() / maxLeaf + 1));
 
-  struct Bin {
-    Aabb box;
-    uint32_t count = 0;
-  };
-  Bin binned[3][kMaxBins];
-  float rightArea[kMaxBins];
-  uint32_t rightCount[kMaxBins];
-
+  SahScratch scratch;
   std::vector<BuildTask> tasks;
   tasks.push_back({0, static_cast<uint32_t>(records.size()), kNoParent, 1});
   while (!tasks.empty()) {
@@ -333,10 +430,10 @@ void TriangleBvh::build(const BvhBuildOptions& options, const std::vector<uint8_
     if (task.parent != kNoParent) nodes_[task.parent].first = nodeIndex;
     depth_ = std::max(depth_, task.depth);
 
-    Record* first = records.data() + task.begin;
-    Record* last = records.data() + task.end;
+    BuildRecord* first = records.data() + task.begin;
+    BuildRecord* last = records.data() + task.end;
     Aabb box, centroidBox;
-    for (const Record* r = first; r != last; ++r) {
+    for (const BuildRecord* r = first; r != last; ++r) {
       expandBox(&box, r->box);
       centroidBox.expand(r->centroid);
     }
@@ -347,73 +444,8 @@ void TriangleBvh::build(const BvhBuildOptions& options, const std::vector<uint8_
       nodes_[nodeIndex].count = count;
       continue;
     }
-
-    // Binned SAH (Wald 2007): centroids into `bins` equal bins per axis, in one pass for the three
-    // axes; then the bins - 1 planes per axis from prefix sweeps. An axis on which the centroids are
-    // flat (or too close for the bin scale to be finite) has no candidate.
-    const glm::vec3 extent = centroidBox.max - centroidBox.min;
-    glm::vec3 scale(0.0f);
-    bool active[3] = {false, false, false};
-    if (task.depth <= kSahDepthLimit) {
-      for (int axis = 0; axis < 3; ++axis) {
-        scale[axis] = static_cast<float>(bins) / extent[axis];
-        active[axis] = extent[axis] > 0 && scale[axis] <= FLT_MAX;
-        for (int b = 0; b < bins; ++b) binned[axis][b] = Bin{};
-      }
-    }
-    auto binOf = [&](const Record& r, int axis) {
-      return std::min(bins - 1, static_cast<int>((r.centroid[axis] - centroidBox.min[axis]) * scale[axis]));
-    };
-    for (int axis = 0; axis < 3; ++axis) {
-      if (!active[axis]) continue;
-      Bin* axisBins = binned[axis];
-      const float lo = centroidBox.min[axis], sc = scale[axis];
-      for (const Record* r = first; r != last; ++r) {
-        Bin& bin = axisBins[std::min(bins - 1, static_cast<int>((r->centroid[axis] - lo) * sc))];
-        expandBox(&bin.box, r->box);
-        ++bin.count;
-      }
-    }
-    int bestAxis = -1, bestBin = -1;
-    float bestCost = INFINITY;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (!active[axis]) continue;
-      Aabb sweep;
-      uint32_t n = 0;
-      for (int b = bins - 1; b > 0; --b) {
-        expandBox(&sweep, binned[axis][b].box);
-        n += binned[axis][b].count;
-        rightArea[b] = surfaceArea(sweep);
-        rightCount[b] = n;
-      }
-      sweep = Aabb{};
-      n = 0;
-      for (int b = 0; b < bins - 1; ++b) {  // the plane between bins b and b + 1
-        expandBox(&sweep, binned[axis][b].box);
-        n += binned[axis][b].count;
-        if (n == 0 || rightCount[b + 1] == 0) continue;
-        const float cost = surfaceArea(sweep) * n + rightArea[b + 1] * rightCount[b + 1];
-        if (cost < bestCost) {
-          bestCost = cost;
-          bestAxis = axis;
-          bestBin = b;
-        }
-      }
-    }
-
-    Record* middle;
-    if (bestAxis >= 0) {
-      middle = std::partition(first, last, [&](const Record& r) { return binOf(r, bestAxis) <= bestBin; });
-    } else {
-      // Too deep for the SAH, or every centroid in one point: split at the median of the widest axis
-      // (equal centroids ordered by triangle index).
-      const int axis = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-      middle = first + count / 2;
-      std::nth_element(first, middle, last, [axis](const Record& l, const Record& r) {
-        return l.centroid[axis] < r.centroid[axis] || (l.centroid[axis] == r.centroid[axis] && l.triangle < r.triangle);
-      });
-    }
-    const uint32_t mid = static_cast<uint32_t>(middle - records.data());
+    const SahSplit split = findSahSplit(first, last, centroidBox, bins, task.depth <= kSahDepthLimit, &scratch);
+    const uint32_t mid = static_cast<uint32_t>(partitionRecords(first, last, split, centroidBox) - records.data());
     nodes_[nodeIndex].count = 0;
     tasks.push_back({mid, task.end, nodeIndex, task.depth + 1});  // right, built after the left subtree
     tasks.push_back({task.begin, mid, kNoParent, task.depth + 1});  // left: the next node, nodeIndex + 1
@@ -421,6 +453,11 @@ void TriangleBvh::build(const BvhBuildOptions& options, const std::vector<uint8_
 
   order_.resize(records.size());
   for (size_t i = 0; i < records.size(); ++i) order_[i] = records[i].triangle;
+  packTriangles();
+}
+
+// Each triangle's query data (packed_) in order_'s order.
+void TriangleBvh::packTriangles() {
   packed_.resize(order_.size());
   for (size_t i = 0; i < order_.size(); ++i) {
     const uint32_t t = order_[i];

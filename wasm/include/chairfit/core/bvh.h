@@ -114,6 +114,7 @@ class TriangleBvh {
     uint32_t triangle;
   };
   void build(const BvhBuildOptions& options, const std::vector<uint8_t>* triangleMask);
+  void packTriangles();
   template <typename Visit> void forEachRayCandidate(const glm::vec3& origin, const glm::vec3& direction,
                                                      float tMin, float tMax, float pad, Visit&& visit) const;
 
