@@ -187,10 +187,27 @@ std::vector<BodyModifier> calibratedModifiers(const BodyCalibration& cal, const 
   return out;
 }
 
-Status buildCalibratedBody(const BodyPack& pack, const BodyCalibration& cal, const BodyParams& params, Avatar* out) {
-  BodyBuildOptions options;
-  options.modifiers = calibratedModifiers(cal, params);
-  auto buildAndMeasure = [&](const std::vector<BodyModifier>& mods, Avatar* a) {
+namespace {
+
+using Dimensions = std::array<double, kCalibratedDimensions>;
+
+Dimensions dimensionsOf(const Avatar& a) {
+  Dimensions d;
+  for (int i = 0; i < kCalibratedDimensions; ++i) d[i] = calibratedDimensionOf(a.anthropometry, CalibratedDimension(i));
+  return d;
+}
+
+// One calibration of one body: what it aims at and with what weights, the modifiers' response (Jacobian),
+// and the body built from the pack at a set of modifier values and measured.
+struct Calibration {
+  const BodyPack& pack;
+  const BodyParams& params;
+  BodyBuildOptions options;  // its modifiers: the current values
+  std::array<float, kCalibratedDimensions> target_f{};  // calibrationTargets
+  std::array<float, kCalibratedDimensions> w{};         // weightsFor
+  Jacobian J;
+
+  Status buildAndMeasure(const std::vector<BodyModifier>& mods, Avatar* a) const {
     BodyBuildOptions o = options;
     o.modifiers = mods;
     Status st = buildParametricBody(pack, params, a, o);
@@ -198,78 +215,79 @@ Status buildCalibratedBody(const BodyPack& pack, const BodyCalibration& cal, con
     a->massGiven = true;
     a->anthropometry.mass_kg = params.mass_kg;
     return measureAvatar(a);
-  };
-  Avatar best;
-  Status s = buildAndMeasure(options.modifiers, &best);
-  if (!s.ok()) return s;
-  const SexCalibration& c = cal.forSex(params.sex);
-  if (!c.hasModel || c.modifiers.empty()) {
-    *out = std::move(best);
-    return Status::success();
   }
-  const auto target = calibrationTargets(cal, params);
-  const auto w = weightsFor(params);
-  const bool overrides = params.poplitealHeight_m || params.buttockPoplitealLength_m || params.hipBreadthSitting_m ||
-                         params.elbowRestHeight_m;
-  Jacobian J(c.jacobian.size());
-  for (size_t k = 0; k < J.size(); ++k)
-    for (int d = 0; d < kCalibratedDimensions; ++d) J[k][d] = c.jacobian[k][d];
-  const size_t n = J.size();
-  auto dimsOf = [](const Avatar& a) {
-    std::array<double, kCalibratedDimensions> d;
-    for (int i = 0; i < kCalibratedDimensions; ++i) d[i] = calibratedDimensionOf(a.anthropometry, CalibratedDimension(i));
-    return d;
-  };
-  if (!overrides) {
-    // From sex, stature and mass alone the six targets are the survey's own predictions: Newton steps on
-    // the measured dimensions with the fixed Jacobian, damped (0.7 of each step: the response is not
-    // linear), until every dimension is within 1.5 mm or after 6 steps (the held-out accuracy of
-    // BodyCalibration.HeldOutErrorAgainstTheRegressionFloor is measured with exactly this).
-    for (int step = 0; step < 6; ++step) {
-      const std::array<double, kCalibratedDimensions> d = dimsOf(best);
-      std::array<double, kCalibratedDimensions> r;
-      double worst = 0;
-      for (int i = 0; i < kCalibratedDimensions; ++i) {
-        r[i] = target[i] - d[i];
-        worst = std::max(worst, std::fabs(r[i]));
-      }
-      if (worst < 0.0015) break;
-      const std::vector<double> dm = solveBounded(J, r, w);
-      for (size_t k = 0; k < n; ++k)
-        options.modifiers[k].value =
-            std::max(-kMaxModifier, std::min(kMaxModifier, options.modifiers[k].value + 0.7f * float(dm[k])));
-      Avatar refined;
-      s = buildAndMeasure(options.modifiers, &refined);
-      if (!s.ok()) return s;
-      best = std::move(refined);
+};
+
+// From sex, stature and mass alone the six targets are the survey's own predictions: Newton steps on the
+// measured dimensions with the fixed Jacobian, damped (0.7 of each step: the response is not linear), until
+// every dimension is within 1.5 mm or after 6 steps (the held-out accuracy of
+// BodyCalibration.HeldOutErrorAgainstTheRegressionFloor is measured with exactly this).
+Status refineTowardPredictions(Calibration* c, Avatar* best) {
+  const size_t n = c->J.size();
+  for (int step = 0; step < 6; ++step) {
+    const Dimensions d = dimensionsOf(*best);
+    std::array<double, kCalibratedDimensions> r;
+    double worst = 0;
+    for (int i = 0; i < kCalibratedDimensions; ++i) {
+      r[i] = c->target_f[i] - d[i];
+      worst = std::max(worst, std::fabs(r[i]));
     }
-    *out = std::move(best);
-    return Status::success();
+    if (worst < 0.0015) break;
+    const std::vector<double> dm = solveBounded(c->J, r, c->w);
+    for (size_t k = 0; k < n; ++k)
+      c->options.modifiers[k].value =
+          std::max(-kMaxModifier, std::min(kMaxModifier, c->options.modifiers[k].value + 0.7f * float(dm[k])));
+    Avatar refined;
+    Status s = c->buildAndMeasure(c->options.modifiers, &refined);
+    if (!s.ok()) return s;
+    *best = std::move(refined);
   }
-  // With the user's own measurements (weighted kGivenWeight against the predictions' 0.3) the targets
-  // conflict with how the body's dimensions move together (knee height follows the popliteal height), and
-  // the damped steps above drift along directions the dimensions barely see (measured: the upper-arm length
-  // and the trunk height walking to their bounds while a given hip breadth slipped from 1.5 to 10 mm off).
-  // So: Gauss-Newton on the measured dimensions that solves for the modifier values themselves, regularised
-  // toward zero and bounded as the first solution is (the same objective, with the body's own response),
-  // the Jacobian corrected after every build by Broyden's rank-one update (Broyden 1965, Math. Comp. 19:
-  // 577-593) to what the body actually did: the stored one is measured at the unmodified mean body, and a
-  // modifier's effect changes with the others (hip depth narrows the hips nearly twice as much once the
-  // hips are widened). A step that does not lower the objective is halved, at most twice. Stops when the
-  // given dimensions are within 0.5 mm and the objective gains less than 1%, or after kMaxBuilds bodies.
+  return Status::success();
+}
+
+// Broyden's rank-one update (Broyden 1965, Math. Comp. 19: 577-593) of the Jacobian after a step from m to
+// trial moved the dimensions from `before` to `after`: J += (observed change - predicted change) dm^T / |dm|^2.
+void broydenUpdate(const std::vector<double>& m, const std::vector<double>& trial, const Dimensions& before,
+                   const Dimensions& after, Jacobian* J) {
+  const size_t n = J->size();
+  double dm2 = 0;
+  for (size_t k = 0; k < n; ++k) dm2 += (trial[k] - m[k]) * (trial[k] - m[k]);
+  if (!(dm2 > 1e-12)) return;
+  for (int i = 0; i < kCalibratedDimensions; ++i) {
+    double predicted = 0;
+    for (size_t k = 0; k < n; ++k) predicted += (*J)[k][i] * (trial[k] - m[k]);
+    const double miss = (after[i] - before[i]) - predicted;
+    for (size_t k = 0; k < n; ++k) (*J)[k][i] += miss * (trial[k] - m[k]) / dm2;
+  }
+}
+
+// With the user's own measurements (weighted kGivenWeight against the predictions' 0.3) the targets conflict
+// with how the body's dimensions move together (knee height follows the popliteal height), and the damped
+// steps of refineTowardPredictions drift along directions the dimensions barely see (measured: the upper-arm
+// length and the trunk height walking to their bounds while a given hip breadth slipped from 1.5 to 10 mm
+// off). So: Gauss-Newton on the measured dimensions that solves for the modifier values themselves,
+// regularised toward zero and bounded as the first solution is (the same objective, with the body's own
+// response), the Jacobian corrected after every build by Broyden's update to what the body actually did: the
+// stored one is measured at the unmodified mean body, and a modifier's effect changes with the others (hip
+// depth narrows the hips nearly twice as much once the hips are widened). A step that does not lower the
+// objective is halved, at most twice. Stops when the given dimensions are within 0.5 mm and the objective
+// gains less than 1%, or after kMaxBuilds bodies.
+Status refineTowardMeasurements(Calibration* c, Avatar* best) {
   constexpr int kMaxBuilds = 12;
+  const size_t n = c->J.size();
+  const auto& target = c->target_f;
+  const auto& w = c->w;
   std::vector<double> m(n);
-  for (size_t k = 0; k < n; ++k) m[k] = options.modifiers[k].value;
-  auto objective = [&](const std::array<double, kCalibratedDimensions>& d, const std::vector<double>& mv) {
+  for (size_t k = 0; k < n; ++k) m[k] = c->options.modifiers[k].value;
+  auto objective = [&](const Dimensions& d, const std::vector<double>& mv) {
     double sum = 0;
     for (int i = 0; i < kCalibratedDimensions; ++i) sum += w[i] * (target[i] - d[i]) * (target[i] - d[i]);
     for (double v : mv) sum += kLambda * v * v;
     return sum;
   };
-  std::array<double, kCalibratedDimensions> dims = dimsOf(best);
+  Dimensions dims = dimensionsOf(*best);
   double score = objective(dims, m);
-  // The largest miss over the given dimensions.
-  auto worstMiss = [&]() {
+  auto worstMiss = [&]() {  // the largest miss over the given dimensions
     double worst = 0;
     for (int i = 0; i < kCalibratedDimensions; ++i)
       if (w[i] >= kGivenWeight) worst = std::max(worst, std::fabs(target[i] - dims[i]));
@@ -281,42 +299,33 @@ Status buildCalibratedBody(const BodyPack& pack, const BodyCalibration& cal, con
     std::array<double, kCalibratedDimensions> b;
     for (int i = 0; i < kCalibratedDimensions; ++i) {
       double jm = 0;
-      for (size_t k = 0; k < n; ++k) jm += J[k][i] * m[k];
+      for (size_t k = 0; k < n; ++k) jm += c->J[k][i] * m[k];
       b[i] = (target[i] - dims[i]) + jm;
     }
-    const std::vector<double> next = solveBounded(J, b, w);
+    const std::vector<double> next = solveBounded(c->J, b, w);
     bool improved = false;
     double t = 1.0;
     for (int halving = 0; halving < 3 && builds < kMaxBuilds; ++halving, t *= 0.5) {
       std::vector<double> trial(n);
-      std::vector<BodyModifier> mods = options.modifiers;
+      std::vector<BodyModifier> mods = c->options.modifiers;
       for (size_t k = 0; k < n; ++k) {
         trial[k] = m[k] + t * (next[k] - m[k]);
         mods[k].value = float(trial[k]);
       }
       Avatar a;
-      s = buildAndMeasure(mods, &a);
+      Status s = c->buildAndMeasure(mods, &a);
       if (!s.ok()) return s;
       ++builds;
-      const std::array<double, kCalibratedDimensions> d = dimsOf(a);
-      // Broyden: J += (observed change - predicted change) dm^T / |dm|^2.
-      double dm2 = 0;
-      for (size_t k = 0; k < n; ++k) dm2 += (trial[k] - m[k]) * (trial[k] - m[k]);
-      if (dm2 > 1e-12)
-        for (int i = 0; i < kCalibratedDimensions; ++i) {
-          double predicted = 0;
-          for (size_t k = 0; k < n; ++k) predicted += J[k][i] * (trial[k] - m[k]);
-          const double miss = (d[i] - dims[i]) - predicted;
-          for (size_t k = 0; k < n; ++k) J[k][i] += miss * (trial[k] - m[k]) / dm2;
-        }
+      const Dimensions d = dimensionsOf(a);
+      broydenUpdate(m, trial, dims, d, &c->J);
       const double sc = objective(d, trial);
       if (sc < score) {
         const double gain = score - sc;
         m = trial;
         dims = d;
         score = sc;
-        options.modifiers = mods;
-        best = std::move(a);
+        c->options.modifiers = mods;
+        *best = std::move(a);
         improved = true;
         done = worstMiss() < 0.0005 && gain < 0.01 * score;
         break;
@@ -324,6 +333,32 @@ Status buildCalibratedBody(const BodyPack& pack, const BodyCalibration& cal, con
     }
     if (!improved) break;
   }
+  return Status::success();
+}
+
+}  // namespace
+
+// The body at the first solution's modifiers (calibratedModifiers), then refined on the built body's own
+// measured dimensions: toward the survey's predictions, or toward the user's measurements when given.
+Status buildCalibratedBody(const BodyPack& pack, const BodyCalibration& cal, const BodyParams& params, Avatar* out) {
+  Calibration c{pack, params, BodyBuildOptions{}, {}, weightsFor(params), {}};
+  c.options.modifiers = calibratedModifiers(cal, params);
+  Avatar best;
+  Status s = c.buildAndMeasure(c.options.modifiers, &best);
+  if (!s.ok()) return s;
+  const SexCalibration& sc = cal.forSex(params.sex);
+  if (!sc.hasModel || sc.modifiers.empty()) {
+    *out = std::move(best);
+    return Status::success();
+  }
+  c.target_f = calibrationTargets(cal, params);
+  c.J.assign(sc.jacobian.size(), {});
+  for (size_t k = 0; k < c.J.size(); ++k)
+    for (int d = 0; d < kCalibratedDimensions; ++d) c.J[k][d] = sc.jacobian[k][d];
+  const bool overrides = params.poplitealHeight_m || params.buttockPoplitealLength_m || params.hipBreadthSitting_m ||
+                         params.elbowRestHeight_m;
+  s = overrides ? refineTowardMeasurements(&c, &best) : refineTowardPredictions(&c, &best);
+  if (!s.ok()) return s;
   *out = std::move(best);
   return Status::success();
 }
