@@ -12,6 +12,7 @@
 #include "chairfit/chair/chair_segmentation.h"
 #include "chairfit/chair/design_parameters.h"
 #include "chairfit/chair/part_names.h"
+#include "chairfit/seat/seat_materials.h"
 
 namespace chairfit {
 namespace {
@@ -158,9 +159,14 @@ PriorLabels priorLabelsOf(const LoadedScene& scene, LabelSource* labelsFrom) {
 
 // Upholstery: material and node names first, then a thick seat slab (>= 6 cm: foam cushions are 5-15 cm;
 // wooden and plastic seats 1-4 cm).
+// Only the materials the triangles show count: a KHR_materials_variants file also holds the materials of
+// the variants not chosen.
 void findUpholstery(const LoadedScene& scene, float seatThickness_m, ChairAnalysis* out) {
-  for (const auto& m : scene.materialNames)
-    if (nameSuggestsUpholstery(m)) { out->upholstered = true; out->upholsteredFrom = "names"; }
+  std::vector<bool> used(scene.materialNames.size(), false);
+  for (int32_t m : scene.triangleMaterial)
+    if (m >= 0 && size_t(m) < used.size()) used[m] = true;
+  for (size_t m = 0; m < scene.materialNames.size(); ++m)
+    if (used[m] && nameSuggestsUpholstery(scene.materialNames[m])) { out->upholstered = true; out->upholsteredFrom = "names"; }
   for (const auto& n : scene.nodes)
     if (nameSuggestsUpholstery(n.name) || nameSuggestsUpholstery(n.meshName)) { out->upholstered = true; out->upholsteredFrom = "names"; }
   if (!out->upholstered && seatThickness_m >= 0.06f) { out->upholstered = true; out->upholsteredFrom = "geometry"; }
@@ -291,6 +297,16 @@ Status scaleOptionsFromJson(const nlohmann::json& j, ScaleOptions* out) {
   return checkScaleOptions(*out);
 }
 
+Status variantOptionFromJson(const nlohmann::json& j, ChairAnalysisOptions* options) {
+  options->variant.clear();
+  if (!j.is_object() || !j.contains("variant") || j["variant"].is_null()) return Status::success();
+  const auto& v = j["variant"];
+  if (v.is_string()) options->variant = v.get<std::string>();
+  else if (v.is_number_unsigned() || (v.is_number_integer() && v.get<int64_t>() >= 0)) options->variant = std::to_string(v.get<uint64_t>());
+  else return Status::error(StatusCode::InvalidInput, "the variant must be a name or a 0-based index");
+  return Status::success();
+}
+
 Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& externals, const ChairAnalysisOptions& options,
                     ChairAnalysis* out) {
   *out = ChairAnalysis{};
@@ -298,6 +314,8 @@ Status analyseChair(const uint8_t* data, size_t size, const ExternalFiles& exter
   if (!s.ok()) return s;
   const double t0 = nowMs();
   s = loadGltf(data, size, externals, options.limits, &out->scene);
+  if (!s.ok()) return s;
+  s = selectMaterialVariant(&out->scene, options.variant);
   if (!s.ok()) return s;
   out->loadMs = nowMs() - t0;
   const PriorLabels prior = priorLabelsOf(out->scene, &out->labelsFrom);
@@ -362,6 +380,11 @@ nlohmann::json chairReportJson(const ChairAnalysis& a, const std::string& fileNa
   j["parts"] = {{"seat", counts[0]}, {"back", counts[1]}, {"arm", counts[2]}, {"other", counts[3]}};
   j["size_m"] = vec3Json(a.bounds.size());
   j["triangles"] = a.scene.mesh.triangleCount();
+  // KHR_materials_variants: the variant whose materials were read, and the ones the file offers.
+  j["materialVariant"] = a.scene.variant >= 0 ? json(a.scene.variantNames[a.scene.variant]) : json(nullptr);
+  j["materialVariants"] = a.scene.variantNames;
+  // The seat material the deformation would use without an override, and the name it was read from.
+  j["seatMaterial"] = seatMaterialJson(seatMaterialChoice(a, ""), a.scene);
   j["upholstered"] = a.upholstered;
   j["upholsteredFrom"] = a.upholsteredFrom.empty() ? json(nullptr) : json(a.upholsteredFrom);
   json warnings = json::array();

@@ -177,12 +177,97 @@ double AccessorView::get(size_t i, int c) const {
   return readComponent(base + i * stride + size_t(c) * gltfComponentSize(componentType), componentType, normalized);
 }
 
+namespace {
+
+// The bytes of `count` elements of `elemSize` bytes at `byteOffset` into bufferView `bvIndex`, checked
+// against the view and its buffer (glTF 2.0 spec 3.6.2.4). Elements lie the view's byteStride apart when
+// `useViewStride` (vertex attributes), else packed (sparse indices and values, spec 3.6.2.3). `name`
+// names the accessor in messages.
+Status bufferViewRange(const tinygltf::Model& model, int bvIndex, uint64_t byteOffset, uint64_t elemSize, uint64_t count,
+                       bool useViewStride, const std::string& name, const uint8_t** data, uint64_t* strideOut) {
+  if (bvIndex < 0 || bvIndex >= static_cast<int>(model.bufferViews.size()))
+    return invalid(name + " refers to bufferView " + std::to_string(bvIndex) + ", which does not exist");
+  const auto& bv = model.bufferViews[bvIndex];
+  if (bv.buffer < 0 || bv.buffer >= static_cast<int>(model.buffers.size()))
+    return invalid("bufferView " + std::to_string(bvIndex) + " refers to a buffer that does not exist");
+  const auto& buffer = model.buffers[bv.buffer].data;
+  const uint64_t stride = useViewStride && bv.byteStride ? bv.byteStride : elemSize;
+  if (stride < elemSize) return invalid(name + ": byteStride " + std::to_string(stride) + " is smaller than an element");
+  if (uint64_t(bv.byteOffset) + bv.byteLength > buffer.size())
+    return invalid("bufferView " + std::to_string(bvIndex) + " runs past the end of its buffer (" +
+                   std::to_string(uint64_t(bv.byteOffset) + bv.byteLength) + " > " + std::to_string(buffer.size()) + " bytes)");
+  // Every element takes at least one byte and the stride at most the view: this bounds the product below.
+  if (count > bv.byteLength || (count > 1 && stride > bv.byteLength) || byteOffset > bv.byteLength)
+    return invalid(name + " is larger than its bufferView: " + std::to_string(count) + " elements of " + std::to_string(elemSize) +
+                   " bytes in " + std::to_string(bv.byteLength));
+  const uint64_t need = count == 0 ? byteOffset : byteOffset + stride * (count - 1) + elemSize;
+  if (need > bv.byteLength)
+    return invalid(name + " is larger than its bufferView: needs " + std::to_string(need) + " bytes, has " +
+                   std::to_string(bv.byteLength));
+  *data = buffer.data() + bv.byteOffset + byteOffset;
+  if (strideOut) *strideOut = stride;
+  return Status::success();
+}
+
+// A sparse accessor, or one without a bufferView (all zeros), expanded into packed elements: the base
+// (the bufferView's elements, or zeros) with each sparse value written at its index (glTF 2.0 spec
+// 3.6.2.3). Indices are applied in order; the spec asks them to increase strictly, a repeated one keeps
+// its last value.
+Status expandAccessor(const tinygltf::Model& model, const tinygltf::Accessor& acc, uint64_t elemSize, const std::string& name,
+                      AccessorView* out) {
+  if (acc.count > kMaxSparseExpandedBytes / elemSize)
+    return Status::error(StatusCode::TooLarge, name + " would expand to " + std::to_string(acc.count) + " elements of " +
+                                                   std::to_string(elemSize) + " bytes, over the " +
+                                                   std::to_string(kMaxSparseExpandedBytes >> 20) + " MB limit");
+  auto dense = std::make_shared<std::vector<uint8_t>>(size_t(acc.count * elemSize), uint8_t(0));
+  if (acc.bufferView >= 0) {
+    const uint8_t* src = nullptr;
+    uint64_t stride = 0;
+    Status s = bufferViewRange(model, acc.bufferView, acc.byteOffset, elemSize, acc.count, true, name, &src, &stride);
+    if (!s.ok()) return s;
+    for (size_t i = 0; i < acc.count; ++i) std::memcpy(dense->data() + i * elemSize, src + i * stride, elemSize);
+  }
+  if (acc.sparse.isSparse) {
+    const auto& sp = acc.sparse;
+    if (sp.count < 1) return invalid(name + " has a sparse count of " + std::to_string(sp.count) + " (at least 1 is needed)");
+    if (uint64_t(sp.count) > acc.count)
+      return invalid(name + " has a sparse count of " + std::to_string(sp.count) + ", more than its count of " + std::to_string(acc.count));
+    const int indexType = sp.indices.componentType;
+    if (indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+        indexType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+      return invalid(name + ": its sparse indices are not unsigned integers (componentType " + std::to_string(indexType) + ")");
+    if (sp.indices.byteOffset < 0 || sp.values.byteOffset < 0) return invalid(name + ": a sparse byteOffset is negative");
+    const uint64_t indexSize = gltfComponentSize(indexType);
+    const uint8_t* indices = nullptr;
+    const uint8_t* values = nullptr;
+    Status s = bufferViewRange(model, sp.indices.bufferView, uint64_t(sp.indices.byteOffset), indexSize, uint64_t(sp.count), false,
+                               name + "'s sparse indices", &indices, nullptr);
+    if (!s.ok()) return s;
+    s = bufferViewRange(model, sp.values.bufferView, uint64_t(sp.values.byteOffset), elemSize, uint64_t(sp.count), false,
+                        name + "'s sparse values", &values, nullptr);
+    if (!s.ok()) return s;
+    for (int k = 0; k < sp.count; ++k) {
+      const uint64_t i = static_cast<uint64_t>(readComponent(indices + size_t(k) * indexSize, indexType, false));
+      if (i >= acc.count)
+        return invalid(name + " has sparse index " + std::to_string(i) + " (entry " + std::to_string(k) + ") out of range: it has " +
+                       std::to_string(acc.count) + " elements");
+      std::memcpy(dense->data() + i * elemSize, values + size_t(k) * elemSize, elemSize);
+    }
+  }
+  out->base = dense->data();
+  out->stride = static_cast<size_t>(elemSize);
+  out->owned = std::move(dense);
+  return Status::success();
+}
+
+}  // namespace
+
 Status viewAccessor(const tinygltf::Model& model, int index, const std::string& what, AccessorView* out) {
+  *out = AccessorView{};
   if (index < 0 || index >= static_cast<int>(model.accessors.size()))
     return invalid(what + " refers to accessor " + std::to_string(index) + ", which does not exist");
   const auto& acc = model.accessors[index];
   const std::string name = "accessor " + std::to_string(index) + " (" + what + ")";
-  if (acc.sparse.isSparse) return Status::error(StatusCode::Unsupported, name + " is sparse, which is not supported");
   const int compSize = gltfComponentSize(acc.componentType);
   const int comps = tinygltf::GetNumComponentsInType(static_cast<uint32_t>(acc.type));
   if (compSize == 0 || comps <= 0) return invalid(name + " has an unknown component type");
@@ -190,25 +275,14 @@ Status viewAccessor(const tinygltf::Model& model, int index, const std::string& 
   out->components = comps;
   out->componentType = acc.componentType;
   out->normalized = acc.normalized;
-  if (acc.count == 0) { out->base = nullptr; out->stride = 0; return Status::success(); }
-  if (acc.bufferView < 0) return Status::error(StatusCode::Unsupported, name + " has no bufferView (all zeros), which is not supported");
-  if (acc.bufferView >= static_cast<int>(model.bufferViews.size()))
-    return invalid(name + " refers to bufferView " + std::to_string(acc.bufferView) + ", which does not exist");
-  const auto& bv = model.bufferViews[acc.bufferView];
-  if (bv.buffer < 0 || bv.buffer >= static_cast<int>(model.buffers.size()))
-    return invalid("bufferView " + std::to_string(acc.bufferView) + " refers to a buffer that does not exist");
-  const auto& buffer = model.buffers[bv.buffer].data;
+  if (acc.count == 0) return Status::success();
   const uint64_t elemSize = uint64_t(compSize) * comps;
-  const uint64_t stride = bv.byteStride ? bv.byteStride : elemSize;
-  if (stride < elemSize) return invalid(name + ": byteStride " + std::to_string(stride) + " is smaller than an element");
-  if (uint64_t(bv.byteOffset) + bv.byteLength > buffer.size())
-    return invalid("bufferView " + std::to_string(acc.bufferView) + " runs past the end of its buffer (" +
-                   std::to_string(uint64_t(bv.byteOffset) + bv.byteLength) + " > " + std::to_string(buffer.size()) + " bytes)");
-  const uint64_t need = uint64_t(acc.byteOffset) + stride * (uint64_t(acc.count) - 1) + elemSize;
-  if (need > bv.byteLength)
-    return invalid(name + " is larger than its bufferView: needs " + std::to_string(need) + " bytes, has " +
-                   std::to_string(bv.byteLength));
-  out->base = buffer.data() + bv.byteOffset + acc.byteOffset;
+  if (acc.sparse.isSparse || acc.bufferView < 0) return expandAccessor(model, acc, elemSize, name, out);
+  const uint8_t* data = nullptr;
+  uint64_t stride = 0;
+  Status s = bufferViewRange(model, acc.bufferView, acc.byteOffset, elemSize, acc.count, true, name, &data, &stride);
+  if (!s.ok()) return s;
+  out->base = data;
   out->stride = static_cast<size_t>(stride);
   return Status::success();
 }
@@ -346,6 +420,9 @@ Status parseGltfModel(const uint8_t* data, size_t size, const ExternalFiles& ext
   FsContext ctx{&externals};
   loader.SetFsCallbacks(tinygltf::FsCallbacks{&fsFileExists, &fsExpand, &fsRead, &fsWrite, &ctx});
   loader.SetImageLoader(&ignoreImage, nullptr);
+  // Keep each object's extensions as JSON text too: tinygltf's parsed values drop empty objects from arrays
+  // (KHR_materials_variants' unnamed variants), which would shift the indices that refer to them.
+  loader.SetStoreOriginalJSONForExtrasAndExtensions(true);
   std::string err, warn;
   bool ok = glb ? loader.LoadBinaryFromMemory(model, &err, &warn, data, static_cast<unsigned int>(size), "")
                 : loader.LoadASCIIFromString(model, &err, &warn, jsonText, static_cast<unsigned int>(jsonLength), "");

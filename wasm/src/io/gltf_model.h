@@ -4,7 +4,9 @@
 // Internal to the core: it exposes tinygltf types.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -42,7 +44,9 @@ glm::mat4 nodeLocalMatrix(const tinygltf::Node& node);
 // Bytes per component of a glTF component type; 0 for an unknown type.
 int gltfComponentSize(int componentType);
 
-// A bounds-checked view of an accessor's elements (normalised integers read as [0,1] or [-1,1]).
+// A bounds-checked view of an accessor's elements (normalised integers read as [0,1] or [-1,1]). A sparse
+// accessor (glTF 2.0 spec 3.6.2.3) is expanded into `owned` (its base, or zeros, with the sparse values
+// written over it) and the view points there.
 struct AccessorView {
   const uint8_t* base = nullptr;
   size_t count = 0;
@@ -50,13 +54,22 @@ struct AccessorView {
   int components = 0;
   int componentType = 0;
   bool normalized = false;
+  std::shared_ptr<const std::vector<uint8_t>> owned;  // the expanded elements of a sparse accessor
 
   double get(size_t i, int c) const;
 };
 
+// The most bytes a sparse accessor may expand to (its count times its element size): a sparse accessor
+// without a bufferView holds no data of its own, so its count is not bounded by the file's size. 4 million
+// triangles' vertices as float VEC3 (LoadLimits::maxTriangles * 3 * 12 bytes) fit in a third of it.
+constexpr uint64_t kMaxSparseExpandedBytes = 512ull << 20;
+
 // Checks accessor `index` against its bufferView and buffer and fills *out. `what` names it in messages
-// ("POSITION of mesh 'seat'"). InvalidInput for anything out of bounds; Unsupported for sparse accessors
-// and accessors without a bufferView.
+// ("POSITION of mesh 'seat'"). A sparse accessor's indices and values are checked the same way (their
+// bufferViews and byte ranges, the sparse count at most the accessor's count, every index below it); an
+// accessor without a bufferView reads as zeros (spec 3.6.2.3), with its sparse values if it has them.
+// InvalidInput for anything out of bounds, naming the accessor; TooLarge for an accessor expanding past
+// kMaxSparseExpandedBytes.
 Status viewAccessor(const tinygltf::Model& model, int index, const std::string& what, AccessorView* out);
 
 }  // namespace chairfit

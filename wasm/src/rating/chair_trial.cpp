@@ -156,6 +156,7 @@ nlohmann::json trialReportJson(const ChairAnalysis& chair, const std::string& ch
     j["timings_ms"]["deformation"] = r(trial.deformation.ms, 0.01);
   }
   if (!trial.deformationNote.empty()) j["pressure"] = {{"note", trial.deformationNote}};
+  j["seatMaterial"] = seatMaterialJson(seatMaterialChoice(chair, options.deformation.material), chair.scene);
   j["scores"] = scoresJson(trial.scores);
   j["timings_ms"]["trial"] = r(trial.ms, 0.01);
   return j;

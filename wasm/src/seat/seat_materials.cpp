@@ -160,28 +160,51 @@ float seatMaterialStress_kPa(const SeatMaterial& m, float strain) {
   return c.back().y;
 }
 
+namespace {
+
+// Where a triangle's preset comes from: the first name that says something, material before node before
+// mesh, then the node's ancestors (cached per (material, node) pair: computed once each, not per triangle).
+struct NamedPreset {
+  int preset = -1;    // index into seatMaterials(), -1 = no name says
+  const char* from = "";  // "material" or "node"
+  std::string name;   // the name it was read from
+};
+
+class PresetNames {
+ public:
+  explicit PresetNames(const LoadedScene& scene) : scene_(scene) {}
+  const NamedPreset& of(int material, int node) {
+    const auto key = std::make_pair(material, node);
+    auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    NamedPreset r;
+    if (material >= 0 && size_t(material) < scene_.materialNames.size()) {
+      r.preset = indexOf(fromName(scene_.materialNames[material], true));
+      if (r.preset >= 0) r = {r.preset, "material", scene_.materialNames[material]};
+    }
+    for (int n = node, depth = 0; r.preset < 0 && n >= 0 && size_t(n) < scene_.nodes.size() && depth < 64; n = scene_.nodes[n].parent, ++depth) {
+      for (const std::string* name : {&scene_.nodes[n].name, &scene_.nodes[n].meshName}) {
+        const int p = indexOf(fromName(*name, false));
+        if (p >= 0) { r = {p, "node", *name}; break; }
+      }
+    }
+    return cache_.emplace(key, r).first->second;
+  }
+
+ private:
+  const LoadedScene& scene_;
+  std::map<std::pair<int, int>, NamedPreset> cache_;
+};
+
+}  // namespace
+
 std::vector<int> chairTriangleMaterials(const ChairAnalysis& chair, const std::string& materialOverride) {
   const LoadedScene& scene = chair.scene;
   const size_t nt = scene.mesh.triangleCount();
   std::vector<int> out(nt, indexOf(findSeatMaterial("wood")));
   const int overrideIndex = materialOverride.empty() ? -1 : indexOf(seatMaterialFromName(materialOverride));
   const int defaultSoft = indexOf(findSeatMaterial("medium-foam"));
-  // Per (material, node) pair: the first name that says something, material before node before mesh,
-  // then the node's ancestors.
-  std::map<std::pair<int, int>, int> cache;
-  auto fromNames = [&](int material, int node) -> int {
-    const auto key = std::make_pair(material, node);
-    auto it = cache.find(key);
-    if (it != cache.end()) return it->second;
-    int r = -1;
-    if (material >= 0 && size_t(material) < scene.materialNames.size()) r = indexOf(fromName(scene.materialNames[material], true));
-    for (int n = node, depth = 0; r < 0 && n >= 0 && size_t(n) < scene.nodes.size() && depth < 64; n = scene.nodes[n].parent, ++depth) {
-      r = indexOf(fromName(scene.nodes[n].name, false));
-      if (r < 0) r = indexOf(fromName(scene.nodes[n].meshName, false));
-    }
-    cache.emplace(key, r);
-    return r;
-  };
+  PresetNames names(scene);
   for (size_t t = 0; t < nt; ++t) {
     const Part p = t < chair.triangleParts.size() ? chair.triangleParts[t] : Part::Unknown;
     const bool seatOrBack = p == Part::Seat || p == Part::Back || p == Part::Headrest;
@@ -191,11 +214,53 @@ std::vector<int> chairTriangleMaterials(const ChairAnalysis& chair, const std::s
     }
     const int mat = t < scene.triangleMaterial.size() ? scene.triangleMaterial[t] : -1;
     const int node = t < scene.triangleNode.size() ? int(scene.triangleNode[t]) : -1;
-    const int named = fromNames(mat, node);
+    const int named = names.of(mat, node).preset;
     if (named >= 0) out[t] = named;
     else if (seatOrBack && chair.upholstered) out[t] = defaultSoft;
   }
   return out;
+}
+
+SeatMaterialChoice seatMaterialChoice(const ChairAnalysis& chair, const std::string& materialOverride) {
+  const LoadedScene& scene = chair.scene;
+  SeatMaterialChoice c;
+  if (!materialOverride.empty() && seatMaterialFromName(materialOverride)) {
+    c.preset = seatMaterialFromName(materialOverride)->name;
+    c.from = "override";
+    c.name = materialOverride;
+    return c;
+  }
+  // The (material, node) pair with the most seat triangles decides.
+  std::map<std::pair<int, int>, size_t> seatTriangles;
+  for (size_t t = 0; t < chair.triangleParts.size() && t < scene.triangleMaterial.size(); ++t)
+    if (chair.triangleParts[t] == Part::Seat) ++seatTriangles[{scene.triangleMaterial[t], int(scene.triangleNode[t])}];
+  if (seatTriangles.empty()) return c;
+  const auto most = std::max_element(seatTriangles.begin(), seatTriangles.end(),
+                                     [](const auto& a, const auto& b) { return a.second < b.second; });
+  PresetNames names(scene);
+  const NamedPreset& n = names.of(most->first.first, most->first.second);
+  if (n.preset >= 0) {
+    c.preset = seatMaterials()[n.preset].name;
+    c.from = n.from;
+    c.name = n.name;
+  } else {
+    c.preset = chair.upholstered ? "medium-foam" : "wood";
+    c.from = chair.upholstered ? "upholstered" : "default";
+  }
+  return c;
+}
+
+nlohmann::json seatMaterialJson(const SeatMaterialChoice& c, const LoadedScene& scene) {
+  using nlohmann::json;
+  if (c.preset.empty()) return nullptr;
+  const json variant = scene.variant >= 0 && size_t(scene.variant) < scene.variantNames.size() ? json(scene.variantNames[scene.variant]) : json(nullptr);
+  std::string why;
+  if (c.from == "override") why = "named by the caller";
+  else if (c.from == "material") why = "the seat's material '" + c.name + "'" + (variant.is_null() ? "" : " in variant '" + variant.get<std::string>() + "'") + " names it";
+  else if (c.from == "node") why = "the seat's node or mesh name '" + c.name + "' names it";
+  else if (c.from == "upholstered") why = "the chair looks upholstered and no name says which foam: medium foam";
+  else why = "no name says what the seat is made of and it does not look upholstered: a rigid seat";
+  return {{"preset", c.preset}, {"from", c.from}, {"name", c.name.empty() ? json(nullptr) : json(c.name)}, {"variant", variant}, {"why", why}};
 }
 
 }  // namespace chairfit

@@ -55,7 +55,14 @@ struct ChairAnalysisOptions {
   // hip breadth 0.43 m (ANSUR II, ERGONOMICS.md) plus elbow room, ~0.55 m.
   float personWidth_m = 0.55f;
   ScaleOptions scale;       // the model's scale (as drawn unless asked)
+  // KHR_materials_variants: the variant whose materials the analysis reads (its name or 0-based index,
+  // see selectMaterialVariant); "" = the file's default materials. An unknown one fails the analysis.
+  std::string variant;
 };
+
+// Reads {"variant": string | integer} into options->variant (absent or null: the defaults). InvalidInput
+// for another type.
+Status variantOptionFromJson(const nlohmann::json& json, ChairAnalysisOptions* options);
 
 // The scale an analysis applied: every position of the loaded scene multiplied by `factor`.
 struct AppliedScale {

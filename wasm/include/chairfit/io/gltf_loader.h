@@ -1,7 +1,8 @@
 // glTF 2.0 / GLB loading into world-space triangles (tinygltf 2.7.0).
 // Walks the whole scene graph (TRS and matrix transforms), reads every triangle primitive (TRIANGLES,
-// TRIANGLE_STRIP, TRIANGLE_FAN; indexed or not; float, normalised-integer and quantised positions), keeps
-// which node, mesh and material each triangle came from, and validates everything a hostile or broken
+// TRIANGLE_STRIP, TRIANGLE_FAN; indexed or not; float, normalised-integer and quantised positions; sparse
+// accessors), draws a mesh once per instance of EXT_mesh_gpu_instancing, keeps which node, mesh and
+// material each triangle came from and the KHR_materials_variants mappings, and validates everything a hostile or broken
 // file can get wrong (truncated or oversized GLB, bad JSON, out-of-range accessors and indices, NaN,
 // node cycles) so that callers always get either a usable scene or one clear message.
 #pragma once
@@ -47,6 +48,14 @@ struct SceneNode {
   Part extrasPart = Part::Unknown;  // from node or mesh extras {"chairfit": {"part": ...}}
 };
 
+// KHR_materials_variants (Khronos glTF extension registry): the material of one primitive's triangles
+// (all of its node's instances) in each variant.
+struct VariantMapping {
+  uint32_t firstTriangle = 0, endTriangle = 0;  // the primitive's triangles: [first, end) of LoadedScene::mesh
+  int32_t defaultMaterial = -1;                 // the primitive's own material (index into materialNames)
+  std::vector<int32_t> variantMaterial;         // per variant: its material, or -2 where the variant maps none
+};
+
 struct LoadedScene {
   TriangleMesh mesh;                      // world space, metres, Y up, zero-area triangles removed
   std::vector<uint32_t> triangleNode;     // per triangle: index into nodes
@@ -54,6 +63,9 @@ struct LoadedScene {
   std::vector<SceneNode> nodes;
   std::vector<std::string> materialNames;
   std::vector<OmiSeat> omiSeats;
+  std::vector<std::string> variantNames;       // KHR_materials_variants, in the file's order
+  std::vector<VariantMapping> variantMappings;  // the primitives that change material with the variant
+  int variant = -1;                             // the variant the triangle materials show; -1 = the defaults
   std::vector<std::string> extensionsUsed;
   std::vector<std::string> warnings;      // non-fatal oddities, machine-readable-ish ("skipped 3 zero-area triangles")
   std::string generator;                  // asset.generator
@@ -62,6 +74,12 @@ struct LoadedScene {
 // Loads a .glb or .gltf held in memory. `fileName` is used in messages only.
 Status loadGltf(const uint8_t* data, size_t size, const ExternalFiles& externals, const LoadLimits& limits,
                 LoadedScene* out);
+
+// Shows the KHR_materials_variants variant `variant` (its name exactly, else ignoring case, else its 0-based
+// index written in digits; an unnamed variant is "Variant N", N from 1) in scene->triangleMaterial and
+// scene->variant; "" restores the default materials. Fails (InvalidInput,
+// one line listing the variants) for a variant the file does not have.
+Status selectMaterialVariant(LoadedScene* scene, const std::string& variant);
 
 // Why a buffer or image URI may not be followed, or "" when it names a file inside the model's own folder
 // (or is a data: URI): a URL (any other scheme: chairfit never fetches), an absolute path, or a '..'

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <glm/glm.hpp>
+#include <nlohmann/json.hpp>
 
 #include "chairfit/chair/chair_analysis.h"
 
@@ -39,5 +40,20 @@ float seatMaterialStress_kPa(const SeatMaterial& material, float strain);
 // the node's ancestors' names that names a material; else medium foam on seat and back triangles of an
 // upholstered chair (ChairAnalysis::upholstered), wood for everything else.
 std::vector<int> chairTriangleMaterials(const ChairAnalysis& chair, const std::string& materialOverride);
+
+// The preset chairTriangleMaterials gives the chair's seat (the material and node of most seat
+// triangles), and why. With KHR_materials_variants the material names are those of the chosen variant
+// (selectMaterialVariant), so a variant whose seat material says "leather", "fabric", "foam", "mesh",
+// "wood", "plastic" or "metal" (the words seatMaterialFromName knows) chooses that preset.
+struct SeatMaterialChoice {
+  std::string preset;  // a seatMaterials() name; "" when the chair has no seat triangles
+  std::string from;    // "override" (the caller named it), "material" (a glTF material name), "node" (a node or
+                       // mesh name), "upholstered" (no name says; an upholstered chair: medium foam), "default" (wood)
+  std::string name;    // the override, or the glTF name the preset was read from; "" otherwise
+};
+SeatMaterialChoice seatMaterialChoice(const ChairAnalysis& chair, const std::string& materialOverride);
+// {"preset", "from", "name", "variant" (the chosen KHR_materials_variants variant or null), "why"}; null
+// when there is no seat.
+nlohmann::json seatMaterialJson(const SeatMaterialChoice& choice, const LoadedScene& scene);
 
 }  // namespace chairfit
