@@ -60,9 +60,9 @@ struct AccessorView {
 };
 
 // The most bytes a sparse accessor may expand to (its count times its element size): a sparse accessor
-// without a bufferView holds no data of its own, so its count is not bounded by the file's size. 4 million
-// triangles' vertices as float VEC3 (LoadLimits::maxTriangles * 3 * 12 bytes) fit in a third of it.
-constexpr uint64_t kMaxSparseExpandedBytes = 512ull << 20;
+// without a bufferView holds no data of its own, so its count is not bounded by the file's size. The
+// vertices of LoadLimits::maxTriangles (4 million) triangles as float VEC3 take 144 MB.
+constexpr uint64_t kMaxSparseExpandedBytes = 256ull << 20;
 
 // Checks accessor `index` against its bufferView and buffer and fills *out. `what` names it in messages
 // ("POSITION of mesh 'seat'"). A sparse accessor's indices and values are checked the same way (their

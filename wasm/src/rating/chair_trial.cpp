@@ -133,11 +133,17 @@ nlohmann::json trialReportJson(const ChairAnalysis& chair, const std::string& ch
   auto r = [](double v, double unit) { return std::round(v / unit) * unit; };
   if (trial.deformed) {
     const PressureSummary& p = trial.deformation.summary;
+    // The seat's material: the first soft material on a seat triangle, else on any triangle (a back or
+    // an arm: a rigid seat under a padded back).
     std::string material;
-    for (int m : trial.deformation.triangleMaterial)
-      if (m >= 0 && size_t(m) < seatMaterials().size() && !seatMaterials()[m].rigid) {
-        material = seatMaterials()[m].name;
-        break;
+    for (int pass = 0; pass < 2 && material.empty(); ++pass)
+      for (size_t t = 0; t < trial.deformation.triangleMaterial.size(); ++t) {
+        const int m = trial.deformation.triangleMaterial[t];
+        const bool seat = t < chair.triangleParts.size() && chair.triangleParts[t] == Part::Seat;
+        if ((pass == 1 || seat) && m >= 0 && size_t(m) < seatMaterials().size() && !seatMaterials()[m].rigid) {
+          material = seatMaterials()[m].name;
+          break;
+        }
       }
     j["pressure"] = {{"seatPeak_kPa", r(p.seatPeak_kPa, 0.01)},   {"seatMean_kPa", r(p.seatMean_kPa, 0.01)},
                      {"backPeak_kPa", r(p.backPeak_kPa, 0.01)},   {"backMean_kPa", r(p.backMean_kPa, 0.01)},
