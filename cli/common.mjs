@@ -48,6 +48,18 @@ export function scaleOptionsFrom(values, command, { require = false } = {}) {
   return require ? { requireScale: true } : {};
 }
 
+/** A product file's colourway (KHR_materials_variants, `fit` and `chair`): the variant whose materials are read. */
+export const VARIANT_OPTION = {
+  variant: { type: 'string', value: 'NAME', help: 'the product variant (glTF KHR_materials_variants) whose materials the chair has: its name or 0-based index' },
+};
+
+/** {variant} from --variant NAME, or {} for the file's own materials. */
+export function variantOptionFrom(values, command) {
+  if (values.variant === undefined) return {};
+  if (values.variant.trim() === '') throw new UsageError(`${command}: --variant needs a variant name or index`);
+  return { variant: values.variant };
+}
+
 /** The core's refusal of a suspect-scale chair in the CLI's words: the flags that choose a scale. */
 export function withScaleFlags(err) {
   if (err?.code === 'suspect-scale' && typeof err.message === 'string')

@@ -16,6 +16,9 @@ export function formatChairReport(r) {
   lines.push(`  size ${r.size_m.map((v) => v.toFixed(2)).join(' x ')} m, ${r.triangles} triangles, ${r.upholstered ? 'upholstered' : 'not upholstered'}`);
   if (r.scale && r.scale.from !== 'as-drawn')
     lines.push(`  scaled by ${r.scale.factor} (${r.scale.from}): the seat is ${cm(r.scale.seatHeightAsDrawn_m)} high as drawn`);
+  if (r.materialVariant) lines.push(`  variant '${r.materialVariant}' (of ${r.materialVariants.map((v) => `'${v}'`).join(', ')})`);
+  else if (r.materialVariants?.length) lines.push(`  variants ${r.materialVariants.map((v) => `'${v}'`).join(', ')}: the file's own materials shown (--variant NAME)`);
+  if (r.seatMaterial) lines.push(`  seat material ${r.seatMaterial.preset}: ${r.seatMaterial.why}`);
   r.seats.forEach((s, i) => {
     const p = s.designParameters;
     lines.push(`  seat ${i + 1} centred at (${s.centre.map((v) => v.toFixed(2)).join(', ')}) m`);

@@ -124,7 +124,7 @@ export class Session {
 
   /**
    * `chairfit chair`: the chair report of one model (report.file is the path given); scale: {scale?: number |
-   * 'auto', realSeatHeight_m?} (as drawn without one).
+   * 'auto', realSeatHeight_m?, variant?} (as drawn, in the file's own materials, without them).
    */
   analyse(chair, scale = {}) {
     return this.guard([nameOf(chair)], async () => {
@@ -199,6 +199,7 @@ export class Session {
   /**
    * Sits one body on one chair: request {chair: path | bytes model, body?: BodyParams, avatar?: {file,
    * stature_m}, options: {seat?, material?, optimizer?, units?, scale?: number | 'auto', realSeatHeight_m?, requireScale?,
+   * variant? (KHR_materials_variants name or index),
    * seatHeight_m?, seatHeightRange_m?}} -> the fit
    * report (as `chairfit fit --json` prints it: chair.file and avatar.file are the paths given) and, when
    * asked, the pressure map and the posed body (GLB). Any failure is thrown as a ChairfitError whose message
@@ -206,8 +207,8 @@ export class Session {
    */
   fitRequest(request, { pressureMap = false, posed = false } = {}) {
     return this.guard([nameOf(request.chair), nameOf(request.avatar?.file)], async () => {
-      const { scale, realSeatHeight_m, requireScale, ...options } = request.options;
-      const chairScale = Object.fromEntries(Object.entries({ scale, realSeatHeight_m, requireScale }).filter(([, v]) => v !== undefined));
+      const { scale, realSeatHeight_m, requireScale, variant, ...options } = request.options;
+      const chairScale = Object.fromEntries(Object.entries({ scale, realSeatHeight_m, requireScale, variant }).filter(([, v]) => v !== undefined));
       const core = await this.core();
       const chair = await this.chairHandle(core, request.chair, chairScale);
       const body = await this.bodyHandle(core, request);

@@ -2,7 +2,7 @@
 // chair for it (Sec 5.4).
 import { Session } from '../../lib/session.js';
 import { formatFitReport } from '../format.mjs';
-import { BODY_OPTIONS, FIT_OPTIONS, SCALE_OPTIONS, bodyRequestFrom, fitOptionsFrom, scaleOptionsFrom, printJson, writeOutput } from '../common.mjs';
+import { BODY_OPTIONS, FIT_OPTIONS, SCALE_OPTIONS, VARIANT_OPTION, bodyRequestFrom, fitOptionsFrom, scaleOptionsFrom, variantOptionFrom, printJson, writeOutput } from '../common.mjs';
 import { UsageError } from '../args.mjs';
 import { SEAT_HEIGHT_RANGE_OPTION, seatHeightRangeFrom } from '../adjustable.mjs';
 
@@ -13,7 +13,7 @@ export default {
   usage: [
     'fit --chair C.glb (--avatar A.glb [--stature-cm N] | --sex S --stature-cm N --mass-kg N [--age N]) [--seat i]',
     '    [--material M] [--optimizer hill-climbing|pattern-search] [--seat-height-range-cm LO-HI] [--posed out.glb]',
-    '    [--scale auto|F | --real-seat-height-cm N] [--units metric|imperial]',
+    '    [--scale auto|F | --real-seat-height-cm N] [--variant NAME] [--units metric|imperial]',
     '    [--pressure-map p.json] [--json]',
   ],
   options: {
@@ -23,13 +23,14 @@ export default {
     ...FIT_OPTIONS,
     ...SEAT_HEIGHT_RANGE_OPTION,
     ...SCALE_OPTIONS,
+    ...VARIANT_OPTION,
     posed: { type: 'string', value: 'FILE.glb', help: 'write the seated, skinned body as GLB' },
     'pressure-map': { type: 'string', value: 'FILE.json', help: 'write kPa per chair vertex and per body vertex' },
     json: { type: 'boolean', help: 'one JSON object on stdout instead of text' },
   },
   async run({ values }) {
     if (values.chair === undefined) throw new UsageError('fit: give --chair C.glb (see chairfit fit --help)');
-    const request = { chair: values.chair, ...bodyRequestFrom(values, 'fit'), options: { ...fitOptionsFrom(values, 'fit'), ...scaleOptionsFrom(values, 'fit', { require: true }) } };
+    const request = { chair: values.chair, ...bodyRequestFrom(values, 'fit'), options: { ...fitOptionsFrom(values, 'fit'), ...scaleOptionsFrom(values, 'fit', { require: true }), ...variantOptionFrom(values, 'fit') } };
     const range = seatHeightRangeFrom(values, 'fit');
     if (range) request.options.seatHeightRange_m = range;
     const t0 = performance.now();

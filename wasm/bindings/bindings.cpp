@@ -78,14 +78,15 @@ ExternalFiles externalsFrom(const val& externals) {
 }
 
 // The chair analysis options a call's JSON options name: {scale?: number | "auto", realSeatHeight_m?,
-// requireScale?} (see scaleOptionsFromJson).
+// requireScale?} (see scaleOptionsFromJson) and variant?: string | number (KHR_materials_variants).
 Status chairOptionsFrom(const nlohmann::json& oj, ChairAnalysisOptions* out) {
   *out = ChairAnalysisOptions{};
-  return scaleOptionsFromJson(oj, &out->scale);
+  Status s = scaleOptionsFromJson(oj, &out->scale);
+  return s.ok() ? variantOptionFromJson(oj, out) : s;
 }
 
 // analyseChair(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array}, optionsJson: string)
-//   options: {scale?: number | "auto", realSeatHeight_m?, requireScale?}
+//   options: {scale?: number | "auto", realSeatHeight_m?, requireScale?, variant?: name | index}
 //   -> {ok, report: string(JSON), positions: Float32Array, indices: Uint32Array, parts: Uint8Array}
 //    | {ok: false, code, error}
 val analyseChairJs(val bytes, std::string fileName, val externals, std::string optionsJson) {

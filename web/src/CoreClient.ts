@@ -403,6 +403,7 @@ function scaleFields(choice: ScaleChoice | null | undefined): ScaleChoice {
   const out: ScaleChoice = {};
   if (choice?.scale !== undefined) out.scale = choice.scale;
   if (choice?.realSeatHeight_m !== undefined) out.realSeatHeight_m = choice.realSeatHeight_m;
+  if (choice?.variant !== undefined) out.variant = choice.variant;
   return out;
 }
 

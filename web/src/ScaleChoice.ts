@@ -11,6 +11,8 @@ export interface ScaleChoice {
   scale?: number | 'auto';
   /** the seat height a product page states (metres): the model is scaled to it */
   realSeatHeight_m?: number;
+  /** a KHR_materials_variants variant (name or 0-based index) whose materials the core reads */
+  variant?: string;
 }
 
 /** The real seat heights the core accepts for realSeatHeight_m (metres; it names a value outside). */

@@ -13,6 +13,8 @@ import type { FitResultReport } from './fitReport';
 export interface ChairScaleChoice {
   scale?: number | 'auto';
   realSeatHeight_m?: number;
+  /** a KHR_materials_variants variant (name or 0-based index) whose materials the core reads (the seat material it names) */
+  variant?: string;
 }
 
 /** Analyse a .glb or .gltf held in memory. `externals` maps a buffer URI, as written in the .gltf, to its bytes. */
@@ -225,7 +227,8 @@ const isDesign = (x: unknown): boolean => isObject(x) && typeof x.kind === 'stri
 /** A scale choice's fields, when present, have their types (the core checks the ranges and names a bad value). */
 function isScaleChoice(data: Record<string, unknown>): boolean {
   return (data.scale === undefined || data.scale === 'auto' || typeof data.scale === 'number') &&
-    (data.realSeatHeight_m === undefined || typeof data.realSeatHeight_m === 'number');
+    (data.realSeatHeight_m === undefined || typeof data.realSeatHeight_m === 'number') &&
+    (data.variant === undefined || typeof data.variant === 'string');
 }
 
 export function isWorkerRequest(data: unknown): data is WorkerRequest {

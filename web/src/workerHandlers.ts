@@ -45,6 +45,7 @@ function scaleOptions(request: ChairScaleChoice): ChairScaleChoice {
   const o: ChairScaleChoice = {};
   if (request.scale !== undefined) o.scale = request.scale;
   if (request.realSeatHeight_m !== undefined) o.realSeatHeight_m = request.realSeatHeight_m;
+  if (request.variant !== undefined) o.variant = request.variant;
   return o;
 }
 
