@@ -428,7 +428,7 @@ TEST(GltfSparse, MalformedSparseIsRefusedNamingTheAccessor) {
   {  // a count with no data behind it, expanding past the limit
     GltfBuilder b = simpleChairBuilder();
     makeSparse(&b, 0, {}, std::vector<uint16_t>{0}, bytesOf(one.data(), 12), kUShort);
-    b.doc()["accessors"][0]["count"] = uint64_t(1) << 40;
+    b.doc()["accessors"][0]["count"] = 100'000'000;  // 1.2 GB of VEC3 (and within a 32-bit size_t)
     LoadedScene s;
     const Status st = load(b.glb(), &s);
     expectOneLineNaming(st, {name, "MB limit"});
