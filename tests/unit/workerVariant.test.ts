@@ -39,7 +39,7 @@ describe('variant in worker requests', () => {
   it('analyseChair with a variant: named in the report with the seat material it gives', () => {
     const m = handleAnalyseChair(core, analyse({ variant: 'tan LEATHER' })).message;
     if (m.type !== 'result' || m.request !== 'analyseChair') throw new Error(JSON.stringify(m));
-    const report = m.report as unknown as Record<string, any>;
+    const report = m.report;
     expect(report.materialVariant).toBe('Tan leather');
     expect(report.materialVariants).toEqual(['Natural', 'Tan leather']);
     expect(report.seatMaterial).toMatchObject({ preset: 'upholstery', from: 'material', name: 'Tan leather', variant: 'Tan leather' });
@@ -48,12 +48,11 @@ describe('variant in worker requests', () => {
   it('analyseChair by index and without a variant', () => {
     const byIndex = handleAnalyseChair(core, analyse({ variant: '1' })).message;
     if (byIndex.type !== 'result' || byIndex.request !== 'analyseChair') throw new Error(JSON.stringify(byIndex));
-    expect((byIndex.report as unknown as Record<string, any>).materialVariant).toBe('Tan leather');
+    expect(byIndex.report.materialVariant).toBe('Tan leather');
     const own = handleAnalyseChair(core, analyse({})).message;
     if (own.type !== 'result' || own.request !== 'analyseChair') throw new Error(JSON.stringify(own));
-    const report = own.report as unknown as Record<string, any>;
-    expect(report.materialVariant).toBeNull();
-    expect(report.seatMaterial.name).not.toBe('Tan leather');
+    expect(own.report.materialVariant).toBeNull();
+    expect(own.report.seatMaterial?.name).not.toBe('Tan leather');
   });
 
   it('an unknown variant: an error reply listing the variants', () => {
@@ -75,7 +74,7 @@ describe('variant in worker requests', () => {
 
   it('the core\'s fitChair with a variant and a material (the CLI\'s --variant and --material): the material named wins', () => {
     const { report } = core.fitChair(product.slice(), 'product.glb', {}, { params: { sex: 'female', stature_m: 1.629, mass_kg: 67.8 } },
-      { variant: 'Tan leather', material: 'firm-foam' } as Record<string, unknown>) as unknown as { report: Record<string, any> };
+      { variant: 'Tan leather', material: 'firm-foam' }) as unknown as { report: Record<string, any> };
     expect(report.seatMaterial).toMatchObject({ preset: 'firm-foam', from: 'override', variant: 'Tan leather' });
     expect(report.pressure.material).toBe('firm-foam');
     expect(report.chair.seatMaterial).toMatchObject({ preset: 'upholstery', name: 'Tan leather' });

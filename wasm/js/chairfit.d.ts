@@ -41,7 +41,24 @@ export interface ChairReport {
   warnings: { code: string; message: string; suggestedFactor?: number }[];
   /** the scale applied: every position of the file times `factor` (about the glTF origin) */
   scale: { factor: number; from: 'as-drawn' | 'factor' | 'auto' | 'real-seat-height'; seatHeightAsDrawn_m: number };
+  /** the KHR_materials_variants variant whose materials were read (null: the file's own) */
+  materialVariant?: string | null;
+  /** the file's KHR_materials_variants variant names, in file order */
+  materialVariants?: string[];
+  /** the seat material the deformation uses without an override, and why (null without a seat) */
+  seatMaterial?: SeatMaterialReport | null;
   timings_ms: { load: number; segment: number; measure: number; total: number };
+}
+
+/** The seat's material preset and where it came from (a fit report's with the `material` override). */
+export interface SeatMaterialReport {
+  preset: string;
+  from: 'override' | 'material' | 'node' | 'upholstered' | 'default';
+  /** the override, or the glTF material / node name the preset was read from */
+  name: string | null;
+  /** the KHR_materials_variants variant chosen, or null */
+  variant: string | null;
+  why: string;
 }
 
 /**
@@ -53,6 +70,8 @@ export interface ChairScaleOptions {
   scale?: number | 'auto';
   realSeatHeight_m?: number;
   requireScale?: boolean;
+  /** a KHR_materials_variants variant (name, any case, or 0-based index) whose materials are read */
+  variant?: string;
 }
 
 export interface ChairMesh {
