@@ -13,6 +13,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include "chairfit/avatar/rigged_avatar.h"
 #include "chairfit/chair/chair_analysis.h"
 #include "chairfit/io/gltf_loader.h"
 #include "chairfit/seat/seat_materials.h"
@@ -472,6 +473,59 @@ TEST(GltfSparse, CorpusChairWithSparsePositionsIsTheSame) {
   ASSERT_TRUE(s.ok()) << s.message;
   EXPECT_EQ(b.mesh.positions, a.mesh.positions);
   EXPECT_EQ(b.mesh.indices, a.mesh.indices);
+}
+
+namespace {
+
+// Accessor `acc` of a GLB rewritten as sparse over zeros: no bufferView, every element a sparse value.
+void rewriteAsSparseOverZeros(Glb* g, int acc) {
+  json& a = g->doc["accessors"][acc];
+  const int type = a["componentType"];
+  const size_t compBytes = type == 5120 || type == 5121 ? 1 : type == 5122 || type == 5123 ? 2 : 4;
+  const std::string t = a["type"];
+  const size_t comps = t == "SCALAR" ? 1 : t == "VEC2" ? 2 : t == "VEC3" ? 3 : t == "VEC4" ? 4 : t == "MAT4" ? 16 : 0;
+  ASSERT_GT(comps, 0u) << t;
+  const size_t elem = compBytes * comps, count = a["count"];
+  const json& bv = g->doc["bufferViews"][a["bufferView"].get<int>()];
+  const size_t stride = bv.value("byteStride", elem), at0 = size_t(bv.value("byteOffset", 0)) + size_t(a.value("byteOffset", 0));
+  std::vector<uint8_t> values(count * elem);
+  std::vector<uint32_t> at(count);
+  for (size_t i = 0; i < count; ++i) {
+    std::memcpy(values.data() + i * elem, g->bin.data() + at0 + i * stride, elem);
+    at[i] = uint32_t(i);
+  }
+  const int iv = appendView(g->doc, g->bin, at.data(), at.size() * 4);
+  const int vv = appendView(g->doc, g->bin, values.data(), values.size());
+  json& same = g->doc["accessors"][acc];  // appendView does not touch the accessors: `a` is still valid
+  same.erase("bufferView");
+  same.erase("byteOffset");
+  same["sparse"] = {{"count", count}, {"indices", {{"bufferView", iv}, {"componentType", kUInt}}}, {"values", {{"bufferView", vv}}}};
+}
+
+}  // namespace
+
+// The rigged-avatar importer reads its accessors through the same views: CesiumMan with POSITION, JOINTS_0
+// and WEIGHTS_0 sparse over zeros imports to the same body.
+TEST(GltfSparse, CorpusAvatarWithSparseSkinIsTheSame) {
+  std::vector<uint8_t> original;
+  if (!readCorpus("avatars/CesiumMan.glb", &original)) GTEST_SKIP() << "corpus not present: " << chairfit::testing::corpusDir();
+  Glb g = splitGlb(original);
+  std::set<int> done;
+  for (auto& mesh : g.doc["meshes"])
+    for (auto& prim : mesh["primitives"])
+      for (const char* attr : {"POSITION", "JOINTS_0", "WEIGHTS_0"})
+        if (prim["attributes"].contains(attr) && done.insert(prim["attributes"][attr].get<int>()).second)
+          rewriteAsSparseOverZeros(&g, prim["attributes"][attr]);
+  ASSERT_EQ(done.size(), 3u);
+  const std::vector<uint8_t> rewritten = joinGlb(g);
+  Avatar a, b;
+  ASSERT_TRUE(loadRiggedAvatar(original.data(), original.size(), {}, RiggedAvatarOptions{}, &a).ok());
+  const Status s = loadRiggedAvatar(rewritten.data(), rewritten.size(), {}, RiggedAvatarOptions{}, &b);
+  ASSERT_TRUE(s.ok()) << s.message;
+  EXPECT_EQ(b.mesh.positions, a.mesh.positions);
+  EXPECT_EQ(b.mesh.indices, a.mesh.indices);
+  for (int j = 0; j < kJointCount; ++j) EXPECT_EQ(b.joints[j], a.joints[j]) << j;
+  EXPECT_EQ(b.vertexParts, a.vertexParts);
 }
 
 // ---- KHR_texture_transform: geometry is read as it is; the file loads ----

@@ -29,7 +29,7 @@ struct RiggedAvatarOptions {
 // Loads a rigged avatar from a .glb or .gltf held in memory (externals: the buffers a .gltf names).
 // Ok: `out` is filled (source Rigged, mappedFrom, unmapped, warnings such as "rest pose: T-pose").
 // Unsupported "no skin: not a rigged avatar" when the file has no skinned mesh (use scan rigging instead);
-// Unsupported for compressed meshes and sparse accessors; InvalidInput for broken data, a skeleton that is
+// Unsupported for compressed meshes; InvalidInput for broken data, a skeleton that is
 // not humanoid, "two people in one file" and "the person is lying down; stand the avatar up"; TooLarge over
 // the limits.
 //
