@@ -223,7 +223,6 @@ const isFitBody = (x: unknown): x is FitBodyInput =>
 
 const isDesign = (x: unknown): boolean => isObject(x) && typeof x.kind === 'string';
 
-/** True when `data` looks like a request this protocol knows. */
 /** A scale choice's fields, when present, have their types (the core checks the ranges and names a bad value). */
 function isScaleChoice(data: Record<string, unknown>): boolean {
   return (data.scale === undefined || data.scale === 'auto' || typeof data.scale === 'number') &&
@@ -231,6 +230,7 @@ function isScaleChoice(data: Record<string, unknown>): boolean {
     (data.variant === undefined || typeof data.variant === 'string');
 }
 
+/** True when `data` looks like a request this protocol knows. */
 export function isWorkerRequest(data: unknown): data is WorkerRequest {
   if (!isObject(data) || typeof data.id !== 'number') return false;
   switch (data.type) {

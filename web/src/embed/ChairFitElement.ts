@@ -192,6 +192,8 @@ export class ChairFitElement extends HTMLElement {
       case 'variant':
         void this.view?.showVariant(this.variantWanted()).then(() => this.describeView());
         this.renderChairLine();
+        this.fits.supersede();  // the seat's material may change with the variant: a fit of the other one no longer counts
+        if (this.wantFit) void this.tryIt();
         return;
       case 'parts':
         this.showParts();
@@ -611,7 +613,9 @@ export class ChairFitElement extends HTMLElement {
     await client.ensureBodyData(() => fetchBodyData(assets.base));
     if (!ticket()) return null;
     this.progress('fitting', this.words.seatingBody);
-    const scale = this.scaleChoice();
+    // The variant drawn is the one fitted: the core reads its materials (the seat foam or fabric it names).
+    const variant = this.variantWanted();
+    const scale = variant >= 0 ? { ...(this.scaleChoice() ?? {}), variant: String(variant) } : this.scaleChoice();
     return resendWhenCancelled(() => client.fitChair(copyModelFile(file), { params }, {
       scale,
       onProgress: (p) => { if (ticket()) this.progress(p.stage, this.words.progress(p.stage, file.fileName)); },
