@@ -325,6 +325,198 @@ void maxFreeVelocity(const Context& ctx, const std::vector<glm::dvec3>& v, const
   for (int b : ctx.freeBodies) *vmax = std::max(*vmax, std::fabs(vb[b]));
 }
 
+// ---- the static solve: Newton's method, each step by preconditioned CG, then a line search ----
+
+// The CG's vectors, kept over the Newton iterations (nodes: dx the step, r the residual, z the
+// preconditioned residual, p the search direction in float (the tangent product's input), ap = K p; the
+// same per body).
+struct CgWork {
+  std::vector<glm::dvec3> dx, r, z;
+  std::vector<glm::vec3> p, ap;
+  std::vector<double> dxb, rb, zb, pb, apb;
+  CgWork(size_t n, size_t nb) {
+    for (auto* v : {&dx, &r, &z}) v->assign(n, glm::dvec3(0));
+    for (auto* v : {&p, &ap}) v->assign(n, glm::vec3(0));
+    for (auto* v : {&dxb, &rb, &zb, &pb, &apb}) v->assign(nb, 0.0);
+  }
+};
+
+// Preconditioned CG (Jacobi: the tangent's diagonal) on K dx = f, to the relative tolerance eta (an inexact
+// Newton step: Eisenstat & Walker's forcing term, clamped); at most 4 sqrt(free nodes) + 200 products.
+void conjugateGradient(const Context& ctx, const Tangent& t, const Forces& f, double eta, CgWork* w, int* innerIterations) {
+  double rz = 0, b2 = 0;
+  for (int32_t i : ctx.freeNodes) {
+    w->dx[i] = glm::dvec3(0);
+    w->r[i] = f.total[i];
+    w->z[i] = t.diagInv[i] * w->r[i];
+    w->p[i] = glm::vec3(w->z[i]);
+    rz += glm::dot(w->r[i], w->z[i]);
+    b2 += glm::dot(w->r[i], w->r[i]);
+  }
+  for (int b : ctx.freeBodies) {
+    w->dxb[b] = 0;
+    w->rb[b] = f.body[b];
+    w->zb[b] = t.bodyK[b] > 0 ? w->rb[b] / t.bodyK[b] : 0.0;
+    w->pb[b] = w->zb[b];
+    rz += w->rb[b] * w->zb[b];
+    b2 += w->rb[b] * w->rb[b];
+  }
+  const double stop2 = eta * eta * b2;
+  const int maxCg = 4 * int(std::sqrt(double(ctx.freeNodes.size()))) + 200;
+  for (int k = 0; k < maxCg && rz > 0; ++k) {
+    multiply<glm::vec3, float>(ctx, t, w->p, w->pb, &w->ap, &w->apb);
+    double pap = 0;
+    for (int32_t i : ctx.freeNodes) pap += glm::dot(glm::dvec3(w->p[i]), glm::dvec3(w->ap[i]));
+    for (int b : ctx.freeBodies) pap += w->pb[b] * w->apb[b];
+    if (!(pap > 0)) break;
+    const double alpha = rz / pap;
+    double r2 = 0, rzNew = 0;
+    for (int32_t i : ctx.freeNodes) {
+      w->dx[i] += alpha * glm::dvec3(w->p[i]);
+      w->r[i] -= alpha * glm::dvec3(w->ap[i]);
+      r2 += glm::dot(w->r[i], w->r[i]);
+      w->z[i] = t.diagInv[i] * w->r[i];
+      rzNew += glm::dot(w->r[i], w->z[i]);
+    }
+    for (int b : ctx.freeBodies) {
+      w->dxb[b] += alpha * w->pb[b];
+      w->rb[b] -= alpha * w->apb[b];
+      r2 += w->rb[b] * w->rb[b];
+      w->zb[b] = t.bodyK[b] > 0 ? w->rb[b] / t.bodyK[b] : 0.0;
+      rzNew += w->rb[b] * w->zb[b];
+    }
+    ++*innerIterations;
+    if (r2 <= stop2) break;
+    const double beta = rzNew / rz;
+    rz = rzNew;
+    for (int32_t i : ctx.freeNodes) w->p[i] = glm::vec3(w->z[i] + beta * glm::dvec3(w->p[i]));
+    for (int b : ctx.freeBodies) w->pb[b] = w->zb[b] + beta * w->pb[b];
+  }
+}
+
+// Line search on the energy's slope along dx: phi(a) = E(x + a dx) is convex, so its derivative
+// phi'(a) = -f(x + a dx) . dx increases with a. Take a = 1 (Newton's step) when phi'(1) <= slope / 4
+// (past the minimum by little or not at all: the energy fell), else regula falsi on phi' between the
+// last a with phi' < 0 and the first with phi' > 0. *trial and *ft are the last point tried and its forces
+// (the next iteration's). Returns false when dx is no descent direction (slope <= 0); *accepted says whether
+// a point met the slope conditions.
+bool lineSearch(const Context& ctx, const SystemState& x, const Forces& f, const CgWork& w, SystemState* trial, Forces* ft,
+                bool* accepted) {
+  double slope = 0;
+  for (int32_t i : ctx.freeNodes) slope += glm::dot(f.total[i], w.dx[i]);
+  for (int b : ctx.freeBodies) slope += f.body[b] * w.dxb[b];
+  if (!(slope > 0)) return false;
+  auto derivativeAt = [&](double a) {
+    *trial = x;
+    for (int32_t i : ctx.freeNodes) trial->u[i] += a * w.dx[i];
+    for (int b : ctx.freeBodies) trial->delta[b] += a * w.dxb[b];
+    evalForces(ctx, *trial, ft);
+    double d = 0;
+    for (int32_t i : ctx.freeNodes) d -= glm::dot(ft->total[i], w.dx[i]);
+    for (int b : ctx.freeBodies) d -= ft->body[b] * w.dxb[b];
+    return d;
+  };
+  double aLo = 0, dLo = -slope, aHi = 1;
+  double dHi = derivativeAt(1.0);
+  *accepted = dHi <= 0.25 * slope;
+  for (int ls = 0; ls < 12 && !*accepted; ++ls) {
+    const double a = aLo - dLo * (aHi - aLo) / (dHi - dLo);
+    const double d = derivativeAt(a);
+    if (d <= 0.25 * slope && d >= -0.25 * slope) *accepted = true;
+    else if (d < 0) aLo = a, dLo = d;
+    else aHi = a, dHi = d;
+  }
+  return true;
+}
+
+// ---- the dynamic solve: the paper's midpoint integration with damping ----
+
+// The integrator's state: velocities and the work vectors (nodes and bodies), the time step and damping rate.
+struct MidpointWork {
+  std::vector<glm::dvec3> v, a0, ah, d, kd, vh;
+  std::vector<double> vb, ab0, abh, db, kdb, vbh;
+  double dt = 0, gamma = 0;
+  MidpointWork(size_t n, size_t nb) {
+    for (auto* w : {&v, &a0, &ah, &d, &kd, &vh}) w->assign(n, glm::dvec3(0));
+    for (auto* w : {&vb, &ab0, &abh, &db, &kdb, &vbh}) w->assign(nb, 0.0);
+  }
+};
+
+// The highest frequency (Gershgorin bound on M^-1 K) gives the time step; the Rayleigh quotients of the
+// displacement so far and of the velocities give the slowest settling mode, critically damped.
+void estimateStepAndDamping(const Context& ctx, const SystemState& x, const SystemState& start, Tangent* t, MidpointWork* w) {
+  const SpringSystem& s = ctx.s;
+  const size_t n = s.size(), nb = s.bodies.size();
+  buildTangent(ctx, x, t);
+  std::vector<double> row(n, 0.0), rowb(nb, 0.0);
+  for (size_t k = 0; k < ctx.active.size(); ++k) {
+    const LiveSpring& l = ctx.live[ctx.active[k]];
+    row[l.i] += 2 * std::fabs(t->a[k]);
+    row[l.j] += 2 * std::fabs(t->a[k]);
+  }
+  for (size_t e = 0; e < t->engaged.size(); ++e) {
+    const int32_t i = t->engaged[e];
+    row[i] += 2 * t->engagedK[e];
+    if (s.contactBody[i] >= 0) rowb[s.contactBody[i]] += 2 * t->engagedK[e];
+    if (s.contactBody2[i] >= 0) rowb[s.contactBody2[i]] += 2 * t->engagedK[e] * s.contactLever[i] * s.contactLever[i];
+  }
+  double w2 = 0;
+  for (int32_t i : ctx.freeNodes) w2 = std::max(w2, (row[i] + s.anchor) / s.mass[i]);
+  for (int b : ctx.freeBodies) w2 = std::max(w2, rowb[b] / s.bodies[b].mass);
+  const double wmax = std::sqrt(std::max(w2, 1e-12));
+  w->dt = 0.3 / wmax;
+  // Rayleigh quotient of the displacement so far (the slow modes still settling dominate it).
+  double m2 = 0;
+  for (int32_t i : ctx.freeNodes) {
+    w->d[i] = x.u[i] - start.u[i];
+    m2 += s.mass[i] * glm::dot(w->d[i], w->d[i]);
+  }
+  for (int b : ctx.freeBodies) {
+    w->db[b] = x.delta[b] - start.delta[b];
+    m2 += s.bodies[b].mass * w->db[b] * w->db[b];
+  }
+  double wr = wmax / 30;
+  if (m2 > 0) {
+    multiply<glm::dvec3, double>(ctx, *t, w->d, w->db, &w->kd, &w->kdb);
+    double k2 = 0;
+    for (int32_t i : ctx.freeNodes) k2 += glm::dot(w->d[i], w->kd[i]);
+    for (int b : ctx.freeBodies) k2 += w->db[b] * w->kdb[b];
+    if (k2 > 0) wr = std::sqrt(k2 / m2);
+  }
+  // ... and of the velocities: once the fast modes have died out they are the slowest mode's shape,
+  // whose frequency sets the best (critical) damping.
+  double mv = 0;
+  for (int32_t i : ctx.freeNodes) mv += s.mass[i] * glm::dot(w->v[i], w->v[i]);
+  for (int b : ctx.freeBodies) mv += s.bodies[b].mass * w->vb[b] * w->vb[b];
+  if (mv > 0) {
+    multiply<glm::dvec3, double>(ctx, *t, w->v, w->vb, &w->kd, &w->kdb);
+    double kv = 0;
+    for (int32_t i : ctx.freeNodes) kv += glm::dot(w->v[i], w->kd[i]);
+    for (int b : ctx.freeBodies) kv += w->vb[b] * w->kdb[b];
+    if (kv > 0) wr = std::min(wr, std::sqrt(kv / mv));
+  }
+  // Critical for wr, and at least what keeps the midpoint method stable for the barely damped high
+  // modes at dt * wmax = 0.3 (|1 + z + z^2 / 2| <= 1 needs a decay rate >= ~0.0034 wmax).
+  w->gamma = std::max(2 * wr, 0.02 * wmax);
+}
+
+// The damped accelerations at state xs with velocities (vv, vvb); *f holds the forces at xs.
+void accelerations(const Context& ctx, const SystemState& xs, const std::vector<glm::dvec3>& vv, const std::vector<double>& vvb,
+                   double gamma, Forces* f, std::vector<glm::dvec3>* a, std::vector<double>* ab) {
+  evalForces(ctx, xs, f);
+  for (int32_t i : ctx.freeNodes) (*a)[i] = f->total[i] / ctx.s.mass[i] - gamma * vv[i];
+  for (int b : ctx.freeBodies) (*ab)[b] = f->body[b] / ctx.s.bodies[b].mass - gamma * vvb[b];
+}
+
+// At rest: the residual is tiny and so is the distance the nodes would still coast under the damping
+// (|v| / gamma) against the displacements.
+bool atRest(const Context& ctx, const SystemState& x, const Forces& f, const MidpointWork& w, double tolerance) {
+  double vmax, umax = 0;
+  maxFreeVelocity(ctx, w.v, w.vb, &vmax);
+  for (size_t i = 0; i < x.u.size(); ++i) umax = std::max(umax, glm::length(x.u[i]));
+  return (f.residual <= tolerance * f.scale || f.residual == 0) && vmax <= tolerance * w.gamma * std::max(umax, 1e-9);
+}
+
 }  // namespace
 
 void nodeForces(const SpringSystem& s, const SystemState& x, std::vector<glm::dvec3>* total, std::vector<glm::dvec3>* springOnly,
@@ -339,21 +531,18 @@ void nodeForces(const SpringSystem& s, const SystemState& x, std::vector<glm::dv
 
 double potentialEnergy(const SpringSystem& s, const SystemState& x) { return energyOf(Context(s), x); }
 
+// Newton iterations until the residual is within tolerance of the load scale: the tangent, an inexact CG
+// step, a line search, and the rigid bodies' contacts engaged again after each step.
 SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, SystemState* xPtr) {
   SolveResult res;
   SystemState& x = *xPtr;
   applyBoundary(s, &x);
   const Context ctx(s);
-  const size_t n = s.size(), nb = s.bodies.size();
   engageBodies(ctx, &x);
   Forces f;
   evalForces(ctx, x, &f);
   Tangent t;
-  std::vector<glm::dvec3> dx, r, z;
-  for (auto* v : {&dx, &r, &z}) v->assign(n, glm::dvec3(0));
-  std::vector<glm::vec3> p(n, glm::vec3(0)), ap(n, glm::vec3(0));
-  std::vector<double> dxb, rb, zb, pb, apb;
-  for (auto* v : {&dxb, &rb, &zb, &pb, &apb}) v->assign(nb, 0.0);
+  CgWork w(s.size(), s.bodies.size());
   SystemState trial;
   Forces ft;
   for (int it = 0; it < settings.maxIterations; ++it) {
@@ -364,84 +553,10 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
     }
     ++res.iterations;
     buildTangent(ctx, x, &t);
-    // Preconditioned CG on K dx = f.
     const double eta = std::clamp(0.5 * f.residual / std::max(f.scale, 1e-300), 1e-4, 0.1);
-    double rz = 0, b2 = 0;
-    for (int32_t i : ctx.freeNodes) {
-      dx[i] = glm::dvec3(0);
-      r[i] = f.total[i];
-      z[i] = t.diagInv[i] * r[i];
-      p[i] = glm::vec3(z[i]);
-      rz += glm::dot(r[i], z[i]);
-      b2 += glm::dot(r[i], r[i]);
-    }
-    for (int b : ctx.freeBodies) {
-      dxb[b] = 0;
-      rb[b] = f.body[b];
-      zb[b] = t.bodyK[b] > 0 ? rb[b] / t.bodyK[b] : 0.0;
-      pb[b] = zb[b];
-      rz += rb[b] * zb[b];
-      b2 += rb[b] * rb[b];
-    }
-    const double stop2 = eta * eta * b2;
-    const int maxCg = 4 * int(std::sqrt(double(ctx.freeNodes.size()))) + 200;
-    for (int k = 0; k < maxCg && rz > 0; ++k) {
-      multiply<glm::vec3, float>(ctx, t, p, pb, &ap, &apb);
-      double pap = 0;
-      for (int32_t i : ctx.freeNodes) pap += glm::dot(glm::dvec3(p[i]), glm::dvec3(ap[i]));
-      for (int b : ctx.freeBodies) pap += pb[b] * apb[b];
-      if (!(pap > 0)) break;
-      const double alpha = rz / pap;
-      double r2 = 0, rzNew = 0;
-      for (int32_t i : ctx.freeNodes) {
-        dx[i] += alpha * glm::dvec3(p[i]);
-        r[i] -= alpha * glm::dvec3(ap[i]);
-        r2 += glm::dot(r[i], r[i]);
-        z[i] = t.diagInv[i] * r[i];
-        rzNew += glm::dot(r[i], z[i]);
-      }
-      for (int b : ctx.freeBodies) {
-        dxb[b] += alpha * pb[b];
-        rb[b] -= alpha * apb[b];
-        r2 += rb[b] * rb[b];
-        zb[b] = t.bodyK[b] > 0 ? rb[b] / t.bodyK[b] : 0.0;
-        rzNew += rb[b] * zb[b];
-      }
-      ++res.innerIterations;
-      if (r2 <= stop2) break;
-      const double beta = rzNew / rz;
-      rz = rzNew;
-      for (int32_t i : ctx.freeNodes) p[i] = glm::vec3(z[i] + beta * glm::dvec3(p[i]));
-      for (int b : ctx.freeBodies) pb[b] = zb[b] + beta * pb[b];
-    }
-    // Line search on the energy's slope along dx: phi(a) = E(x + a dx) is convex, so its derivative
-    // phi'(a) = -f(x + a dx) . dx increases with a. Take a = 1 (Newton's step) when phi'(1) <= slope / 4
-    // (past the minimum by little or not at all: the energy fell), else regula falsi on phi' between the
-    // last a with phi' < 0 and the first with phi' > 0. Each trial's forces are the next iteration's.
-    double slope = 0;
-    for (int32_t i : ctx.freeNodes) slope += glm::dot(f.total[i], dx[i]);
-    for (int b : ctx.freeBodies) slope += f.body[b] * dxb[b];
-    if (!(slope > 0)) break;
-    auto derivativeAt = [&](double a, Forces* ft) {
-      trial = x;
-      for (int32_t i : ctx.freeNodes) trial.u[i] += a * dx[i];
-      for (int b : ctx.freeBodies) trial.delta[b] += a * dxb[b];
-      evalForces(ctx, trial, ft);
-      double d = 0;
-      for (int32_t i : ctx.freeNodes) d -= glm::dot(ft->total[i], dx[i]);
-      for (int b : ctx.freeBodies) d -= ft->body[b] * dxb[b];
-      return d;
-    };
-    double aLo = 0, dLo = -slope, aHi = 1;
-    double dHi = derivativeAt(1.0, &ft);
-    bool accepted = dHi <= 0.25 * slope;
-    for (int ls = 0; ls < 12 && !accepted; ++ls) {
-      const double a = aLo - dLo * (aHi - aLo) / (dHi - dLo);
-      const double d = derivativeAt(a, &ft);
-      if (d <= 0.25 * slope && d >= -0.25 * slope) accepted = true;
-      else if (d < 0) aLo = a, dLo = d;
-      else aHi = a, dHi = d;
-    }
+    conjugateGradient(ctx, t, f, eta, &w, &res.innerIterations);
+    bool accepted = false;
+    if (!lineSearch(ctx, x, f, w, &trial, &ft, &accepted)) break;
     if (!accepted && !(ft.residual < f.residual)) break;  // no progress at rounding level: see the residual
     std::swap(x, trial);
     std::swap(f, ft);
@@ -456,115 +571,47 @@ SolveResult solveStatic(const SpringSystem& s, const SolveSettings& settings, Sy
   return res;
 }
 
+// Midpoint (RK2) steps of the damped system until at rest: the time step and damping estimated every 100
+// steps, rest checked every 10.
 SolveResult solveDynamic(const SpringSystem& s, const SolveSettings& settings, SystemState* xPtr) {
   SolveResult res;
   SystemState& x = *xPtr;
   applyBoundary(s, &x);
   const Context ctx(s);
-  const size_t n = s.size(), nb = s.bodies.size();
   if (ctx.freeNodes.empty() && ctx.freeBodies.empty()) {
     res.converged = true;
     return res;
   }
   engageBodies(ctx, &x);
   const SystemState start = x;
-  std::vector<glm::dvec3> v, a0, ah, d, kd, vh;
-  for (auto* w : {&v, &a0, &ah, &d, &kd, &vh}) w->assign(n, glm::dvec3(0));
-  std::vector<double> vb, ab0, abh, db, kdb, vbh;
-  for (auto* w : {&vb, &ab0, &abh, &db, &kdb, &vbh}) w->assign(nb, 0.0);
+  MidpointWork w(s.size(), s.bodies.size());
   SystemState half = x;
   Forces f;
   Tangent t;
-  double dt = 0, gamma = 0;
-  // Highest frequency (Gershgorin bound on M^-1 K), the time step and the damping rate.
-  auto estimate = [&]() {
-    buildTangent(ctx, x, &t);
-    std::vector<double> row(n, 0.0), rowb(nb, 0.0);
-    for (size_t k = 0; k < ctx.active.size(); ++k) {
-      const LiveSpring& l = ctx.live[ctx.active[k]];
-      row[l.i] += 2 * std::fabs(t.a[k]);
-      row[l.j] += 2 * std::fabs(t.a[k]);
-    }
-    for (size_t e = 0; e < t.engaged.size(); ++e) {
-      const int32_t i = t.engaged[e];
-      row[i] += 2 * t.engagedK[e];
-      if (s.contactBody[i] >= 0) rowb[s.contactBody[i]] += 2 * t.engagedK[e];
-      if (s.contactBody2[i] >= 0) rowb[s.contactBody2[i]] += 2 * t.engagedK[e] * s.contactLever[i] * s.contactLever[i];
-    }
-    double w2 = 0;
-    for (int32_t i : ctx.freeNodes) w2 = std::max(w2, (row[i] + s.anchor) / s.mass[i]);
-    for (int b : ctx.freeBodies) w2 = std::max(w2, rowb[b] / s.bodies[b].mass);
-    const double wmax = std::sqrt(std::max(w2, 1e-12));
-    dt = 0.3 / wmax;
-    // Rayleigh quotient of the displacement so far (the slow modes still settling dominate it).
-    double m2 = 0;
-    for (int32_t i : ctx.freeNodes) {
-      d[i] = x.u[i] - start.u[i];
-      m2 += s.mass[i] * glm::dot(d[i], d[i]);
-    }
-    for (int b : ctx.freeBodies) {
-      db[b] = x.delta[b] - start.delta[b];
-      m2 += s.bodies[b].mass * db[b] * db[b];
-    }
-    double wr = wmax / 30;
-    if (m2 > 0) {
-      multiply<glm::dvec3, double>(ctx, t, d, db, &kd, &kdb);
-      double k2 = 0;
-      for (int32_t i : ctx.freeNodes) k2 += glm::dot(d[i], kd[i]);
-      for (int b : ctx.freeBodies) k2 += db[b] * kdb[b];
-      if (k2 > 0) wr = std::sqrt(k2 / m2);
-    }
-    // ... and of the velocities: once the fast modes have died out they are the slowest mode's shape,
-    // whose frequency sets the best (critical) damping.
-    double mv = 0;
-    for (int32_t i : ctx.freeNodes) mv += s.mass[i] * glm::dot(v[i], v[i]);
-    for (int b : ctx.freeBodies) mv += s.bodies[b].mass * vb[b] * vb[b];
-    if (mv > 0) {
-      multiply<glm::dvec3, double>(ctx, t, v, vb, &kd, &kdb);
-      double kv = 0;
-      for (int32_t i : ctx.freeNodes) kv += glm::dot(v[i], kd[i]);
-      for (int b : ctx.freeBodies) kv += vb[b] * kdb[b];
-      if (kv > 0) wr = std::min(wr, std::sqrt(kv / mv));
-    }
-    // Critical for wr, and at least what keeps the midpoint method stable for the barely damped high
-    // modes at dt * wmax = 0.3 (|1 + z + z^2 / 2| <= 1 needs a decay rate >= ~0.0034 wmax).
-    gamma = std::max(2 * wr, 0.02 * wmax);
-  };
-  auto accel = [&](const SystemState& xs, const std::vector<glm::dvec3>& vv, const std::vector<double>& vvb,
-                   std::vector<glm::dvec3>* a, std::vector<double>* ab) {
-    evalForces(ctx, xs, &f);
-    for (int32_t i : ctx.freeNodes) (*a)[i] = f.total[i] / s.mass[i] - gamma * vv[i];
-    for (int b : ctx.freeBodies) (*ab)[b] = f.body[b] / s.bodies[b].mass - gamma * vvb[b];
-  };
   for (int step = 0; step < settings.maxIterations; ++step) {
-    if (step % 100 == 0) estimate();
-    accel(x, v, vb, &a0, &ab0);
+    if (step % 100 == 0) estimateStepAndDamping(ctx, x, start, &t, &w);
+    accelerations(ctx, x, w.v, w.vb, w.gamma, &f, &w.a0, &w.ab0);
     if (step % 10 == 0) {
-      double vmax, umax = 0;
-      maxFreeVelocity(ctx, v, vb, &vmax);
-      for (size_t i = 0; i < n; ++i) umax = std::max(umax, glm::length(x.u[i]));
       res.relativeResidual = f.scale > 0 ? f.residual / f.scale : 0;
-      // At rest: the residual is tiny and so is the distance the nodes would still coast under the
-      // damping (|v| / gamma) against the displacements.
-      if ((f.residual <= settings.tolerance * f.scale || f.residual == 0) &&
-          vmax <= settings.tolerance * gamma * std::max(umax, 1e-9)) {
+      if (atRest(ctx, x, f, w, settings.tolerance)) {
         res.converged = true;
         res.iterations = step;
         return res;
       }
     }
-    for (int32_t i : ctx.freeNodes) half.u[i] = x.u[i] + 0.5 * dt * v[i];
-    for (int b : ctx.freeBodies) half.delta[b] = x.delta[b] + 0.5 * dt * vb[b];
-    for (int32_t i : ctx.freeNodes) vh[i] = v[i] + 0.5 * dt * a0[i];
-    for (int b : ctx.freeBodies) vbh[b] = vb[b] + 0.5 * dt * ab0[b];
-    accel(half, vh, vbh, &ah, &abh);
+    const double dt = w.dt;
+    for (int32_t i : ctx.freeNodes) half.u[i] = x.u[i] + 0.5 * dt * w.v[i];
+    for (int b : ctx.freeBodies) half.delta[b] = x.delta[b] + 0.5 * dt * w.vb[b];
+    for (int32_t i : ctx.freeNodes) w.vh[i] = w.v[i] + 0.5 * dt * w.a0[i];
+    for (int b : ctx.freeBodies) w.vbh[b] = w.vb[b] + 0.5 * dt * w.ab0[b];
+    accelerations(ctx, half, w.vh, w.vbh, w.gamma, &f, &w.ah, &w.abh);
     for (int32_t i : ctx.freeNodes) {
-      x.u[i] += dt * vh[i];
-      v[i] += dt * ah[i];
+      x.u[i] += dt * w.vh[i];
+      w.v[i] += dt * w.ah[i];
     }
     for (int b : ctx.freeBodies) {
-      x.delta[b] += dt * vbh[b];
-      vb[b] += dt * abh[b];
+      x.delta[b] += dt * w.vbh[b];
+      w.vb[b] += dt * w.abh[b];
     }
     res.iterations = step + 1;
   }
