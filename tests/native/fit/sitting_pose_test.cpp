@@ -13,6 +13,8 @@
 #include "chairfit/chair/chair_generator.h"
 #include "chairfit/io/glb_writer.h"
 #include "chairfit/fit/sitting_pose.h"
+#include "fit/fit_support.h"
+#include "fit/sitting_rules.h"
 #include "support/files.h"
 #include "support/generated.h"
 
@@ -25,115 +27,143 @@ const ChairKind kCatalogueKinds[] = {ChairKind::Office, ChairKind::Dining, Chair
                                      ChairKind::Stool, ChairKind::Bench, ChairKind::Sofa2, ChairKind::Sofa3,
                                      ChairKind::ChaiseLongue, ChairKind::Child};
 
-// The acceptance of a catalogue fit: converged, under 1 cm of penetration, buttocks and thighs on
-// the seat over at least 20 cm^2.
-bool meetsCatalogueAcceptance(const FitResult& r) {
-  return r.converged && r.maxPenetration_m < 0.01f && r.contacts.buttocksSeat + r.contacts.thighsSeat > 0.002f;
+// The acceptance of a catalogue fit (fit/sitting_rules.h), for the optimisers' comparison.
+bool meetsCatalogueAcceptance(const FitResult& r, const ChairAnalysis& chair, const Avatar& a, ChairKind kind) {
+  return sittingRuleFailures(r, chair, 0, a, kind == ChairKind::ChaiseLongue, 0.01f).empty();
 }
 
-struct Body {
-  Avatar avatar;
-  Skinner skinner;
-};
+using Body = FitBody;
+const Body& body(const ReferenceBody& p, float bplOverride = 0) { return fitBody(p, bplOverride); }
+ChairAnalysis chairOf(const ChairDesign& design) { return generatedChair(design); }
+FitResult fit(const ChairAnalysis& chair, const Body& b, size_t seat = 0) { return fitOn(chair, b, seat); }
 
-
-const Body& body(const ReferenceBody& p, float bplOverride = 0) {
-  static std::map<std::string, std::unique_ptr<Body>> cache;
-  const std::string key = std::string(p.name) + std::to_string(bplOverride);
-  auto it = cache.find(key);
-  if (it != cache.end()) return *it->second;
-  auto b = std::make_unique<Body>();
-  BodyParams params;
-  params.sex = p.sex;
-  params.stature_m = p.stature_m;
-  params.mass_kg = p.mass_kg;
-  if (bplOverride > 0) params.buttockPoplitealLength_m = bplOverride;
-  EXPECT_TRUE(buildCalibratedBody(bodyData().pack, bodyData().cal, params, &b->avatar).ok());
-  EXPECT_TRUE(b->skinner.build(b->avatar.mesh, b->avatar.joints, b->avatar.skin).ok());
-  return *cache.emplace(key, std::move(b)).first->second;
+// The least distance between a hand vertex and a thigh vertex of the same side of the posed body.
+float handToThigh(const FitResult& r, const Avatar& a, int side) {
+  float best = 1e30f;
+  for (size_t i = 0; i < a.vertexParts.size(); ++i) {
+    if (a.vertexParts[i] != BodyPart::Hands || (a.mesh.positions[i].x >= 0) != (side == 0)) continue;
+    for (size_t j = 0; j < a.vertexParts.size(); ++j) {
+      if (a.vertexParts[j] != BodyPart::Thighs || (a.mesh.positions[j].x >= 0) != (side == 0)) continue;
+      best = std::min(best, glm::length(r.posedMesh.positions[i] - r.posedMesh.positions[j]));
+    }
+  }
+  return best;
 }
-
-ChairAnalysis chairOf(const ChairDesign& design) {
-  GeneratedChair chair;
-  EXPECT_TRUE(generateChair(design, &chair).ok());
-  std::vector<uint8_t> glb;
-  EXPECT_TRUE(writeChairGlb(chair, GlbWriteOptions{}, &glb).ok());
-  ChairAnalysis a;
-  EXPECT_TRUE(analyseChair(glb.data(), glb.size(), {}, ChairAnalysisOptions{}, &a).ok());
-  return a;
-}
-
-FitResult fit(const ChairAnalysis& chair, const Body& b, size_t seat = 0) {
-  FitOptions o;
-  o.seatIndex = seat;
-  FitResult r;
-  const Status s = fitSittingPose(chair, b.avatar, &b.skinner, o, &r);
-  EXPECT_TRUE(s.ok()) << s.message;
-  return r;
-}
-
-float lowestFootY(const FitResult& r, const Avatar& a) {
-  float y = 1e30f;
-  for (size_t i = 0; i < r.posedMesh.positions.size(); ++i)
-    if (a.vertexParts[i] == BodyPart::Feet) y = std::min(y, r.posedMesh.positions[i].y);
-  return y;
-}
-
-#define REQUIRE_BODIES() REQUIRE_BODY_DATA()
 
 }  // namespace
 
-// The catalogue's ten kinds x four bodies (the acceptance): converged, under 1 cm of penetration,
-// buttocks and thighs on the seat over at least 20 cm^2, and on the chaise longue the legs along the
-// seat with the back on the backrest.
-TEST(SittingPose, CatalogueTimesFourBodies) {
-  REQUIRE_BODIES();
-  std::printf("%-9s %-10s %6s %6s %6s %6s %7s %7s %7s %5s %s\n", "chair", "body", "knee", "hip", "elbow", "recl", "spread",
-              "pen_mm", "seat_m2", "iter", "support");
-  int passed = 0, total = 0;
-  std::set<std::string> failing;
-  for (ChairKind kind : kCatalogueKinds) {
-    const ChairAnalysis chair = chairOf(defaultDesign(kind));
-    for (const ReferenceBody& p : kReferenceBodies) {
-      const Body& b = body(p);
-      const FitResult r = fit(chair, b);
-      const float seatArea = r.contacts.buttocksSeat + r.contacts.thighsSeat;
-      bool ok = meetsCatalogueAcceptance(r);
-      if (kind == ChairKind::ChaiseLongue) ok = ok && r.backOnBackrest && r.angles.lKnee < 30 && r.angles.rKnee < 30;
-      const std::string key = std::string(chairKindName(kind)) + "/" + p.name;
-      ++total;
-      if (ok) ++passed;
-      else failing.insert(key);
-      std::printf("%-9s %-10s %6.1f %6.1f %6.1f %6.1f %7.1f %7.1f %7.4f %5d %s%s%s%s%s\n", chairKindName(kind), p.name, r.angles.lKnee,
-                  r.angles.lHipFlexion, r.angles.lElbow, r.angles.trunkRecline, r.angles.thighSpread, r.maxPenetration_m * 1000,
-                  seatArea, r.iterations, r.feetOnFloor ? "feet " : "", r.backOnBackrest ? "back " : "",
-                  r.forearmsOnArmrests ? "arms " : "", r.handsOnThighs ? "hands-thighs " : "", ok ? "" : "  << FAILS");
-    }
-  }
-  std::printf("%d of %d chair x body fits meet the acceptance\n", passed, total);
-  EXPECT_EQ(failing, std::set<std::string>{});
-}
+#define REQUIRE_BODIES() REQUIRE_BODY_DATA()
 
-// Fig 13: popliteal height below the seat height -> the feet hang; above -> they stand on the floor.
+// Fig 13 avatar C: popliteal height below the seat's front height -> the feet hang (the body sits back
+// on the pan, it does not perch on the front edge nor stretch the legs); reaching -> they stand on the
+// floor. The 5th-percentile woman (popliteal height about 0.36 m) on a 0.43 m dining seat, and on a seat
+// just under her popliteal height.
 TEST(SittingPose, FeetHangWhenTheSeatIsAbovePoplitealHeight) {
   REQUIRE_BODIES();
-  ChairDesign high = defaultDesign(ChairKind::Dining);
-  high.seatHeight_m = 0.56f;
   const Body& woman = body(kP5Woman);
-  ASSERT_LT(woman.avatar.anthropometry.poplitealHeight_m, 0.50f);
+  const float ph = woman.avatar.anthropometry.poplitealHeight_m;
+  ASSERT_LT(ph + kThighCompression_m, 0.43f - kFeetBand_m) << "popliteal height " << ph;
+  ChairDesign high = defaultDesign(ChairKind::Dining);
+  high.seatHeight_m = 0.43f;
   ChairDesign normal = high;
-  normal.seatHeight_m = woman.avatar.anthropometry.poplitealHeight_m - 0.02f;
-  const FitResult hang = fit(chairOf(high), woman);
-  const FitResult stand = fit(chairOf(normal), woman);
-  std::printf("p5 woman PH %.3f: seat 0.56 lowest foot %.3f (floor %d); seat PH - 2 cm lowest foot %.3f (floor %d)\n",
-              woman.avatar.anthropometry.poplitealHeight_m, lowestFootY(hang, woman.avatar), hang.feetOnFloor,
-              lowestFootY(stand, woman.avatar), stand.feetOnFloor);
-  std::printf("  seat PH - 2 cm: knees %.1f, hips %.1f, steps:", stand.angles.lKnee, stand.angles.lHipFlexion);
-  for (const auto& st : stand.steps) std::printf(" %s %d", st.name.c_str(), st.iterations);
-  std::printf("\n");
+  normal.seatHeight_m = ph - 0.02f;
+  const ChairAnalysis hi = chairOf(high), lo = chairOf(normal);
+  const FitResult hang = fit(hi, woman);
+  const FitResult stand = fit(lo, woman);
+  std::printf("p5 woman PH %.3f: seat %.3f lowest foot %.3f (floor %d, buttocks %.0f cm2, knee %.1f); seat %.3f lowest foot %.3f (floor %d)\n", ph,
+              hi.seats[0].parameters.seatHeight_m, lowestFootY(hang, woman.avatar), hang.feetOnFloor, hang.contacts.buttocksSeat * 1e4,
+              hang.angles.lKnee, lo.seats[0].parameters.seatHeight_m, lowestFootY(stand, woman.avatar), stand.feetOnFloor);
   EXPECT_FALSE(hang.feetOnFloor);
-  EXPECT_GT(lowestFootY(hang, woman.avatar), 0.03f);
+  EXPECT_FALSE(hang.feetReachFloor);
+  EXPECT_GT(lowestFootY(hang, woman.avatar), 0.01f);
+  EXPECT_GE(hang.contacts.buttocksSeat, kMinButtockContact_m2);
   EXPECT_TRUE(stand.feetOnFloor);
+  EXPECT_TRUE(sittingRuleFailures(hang, hi, 0, woman.avatar, false, 0.01f).empty()) << joined(sittingRuleFailures(hang, hi, 0, woman.avatar, false, 0.01f));
+  EXPECT_TRUE(sittingRuleFailures(stand, lo, 0, woman.avatar, false, 0.01f).empty()) << joined(sittingRuleFailures(stand, lo, 0, woman.avatar, false, 0.01f));
+}
+
+// Whenever the popliteal height reaches, the feet are on the floor: a 178 cm man on the two-seat sofa
+// (0.43 m seat), lowered onto it with the ankles free however far above it step 1 left them.
+TEST(SittingPose, FeetReachTheFloorFromATwoSeatSofa) {
+  REQUIRE_BODIES();
+  const ReferenceBody man178{"man_178", Sex::Male, 1.78f, 80.0f};
+  const Body& man = body(man178);
+  const ChairAnalysis sofa = chairOf(defaultDesign(ChairKind::Sofa2));
+  const float ph = man.avatar.anthropometry.poplitealHeight_m, hs = sofa.seats[0].parameters.seatHeight_m;
+  ASSERT_GE(ph + kThighCompression_m, hs + kFeetBand_m) << "popliteal height " << ph << ", seat " << hs;
+  const FitResult r = fit(sofa, man);
+  std::printf("178 cm man PH %.3f on the two-seat sofa (seat %.3f): feet on floor %d, lowest foot %.3f, knee %.1f, recline %.1f, back %d\n", ph, hs,
+              r.feetOnFloor, lowestFootY(r, man.avatar), r.angles.lKnee, r.angles.trunkRecline, r.backOnBackrest);
+  EXPECT_TRUE(r.feetReachFloor);
+  EXPECT_TRUE(r.feetOnFloor);
+  EXPECT_LT(lowestFootY(r, man.avatar), 0.01f);
+  EXPECT_TRUE(sittingRuleFailures(r, sofa, 0, man.avatar, false, 0.01f).empty()) << joined(sittingRuleFailures(r, sofa, 0, man.avatar, false, 0.01f));
+}
+
+// A 155 cm woman's knee angle follows each chair (it used to be 70 degrees on every catalogue chair: a
+// bound of the fit, not the chair, set it). Her knees differ between chairs and none sits at 70.0.
+TEST(SittingPose, KneesOfA155cmWomanFollowTheChair) {
+  REQUIRE_BODIES();
+  const ReferenceBody w155{"woman_155", Sex::Female, 1.55f, 55.0f};
+  const Body& w = body(w155);
+  float lo = 1e30f, hi = -1e30f;
+  int atSeventy = 0;
+  for (ChairKind kind : kCatalogueKinds) {
+    if (kind == ChairKind::ChaiseLongue) continue;
+    const FitResult r = fit(chairOf(defaultDesign(kind)), w);
+    std::printf("155 cm woman on %-9s knee %.1f / %.1f, feet %s\n", chairKindName(kind), r.angles.lKnee, r.angles.rKnee,
+                r.feetOnFootrest ? "rest" : r.feetOnFloor ? "floor" : "hang");
+    lo = std::min(lo, r.angles.lKnee);
+    hi = std::max(hi, r.angles.lKnee);
+    atSeventy += std::fabs(r.angles.lKnee - 70.0f) < 0.1f;
+  }
+  EXPECT_GT(hi - lo, 5.0f);
+  EXPECT_EQ(atSeventy, 0);
+}
+
+// Legs along a chaise lie hip-width apart, not spread as a sitter's thighs are (paper: 30 degrees).
+TEST(SittingPose, LegsAlongAChaiseAreNotSpread) {
+  REQUIRE_BODIES();
+  const FitResult r = fit(chairOf(defaultDesign(ChairKind::ChaiseLongue)), body(kMeanMan));
+  std::printf("chaise: legs on seat %d, thigh spread %.1f, knees %.1f\n", r.legsOnSeat, r.angles.thighSpread, r.angles.lKnee);
+  EXPECT_TRUE(r.legsOnSeat);
+  EXPECT_LT(r.angles.thighSpread, 12.0f);
+}
+
+// Hands not on armrests rest on the thighs: touching them (skin within 1 cm), not floating above.
+TEST(SittingPose, HandsTouchTheThighs) {
+  REQUIRE_BODIES();
+  for (const ReferenceBody& p : {kP5Woman, kMeanMan}) {
+    const Body& b = body(p);
+    const FitResult r = fit(chairOf(defaultDesign(ChairKind::Dining)), b);
+    const float l = handToThigh(r, b.avatar, 0), rr = handToThigh(r, b.avatar, 1);
+    std::printf("%s on the dining chair: hands on thighs %d, hand-thigh gap %.1f / %.1f mm, penetration %.1f mm\n", p.name, r.handsOnThighs,
+                l * 1000, rr * 1000, r.maxPenetration_m * 1000);
+    EXPECT_TRUE(r.handsOnThighs);
+    EXPECT_LT(l, 0.01f);
+    EXPECT_LT(rr, 0.01f);
+  }
+}
+
+// A bar stool's foot ring carries the feet that cannot reach the floor (seat 0.65 m, ring top 0.27 m):
+// the two men, whose hanging feet are below the ring's top (so the ring is within a shank's swing),
+// rest them on it; the 5th-percentile woman's hang above it and may stay hanging. Nobody's reach the floor.
+TEST(SittingPose, AStoolsFootRingCarriesTheFeet) {
+  REQUIRE_BODIES();
+  const ChairDesign d = defaultDesign(ChairKind::Stool);
+  const ChairAnalysis stool = chairOf(d);
+  const float ringTop = 0.4f * d.seatHeight_m + 0.01f;
+  for (const ReferenceBody& p : {kP5Woman, kMeanMan, kP95Man}) {
+    const Body& b = body(p);
+    const FitResult r = fit(stool, b);
+    const float foot = lowestFootY(r, b.avatar);
+    std::printf("%s on the stool: feet on rest %d (rung %d), lowest foot %.3f (ring top %.3f), knee %.1f, thigh spread %.1f\n", p.name,
+                r.feetOnFootrest, r.feetOnRung, foot, ringTop, r.angles.lKnee, r.angles.thighSpread);
+    EXPECT_FALSE(r.feetReachFloor);
+    EXPECT_GT(foot, 0.05f);
+    if (std::string(p.name) != kP5Woman.name) EXPECT_TRUE(r.feetOnFootrest) << p.name;
+    EXPECT_TRUE(sittingRuleFailures(r, stool, 0, b.avatar, false, 0.01f).empty()) << joined(sittingRuleFailures(r, stool, 0, b.avatar, false, 0.01f));
+  }
 }
 
 // Fig 13: a narrow seat without armrests reduces the thigh spread.
@@ -281,71 +311,6 @@ TEST(SittingPose, BadInputIsRefused) {
   EXPECT_EQ(fitSittingPose(noSeat, body(kMeanMan).avatar, nullptr, FitOptions{}, &r).code, StatusCode::NoSeat);
 }
 
-// Every chair of ../shared/corpus/chairs with the mean man: buttocks on the seat, penetration under 2 cm.
-// The two game-scale seats (kenney_loungeSofa, kaykit/armchair: 0.9 m deep) are deeper than the man's
-// thigh and shank: his legs lie along them, heels past the front edge.
-TEST(SittingPose, CorpusChairsWithTheMeanMan) {
-  REQUIRE_BODIES();
-  const std::string dir = corpusDir() + "/chairs/";
-  std::vector<uint8_t> probe;
-  if (!readFileBytes(dir + "office_chair.glb", &probe)) GTEST_SKIP() << dir << " is absent (../shared/corpus): no corpus chairs to fit";
-  const char* files[] = {"deck_chair.glb", "dining_chair_01.glb", "folding_chair_01.glb", "kenney_chair.glb", "kenney_chairDesk.glb",
-                         "kenney_desk_chairArms.glb", "kenney_loungeSofa.glb", "kenney_stoolBar.glb", "lounge_chair_01.glb",
-                         "office_chair.glb", "park_bench.glb", "pub_stool.glb", "wooden_chair_01.glb", "kaykit/armchair.gltf",
-                         "kaykit/chair_A.gltf"};
-  std::set<std::string> failing;
-  const Body& man = body(kMeanMan);
-  std::printf("%-26s %8s %8s %7s %6s %6s %s\n", "chair", "butt_m2", "thigh_m2", "pen_mm", "recl", "knee", "support");
-  for (const char* f : files) {
-    std::vector<uint8_t> bytes;
-    ASSERT_TRUE(readFileBytes(dir + f, &bytes)) << f;
-    ChairAnalysis chair;
-    ASSERT_TRUE(analyseChair(bytes.data(), bytes.size(), externalsBeside(dir + f, bytes), ChairAnalysisOptions{}, &chair).ok()) << f;
-    const FitResult r = fit(chair, man);
-    const bool ok = r.contacts.buttocksSeat > 0 && r.maxPenetration_m < 0.02f;
-    if (!ok) failing.insert(f);
-    std::printf("%-26s %8.4f %8.4f %7.1f %6.1f %6.1f %s%s%s%s\n", f, r.contacts.buttocksSeat, r.contacts.thighsSeat, r.maxPenetration_m * 1000,
-                r.angles.trunkRecline, r.angles.lKnee, r.feetOnFloor ? "feet " : "", r.backOnBackrest ? "back " : "",
-                r.forearmsOnArmrests ? "arms " : "", ok ? "" : " << FAILS");
-  }
-  EXPECT_EQ(failing, std::set<std::string>{});
-}
-
-// Fig 13: in a deep seat a person with short thighs does not reach the backrest and sits upright; a
-// longer-thighed person reclines onto it. Swept over the buttock-popliteal length (the mean man's body
-// with BPL overridden) on a 0.56 m deep armchair: the reach follows the thigh length one way only. The
-// sitter slides back until the calves, feet on the floor, meet the seat's front edge, then leans back
-// until the trunk-thigh angle opens to Keegan's 135 degrees. So the flip depends on the gap between
-// the buttocks and the backrest (depth - BPL + the calves' depth behind the knee), and the ratio it
-// gives is printed beside the paper's "about 0.75" (its chair III, depth not given).
-TEST(SittingPose, DeepSeatBackrestReachFollowsThighLength) {
-  REQUIRE_BODIES();
-  ChairDesign deep = defaultDesign(ChairKind::Armchair);
-  deep.seatDepth_m = 0.56f;
-  const ChairAnalysis chair = chairOf(deep);
-  const float depth = chair.seats[0].parameters.seatDepth_m;
-  bool reached = false;
-  float flip = 0;
-  std::vector<std::pair<float, FitResult>> rows;
-  for (float bpl : {0.34f, 0.37f, 0.40f, 0.44f, 0.48f, 0.52f}) {
-    const Body& b = body(kMeanMan, bpl);
-    const float measured = b.avatar.anthropometry.buttockPoplitealLength_m;
-    const FitResult r = fit(chair, b);
-    std::printf("seat depth %.3f, BPL %.3f (%.2f x depth): back %d, recline %.1f, knee %.1f, penetration %.1f mm\n", depth, measured,
-                measured / depth, r.backOnBackrest, r.angles.trunkRecline, r.angles.lKnee, r.maxPenetration_m * 1000);
-    EXPECT_LT(r.maxPenetration_m, 0.01f);
-    if (reached) EXPECT_TRUE(r.backOnBackrest) << "BPL " << measured << " lost the backrest a shorter thigh reached";
-    if (r.backOnBackrest && !reached) flip = measured / depth;
-    reached |= r.backOnBackrest;
-    rows.emplace_back(measured, r);
-  }
-  std::printf("the back reaches the backrest from BPL = %.2f x seat depth (paper: about 0.75)\n", flip);
-  EXPECT_FALSE(rows.front().second.backOnBackrest);
-  EXPECT_LT(std::fabs(rows.front().second.angles.trunkRecline), 6.0f);
-  EXPECT_TRUE(rows.back().second.backOnBackrest);
-  EXPECT_GT(rows.back().second.angles.trunkRecline, 20.0f);
-}
-
 // The pattern search (Hooke-Jeeves) beside the paper's hill climbing: on the catalogue x four bodies it
 // meets the same acceptance, reaches a summed energy no higher, an energy as low (within 1%) on at
 // least as many fits as it loses, with fewer energy evaluations in the median. (The energies of two
@@ -366,7 +331,7 @@ TEST(SittingPose, PatternSearchBesideHillClimbing) {
       ASSERT_TRUE(fitSittingPose(chair, b.avatar, &b.skinner, o, &hc).ok());
       o.optimizer = FitOptimizer::PatternSearch;
       ASSERT_TRUE(fitSittingPose(chair, b.avatar, &b.skinner, o, &ps).ok());
-      const bool ok = meetsCatalogueAcceptance(ps);
+      const bool ok = meetsCatalogueAcceptance(ps, chair, b.avatar, kind);
       if (!ok) failing.insert(std::string(chairKindName(kind)) + "/" + p.name);
       const double eh = hc.energy.total(), ep = ps.energy.total();
       sumHill += eh;

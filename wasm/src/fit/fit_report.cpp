@@ -48,6 +48,10 @@ nlohmann::json poseReportJson(const FitResult& fit, const FitOptions& options) {
           {"support", {{"feetOnFloor", fit.feetOnFloor}, {"feetOnFootrest", fit.feetOnFootrest},
                        {"backOnBackrest", fit.backOnBackrest}, {"forearmsOnArmrests", fit.forearmsOnArmrests},
                        {"handsOnThighs", fit.handsOnThighs}}},
+          {"rules", {{"feetReachFloor", fit.feetReachFloor}, {"feetOnRung", fit.feetOnRung},
+                     {"trunkLeansToBackrest", fit.trunkLeansToBackrest}, {"legsOnSeat", fit.legsOnSeat}}},
+          {"scale", {{"suspect", fit.suspectScale},
+                     {"suggestedFactor", fit.suggestedScale ? nlohmann::json(*fit.suggestedScale) : nlohmann::json(nullptr)}}},
           {"steps", steps}};
 }
 

@@ -26,6 +26,30 @@ Compartment compartmentOf(Part p) {
   }
 }
 
+// Bars of the frame a foot could rest on (fit_scene.h FitScene::rungs): the up-facing triangles (normal
+// within 60 degrees of vertical) of the other parts, 8 cm or more above the floor and 15 cm or more below
+// the seat's front height (a foot's height at the ankle, 6-9 cm, ANSUR II lateral malleolus height, with
+// room for the forefoot under the knee), across the seat's width plus 10 cm, from the seat's rear to
+// 25 cm ahead of its front edge.
+void buildRungs(const FitScene::Part& other, float halfWidth, float frontZ, float seatHeight, float cell, SurfaceMap* out) {
+  if (other.bvh.empty()) return;
+  const TriangleMesh& m = other.bvh.mesh();
+  TriangleMesh bars;
+  bars.positions = m.positions;
+  for (size_t t = 0; t < m.triangleCount(); ++t) {
+    const glm::vec3 n = m.faceNormalScaled(t);
+    const float len = glm::length(n);
+    if (len <= 0 || n.y < 0.5f * len) continue;
+    const glm::vec3 c = (m.vertex(t, 0) + m.vertex(t, 1) + m.vertex(t, 2)) / 3.0f;
+    if (c.y < 0.08f || c.y > seatHeight - 0.15f || std::fabs(c.x) > halfWidth + 0.1f || c.z < 0 || c.z > frontZ + 0.25f) continue;
+    bars.indices.insert(bars.indices.end(), m.indices.begin() + 3 * t, m.indices.begin() + 3 * t + 3);
+  }
+  if (bars.indices.empty()) return;
+  const TriangleBvh bvh(bars);
+  const Aabb b = bvh.bounds();
+  out->build(bvh, MapFacing::Up, {b.min.x, b.min.z}, {b.max.x, b.max.z}, cell);
+}
+
 }  // namespace
 
 Status buildFitScene(const ChairAnalysis& chair, size_t seatIndex, const FitSceneOptions& options, FitScene* out) {
@@ -120,6 +144,7 @@ Status buildFitScene(const ChairAnalysis& chair, size_t seatIndex, const FitScen
     const Aabb b = boxOf(Compartment::Footrest);
     s.parts[3].map.build(s.parts[3].bvh, MapFacing::Up, {b.min.x, b.min.z}, {b.max.x, b.max.z}, cell);
   }
+  buildRungs(s.parts[int(Compartment::Other)], s.seatHalfWidth_m, s.seatFrontZ_m, seat.parameters.seatHeight_m, cell, &s.rungs);
   if (s.parts[0].map.empty())
     return Status::error(StatusCode::NoSeat, "the seat pan has no top surface the body could rest on");
   return Status::success();

@@ -30,6 +30,8 @@ enum Dof {
   LThighElev, RThighElev,      // thigh above the horizontal, degrees
   LSpread, RSpread,            // thigh away from the sagittal plane, degrees (30 between the thighs = 15 each)
   LKnee, RKnee,                // knee flexion, degrees (0 straight)
+  LAnkle, RAnkle,              // foot pitch against the shank about the knee's hinge axis, degrees, + toes down
+                               //   (plantarflexion), 0 as at rest; within the ankle's limits (skeleton.h)
   LShFlex, RShFlex,            // upper arm forward from hanging, degrees
   LShAbd, RShAbd,              // upper arm out from hanging, degrees
   LElbow, RElbow,              // elbow flexion, degrees
@@ -126,19 +128,32 @@ float tissueAllowance(BodyPart p) {
 }
 // The paper's 10 mm receptor distance (Sec 5.3), for contact areas.
 constexpr float kContactArea_m = 0.010f;
-// How far a sitter leans back beyond the backrest's own recline to reach it: until the trunk-thigh
-// angle opens to 135 degrees (hip flexion 45), the relaxed angle at which the lumbar spine is neutral
-// (Keegan, J Bone Joint Surg 35-A (1953) 589-603). The paper's sitters "incline greatly" to reach the
-// backrest of a deep seat (Sec 5.1, seat-pan depth) and reach it from a buttock-popliteal length of
-// 0.75 x the seat depth (Sec 6.3, Fig 13); further than that the lean would strain the lower back.
-constexpr float kRelaxedTrunkThighFlexion_deg = 45.0f;
-// The lean's search range beyond the backrest's recline: only a bound for the loop (the hips reach 45
-// degrees of flexion well within it).
-constexpr float kMaxExtraRecline_deg = 40.0f;
+// Deep seats (paper Sec 6.3, Fig 13 chair III): a sitter whose buttock-popliteal length is over 0.75 x
+// the seat-pan depth inclines to the backrest "slightly"; under it the back stays straight, unsupported.
+constexpr float kBackrestReachRatio = 0.75f;
+// How far beyond the backrest's own recline the trunk may incline to reach it: the lean the paper's
+// rule asks at its own boundary. Sitting back until the calves meet the front edge leaves a gap of
+// (1 - 0.75) x l_sd between buttocks and backrest; on a 0.55 m deep seat (the deepest ordinary seats of
+// the generator and of upholstered chairs) that is 0.14 m, bridged at the shoulder blades about 0.4 m
+// above the seat (half the sitting height of ANSUR II adults, 0.79-0.97 m): atan(0.14 / 0.4) = 19
+// degrees, rounded to 20. The Keegan (1953) 135 degree trunk-thigh opening is not used: it was measured
+// on people lying on their side.
+constexpr float kMaxLeanBeyondBackrest_deg = 20.0f;
 // With the legs along a chaise longue's seat the hips open further: up to 20 degrees beyond the back's
 // recline (ours; the lying sitter's trunk line, pelvis to neck, runs ~10-15 degrees flatter than a
 // reclined back because the rigid trunk keeps its lumbar curve).
 constexpr float kExtraReclineLegsOnSeat_deg = 20.0f;
+// Feet and the floor (paper Sec 6.3, Fig 13 avatar C): the body sits back on the pan with the thighs
+// along it; the feet reach the floor when they are at most this far above it, the depth the thighs may
+// sink into their own tissue at the seat's front edge (kButtockCompression_m + kSoftTissue_m, the fit's
+// allowance below). Further up they hang: the sitter neither perches on the front edge nor stretches the
+// legs. The body is barefoot (ANSUR II's popliteal height is measured without shoes), so no shoe
+// allowance is added.
+constexpr float kFeetReach_m = kButtockCompression_m + kSoftTissue_m;
+// The soles: foot points within this height of the foot's lowest point in the standing rest pose. On the
+// floor the whole sole is a contact candidate (not only points already within the contact threshold), so
+// a foot left above the floor is lowered onto it.
+constexpr float kSole_m = 0.02f;
 // The ankle's relaxed angle, plantarflexed from the neutral 90 degrees to the shank: 21 degrees (the
 // neutral body posture's ankle of 111 +- 7 degrees between foot and shank, NASA-STD-3000 Vol. I Fig.
 // 3.3.4.3-1, the posture muscles take when nothing holds the foot).
@@ -147,10 +162,44 @@ constexpr float kRelaxedPlantarflexion_deg = 21.0f;
 // cm plus the 3 cm a thigh's curve lifts its side off a flat pan).
 constexpr float kOffSurface_m = 0.05f;
 
+// The tops of what may carry hanging feet, one point per map cell: the rungs (fit_scene.h) and a footrest.
+std::vector<glm::vec3> restTopsOf(const FitScene& scene) {
+  std::vector<glm::vec3> tops;
+  for (const SurfaceMap* m : {&scene.rungs, &scene.parts[int(Compartment::Footrest)].map}) {
+    if (m->empty()) continue;
+    for (int j = 0; j < m->rows(); ++j)
+      for (int i = 0; i < m->columns(); ++i) {
+        const float u = m->uvMin().x + (i + 0.5f) * m->cellSize(), v = m->uvMin().y + (j + 0.5f) * m->cellSize();
+        const SurfaceSample q = m->at(u, v);
+        if (q.valid) tops.emplace_back(u, q.front, v);
+      }
+  }
+  return tops;
+}
+
+// What the stages of SittingFit::run hand on to each other: the degrees of freedom and the steps' reports.
+struct FitRun {
+  Params x{};
+  bool warm = false;         // started from FitOptions::warmStart (the deformation alternation)
+  bool backContact = false;  // the back rests on the backrest (step 3)
+  bool lostBack = false;     // a backrest reached in an earlier round is out of reach after re-seating
+  FitStepReport init{"initialisation"}, translation{"translation"}, torso{"torso"}, limbs{"limbs"};
+};
+
+// Legs along the seat (a chaise longue's, a daybed's): the seat must carry the thighs and the shanks to
+// the heels at real scale, buttock-popliteal length plus knee-to-heel (ours; the paper's chairs end at the
+// knee). A model flagged suspectScale (chair_analysis.h) is measured at its suggested factor for this
+// decision, so a game-scale armchair's 0.93 m seat (0.62 m at real scale) never lays the legs along it.
+float realScaleFactor(const ChairAnalysis& chair) {
+  for (const ChairWarning& w : chair.warnings)
+    if (w.code == "suspectScale" && w.suggestedFactor && *w.suggestedFactor > 0) return *w.suggestedFactor;
+  return 1.0f;
+}
+
 class SittingFit {
  public:
-  SittingFit(const FitScene& scene, const Avatar& avatar, const Skinner& skinner, const FitOptions& options)
-      : scene_(scene), avatar_(avatar), options_(options), rest_(avatar.joints) {
+  SittingFit(const FitScene& scene, const Avatar& avatar, const Skinner& skinner, const FitOptions& options, float realScale)
+      : scene_(scene), avatar_(avatar), options_(options), rest_(avatar.joints), realScale_(realScale) {
     samples_ = sampleBody(avatar, skinner);
     posed_.resize(samples_.size());
     // Limb radii for self-collision and armrest contact: mean distance of a segment's samples to its bone.
@@ -159,15 +208,25 @@ class SittingFit {
       int n = 0;
       for (const auto& smp : samples_) {
         if (smp.part != part) continue;
-        const Joint ja = jointAt(int(a) + (smp.side == 1 ? sideOffset(a) : 0));
-        const Joint jb = jointAt(int(b) + (smp.side == 1 ? sideOffset(b) : 0));
-        s += pointSegmentDistance(smp.rest, rest_[jointIndex(ja)], rest_[jointIndex(jb)]);
+        s += pointSegmentDistance(smp.rest, rest_[jointIndex(sided(a, smp.side))], rest_[jointIndex(sided(b, smp.side))]);
         ++n;
       }
       return n ? float(s / n) : 0.05f;
     };
     thighRadius_ = 0.9f * meanRadius(BodyPart::Thighs, Joint::LHip, Joint::LKnee);
     forearmRadius_ = meanRadius(BodyPart::Forearms, Joint::LElbow, Joint::LWrist);
+    float soleY[2] = {1e30f, 1e30f};
+    for (const auto& s : samples_)
+      if (s.part == BodyPart::Feet) soleY[s.side] = std::min(soleY[s.side], s.rest.y);
+    for (uint32_t i = 0; i < samples_.size(); ++i) {
+      const BodyPart p = samples_[i].part;
+      all_.push_back(i);
+      if (p == BodyPart::Hands) hands_[samples_[i].side].push_back(i);
+      if (p == BodyPart::Feet && samples_[i].rest.y < soleY[samples_[i].side] + kSole_m) soles_.push_back(i);
+      if (isOneOf(p, {BodyPart::UpperArms, BodyPart::Forearms, BodyPart::Hands})) arms_.push_back(i);
+      else noArms_.push_back(i);
+      if (isOneOf(p, {BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Legs, BodyPart::Feet})) legs_.push_back(i);
+    }
     lower_.fill(-1e30f);
     upper_.fill(1e30f);
     const float pan = glm::clamp(scene.parameters.seatAngle_deg, -30.0f, 30.0f) * kDeg;
@@ -190,7 +249,19 @@ class SittingFit {
   Pose buildPose(const Params& x) const;
   Pose poseSamples(const Params& x);
   FitEnergyTerms evaluate(const Params& x);
+  double contactEnergy();
+  double collisionEnergy();
   int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report);
+
+  // The stages of run(), in order (paper Sec 5.2's four steps).
+  void initialisePose(FitRun* r);             // step 1, the coarse level
+  void applyWarmStart(FitRun* r);             // the fine level again from a previous fit's degrees of freedom
+  void translateBody(FitRun* r, int round);   // step 2
+  bool turnTrunk(FitRun* r, int round);       // step 3; false when the back stays free of the backrest
+  void settleBody(FitRun* r);                 // step 2 again with the back held on the backrest
+  void fitLegs(FitRun* r);                    // step 4: feet onto the floor, a footrest or a rung, or hanging
+  void fitArms(FitRun* r);                    // step 4: forearms onto armrests, else hands onto the thighs
+  void report(const FitRun& r, FitResult* out);
 
   // Step 1 helpers.
   void translateInSeatFrame(Params* x, const glm::vec3& d) const {
@@ -198,20 +269,34 @@ class SittingFit {
     (*x)[Ty] += glm::dot(d, panNormal_);
     (*x)[Tz] += glm::dot(d, panForward_);
   }
+  float sitBackTarget() const;
   void placeOnSeat(Params* x, bool slideBack = true);
+  void raiseThighsToFloor(Params* x);
+  void decideLegsOnSeat(Params* x);
+  void narrowThighSpread(Params* x);
+  void clearCalvesOfSeatFront(Params* x);
+  void flattenFeet(Params* x);
+  bool legsInFrame();
   float lowestFootY();
+  float restDistance2(int side) const;
+  std::vector<glm::vec3> restTops() const;
   float kneeWidth();
+  float nearestBack(std::vector<uint32_t>* within);
 
   // Contact queries in the seat frame.
   float groundAt(const glm::vec3& p) const;
   float chairPenetration(const glm::vec3& p, bool withOther) const;
   float otherPenetration(const glm::vec3& p) const;
+  void selectSeatCandidates(const std::vector<uint32_t>& from);
 
   const FitScene& scene_;
   const Avatar& avatar_;
   const FitOptions& options_;
   const JointPositions& rest_;
+  const float realScale_;  // the chair's suggested factor when it is suspect-scale, else 1
   std::vector<Sample> samples_;
+  std::vector<uint32_t> all_, noArms_, legs_, arms_, soles_;  // sample index sets
+  std::array<std::vector<uint32_t>, 2> hands_;
   std::vector<glm::vec3> posed_;
   JointPositions joints_{};
   JointRotations global_{};
@@ -226,9 +311,15 @@ class SittingFit {
   bool sitBack_ = false;
   float sitBackTargetZ_ = 0;
   std::array<bool, 2> armContact_{false, false}, handsOnThighs_{false, false};
+  std::vector<glm::vec3> restTops_;     // tops of the rungs and footrest that may carry hanging feet
+  std::array<std::vector<glm::vec3>, 2> thighSkin_;  // the thighs' upper skin where the hands rest (step 4)
   std::array<std::vector<uint32_t>, 2> armCandidates_;  // forearm points near the armrest (step 4's fine level)
   bool checkOther_ = false, selfCollision_ = false;
-  bool legsOnSeat_ = false;  // a chaise longue's seat runs on under the shanks: they rest on it
+  bool legsOnSeat_ = false;   // a chaise longue's seat runs on under the shanks: they rest on it
+  bool feetReach_ = false;    // with the thighs along the pan the feet reach the floor (or a footrest)
+  bool feetOnRung_ = false;   // the feet hang above the floor and rest on a rung or footrest instead
+  bool restingSoles_ = false; // step 4's contact: each foot's lowest sole point onto the rung or footrest
+  bool leansToBackrest_ = true;  // the paper's deep-seat rule allows the trunk to incline to the backrest
   int evaluations_ = 0;
   std::array<float, kDofCount> lower_, upper_;  // bounds of each degree of freedom
 };
@@ -237,7 +328,7 @@ class SittingFit {
 Pose SittingFit::buildPose(const Params& x) const {
   Pose pose = restPose();
   pose.rootTranslation = glm::vec3(x[Tx], 0, 0) + x[Ty] * panNormal_ + x[Tz] * panForward_;
-  const glm::vec3 X(1, 0, 0), Y(0, 1, 0);
+  const glm::vec3 X(1, 0, 0);
   // Recline turns the trunk backwards: about +X a positive angle tilts +Y towards +Z (forwards).
   pose.local[jointIndex(Joint::Pelvis)] = glm::angleAxis(-x[PelvisPitch] * kDeg, X);
   pose.local[jointIndex(Joint::Chest)] = glm::angleAxis(-x[ChestPitch] * kDeg, X);
@@ -259,19 +350,11 @@ Pose SittingFit::buildPose(const Params& x) const {
     pose.local[jointIndex(sided(Joint::LElbow, side))] =
         hingeLocalRotation(rest_, sided(Joint::LElbow, side), x[sideDof(LElbow, side)]);
   }
-  forwardKinematics(rest_, pose, nullptr, &global);
-  // Feet flat as at rest, toes turned out with the thigh; legs lying on a long seat rest on their heels
-  // with the ankle at its relaxed angle to the shank instead (a flat sole would stand the foot on its
-  // toes and hold the buttocks off the cushion).
+  // The ankles: the foot pitched against the shank about the knee's hinge axis (+ toes down). The shank
+  // carries the thigh's spread, so the toes turn out with it.
   for (int side = 0; side < 2; ++side) {
-    const float out = side == 0 ? 1.0f : -1.0f;
     const Joint ankle = sided(Joint::LAnkle, side), knee = sided(Joint::LKnee, side);
-    if (legsOnSeat_) {
-      pose.local[jointIndex(ankle)] = glm::angleAxis(kRelaxedPlantarflexion_deg * kDeg, X);
-      continue;
-    }
-    const glm::quat foot = glm::angleAxis(out * x[sideDof(LSpread, side)] * kDeg, Y);
-    pose.local[jointIndex(ankle)] = glm::inverse(global[jointIndex(knee)]) * foot;
+    pose.local[jointIndex(ankle)] = glm::angleAxis(x[sideDof(LAnkle, side)] * kDeg, hingeAxis(rest_, knee));
   }
   return pose;
 }
@@ -323,6 +406,11 @@ float SittingFit::groundAt(const glm::vec3& p) const {
     float d;
     if (fr.frontDistance(p, &d) && d > -0.05f) g = std::max(g, p.y - d);
   }
+  // Feet that cannot reach the floor rest on a rung of the frame when there is one (fit_scene.h).
+  if (feetOnRung_ && !scene_.rungs.empty()) {
+    float d;
+    if (scene_.rungs.frontDistance(p, &d) && d > -0.05f) g = std::max(g, p.y - d);
+  }
   return g;
 }
 
@@ -346,12 +434,23 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
   ++evaluations_;
   const Pose pose = poseSamples(x);
   FitEnergyTerms e;
+  e.contact = kWContact * contactEnergy();
+  e.collision = kWCollision * collisionEnergy();
+  double joint = 0;
+  const auto v = jointLimitViolationsDeg(rest_, pose);
+  for (float a : v) joint += double(a * kDeg) * (a * kDeg);
+  e.joint = kWJoint * joint;
+  return e;
+}
+
+// E_contact (eq. 3) of the active step's candidates, on the samples as last posed. A candidate that has
+// left its compartment (off the seat's edge, past the backrest's side) costs as much as one
+// kOffSurface_m away, so sliding off the seat does not pay.
+double SittingFit::contactEnergy() {
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
   const auto& backMap = scene_.parts[int(Compartment::Back)].map;
   const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
   double contact = 0;
-  // A candidate that has left its compartment (off the seat's edge, past the backrest's side) costs
-  // as much as one kOffSurface_m away, so sliding off the seat does not pay.
   for (uint32_t i : seatCandidates_) {
     float d;
     if (!seatMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
@@ -407,16 +506,32 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
         contact += 3.0 * (dx * dx + dy * dy);
       }
     } else if (handsOnThighs_[side]) {
-      // The hand on the top of the thigh, two thirds of the way to the knee.
+      // The hand touching the thigh (paper Sec 5.2 step 4, "a hand touches the body, such as a thigh"):
+      // the hand above the thigh two thirds of the way to the knee, its skin on the thigh's own skin (the
+      // posed thigh's upper surface there, thighSkin_).
       const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
-      const glm::vec3 target = glm::mix(hip, knee, 0.65f) + glm::vec3(0, thighRadius_ / 0.9f + 0.02f, 0);
+      const glm::vec3 onThigh = glm::mix(hip, knee, 0.65f);
       const glm::vec3 hand = wrist + 0.5f * (wrist - elbow) * 0.35f;
-      const glm::vec3 d = hand - target;
-      contact += 3.0 * glm::dot(d, d);
+      float nearest = 1e30f;
+      for (uint32_t i : hands_[side])
+        for (const glm::vec3& q : thighSkin_[side]) nearest = std::min(nearest, glm::dot(posed_[i] - q, posed_[i] - q));
+      const double dx = hand.x - onThigh.x, dz = hand.z - onThigh.z, dy = thighSkin_[side].empty() ? 0.0 : std::sqrt(nearest);
+      contact += 3.0 * (dx * dx + dy * dy + dz * dz);
     }
   }
-  e.contact = kWContact * contact;
+  if (restingSoles_)
+    for (int side = 0; side < 2; ++side) {
+      // Each foot's sole point nearest to a rest top, onto it (eq. 3 with one pair per foot, weighted as
+      // the thirty sole points of a foot flat on the floor, the support it stands for).
+      const float best = restDistance2(side);
+      if (best < 1e29f) contact += 30.0 * best;
+    }
+  return contact;
+}
 
+// E_collision (eq. 4): the squared depth of the active samples inside the chair beyond their tissue's
+// allowance, and (step 4's arms) of the hands and forearms inside the thighs.
+double SittingFit::collisionEnergy() {
   double collision = 0;
   for (uint32_t i : active_) {
     const Sample& s = samples_[i];
@@ -432,13 +547,7 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
     }
     collision += double(d) * d;
   }
-  e.collision = kWCollision * collision;
-
-  double joint = 0;
-  const auto v = jointLimitViolationsDeg(rest_, pose);
-  for (float a : v) joint += double(a * kDeg) * (a * kDeg);
-  e.joint = kWJoint * joint;
-  return e;
+  return collision;
 }
 
 // Coordinate hill climbing (the paper's solver [49]): try +-step on each degree of freedom in turn, keep
@@ -509,6 +618,20 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
 
 // ------------------------------------------------------------------------------------------------
 // Step 1 helpers.
+float SittingFit::sitBackTarget() const {
+  // Sitting back (step 2's target for the rearmost buttocks): the backrest's face at its lowest point
+  // above the seat when it is behind the seat's rear edge (a gap between pan and back, as on most
+  // office chairs: the buttocks' soft tissue overhangs the pan's rear edge into it; at most 12 cm,
+  // about the buttocks' depth behind the ischial tuberosities), else the SRP.
+  if (!scene_.hasBack()) return 0;
+  const auto& backMap = scene_.parts[int(Compartment::Back)].map;
+  for (float y = scene_.srpHeight_m; y < scene_.srpHeight_m + 0.4f; y += 0.01f) {
+    const SurfaceSample b = backMap.at(0.0f, y);
+    if (b.valid) return glm::clamp(b.front, -0.12f, 0.0f);
+  }
+  return 0;
+}
+
 void SittingFit::placeOnSeat(Params* x, bool slideBack) {
   // Buttocks down onto the seat pan at its rear (the SRP) and, with a backrest, against it.
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
@@ -525,6 +648,135 @@ void SittingFit::placeOnSeat(Params* x, bool slideBack) {
     if (lift > -1e29f) translateInSeatFrame(x, glm::vec3(0, lift, 0));
     if (slideBack && rear < 1e29f) translateInSeatFrame(x, glm::vec3(0, 0, sitBackTargetZ_ - rear));
   }
+}
+
+// Knees above the seat (h_knee > h_s): raise the thighs about the hips by the height the feet are below
+// the floor (the paper's |h_knee - h_s| lift of p_knee - J_hip), shanks still vertical.
+void SittingFit::raiseThighsToFloor(Params* x) {
+  for (int round = 0; round < 5; ++round) {
+    poseSamples(*x);
+    const float below = -lowestFootY();
+    if (below <= 0.002f) break;
+    const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+    const float s0 = std::sin((*x)[LThighElev] * kDeg);
+    const float e = std::asin(std::min(0.85f, s0 + below / std::max(0.2f, thigh))) / kDeg;
+    (*x)[LThighElev] = (*x)[RThighElev] = e;
+    (*x)[LKnee] = (*x)[RKnee] = 90 + e;
+    placeOnSeat(x);
+  }
+}
+
+// A seat that runs on beyond the knees by more than a shank (knee to ankle: a chaise longue, a daybed),
+// and is long at real scale (realScaleFactor), carries the legs: knees nearly straight, shanks and heels
+// on the seat, the thighs parallel (the legs hip-width apart, not spread), the ankles at their relaxed
+// plantarflexion (NASA-STD-3000's neutral posture: a flat sole would stand the foot on its toes).
+void SittingFit::decideLegsOnSeat(Params* x) {
+  const DesignParameters& dp = scene_.parameters;
+  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
+  poseSamples(*x);
+  const float kneeZ = 0.5f * (joints_[jointIndex(Joint::LKnee)].z + joints_[jointIndex(Joint::RKnee)].z);
+  const float shank = glm::length(rest_[jointIndex(Joint::LAnkle)] - rest_[jointIndex(Joint::LKnee)]);
+  const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+  const float bpl = avatar_.anthropometry.buttockPoplitealLength_m > 0 ? avatar_.anthropometry.buttockPoplitealLength_m : thigh;
+  const bool longAtRealScale = dp.seatDepth_m * realScale_ >= bpl + shank;
+  if (!(scene_.seatFrontZ_m - kneeZ > shank) || !longAtRealScale) return;
+  legsOnSeat_ = true;
+  (*x)[LKnee] = (*x)[RKnee] = 10;
+  (*x)[LSpread] = (*x)[RSpread] = 0;
+  (*x)[LAnkle] = (*x)[RAnkle] = kRelaxedPlantarflexion_deg;
+  placeOnSeat(x);
+  // The thighs lifted until the calves and heels rest on the seat instead of sinking into it.
+  for (float e = dp.seatAngle_deg; e <= dp.seatAngle_deg + 15; e += 0.5f) {
+    (*x)[LThighElev] = (*x)[RThighElev] = e;
+    poseSamples(*x);
+    float deepest = 0;
+    for (uint32_t i : active_)
+      if (isOneOf(samples_[i].part, {BodyPart::Legs, BodyPart::Feet}))
+        deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(samples_[i].part));
+    if (deepest < 0.003f) break;
+  }
+  placeOnSeat(x);
+}
+
+bool SittingFit::legsInFrame() {
+  if (scene_.parts[int(Compartment::Other)].bvh.empty()) return false;
+  for (uint32_t i : active_)
+    if (isOneOf(samples_[i].part, {BodyPart::Legs, BodyPart::Feet}) && otherPenetration(posed_[i]) > 0.003f) return true;
+  return false;
+}
+
+// Thigh spread (paper step 1: theta_thigh = 30 degrees, decreased until the knee width l_knee fits the
+// seat pan's width or between the armrests) and (ours) until the shanks and feet clear the chair's own
+// legs and frame, which a wide stance would straddle. A frame the legs meet at every spread (a front rail
+// under a deep seat) is left to steps 2 and 4, where the spread is a degree of freedom of its own.
+void SittingFit::narrowThighSpread(Params* x) {
+  float kneesFit = -1, legsClear = -1;
+  for (float s = (*x)[LSpread]; s >= 0 && legsClear < 0; s -= 1) {
+    (*x)[LSpread] = (*x)[RSpread] = s;
+    poseSamples(*x);
+    if (kneeWidth() > 2 * scene_.seatHalfWidth_m) continue;
+    if (kneesFit < 0) kneesFit = s;
+    if (!legsInFrame()) legsClear = s;
+  }
+  (*x)[LSpread] = (*x)[RSpread] = legsClear >= 0 ? legsClear : kneesFit >= 0 ? kneesFit : 0.0f;
+  placeOnSeat(x);
+}
+
+// Thighs shorter than the seat is deep put the hanging calves through its front: the body starts as far
+// forward along the pan as they need to clear it (the short-thighed sitter of Fig 13, who sits forward;
+// step 2 then slides back until the calves meet the front edge). The seat map's penetration is the depth
+// below the pan's top, which does not lessen towards its front face, so the hill climber could not find
+// this way out by itself.
+void SittingFit::clearCalvesOfSeatFront(Params* x) {
+  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
+  for (int k = 0; k < 40; ++k) {
+    poseSamples(*x);
+    float deepest = 0;
+    for (uint32_t i : active_)
+      if (samples_[i].part == BodyPart::Legs)
+        deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(BodyPart::Legs));
+    if (deepest < 0.003f) break;
+    (*x)[Tz] += 0.01f;
+    placeOnSeat(x, /*slideBack=*/false);
+  }
+}
+
+// The ankles pitched so that each foot lies as it does standing (flat on the floor), whatever the
+// shank's slope: the foot's rest direction turned by the knee's global rotation, pitched back.
+void SittingFit::flattenFeet(Params* x) {
+  const Pose pose = buildPose(*x);
+  JointRotations global;
+  forwardKinematics(rest_, pose, nullptr, &global);
+  for (int side = 0; side < 2; ++side) {
+    const Joint knee = sided(Joint::LKnee, side), ankle = sided(Joint::LAnkle, side), toe = sided(Joint::LToe, side);
+    const glm::vec3 foot0 = rest_[jointIndex(toe)] - rest_[jointIndex(ankle)];
+    const glm::vec3 axis = global[jointIndex(knee)] * hingeAxis(rest_, knee);
+    // The pitch (about the knee's hinge axis) that takes the shank-carried foot back to its rest direction.
+    const glm::vec3 carried = global[jointIndex(knee)] * foot0;
+    // Wanted: the carried direction's heading with the rest foot's pitch (toes below the ankle).
+    const glm::vec2 heading(carried.x, carried.z);
+    if (glm::length(heading) < 1e-6f || glm::length(foot0) < 1e-6f) continue;
+    const float pitch0 = std::asin(glm::clamp(foot0.y / glm::length(foot0), -1.0f, 1.0f));
+    const glm::vec2 h = glm::normalize(heading) * std::cos(pitch0);
+    const glm::vec3 want(h.x, std::sin(pitch0), h.y);
+    const glm::vec3 a0 = carried - glm::dot(carried, axis) * axis, b0 = want - glm::dot(want, axis) * axis;
+    if (glm::length(a0) < 1e-6f || glm::length(b0) < 1e-6f) continue;
+    const glm::vec3 a = glm::normalize(a0), b = glm::normalize(b0);
+    const float angle = std::atan2(glm::dot(glm::cross(a, b), axis), glm::dot(a, b)) / kDeg;
+    (*x)[sideDof(LAnkle, side)] = glm::clamp(angle, lower_[LAnkle], upper_[LAnkle]);
+  }
+}
+
+std::vector<glm::vec3> SittingFit::restTops() const { return restTopsOf(scene_); }
+
+// Squared distance from a foot's sole points to the nearest rest top (restTops_), on the samples as posed.
+float SittingFit::restDistance2(int side) const {
+  float best = 1e30f;
+  for (uint32_t i : soles_) {
+    if (samples_[i].side != side) continue;
+    for (const glm::vec3& t : restTops_) best = std::min(best, glm::dot(posed_[i] - t, posed_[i] - t));
+  }
+  return best;
 }
 
 float SittingFit::lowestFootY() {
@@ -558,289 +810,259 @@ float SittingFit::kneeWidth() {
   return hi > lo ? hi - lo : 0.0f;
 }
 
-Status SittingFit::run(FitResult* out) {
-  const double tStart = nowMs();
-  const DesignParameters& dp = scene_.parameters;
+void SittingFit::selectSeatCandidates(const std::vector<uint32_t>& from) {
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
-  const auto& backMap = scene_.parts[int(Compartment::Back)].map;
-  std::vector<uint32_t> all(samples_.size());
-  for (uint32_t i = 0; i < all.size(); ++i) all[i] = i;
-  auto select = [&](std::initializer_list<BodyPart> parts) {
-    std::vector<uint32_t> v;
-    for (uint32_t i = 0; i < samples_.size(); ++i)
-      if (isOneOf(samples_[i].part, parts)) v.push_back(i);
-    return v;
-  };
-  const std::vector<uint32_t> noArms = select({BodyPart::Head, BodyPart::Neck, BodyPart::Chest, BodyPart::Back, BodyPart::Waist,
-                                               BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Legs, BodyPart::Feet});
-  const std::vector<uint32_t> legs = select({BodyPart::Buttocks, BodyPart::Thighs, BodyPart::Legs, BodyPart::Feet});
-  const std::vector<uint32_t> arms = select({BodyPart::UpperArms, BodyPart::Forearms, BodyPart::Hands});
-
-  // ---- Step 1: pose initialisation (coarse level) -----------------------------------------------
-  FitStepReport init{"initialisation"};
-  const double t1 = nowMs();
-  Params x{};
-  x[LKnee] = x[RKnee] = 90;
-  x[LElbow] = x[RElbow] = 90;
-  // Thighs parallel to the seat pan (theta_s: + front higher).
-  x[LThighElev] = x[RThighElev] = dp.seatAngle_deg;
-  x[LKnee] = x[RKnee] = 90 + dp.seatAngle_deg;  // shanks hanging vertically
-  x[LSpread] = x[RSpread] = 15;                 // theta_thigh = 30 degrees between the thighs
-  // Sitting back (step 2's target for the rearmost buttocks): the backrest's face at its lowest point
-  // above the seat when it is behind the seat's rear edge (a gap between pan and back, as on most
-  // office chairs: the buttocks' soft tissue overhangs the pan's rear edge into it; at most 12 cm,
-  // about the buttocks' depth behind the ischial tuberosities), else the SRP.
-  sitBackTargetZ_ = 0;
-  if (scene_.hasBack()) {
-    for (float y = scene_.srpHeight_m; y < scene_.srpHeight_m + 0.4f; y += 0.01f) {
-      const SurfaceSample b = backMap.at(0.0f, y);
-      if (!b.valid) continue;
-      sitBackTargetZ_ = glm::clamp(b.front, -0.12f, 0.0f);
-      break;
-    }
-  }
-  active_ = all;
-  placeOnSeat(&x);
-  // Knees above the seat (h_knee > h_s): raise the thighs about the hips by the height the feet are
-  // below the floor (the paper's |h_knee - h_s| lift of p_knee - J_hip), shanks still vertical.
-  auto feetToFloor = [&] {
-    for (int round = 0; round < 5; ++round) {
-      poseSamples(x);
-      const float below = -lowestFootY();
-      if (below <= 0.002f) break;
-      const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
-      const float s0 = std::sin(x[LThighElev] * kDeg);
-      const float e = std::asin(std::min(0.85f, s0 + below / std::max(0.2f, thigh))) / kDeg;
-      x[LThighElev] = x[RThighElev] = e;
-      x[LKnee] = x[RKnee] = 90 + e;
-      placeOnSeat(&x);
-    }
-  };
-  feetToFloor();
-  // A seat that runs on beyond the knees by more than a shank (knee to ankle: a chaise longue, a daybed) carries
-  // the legs: knees nearly straight, shanks and heels on the seat (ours; the paper's chairs end at the knee).
-  {
-    poseSamples(x);
-    const float kneeZ = 0.5f * (joints_[jointIndex(Joint::LKnee)].z + joints_[jointIndex(Joint::RKnee)].z);
-    const float shank = glm::length(rest_[jointIndex(Joint::LAnkle)] - rest_[jointIndex(Joint::LKnee)]);
-    if (scene_.seatFrontZ_m - kneeZ > shank) {
-      legsOnSeat_ = true;
-      x[LKnee] = x[RKnee] = 10;
-      placeOnSeat(&x);
-      // The thighs lifted until the calves and heels rest on the seat instead of sinking into it.
-      for (float e = dp.seatAngle_deg; e <= dp.seatAngle_deg + 15; e += 0.5f) {
-        x[LThighElev] = x[RThighElev] = e;
-        poseSamples(x);
-        float deepest = 0;
-        for (uint32_t i : active_)
-          if (isOneOf(samples_[i].part, {BodyPart::Legs, BodyPart::Feet}))
-            deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(samples_[i].part));
-        if (deepest < 0.003f) break;
-      }
-      placeOnSeat(&x);
-    }
-  }
-  // Knees stay flexed 70 degrees or more (the feet under or just ahead of the knees: sitting, not
-  // lounging) unless the legs lie on the seat.
-  if (!legsOnSeat_) lower_[LKnee] = lower_[RKnee] = 70;
-  // Thigh spread: reduced until the knees fit on the seat pan / between the armrests, and (ours) the
-  // shanks and feet clear the chair's own legs and frame, which a wide stance would straddle.
-  auto legsInFrame = [&] {
-    if (scene_.parts[int(Compartment::Other)].bvh.empty()) return false;
-    for (uint32_t i : active_)
-      if (isOneOf(samples_[i].part, {BodyPart::Legs, BodyPart::Feet}) && otherPenetration(posed_[i]) > 0.003f) return true;
-    return false;
-  };
-  // A frame the legs meet at every spread (a front rail under a deep seat) is left to steps 2 and 4.
-  float kneesFit = -1, legsClear = -1;
-  for (float s = 15; s >= 0 && legsClear < 0; s -= 1) {
-    x[LSpread] = x[RSpread] = s;
-    poseSamples(x);
-    if (kneeWidth() > 2 * scene_.seatHalfWidth_m) continue;
-    if (kneesFit < 0) kneesFit = s;
-    if (!legsInFrame()) legsClear = s;
-  }
-  x[LSpread] = x[RSpread] = legsClear >= 0 ? legsClear : kneesFit >= 0 ? kneesFit : 0.0f;
-  placeOnSeat(&x);
-  // Closing the thighs lowers the body onto the pan: the feet are brought back onto the floor.
-  if (!legsOnSeat_) feetToFloor();
-  // Thighs shorter than the seat is deep put the hanging calves through its front: the body starts as
-  // far forward along the pan as they need to clear it (the short-thighed sitter of Fig 13, who sits
-  // forward; step 2 then slides back as far as the calves allow). The seat map's penetration is the
-  // depth below the pan's top, which does not lessen towards its front face, so the hill climber could
-  // not find this way out by itself.
-  if (!legsOnSeat_) {
-    for (int k = 0; k < 40; ++k) {
-      poseSamples(x);
-      float deepest = 0;
-      for (uint32_t i : active_)
-        if (samples_[i].part == BodyPart::Legs)
-          deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(BodyPart::Legs));
-      if (deepest < 0.003f) break;
-      x[Tz] += 0.01f;
-      placeOnSeat(&x, /*slideBack=*/false);
-    }
-  }
-  // The fine level again from a previous fit (the paper's alternation with the seat's deformation):
-  // its degrees of freedom replace the coarse initialisation.
-  const bool warm = options_.warmStart.size() == size_t(kDofCount);
-  if (warm) {
-    for (int k = 0; k < kDofCount; ++k) x[k] = glm::clamp(options_.warmStart[k], lower_[k], upper_[k]);
-    // On a seat that has since given way (the deformation alternation) the body is set down onto it
-    // again, straight down: it is otherwise left above the sunk cushion, beyond the contact threshold.
-    placeOnSeat(&x, /*slideBack=*/false);
-  }
-  init.ms = nowMs() - t1;
-  out->steps.push_back(init);
-
-  // ---- Steps 2-3: body translation and torso, repeated (the trunk's turn moves the buttocks) -----
-  FitStepReport translation{"translation"}, torso{"torso"};
-  bool backContact = false, lostBack = false;
-  for (int round = 0; round < std::max(1, options_.translationTorsoRounds); ++round) {
-    // Step 2: buttocks (and the thighs' rear) onto the pan, back towards the seat's rear.
-    active_ = noArms;
-    poseSamples(x);
-    // Round 2 keeps round 1's seat contacts (the trunk's turn may have lifted them past the threshold).
-    const std::vector<uint32_t> previousSeat = seatCandidates_;
-    seatCandidates_.clear();
-    rearButtocks_.clear();
-    float rear = 1e30f;
-    for (uint32_t i : active_) {
-      const Sample& s = samples_[i];
-      if (!isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs})) continue;
-      float d;
-      if (seatMap.frontDistance(posed_[i], &d) && d < options_.contactThreshold_m) seatCandidates_.push_back(i);
-      if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
-    }
-    for (uint32_t i : previousSeat)
-      if (std::find(seatCandidates_.begin(), seatCandidates_.end(), i) == seatCandidates_.end()) seatCandidates_.push_back(i);
-    for (uint32_t i : active_)
-      if (samples_[i].part == BodyPart::Buttocks && posed_[i].z < rear + 0.01f) rearButtocks_.push_back(i);
-    sitBack_ = true;
-    // A back already on the backrest (round 2) stays on it while the body re-seats.
-    if (!backContact) backCandidates_.clear();
-    // Feet already on the floor stay there while the body slides (ours: otherwise the shanks' swing that
-    // clears the calves would lift them).
-    footCandidates_.clear();
-    for (uint32_t i : active_)
-      if (samples_[i].part == BodyPart::Feet && posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m)
-        footCandidates_.push_back(i);
-    checkOther_ = true;
-    selfCollision_ = false;
-    armContact_ = {false, false};
-    handsOnThighs_ = {false, false};
-    // The shanks may swing up to 20 degrees forward as the body slides back, so the calves clear the
-    // seat's front edge (ours: the paper's step 2 moves the body only, which leaves anyone whose calves
-    // reach the front edge short of the backrest).
-    const std::array<float, kDofCount> lowerBefore = lower_, upperBefore = upper_;
-    for (Dof k : {LKnee, RKnee}) {
-      lower_[k] = std::max(lower_[k], x[k] - 20);
-      upper_[k] = x[k];
-    }
-    // Legs lying on the seat slide with the body: their heels lift over the seat as it moves back.
-    if (legsOnSeat_) hillClimb(&x, {Ty, Tz, LKnee, RKnee, LThighElev, RThighElev}, &translation);
-    else hillClimb(&x, {Ty, Tz, LKnee, RKnee}, &translation);
-    lower_ = lowerBefore;
-    upper_ = upperBefore;
-    sitBack_ = false;
-
-    // Step 3: the back within reach of the backrest leans onto it, each trunk piece on its own part.
-    // Reach is judged with the trunk turned to the backrest's own recline from the vertical
-    // (theta_b - 90 + theta_s, design_parameters.h), so a reclined backrest reclines the trunk.
-    if (!scene_.hasBack()) break;
-    const Params upright = x;
-    auto nearestBack = [&](std::vector<uint32_t>* within) {
-      poseSamples(x);
-      float nearest = 1e30f;
-      for (uint32_t i : active_) {
-        if (samples_[i].part != BodyPart::Back) continue;
-        float d;
-        if (!backMap.frontDistance(posed_[i], &d)) continue;
-        nearest = std::min(nearest, d);
-        if (within && d < options_.backReach_m) within->push_back(i);
-      }
-      return nearest;
-    };
-    float nearest = 1e30f;
-    if (round == 0 && dp.seatToBackAngle_deg) {
-      // Lean back to the backrest's angle, and on until the back touches it while the hips stay
-      // within their relaxed opening (kRelaxedTrunkThighFlexion_deg). A warm start leans on from its
-      // own recline (the body set down into a seat that gave way has left a reclined backrest's face).
-      const float backrestRecline = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
-      const float base = warm ? x[PelvisPitch] : backrestRecline;
-      // Legs lying on a long seat (a chaise longue) leave the hips free to open: the trunk lies back
-      // further, onto the backrest, rather than sit in an L.
-      float extraMax = kExtraReclineLegsOnSeat_deg;
-      if (!legsOnSeat_) {
-        // The pelvis pitch at which the hips reach their relaxed opening bounds the lean and step 3's
-        // climb onto the backrest (a backrest reclined further than that still carries the trunk).
-        Params probe = x;
-        float cap = base;
-        for (float p = base + 1; p <= backrestRecline + kMaxExtraRecline_deg; p += 1) {
-          probe[PelvisPitch] = p;
-          const Pose pose = buildPose(probe);
-          const float hip = 0.5f * (jointAngleDeg(rest_, pose, JointAngle::LHipFlexion) + jointAngleDeg(rest_, pose, JointAngle::RHipFlexion));
-          if (hip < kRelaxedTrunkThighFlexion_deg) break;
-          cap = p;
-        }
-        upper_[PelvisPitch] = std::max(cap, base);
-        extraMax = cap - base;
-      }
-      for (float extra = 0; extra <= extraMax; extra += 2) {
-        x[PelvisPitch] = base + extra;
-        nearest = nearestBack(nullptr);
-        if (nearest < options_.contactThreshold_m) break;
-      }
-      if (!(nearest < options_.contactThreshold_m)) x[PelvisPitch] = base;
-    }
-    std::vector<uint32_t> back;
-    nearest = nearestBack(&back);
-    if (!(nearest < options_.backReach_m)) {
-      x = upright;
-      if (backContact) {
-        // The back reached in an earlier round is out of reach now that the body has re-seated (the
-        // calves met the seat's front edge and pushed it forward): the trunk sits upright again.
-        x[PelvisPitch] = x[ChestPitch] = 0;
-        backContact = false;
-        backCandidates_.clear();
-        lostBack = true;
-      }
-      break;
-    }
-    backContact = true;
-    backCandidates_ = back;
-    hillClimb(&x, {PelvisPitch, ChestPitch}, &torso);
-  }
-  // The trunk's last turn rolled the pelvis: settle the buttocks once more with the back held on the
-  // backrest (the translation of step 2 again, without sliding back).
-  if (backContact || lostBack) {
-    active_ = noArms;
-    sitBack_ = false;
-    hillClimb(&x, {Ty, Tz}, &translation);
-  }
-  out->steps.push_back(translation);
-  if (scene_.hasBack()) out->steps.push_back(torso);
-
-  // ---- Step 4: limbs --------------------------------------------------------------------------
-  FitStepReport limbs{"limbs"};
-  active_ = legs;
-  poseSamples(x);
   seatCandidates_.clear();
-  backCandidates_.clear();
-  footCandidates_.clear();
-  for (uint32_t i : active_) {
-    const Sample& s = samples_[i];
+  for (uint32_t i : from) {
     float d;
-    if (isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs}) && seatMap.frontDistance(posed_[i], &d) &&
+    if (isOneOf(samples_[i].part, {BodyPart::Buttocks, BodyPart::Thighs}) && seatMap.frontDistance(posed_[i], &d) &&
         d < options_.contactThreshold_m)
       seatCandidates_.push_back(i);
-    if ((s.part == BodyPart::Feet || (legsOnSeat_ && s.part == BodyPart::Legs)) &&
-        posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m)
-      footCandidates_.push_back(i);
   }
-  hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev}, &limbs);
-  // Arms: forearms onto the armrests within reach, otherwise the hands onto the thighs.
-  active_ = all;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Step 1: pose initialisation (the coarse level). Arms hanging with the elbows at 90 degrees, thighs
+// parallel to the seat pan (theta_s: + front higher), shanks hanging vertically, feet flat, theta_thigh =
+// 30 degrees between the thighs; the body set down on the pan at its rear; then the feet's, the legs'
+// and the back's rules of Fig 13 decided on this pose.
+void SittingFit::initialisePose(FitRun* r) {
+  const double t0 = nowMs();
+  const DesignParameters& dp = scene_.parameters;
+  Params& x = r->x;
+  x = Params{};
+  x[LElbow] = x[RElbow] = 90;
+  x[LThighElev] = x[RThighElev] = dp.seatAngle_deg;
+  x[LKnee] = x[RKnee] = 90 + dp.seatAngle_deg;
+  x[LSpread] = x[RSpread] = 15;
+  // The degrees of freedom that have bounds: the ankle within its joint limits (skeleton.h: dorsiflexion
+  // 20, plantarflexion 50 degrees), the spread between thighs parallel and the paper's 30 degrees.
+  lower_[LAnkle] = lower_[RAnkle] = -20;
+  upper_[LAnkle] = upper_[RAnkle] = 50;
+  lower_[LSpread] = lower_[RSpread] = 0;
+  upper_[LSpread] = upper_[RSpread] = 15;
+  sitBackTargetZ_ = sitBackTarget();
+  active_ = all_;
+  placeOnSeat(&x);
+  raiseThighsToFloor(&x);
+  decideLegsOnSeat(&x);
+  if (legsOnSeat_) upper_[LSpread] = upper_[RSpread] = 5;
+  narrowThighSpread(&x);
+  if (!legsOnSeat_) {
+    raiseThighsToFloor(&x);  // closing the thighs lowered the body onto the pan
+    clearCalvesOfSeatFront(&x);
+    // Fig 13 avatar C (and step 1's h_knee <= h_s): the feet reach the floor when the popliteal height,
+    // with the thighs' compression under the front edge, reaches the seat's front height h_s; otherwise
+    // they hang. An avatar without measurements is judged on this pose: its feet within that compression
+    // of the floor.
+    const float ph = avatar_.anthropometry.poplitealHeight_m;
+    poseSamples(x);
+    feetReach_ = ph > 0 ? ph + kFeetReach_m >= dp.seatHeight_m : lowestFootY() <= kFeetReach_m;
+    if (std::getenv("CHAIRFIT_FIT_DEBUG")) {
+      const auto& sm = scene_.parts[int(Compartment::Seat)].map;
+      std::fprintf(stderr, "rungs grid u %.3f v %.3f cells %d x %d top %.3f\n", scene_.rungs.uvMin().x, scene_.rungs.uvMin().y, scene_.rungs.columns(), scene_.rungs.rows(), scene_.rungs.maxFront());
+      std::fprintf(stderr, "seat h %.3f front z %.3f profile:", dp.seatHeight_m, scene_.seatFrontZ_m);
+      for (float z = -0.1f; z < scene_.seatFrontZ_m + 0.05f; z += 0.05f) { const SurfaceSample q = sm.at(0, z); std::fprintf(stderr, " %.2f:%.3f", z, q.valid ? q.front : -1.0f); }
+      const glm::vec3 k = joints_[jointIndex(Joint::LKnee)], h = joints_[jointIndex(Joint::LHip)], an = joints_[jointIndex(Joint::LAnkle)];
+      std::fprintf(stderr, "\n hip %.3f %.3f knee %.3f %.3f ankle %.3f %.3f PH %.3f BPL %.3f\n", h.y, h.z, k.y, k.z, an.y, an.z, avatar_.anthropometry.poplitealHeight_m, avatar_.anthropometry.buttockPoplitealLength_m);
+    }
+    if (std::getenv("CHAIRFIT_FIT_DEBUG")) std::fprintf(stderr, "init: feet gap %.4f reach %d legsOnSeat %d rungs %zu\n", lowestFootY(), feetReach_, legsOnSeat_, scene_.rungs.surfaceCells());
+  }
+  // Fig 13 chair III: the trunk inclines to the backrest only when the buttock-popliteal length is at
+  // least 0.75 x the seat depth (an avatar without measurements is left to the geometry).
+  const float bpl = avatar_.anthropometry.buttockPoplitealLength_m;
+  leansToBackrest_ = legsOnSeat_ || bpl <= 0 || dp.seatDepth_m <= 0 || bpl >= kBackrestReachRatio * dp.seatDepth_m;
+  r->init.ms = nowMs() - t0;
+}
+
+// The fine level again from a previous fit (the paper's alternation with the seat's deformation): its
+// degrees of freedom replace the coarse initialisation. On a seat that has since given way the body is
+// set down onto it again, straight down: it is otherwise left above the sunk cushion, beyond the
+// contact threshold.
+void SittingFit::applyWarmStart(FitRun* r) {
+  const double t0 = nowMs();
+  r->warm = true;
+  for (int k = 0; k < kDofCount; ++k) r->x[k] = glm::clamp(options_.warmStart[k], lower_[k], upper_[k]);
+  active_ = all_;
+  placeOnSeat(&r->x, /*slideBack=*/false);
+  r->init.ms += nowMs() - t0;
+}
+
+// Step 2: body translation. The buttocks (and the thighs' rear) onto the pan and back towards the seat's
+// rear: the paper moves the body only, along, off and across the pan, so a body whose calves meet the
+// seat's front edge stops there (a short-thighed sitter in a deep seat sits forward, Fig 13 chair III).
+void SittingFit::translateBody(FitRun* r, int round) {
+  active_ = noArms_;
+  poseSamples(r->x);
+  // Round 2 keeps round 1's seat contacts (the trunk's turn may have lifted them past the threshold).
+  const std::vector<uint32_t> previousSeat = seatCandidates_;
+  selectSeatCandidates(active_);
+  for (uint32_t i : previousSeat)
+    if (std::find(seatCandidates_.begin(), seatCandidates_.end(), i) == seatCandidates_.end()) seatCandidates_.push_back(i);
+  float rear = 1e30f;
+  for (uint32_t i : active_)
+    if (samples_[i].part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
+  rearButtocks_.clear();
+  for (uint32_t i : active_)
+    if (samples_[i].part == BodyPart::Buttocks && posed_[i].z < rear + 0.01f) rearButtocks_.push_back(i);
+  sitBack_ = true;
+  // A back already on the backrest (round 2) stays on it while the body re-seats.
+  if (!r->backContact) backCandidates_.clear();
+  // Feet already on the floor stay there while the body slides.
+  footCandidates_.clear();
+  for (uint32_t i : active_)
+    if (samples_[i].part == BodyPart::Feet && posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m)
+      footCandidates_.push_back(i);
+  checkOther_ = true;
+  selfCollision_ = false;
+  armContact_ = {false, false};
+  handsOnThighs_ = {false, false};
+  (void)round;
+  // Legs lying on the seat slide with the body: their heels lift over the seat as it moves back.
+  if (legsOnSeat_) hillClimb(&r->x, {Tx, Ty, Tz, LKnee, RKnee, LThighElev, RThighElev}, &r->translation);
+  else hillClimb(&r->x, {Tx, Ty, Tz}, &r->translation);
+  sitBack_ = false;
+}
+
+float SittingFit::nearestBack(std::vector<uint32_t>* within) {
+  const auto& backMap = scene_.parts[int(Compartment::Back)].map;
+  float nearest = 1e30f;
+  for (uint32_t i : active_) {
+    if (samples_[i].part != BodyPart::Back) continue;
+    float d;
+    if (!backMap.frontDistance(posed_[i], &d)) continue;
+    nearest = std::min(nearest, d);
+    if (within && d < options_.backReach_m) within->push_back(i);
+  }
+  return nearest;
+}
+
+// Step 3: torso. The trunk turns to the backrest's own recline from the vertical (theta_b - 90 + theta_s,
+// design_parameters.h) and, when the deep-seat rule lets it (leansToBackrest_), inclines further until
+// the back touches it, at most kMaxLeanBeyondBackrest_deg beyond the backrest's recline. A back within
+// reach then leans onto the backrest, each trunk piece (pelvis->chest, chest->neck) on its own part.
+bool SittingFit::turnTrunk(FitRun* r, int round) {
+  if (!scene_.hasBack()) return false;
+  const DesignParameters& dp = scene_.parameters;
+  Params& x = r->x;
+  const Params upright = x;
+  float nearest = 1e30f;
+  if (round == 0 && dp.seatToBackAngle_deg) {
+    const float backrestRecline = glm::clamp(*dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg, 0.0f, 40.0f);
+    // A warm start leans on from its own recline (the body set down into a seat that gave way has left
+    // a reclined backrest's face).
+    const float base = r->warm ? x[PelvisPitch] : backrestRecline;
+    const float maxRecline = backrestRecline + (legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : kMaxLeanBeyondBackrest_deg);
+    upper_[PelvisPitch] = std::max(maxRecline, base);
+    lower_[ChestPitch] = -30;  // the chest piece follows a backrest curving forward at the shoulders,
+    upper_[ChestPitch] = 5;    // and reclines beyond the pelvis piece only slightly
+    const float lean = leansToBackrest_ ? upper_[PelvisPitch] - base : 0.0f;
+    for (float extra = 0; extra <= lean; extra += 2) {
+      x[PelvisPitch] = base + extra;
+      poseSamples(x);
+      nearest = nearestBack(nullptr);
+      if (nearest < options_.contactThreshold_m) break;
+    }
+    if (!(nearest < options_.contactThreshold_m)) x[PelvisPitch] = leansToBackrest_ ? base : 0.0f;
+  }
+  std::vector<uint32_t> back;
+  poseSamples(x);
+  nearest = nearestBack(&back);
+  // Out of the rule's reach the back rests on the backrest only where it already touches it.
+  const float reach = leansToBackrest_ ? options_.backReach_m : options_.contactThreshold_m;
+  if (!(nearest < reach)) {
+    x = upright;
+    if (!leansToBackrest_) x[PelvisPitch] = x[ChestPitch] = 0;
+    if (r->backContact) {
+      // The back reached in an earlier round is out of reach now that the body has re-seated (the
+      // calves met the seat's front edge and pushed it forward): the trunk sits upright again.
+      x[PelvisPitch] = x[ChestPitch] = 0;
+      r->backContact = false;
+      backCandidates_.clear();
+      r->lostBack = true;
+    }
+    return false;
+  }
+  r->backContact = true;
+  backCandidates_ = back;
+  hillClimb(&x, {PelvisPitch, ChestPitch}, &r->torso);
+  return true;
+}
+
+// The trunk's last turn rolled the pelvis: settle the buttocks once more with the back held on the
+// backrest (the translation of step 2 again, without sliding back).
+void SittingFit::settleBody(FitRun* r) {
+  active_ = noArms_;
+  sitBack_ = false;
+  hillClimb(&r->x, {Tx, Ty, Tz}, &r->translation);
+}
+
+// Step 4, the legs. Feet that reach the floor (feetReach_) are lowered onto it: every sole point is a
+// contact candidate, the knees, thighs, ankles and spread are free. Feet that cannot reach hang (the
+// shanks vertical, Fig 13 avatar C), unless a footrest or a rung of the frame lies within their reach:
+// then they rest on it (the paper's "the feet contact is the floor" in most cases; a stool's foot ring
+// or a footrest carries them otherwise). Legs along a chaise rest their calves and heels on it.
+void SittingFit::fitLegs(FitRun* r) {
+  Params& x = r->x;
+  active_ = legs_;
+  poseSamples(x);
+  selectSeatCandidates(active_);
+  backCandidates_.clear();
+  footCandidates_.clear();
+  if (legsOnSeat_) {
+    for (uint32_t i : active_)
+      if (isOneOf(samples_[i].part, {BodyPart::Feet, BodyPart::Legs}) && posed_[i].y - groundAt(posed_[i]) < options_.contactThreshold_m)
+        footCandidates_.push_back(i);
+    hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LSpread, RSpread}, &r->limbs);
+    return;
+  }
+  if (feetReach_) {
+    flattenFeet(&x);
+    footCandidates_ = soles_;
+    hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LAnkle, RAnkle, LSpread, RSpread}, &r->limbs);
+    return;
+  }
+  restTops_ = restTops();
+  if (!restTops_.empty()) {
+    // Feet out of the floor's reach onto a rung or footrest: the knees flexed (coarse, in 5 degree steps)
+    // until the soles come nearest to its top, then the fine level on knees and ankles (the ball of the
+    // foot on a stool's ring, toes down, as on a bar stool).
+    feetOnRung_ = true;
+    restingSoles_ = true;
+    const Params hanging = x;
+    Params best = x;
+    double bestE = 1e30;
+    for (float thigh : {0.0f, -5.0f, -10.0f})
+      for (float k = x[LKnee]; k <= 135; k += 5) {
+        Params t = x;
+        t[LThighElev] = t[RThighElev] = x[LThighElev] + thigh;
+        t[LKnee] = t[RKnee] = k;
+        flattenFeet(&t);
+        t[LAnkle] = std::min(upper_[LAnkle], t[LAnkle] + 20);  // the toes pointed at the rung
+        t[RAnkle] = std::min(upper_[RAnkle], t[RAnkle] + 20);
+        const double e = evaluate(t).total();
+        if (e < bestE) bestE = e, best = t;
+      }
+    x = best;
+    hillClimb(&x, {LKnee, RKnee, LAnkle, RAnkle, LThighElev, RThighElev, LSpread, RSpread}, &r->limbs);
+    restingSoles_ = false;
+    poseSamples(x);
+    if (std::getenv("CHAIRFIT_FIT_DEBUG")) std::fprintf(stderr, "rung: tops %zu knee %.1f/%.1f ankle %.1f thigh %.1f dist %.3f %.3f bestE %.5f\n", restTops_.size(), x[LKnee], x[RKnee], x[LAnkle], x[LThighElev], std::sqrt(restDistance2(0)), std::sqrt(restDistance2(1)), bestE);
+    const float reach2 = options_.contactThreshold_m * options_.contactThreshold_m;
+    if (!(restDistance2(0) < reach2 && restDistance2(1) < reach2)) {
+      feetOnRung_ = false;  // nothing within reach carries them: they hang
+      x = hanging;
+    }
+  }
+  // Hanging feet: only the spread may still give way to the frame.
+  footCandidates_.clear();
+  if (!feetOnRung_) hillClimb(&x, {LSpread, RSpread}, &r->limbs);
+}
+
+// Step 4, the arms: forearms onto the armrests within reach, otherwise the hands onto the thighs.
+void SittingFit::fitArms(FitRun* r) {
+  Params& x = r->x;
+  active_ = all_;
   poseSamples(x);
   seatCandidates_.clear();
   footCandidates_.clear();
@@ -854,8 +1076,17 @@ Status SittingFit::run(FitResult* out) {
       armContact_[side] = std::sqrt(dx * dx + dy * dy) < options_.armReach_m;
     }
     handsOnThighs_[side] = !armContact_[side];
+    // The thigh's upper skin from half to four fifths of the way to the knee, as posed by the legs' step.
+    const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
+    const glm::vec3 bone = knee - hip;
+    thighSkin_[side].clear();
+    for (uint32_t i : legs_) {
+      if (samples_[i].part != BodyPart::Thighs || samples_[i].side != side) continue;
+      const float t = glm::dot(posed_[i] - hip, bone) / glm::dot(bone, bone);
+      if (t >= 0.5f && t <= 0.8f && posed_[i].y > (hip + t * bone).y) thighSkin_[side].push_back(posed_[i]);
+    }
   }
-  active_ = arms;
+  active_ = arms_;
   selfCollision_ = true;
   // Multi-start for the arms (ours): the trunk's lean may have put the hanging arms inside a winged
   // backrest or an armrest, a collision the hill climber cannot leave; each arm starts from the
@@ -875,50 +1106,63 @@ Status SittingFit::run(FitResult* out) {
         }
     x = best;
   }
-  hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
+  const std::vector<int> armDofs = {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow};
+  hillClimb(&x, armDofs, &r->limbs);
   // The forearm bone lies on the armrest's line; its skin within the contact threshold of the armrest
   // then settles onto it (the bone's mean radius misjudges a forearm that thickens towards the elbow).
-  {
-    poseSamples(x);
-    const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
-    bool any = false;
-    for (int side = 0; side < 2; ++side) {
-      armCandidates_[side].clear();
-      if (!armContact_[side]) continue;
-      for (uint32_t i : active_) {
-        float d;
-        if (samples_[i].side == side && isOneOf(samples_[i].part, {BodyPart::Forearms, BodyPart::Hands}) &&
-            armMap.frontDistance(posed_[i], &d) && d < options_.contactThreshold_m && d > -0.02f)
-          armCandidates_[side].push_back(i);
-      }
-      any |= !armCandidates_[side].empty();
+  poseSamples(x);
+  const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
+  bool any = false;
+  for (int side = 0; side < 2; ++side) {
+    armCandidates_[side].clear();
+    if (!armContact_[side]) continue;
+    for (uint32_t i : active_) {
+      float d;
+      if (samples_[i].side == side && isOneOf(samples_[i].part, {BodyPart::Forearms, BodyPart::Hands}) &&
+          armMap.frontDistance(posed_[i], &d) && d < options_.contactThreshold_m && d > -0.02f)
+        armCandidates_[side].push_back(i);
     }
-    if (any) hillClimb(&x, {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow}, &limbs);
+    any |= !armCandidates_[side].empty();
   }
-  out->steps.push_back(limbs);
+  if (any) hillClimb(&x, armDofs, &r->limbs);
+  if (std::getenv("CHAIRFIT_FIT_DEBUG")) {
+    poseSamples(x);
+    for (int side = 0; side < 2; ++side) {
+      const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
+      float lowest = 1e30f;
+      for (uint32_t i : hands_[side]) lowest = std::min(lowest, pointSegmentDistance(posed_[i], hip, knee));
+      const glm::vec3 wrist = joints_[jointIndex(sided(Joint::LWrist, side))];
+      std::fprintf(stderr, "arms side %d: hands on thighs %d nearest hand to bone %.3f skin pts %zu radius %.3f wrist %.3f %.3f %.3f  E %.6f\n", side, int(handsOnThighs_[side]), lowest,
+                   thighSkin_[side].size(), thighRadius_, wrist.x, wrist.y, wrist.z, evaluate(x).total());
+    }
+  }
+}
 
-  // ---- Result: skin the whole body, measure it -------------------------------------------------
-  active_ = all;
-  seatCandidates_.clear();
-  for (uint32_t i : legs) {
-    float d;
-    if (isOneOf(samples_[i].part, {BodyPart::Buttocks, BodyPart::Thighs}) && seatMap.frontDistance(posed_[i], &d) &&
-        d < options_.contactThreshold_m)
-      seatCandidates_.push_back(i);
-  }
-  out->energy = evaluate(x);
+// The result: the energy with the final contacts, the pose in the seat frame, its angles and flags.
+void SittingFit::report(const FitRun& r, FitResult* out) {
+  out->steps = {r.init, r.translation};
+  if (scene_.hasBack()) out->steps.push_back(r.torso);
+  out->steps.push_back(r.limbs);
+  active_ = all_;
+  poseSamples(r.x);
+  selectSeatCandidates(legs_);
+  out->energy = evaluate(r.x);
   out->evaluations = evaluations_;
-  out->dofs.assign(x.begin(), x.end());
-  const Pose seatPose = buildPose(x);
+  out->dofs.assign(r.x.begin(), r.x.end());
+  const Pose seatPose = buildPose(r.x);
   out->seatFramePose = seatPose;
   for (const auto& s : out->steps) {
     out->iterations += s.iterations;
     out->resolvedIterations += s.resolvedIterations;
   }
   out->converged = std::all_of(out->steps.begin(), out->steps.end(), [](const FitStepReport& s) { return s.converged; });
-  out->backOnBackrest = backContact;
+  out->backOnBackrest = r.backContact;
   out->forearmsOnArmrests = armContact_[0] || armContact_[1];
   out->handsOnThighs = handsOnThighs_[0] && handsOnThighs_[1];
+  out->legsOnSeat = legsOnSeat_;
+  out->feetReachFloor = feetReach_;
+  out->feetOnRung = feetOnRung_;
+  out->trunkLeansToBackrest = leansToBackrest_;
 
   // Angles (pose.h definitions).
   FitAngles& a = out->angles;
@@ -931,13 +1175,108 @@ Status SittingFit::run(FitResult* out) {
   a.trunkRecline = jointAngleDeg(rest_, seatPose, JointAngle::TrunkRecline);
   JointPositions seatJoints;
   forwardKinematics(rest_, seatPose, &seatJoints, nullptr);
-  {
-    const glm::vec3 lt = seatJoints[jointIndex(Joint::LKnee)] - seatJoints[jointIndex(Joint::LHip)];
-    const glm::vec3 rt = seatJoints[jointIndex(Joint::RKnee)] - seatJoints[jointIndex(Joint::RHip)];
-    a.thighSpread = std::acos(glm::clamp(glm::dot(glm::normalize(lt), glm::normalize(rt)), -1.0f, 1.0f)) / kDeg;
+  const glm::vec3 lt = seatJoints[jointIndex(Joint::LKnee)] - seatJoints[jointIndex(Joint::LHip)];
+  const glm::vec3 rt = seatJoints[jointIndex(Joint::RKnee)] - seatJoints[jointIndex(Joint::RHip)];
+  a.thighSpread = std::acos(glm::clamp(glm::dot(glm::normalize(lt), glm::normalize(rt)), -1.0f, 1.0f)) / kDeg;
+}
+
+// The driver: the paper's four steps (Sec 5.2), steps 2-3 repeated (the trunk's turn moves the buttocks).
+Status SittingFit::run(FitResult* out) {
+  const double t0 = nowMs();
+  FitRun r;
+  initialisePose(&r);
+  if (options_.warmStart.size() == size_t(kDofCount)) applyWarmStart(&r);
+  for (int round = 0; round < std::max(1, options_.translationTorsoRounds); ++round) {
+    translateBody(&r, round);
+    if (!turnTrunk(&r, round)) break;
   }
-  out->totalMs = nowMs() - tStart;
+  if (r.backContact || r.lostBack) settleBody(&r);
+  if (std::getenv("CHAIRFIT_FIT_DEBUG")) { poseSamples(r.x); active_ = all_; poseSamples(r.x); std::fprintf(stderr, "before legs: lowest foot %.4f Ty %.4f Tz %.4f pelvis %.1f knee %.1f thigh %.1f\n", lowestFootY(), r.x[Ty], r.x[Tz], r.x[PelvisPitch], r.x[LKnee], r.x[LThighElev]); }
+  fitLegs(&r);
+  fitArms(&r);
+  report(r, out);
+  out->totalMs = nowMs() - t0;
   return Status::success();
+}
+
+// Contacts and penetration of the skinned body (seat frame), the paper's 10 mm receptor distance: per
+// vertex which chair parts it touches, then per triangle whose corners all touch, its area.
+void measureContacts(const FitScene& scene, const Avatar& avatar, const TriangleMesh& posed, FitResult* out) {
+  const auto& seatMap = scene.parts[int(Compartment::Seat)].map;
+  const auto& backMap = scene.parts[int(Compartment::Back)].map;
+  const auto& armMap = scene.parts[int(Compartment::Arm)].map;
+  const auto& footMap = scene.parts[int(Compartment::Footrest)].map;
+  const auto& otherBvh = scene.parts[int(Compartment::Other)].bvh;
+  const size_t n = posed.positions.size();
+  enum Touch : uint8_t { kSeat = 1, kBack = 2, kArm = 4, kFloor = 8 };
+  std::vector<uint8_t> touch(n, 0);
+  float maxPen = 0, maxTissue = 0;
+  const std::vector<glm::vec3> restTops = out->feetOnRung ? restTopsOf(scene) : std::vector<glm::vec3>();
+  for (size_t i = 0; i < n; ++i) {
+    const glm::vec3& p = posed.positions[i];
+    float d;
+    if (seatMap.frontDistance(p, &d) && d < kContactArea_m && seatMap.penetration(p) >= 0 && d > -0.06f) touch[i] |= kSeat;
+    if (!backMap.empty() && backMap.frontDistance(p, &d) && d < kContactArea_m && d > -0.06f) touch[i] |= kBack;
+    if (!armMap.empty() && armMap.frontDistance(p, &d) && d < kContactArea_m && d > -0.06f) touch[i] |= kArm;
+    // What carries the feet: the floor, a footrest, or (feet that cannot reach the floor) the top of a
+    // rung or footrest within the receptor distance.
+    float ground = 0;
+    if (!footMap.empty() && footMap.frontDistance(p, &d) && d > -0.05f) ground = std::max(ground, p.y - d);
+    if (p.y - ground < kContactArea_m) touch[i] |= kFloor;
+    if (avatar.vertexParts[i] == BodyPart::Feet)
+      for (const glm::vec3& t : restTops)
+        if (glm::dot(p - t, p - t) < kContactArea_m * kContactArea_m) touch[i] |= kFloor;
+    float pen = std::max(0.0f, -p.y);
+    for (const SurfaceMap* m : {&seatMap, &backMap, &armMap, &footMap})
+      if (!m->empty()) pen = std::max(pen, m->penetration(p));
+    if (!otherBvh.empty()) pen = std::max(pen, insideDepth(otherBvh, p));
+    const float allowance = tissueAllowance(avatar.vertexParts[i]);
+    maxTissue = std::max(maxTissue, std::min(pen, allowance));
+    maxPen = std::max(maxPen, std::max(0.0f, pen - allowance));
+  }
+  out->maxPenetration_m = maxPen;
+  out->maxTissueCompression_m = maxTissue;
+  FitContacts& c = out->contacts;
+  for (size_t t = 0; t < posed.triangleCount(); ++t) {
+    const uint32_t i0 = posed.indices[3 * t], i1 = posed.indices[3 * t + 1], i2 = posed.indices[3 * t + 2];
+    const uint8_t all = touch[i0] & touch[i1] & touch[i2];
+    if (!all) continue;
+    const BodyPart part = avatar.vertexParts[i0];
+    const float area = posed.triangleArea(t);
+    if (all & kSeat) {
+      if (part == BodyPart::Buttocks) c.buttocksSeat += area;
+      else if (part == BodyPart::Thighs) c.thighsSeat += area;
+    }
+    if ((all & kBack) && (part == BodyPart::Back || part == BodyPart::Waist)) c.backBackrest += area;
+    if ((all & kFloor) && part == BodyPart::Feet) c.feetFloor += area;
+    if ((all & kArm) && (part == BodyPart::Forearms || part == BodyPart::Hands)) c.forearmsArmrest += area;
+  }
+  // The feet are supported when they touch the floor, a footrest or a rung; on the footrest when what
+  // carries them is above the floor.
+  // A rung is a bar a few centimetres wide: a foot resting on it touches it along a line, so there any
+  // foot vertex within the receptor distance counts.
+  out->feetOnFloor = c.feetFloor > 0;
+  out->feetOnFootrest = false;
+  if (!footMap.empty() || out->feetOnRung)
+    for (size_t i = 0; i < n && !out->feetOnFootrest; ++i)
+      if (avatar.vertexParts[i] == BodyPart::Feet && (touch[i] & kFloor) && posed.positions[i].y > 0.02f &&
+          (c.feetFloor > 0 || out->feetOnRung))
+        out->feetOnFootrest = true;
+  if (out->feetOnFootrest) out->feetOnFloor = true;
+}
+
+// The seat-frame pose and body into chair world coordinates: the seat frame's yaw joins the root
+// rotation (pose.h conventions).
+void toChairWorld(const FitScene& scene, const Avatar& avatar, const JointPositions& seatJoints, const TriangleMesh& posed, FitResult* out) {
+  const glm::quat R = scene.frame.rotationToWorld();
+  out->pose = out->seatFramePose;
+  const glm::vec3 restPelvis = avatar.joints[jointIndex(Joint::Pelvis)];
+  out->pose.local[jointIndex(Joint::Pelvis)] = R * out->seatFramePose.local[jointIndex(Joint::Pelvis)];
+  out->pose.rootTranslation = scene.frame.toWorld(restPelvis + out->seatFramePose.rootTranslation) - restPelvis;
+  for (int j = 0; j < kJointCount; ++j) out->joints[j] = scene.frame.toWorld(seatJoints[j]);
+  out->posedMesh.indices = posed.indices;
+  out->posedMesh.positions.resize(posed.positions.size());
+  for (size_t i = 0; i < posed.positions.size(); ++i) out->posedMesh.positions[i] = scene.frame.toWorld(posed.positions[i]);
 }
 
 }  // namespace
@@ -957,7 +1296,6 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
   Status st = buildFitScene(chair, options.seatIndex, FitSceneOptions{}, &scene);
   if (!st.ok()) return st;
   out->sceneMs = nowMs() - t0;
-
   Skinner own;
   const Skinner* skinner = prebuilt;
   if (!skinner) {
@@ -965,7 +1303,13 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
     if (!st.ok()) return st;
     skinner = &own;
   }
-  SittingFit fit(scene, avatar, *skinner, options);
+  // A chair flagged suspectScale is fitted as it is, and the result says so (FitResult::suspectScale).
+  for (const ChairWarning& w : chair.warnings)
+    if (w.code == "suspectScale") {
+      out->suspectScale = true;
+      out->suggestedScale = w.suggestedFactor;
+    }
+  SittingFit fit(scene, avatar, *skinner, options, realScaleFactor(chair));
   st = fit.run(out);
   if (!st.ok()) return st;
 
@@ -981,71 +1325,8 @@ Status fitSittingPose(const ChairAnalysis& chair, const Avatar& avatar, const Sk
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
       return Status::error(StatusCode::InvalidInput, "the fitted pose gave a non-finite body (check the avatar's skin weights)");
   out->skinningMs = nowMs() - ts;
-
-  // Contacts and penetration on the skinned mesh, seat frame.
-  {
-    const auto& seatMap = scene.parts[int(Compartment::Seat)].map;
-    const auto& backMap = scene.parts[int(Compartment::Back)].map;
-    const auto& armMap = scene.parts[int(Compartment::Arm)].map;
-    const auto& footMap = scene.parts[int(Compartment::Footrest)].map;
-    const size_t n = posed.positions.size();
-    enum Touch : uint8_t { kSeat = 1, kBack = 2, kArm = 4, kFloor = 8 };
-    std::vector<uint8_t> touch(n, 0);
-    float maxPen = 0, maxTissue = 0;
-    const auto& otherBvh = scene.parts[int(Compartment::Other)].bvh;
-    for (size_t i = 0; i < n; ++i) {
-      const glm::vec3& p = posed.positions[i];
-      float d;
-      if (seatMap.frontDistance(p, &d) && d < kContactArea_m && seatMap.penetration(p) >= 0 && d > -0.06f) touch[i] |= kSeat;
-      if (!backMap.empty() && backMap.frontDistance(p, &d) && d < kContactArea_m && d > -0.06f) touch[i] |= kBack;
-      if (!armMap.empty() && armMap.frontDistance(p, &d) && d < kContactArea_m && d > -0.06f) touch[i] |= kArm;
-      float ground = 0;
-      if (!footMap.empty() && footMap.frontDistance(p, &d) && d > -0.05f) ground = std::max(ground, p.y - d);
-      if (p.y - ground < kContactArea_m) touch[i] |= kFloor;
-      float pen = std::max(0.0f, -p.y);
-      for (const SurfaceMap* m : {&seatMap, &backMap, &armMap, &footMap})
-        if (!m->empty()) pen = std::max(pen, m->penetration(p));
-      if (!otherBvh.empty()) pen = std::max(pen, insideDepth(otherBvh, p));
-      const float allowance = tissueAllowance(avatar.vertexParts[i]);
-      maxTissue = std::max(maxTissue, std::min(pen, allowance));
-      pen = std::max(0.0f, pen - allowance);
-      maxPen = std::max(maxPen, pen);
-    }
-    out->maxPenetration_m = maxPen;
-    out->maxTissueCompression_m = maxTissue;
-    FitContacts& c = out->contacts;
-    for (size_t t = 0; t < posed.triangleCount(); ++t) {
-      const uint32_t i0 = posed.indices[3 * t], i1 = posed.indices[3 * t + 1], i2 = posed.indices[3 * t + 2];
-      const uint8_t all = touch[i0] & touch[i1] & touch[i2];
-      if (!all) continue;
-      const BodyPart part = avatar.vertexParts[i0];
-      const float area = posed.triangleArea(t);
-      if (all & kSeat) {
-        if (part == BodyPart::Buttocks) c.buttocksSeat += area;
-        else if (part == BodyPart::Thighs) c.thighsSeat += area;
-      }
-      if ((all & kBack) && (part == BodyPart::Back || part == BodyPart::Waist)) c.backBackrest += area;
-      if ((all & kFloor) && part == BodyPart::Feet) c.feetFloor += area;
-      if ((all & kArm) && (part == BodyPart::Forearms || part == BodyPart::Hands)) c.forearmsArmrest += area;
-    }
-    out->feetOnFloor = c.feetFloor > 0;
-    out->feetOnFootrest = false;
-    if (!footMap.empty() && c.feetFloor > 0) {
-      for (size_t i = 0; i < n && !out->feetOnFootrest; ++i)
-        if (avatar.vertexParts[i] == BodyPart::Feet && (touch[i] & kFloor) && posed.positions[i].y > 0.02f) out->feetOnFootrest = true;
-    }
-  }
-
-  // Into chair world coordinates: the seat frame's yaw joins the root rotation (pose.h conventions).
-  const glm::quat R = scene.frame.rotationToWorld();
-  out->pose = out->seatFramePose;
-  const glm::vec3 restPelvis = avatar.joints[jointIndex(Joint::Pelvis)];
-  out->pose.local[jointIndex(Joint::Pelvis)] = R * out->seatFramePose.local[jointIndex(Joint::Pelvis)];
-  out->pose.rootTranslation = scene.frame.toWorld(restPelvis + out->seatFramePose.rootTranslation) - restPelvis;
-  for (int j = 0; j < kJointCount; ++j) out->joints[j] = scene.frame.toWorld(seatJoints[j]);
-  out->posedMesh.indices = posed.indices;
-  out->posedMesh.positions.resize(posed.positions.size());
-  for (size_t i = 0; i < posed.positions.size(); ++i) out->posedMesh.positions[i] = scene.frame.toWorld(posed.positions[i]);
+  measureContacts(scene, avatar, posed, out);
+  toChairWorld(scene, avatar, seatJoints, posed, out);
   out->totalMs = nowMs() - t0;
   return Status::success();
 }

@@ -16,8 +16,9 @@ namespace chairfit {
 //  "contacts_m2": {"buttocks-seat", "thighs-seat", "back-backrest", "feet-floor", "forearms-armrest"},
 //  "maxPenetration_m", "energy": {"contact", "collision", "joint", "total"}, "iterations",
 //  "resolvedIterations", "converged", "seat", "support": {"feetOnFloor", "feetOnFootrest", "backOnBackrest",
-//  "forearmsOnArmrests", "handsOnThighs"}, "steps": [{"name", "iterations", "resolvedIterations",
-//  "converged", "ms"}], "optimizer"}
+//  "forearmsOnArmrests", "handsOnThighs"}, "rules": {"feetReachFloor", "feetOnRung", "trunkLeansToBackrest",
+//  "legsOnSeat"}, "scale": {"suspect", "suggestedFactor" (or null)}, "steps": [{"name", "iterations",
+//  "resolvedIterations", "converged", "ms"}], "optimizer"}
 nlohmann::json poseReportJson(const FitResult& fit, const FitOptions& options);
 
 // {"chair": chairReportJson, "avatar": avatarReportJson, "pose": poseReportJson,

@@ -61,6 +61,11 @@ struct FitScene {
   bool hasBack() const { return !parts[int(Compartment::Back)].map.empty(); }
   bool hasArms() const { return !parts[int(Compartment::Arm)].map.empty(); }
   bool hasFootrest() const { return !parts[int(Compartment::Footrest)].map.empty(); }
+  // Rungs: the tops of the frame's bars (Compartment::Other) that could carry a foot, facing Up: up-facing
+  // faces below the seat by at least a foot's height and above the floor by as much, within the seat's
+  // width and no further back than its rear (a stool's foot ring, a chair's front stretcher). Empty
+  // when there are none.
+  SurfaceMap rungs;
   // Armrest tops beside this seat, seat frame (x of the armrest's centre line, its top height), when present.
   std::optional<float> leftArmX_m, rightArmX_m, armTop_m;
 };

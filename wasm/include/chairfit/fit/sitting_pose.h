@@ -4,21 +4,28 @@
 //     90 degrees, the thighs lifted about the hip joint (the paper's quaternion from p_knee - J_hip with
 //     y raised by |h_knee - h_s|): parallel to the seat pan when the knees are not above the seat
 //     (popliteal height <= seat height), otherwise raised so the feet stand on the floor; the shanks
-//     hanging vertically; thigh spread 30 degrees, reduced until the knees fit between the armrests or
-//     on the seat pan;
-//   2 body translation: the buttocks' contact points onto the seat pan (and back to the seat's rear);
+//     hanging vertically, the feet flat; thigh spread 30 degrees, reduced until the knees fit between
+//     the armrests or on the seat pan. The rules of the paper's Fig 13 (Sec 6.3) are decided on this pose:
+//     the feet reach the floor or hang (avatar C), the trunk may incline to the backrest of a deep seat
+//     only with a buttock-popliteal length of 0.75 x the seat depth or more (chair III), and the legs lie
+//     along a seat only when it is long at real scale (a chaise longue; ours);
+//   2 body translation: the buttocks' contact points onto the seat pan and back to the seat's rear, the
+//     body moving along, off and across the pan (a body whose calves meet the front edge stops there);
 //   3 torso: the trunk as two pieces (pelvis->chest, chest->neck) turned onto the backrest when the back
-//     is within reach (curved backrests included: each piece is fitted to its own part of the back);
-//   4 limbs: feet onto the floor (or a footrest), forearms onto the armrests, hands onto the armrests or
-//     the thighs;
+//     is within reach (curved backrests included: each piece is fitted to its own part of the back), never
+//     more than 20 degrees beyond the backrest's own recline;
+//   4 limbs: feet onto the floor with the ankles, knees, thighs and spread free (or onto a footrest or a
+//     rung when the floor is out of reach), forearms onto the armrests, hands onto the armrests or the
+//     thighs;
 // each step minimising eq. (2) E = E_contact (eq. 3) + E_collision (eq. 4) + E_joint (eq. 5) over its
 // own degrees of freedom by hill climbing (the paper's solver [49]).
 //
 // Reading of the paper's terms (where it is vague, the choices below are ours):
 // - Contact candidates (footnote 1) are the body points of a part within `contactThreshold` of the
-//   chair part it rests on once the previous step is done; their distance is read along the part's
-//   normal direction from its surface map (surface_map.h), which for a pan, an armrest top and a
-//   backrest face is the closest-point distance of eq. (3) away from their edges.
+//   chair part it rests on once the previous step is done (the soles of feet that reach the floor are
+//   candidates wherever they are); their distance is read along the part's normal direction from its
+//   surface map (surface_map.h), which for a pan, an armrest top and a backrest face is the closest-point
+//   distance of eq. (3) away from their edges.
 // - Collision (eq. 4, Fig 7): body points inside the chair's solid (the surface maps' slabs, and every
 //   other part through the BVH's closest point and its outward normal), the feet below the floor, and
 //   self-collision of the hands and forearms with the thighs (bone-segment distances, case (a)). The
@@ -28,14 +35,17 @@
 //   (pose.h jointLimitViolationsDeg), in radians; for small excesses it equals eq. (5)'s squared
 //   difference of unit bone vectors.
 // - The solver: coordinate hill climbing with a step that halves when no move lowers the energy,
-//   converged when every step is below its resolution (0.05 degrees, 0.25 mm). The paper's rule is
-//   kept: a move is first judged on E_contact alone; when it creates a collision or a limit violation
-//   the iteration is re-solved with the whole energy (counted in `resolvedIterations`).
+//   converged when every step is below its resolution (0.05 degrees, 0.25 mm). Every move is judged on
+//   the whole energy E, its collision and joint terms weighted so that the climber gives up contact
+//   before it accepts penetration; a move that would lower E_contact but raises the collision or joint
+//   term is one of the paper's re-solved iterations (counted in `resolvedIterations`) and is kept only
+//   when E as a whole falls.
 //   FitOptimizer::PatternSearch (Hooke-Jeeves) adds, after each sweep that moved, a move along the
 //   sweep's whole displacement: a valley that runs across the degrees of freedom (translation and knee
 //   together) is followed in one move instead of a zig-zag of coordinate steps.
 #pragma once
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -121,6 +131,14 @@ struct FitResult {
   bool converged = false;
   bool feetOnFloor = false, feetOnFootrest = false, backOnBackrest = false, forearmsOnArmrests = false,
        handsOnThighs = false;
+  // The rules the fit decided (sitting_pose.cpp names their sources): the feet reach the floor with the
+  // thighs along the pan (else they hang, or rest on a rung or footrest: feetOnRung); the deep-seat rule
+  // lets the trunk incline to the backrest; the legs lie along a seat that is long at real scale.
+  bool feetReachFloor = false, feetOnRung = false, trunkLeansToBackrest = false, legsOnSeat = false;
+  // The chair carries a suspectScale warning (chair_analysis.h): it was fitted as it is, at a size no
+  // real chair has; suggestedScale is the analysis' factor to real scale, when it has one.
+  bool suspectScale = false;
+  std::optional<float> suggestedScale;
   std::vector<FitStepReport> steps;
   std::vector<float> dofs;   // the fit's internal degrees of freedom (translation, trunk, limb angles), for warmStart
   double skinningMs = 0, sceneMs = 0, totalMs = 0;
