@@ -5,8 +5,7 @@
 // a fit cancelled mid-way (the UI recovers); a fit the core refuses (a broken chair file put into the
 // request) says why and keeps the previous result; scores and a pressure summary put into the worker's
 // answer by the test (the core has none yet) are shown on the score card and rank the comparison. corpusFits: a fit on every chair of
-// ../shared/corpus/chairs with the mean man, a screenshot each, and the numbers in a check line (recorded,
-// not asserted). Times from Try it to the result drawn go to `timings` (reported, not asserted).
+// ../shared/corpus/chairs with the mean man, a screenshot each, and the sitting rules checked on each pose. Times from Try it to the result drawn go to `timings` (reported, not asserted).
 //   Alone, against a running server:  E2E_URL=http://127.0.0.1:5181/ node tests/e2e/fit.mjs [--corpus]
 import { existsSync, readdirSync, readFileSync } from 'node:fs';
 import { basename, dirname, join } from 'node:path';
@@ -367,9 +366,14 @@ export function corpusChairs(dir = CORPUS_CHAIRS) {
 }
 
 /**
- * A fit on each corpus chair with the mean man: a screenshot of the 3D view each (fit-<name>.png), and a
- * check line per chair with the seat, whether the buttocks touch it and the deepest penetration. The
- * check asserts only that the page shows a result or a readable error; the numbers are recorded.
+ * A fit on each corpus chair with the mean man, as the app fits it (the file as it is): a screenshot of
+ * the 3D view each (fit-<name>.png), and per chair the sitting rules checked on the pose the worker
+ * returned (the bounds are the native acceptance's, tests/native/fit/sitting_rules.h, from the
+ * literature): the buttocks on the seat (100 cm2 or more, a fifth of the measured rear seat contact), the
+ * deepest penetration under 2 cm, the feet on the floor when the popliteal height plus 2.5 cm of thigh
+ * compression reaches the seat's front height by 2 cm or more and off it (or on a rung) when it falls 2 cm
+ * or more short, the legs not lying along a seat that is not a chaise (no corpus chair is one), the fit
+ * saying a chair is suspect-scale exactly when the analysis flags it.
  */
 export async function corpusFits({ page, check, OUT, timings }) {
   if (!existsSync(CORPUS_CHAIRS)) {
@@ -391,7 +395,8 @@ export async function corpusFits({ page, check, OUT, timings }) {
       continue;
     }
     const r = await tryIt(page, 120_000);
-    const pose = await page.evaluate(() => window.__app.fit.report?.pose ?? null);
+    const report = await page.evaluate(() => window.__app.fit.report ?? null);
+    const pose = report?.pose ?? null;
     const chairReport = await page.evaluate(() => window.__app.report);
     if (r.state !== 'done' || !pose) {
       const msg = clean(await page.locator('[data-testid="fit-error"]').innerText().catch(() => ''));
@@ -413,11 +418,24 @@ export async function corpusFits({ page, check, OUT, timings }) {
       pelvis: pose.joints.pelvis, warnings: (chairReport?.warnings ?? []).map((w) => w.code),
     };
     rows.push(row);
-    check(`corpus ${chair.name}: seated`, true,
-      `seat ${row.seat + 1}/${row.seats} (height ${row.seatHeight_m?.toFixed(3)} m), buttocks touch the seat: ${row.buttocksTouch ? 'yes' : 'NO'} (${row.buttocksSeat_cm2} cm²), ` +
-      `max penetration ${(row.maxPenetration_m * 100).toFixed(1)} cm ${row.penetrationOk ? '< 2 cm' : '>= 2 cm (!)'}, converged ${row.converged}, ` +
-      `feet ${row.support.feetOnFloor ? 'on the floor' : 'off the floor'}, back ${row.support.backOnBackrest ? 'on the backrest' : 'free'}, knees ${row.knees}°, ${r.seconds.toFixed(1)} s` +
-      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}`);
+    const ph = report?.avatar?.anthropometry?.poplitealHeight_m;
+    const hs = row.seatHeight_m;
+    const reach = typeof ph === 'number' && typeof hs === 'number' ? ph + 0.025 : null;
+    const feetRule = reach === null ? false : reach >= hs + 0.02 ? row.support.feetOnFloor
+      : reach < hs - 0.02 ? (!row.support.feetOnFloor || row.support.feetOnFootrest) : true;
+    const ankles = ['l_ankle', 'r_ankle'].map((j) => pose.joints[j]?.[1] ?? 0);
+    const legsOk = !pose.rules?.legsOnSeat && ankles.every((y) => typeof hs === 'number' && y < hs - 0.10);
+    const scaleOk = !!pose.scale?.suspect === row.warnings.includes('suspectScale');
+    const detail = `seat ${row.seat + 1}/${row.seats} (height ${hs?.toFixed(3)} m), buttocks ${row.buttocksSeat_cm2} cm², ` +
+      `max penetration ${(row.maxPenetration_m * 100).toFixed(1)} cm, converged ${row.converged}, ` +
+      `feet ${row.support.feetOnFootrest ? 'on a rest' : row.support.feetOnFloor ? 'on the floor' : 'off the floor'} (popliteal ${ph?.toFixed?.(3)} m), ` +
+      `back ${row.support.backOnBackrest ? 'on the backrest' : 'free'}, knees ${row.knees}°, legs along the seat ${!!pose.rules?.legsOnSeat}, ${r.seconds.toFixed(1)} s` +
+      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}`;
+    check(`corpus ${chair.name}: buttocks on the seat`, buttocks >= 0.01, detail);
+    check(`corpus ${chair.name}: penetration under 2 cm`, row.penetrationOk, detail);
+    check(`corpus ${chair.name}: feet on the floor exactly when they reach it`, feetRule, detail);
+    check(`corpus ${chair.name}: legs not along a seat that is not a chaise`, legsOk, detail);
+    check(`corpus ${chair.name}: the fit says whether the chair is suspect-scale`, scaleOk, detail);
   }
   if (seconds.length) {
     const sorted = [...seconds].sort((a, b) => a - b);

@@ -163,6 +163,10 @@ export interface PoseReport {
   /** energy evaluations over all steps */
   evaluations: number;
   support: { feetOnFloor: boolean; feetOnFootrest: boolean; backOnBackrest: boolean; forearmsOnArmrests: boolean; handsOnThighs: boolean };
+  /** the Fig 13 behaviours the fit chose: feet reach the floor (else hang, or rest on a rung), the deep-seat rule lets the trunk incline to the backrest, the legs lie along a chaise */
+  rules?: { feetReachFloor: boolean; feetOnRung: boolean; trunkLeansToBackrest: boolean; legsOnSeat: boolean };
+  /** the chair carries a suspectScale warning: fitted as it is */
+  scale?: { suspect: boolean; suggestedFactor: number | null };
   steps: { name: string; iterations: number; resolvedIterations: number; converged: boolean; ms: number }[];
 }
 

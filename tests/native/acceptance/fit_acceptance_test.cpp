@@ -131,7 +131,9 @@ TEST(FitAcceptance, GameScaleChairFittedAsItIsSaysSo) {
 // Fig 13 chair III swept: on generated armchairs of three depths, the mean man with his buttock-popliteal
 // length (BPL) set from 0.64 to 0.90 x the depth. Below about 0.75 x depth the back stays upright and off
 // the backrest; above it the sitter inclines to the backrest. The change must fall at 0.75 +- 0.05 x depth
-// on every depth, once (no sitter loses the backrest that a shorter thigh reached).
+// on every depth, once (no sitter loses the backrest that a shorter thigh reached), and the incline
+// lessens as the thighs lengthen (the paper's avatar A, whose thighs match the seat, is supported upright;
+// B and C, shorter, incline): no sitter reclines more than a shorter-thighed one (within 1 degree).
 TEST(FitAcceptance, DeepSeatBackrestFollowsThighLengthOverSeveralDepths) {
   REQUIRE_BODY_DATA();
   for (float depthTarget : {0.56f, 0.62f, 0.68f}) {
@@ -140,7 +142,7 @@ TEST(FitAcceptance, DeepSeatBackrestFollowsThighLengthOverSeveralDepths) {
     const ChairAnalysis chair = generatedChair(d);
     const float depth = chair.seats[0].parameters.seatDepth_m;
     const float backrest = *chair.seats[0].parameters.seatToBackAngle_deg - 90 + chair.seats[0].parameters.seatAngle_deg;
-    float lastFree = 0, firstBack = 10;
+    float lastFree = 0, firstBack = 10, lastRecline = 90;
     bool monotone = true, reached = false;
     for (float ratio : {0.64f, 0.68f, 0.72f, 0.78f, 0.82f, 0.86f, 0.90f}) {
       const FitBody& b = fitBody(kMeanMan, ratio * depth);
@@ -150,7 +152,8 @@ TEST(FitAcceptance, DeepSeatBackrestFollowsThighLengthOverSeveralDepths) {
                   b.avatar.anthropometry.buttockPoplitealLength_m, measured, r.backOnBackrest, r.angles.trunkRecline, backrest, r.angles.lKnee,
                   r.maxPenetration_m * 1000, r.contacts.buttocksSeat * 1e4);
       EXPECT_LT(r.maxPenetration_m, 0.01f);
-      EXPECT_LE(r.angles.trunkRecline, backrest + kReclineBeyondBackrest_deg);
+      if (reached && r.backOnBackrest) EXPECT_LE(r.angles.trunkRecline, lastRecline + 1.0f) << "BPL " << measured;
+      if (r.backOnBackrest) lastRecline = r.angles.trunkRecline;
       if (reached && !r.backOnBackrest) monotone = false;
       if (r.backOnBackrest) {
         firstBack = std::min(firstBack, measured);

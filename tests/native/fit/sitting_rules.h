@@ -29,9 +29,10 @@ constexpr float kMinButtockContact_m2 = 0.010f;
 constexpr float kThighCompression_m = 0.025f;
 constexpr float kFeetBand_m = 0.02f;
 // Trunk recline: at most the backrest's own recline (theta_b - 90 + theta_s) plus 25 degrees: the 20
-// degrees a sitter in a deep seat inclines to bridge the paper's 0.25 x depth gap (atan(0.14 / 0.4) on a
-// 0.55 m deep seat, the back touching at the shoulder blades 0.4 m up) and 5 for the chest piece of the
-// two-piece trunk following a curved backrest. A chaise's lying sitter: 20 degrees more (its hips open).
+// degrees a sitter in a deep seat inclines to bridge the paper's 0.25 x depth gap on the deepest ordinary
+// seats (atan(0.14 / 0.4) on a 0.55 m deep seat, the back touching at the shoulder blades 0.4 m up) and 5
+// for the chest piece of the two-piece trunk following a curved backrest. A chaise's lying sitter: 20
+// degrees more (its hips open).
 constexpr float kReclineBeyondBackrest_deg = 25.0f;
 
 inline float lowestFootY(const FitResult& r, const Avatar& a) {

@@ -310,9 +310,9 @@ TEST(SeatDeformation, PaperLoadModelSharesTheWeightOverTheReceptors) {
 }
 
 // Plausibility against measured seat pressures. A mean man (ANSUR II: 1.756 m, 85.5 kg) fitted onto the
-// generator's office chair (7 cm medium-foam seat) and onto its wooden dining chair, with the feet on
-// the floor as in the measurements (the fit leaves the feet just off the floor on these 46 cm seats, so
-// the flag is set; the seat then carries 75% of the weight). Ranges used:
+// generator's office chair (7 cm medium-foam seat) and onto its wooden dining chair. The measurements are
+// of sitters with their feet on the floor, so the fit must have put them there (his popliteal height
+// reaches these 46 cm seats); the seat then carries 75% of the weight. Ranges used:
 //   contact area (pressure > 0.5 kPa): 630-1100 cm2 = the rear + front seat halves of BMC Biomed Eng
 //     2018 (s12938-018-0621-2, ERGONOMICS.md), 838-877 cm2, +-25% (the relative spread of PMC7334977's
 //     office-chair figure). PMC7334977's 394 +- 99 cm2 itself is not used: at the measured mean
@@ -335,7 +335,7 @@ TEST(SeatDeformation, MeanManOnAnOfficeCushionAndAWoodenSeatMatchMeasurements) {
     const auto seated = seatMeanMan(*r.chair);
     SeatedBody b = seated->body();
     r.fitFeet = b.feetOnFloor;
-    b.feetOnFloor = true;
+    ASSERT_TRUE(b.feetOnFloor) << r.name << ": the fit left the feet off the floor, unlike the measured sitters";
     const std::vector<int> mats = chairTriangleMaterials(*r.chair, "");
     const Status s = deformSeat(seated->scene, mats, b, DeformationOptions{}, &r.d);
     ASSERT_TRUE(s.ok()) << s.message;

@@ -50,6 +50,54 @@ void buildRungs(const FitScene::Part& other, float halfWidth, float frontZ, floa
   out->build(bvh, MapFacing::Up, {b.min.x, b.min.z}, {b.max.x, b.max.z}, cell);
 }
 
+// The compartments' surface maps (seat pan, backrest, armrests, footrest) and the armrests' centre lines
+// and top beside this seat.
+void buildMaps(const SeatMeasurement& seat, float cell, FitScene* out) {
+  FitScene& s = *out;
+  const float hw = s.seatHalfWidth_m;
+  auto boxOf = [&](Compartment c) { return s.parts[int(c)].bvh.bounds(); };
+  // Seat pan: its own width (plus the rounded side edge), the whole depth of the seat triangles.
+  if (!s.parts[0].bvh.empty()) {
+    const Aabb b = boxOf(Compartment::Seat);
+    s.parts[0].map.build(s.parts[0].bvh, MapFacing::Up, {std::max(b.min.x, -hw - 0.03f), b.min.z},
+                         {std::min(b.max.x, hw + 0.03f), b.max.z}, cell);
+  }
+  // Backrest front face: a little wider than the seat (wrap-around backs), its whole height.
+  if (!s.parts[1].bvh.empty()) {
+    const Aabb b = boxOf(Compartment::Back);
+    s.parts[1].map.build(s.parts[1].bvh, MapFacing::Forward, {std::max(b.min.x, -hw - 0.15f), b.min.y},
+                         {std::min(b.max.x, hw + 0.15f), b.max.y}, cell);
+  }
+  // Armrests beside this seat (a sofa's far armrest belongs to another seat).
+  if (!s.parts[2].bvh.empty()) {
+    const Aabb b = boxOf(Compartment::Arm);
+    s.parts[2].map.build(s.parts[2].bvh, MapFacing::Up, {std::max(b.min.x, -hw - 0.35f), b.min.z},
+                         {std::min(b.max.x, hw + 0.35f), b.max.z}, cell);
+    // Centre lines and top: area-weighted over the up-facing arm triangles on each side.
+    double sx[2] = {0, 0}, sa[2] = {0, 0}, top = -1e30;
+    const TriangleMesh& am = s.parts[2].bvh.mesh();
+    for (size_t t = 0; t < am.triangleCount(); ++t) {
+      const glm::vec3 n = am.faceNormalScaled(t);
+      const float a = 0.5f * glm::length(n);
+      if (a <= 0 || n.y < 0.7f * 2 * a) continue;
+      const glm::vec3 c = (am.vertex(t, 0) + am.vertex(t, 1) + am.vertex(t, 2)) / 3.0f;
+      if (std::fabs(c.x) > hw + 0.35f) continue;
+      const int side = c.x > 0 ? 0 : 1;
+      sx[side] += a * c.x;
+      sa[side] += a;
+      top = std::max(top, double(c.y));
+    }
+    if (sa[0] > 0) s.leftArmX_m = float(sx[0] / sa[0]);
+    if (sa[1] > 0) s.rightArmX_m = float(sx[1] / sa[1]);
+    if (seat.parameters.armrestHeight_m) s.armTop_m = s.srpHeight_m + *seat.parameters.armrestHeight_m;
+    else if (top > -1e29) s.armTop_m = float(top);
+  }
+  if (!s.parts[3].bvh.empty()) {
+    const Aabb b = boxOf(Compartment::Footrest);
+    s.parts[3].map.build(s.parts[3].bvh, MapFacing::Up, {b.min.x, b.min.z}, {b.max.x, b.max.z}, cell);
+  }
+}
+
 }  // namespace
 
 Status buildFitScene(const ChairAnalysis& chair, size_t seatIndex, const FitSceneOptions& options, FitScene* out) {
@@ -101,50 +149,8 @@ Status buildFitScene(const ChairAnalysis& chair, size_t seatIndex, const FitScen
     s.parts[c].bvh = TriangleBvh(partMeshes[c]);
   }
 
-  const float cell = options.mapCell_m;
-  const float hw = s.seatHalfWidth_m;
-  auto boxOf = [&](Compartment c) { return s.parts[int(c)].bvh.bounds(); };
-  // Seat pan: its own width (plus the rounded side edge), the whole depth of the seat triangles.
-  if (!s.parts[0].bvh.empty()) {
-    const Aabb b = boxOf(Compartment::Seat);
-    s.parts[0].map.build(s.parts[0].bvh, MapFacing::Up, {std::max(b.min.x, -hw - 0.03f), b.min.z},
-                         {std::min(b.max.x, hw + 0.03f), b.max.z}, cell);
-  }
-  // Backrest front face: a little wider than the seat (wrap-around backs), its whole height.
-  if (!s.parts[1].bvh.empty()) {
-    const Aabb b = boxOf(Compartment::Back);
-    s.parts[1].map.build(s.parts[1].bvh, MapFacing::Forward, {std::max(b.min.x, -hw - 0.15f), b.min.y},
-                         {std::min(b.max.x, hw + 0.15f), b.max.y}, cell);
-  }
-  // Armrests beside this seat (a sofa's far armrest belongs to another seat).
-  if (!s.parts[2].bvh.empty()) {
-    const Aabb b = boxOf(Compartment::Arm);
-    s.parts[2].map.build(s.parts[2].bvh, MapFacing::Up, {std::max(b.min.x, -hw - 0.35f), b.min.z},
-                         {std::min(b.max.x, hw + 0.35f), b.max.z}, cell);
-    // Centre lines and top: area-weighted over the up-facing arm triangles on each side.
-    double sx[2] = {0, 0}, sa[2] = {0, 0}, top = -1e30;
-    const TriangleMesh& am = s.parts[2].bvh.mesh();
-    for (size_t t = 0; t < am.triangleCount(); ++t) {
-      const glm::vec3 n = am.faceNormalScaled(t);
-      const float a = 0.5f * glm::length(n);
-      if (a <= 0 || n.y < 0.7f * 2 * a) continue;
-      const glm::vec3 c = (am.vertex(t, 0) + am.vertex(t, 1) + am.vertex(t, 2)) / 3.0f;
-      if (std::fabs(c.x) > hw + 0.35f) continue;
-      const int side = c.x > 0 ? 0 : 1;
-      sx[side] += a * c.x;
-      sa[side] += a;
-      top = std::max(top, double(c.y));
-    }
-    if (sa[0] > 0) s.leftArmX_m = float(sx[0] / sa[0]);
-    if (sa[1] > 0) s.rightArmX_m = float(sx[1] / sa[1]);
-    if (seat.parameters.armrestHeight_m) s.armTop_m = s.srpHeight_m + *seat.parameters.armrestHeight_m;
-    else if (top > -1e29) s.armTop_m = float(top);
-  }
-  if (!s.parts[3].bvh.empty()) {
-    const Aabb b = boxOf(Compartment::Footrest);
-    s.parts[3].map.build(s.parts[3].bvh, MapFacing::Up, {b.min.x, b.min.z}, {b.max.x, b.max.z}, cell);
-  }
-  buildRungs(s.parts[int(Compartment::Other)], s.seatHalfWidth_m, s.seatFrontZ_m, seat.parameters.seatHeight_m, cell, &s.rungs);
+  buildMaps(seat, options.mapCell_m, &s);
+  buildRungs(s.parts[int(Compartment::Other)], s.seatHalfWidth_m, s.seatFrontZ_m, seat.parameters.seatHeight_m, options.mapCell_m, &s.rungs);
   if (s.parts[0].map.empty())
     return Status::error(StatusCode::NoSeat, "the seat pan has no top surface the body could rest on");
   return Status::success();

@@ -131,14 +131,12 @@ constexpr float kContactArea_m = 0.010f;
 // Deep seats (paper Sec 6.3, Fig 13 chair III): a sitter whose buttock-popliteal length is over 0.75 x
 // the seat-pan depth inclines to the backrest "slightly"; under it the back stays straight, unsupported.
 constexpr float kBackrestReachRatio = 0.75f;
-// How far beyond the backrest's own recline the trunk may incline to reach it: the lean the paper's
-// rule asks at its own boundary. Sitting back until the calves meet the front edge leaves a gap of
-// (1 - 0.75) x l_sd between buttocks and backrest; on a 0.55 m deep seat (the deepest ordinary seats of
-// the generator and of upholstered chairs) that is 0.14 m, bridged at the shoulder blades about 0.4 m
-// above the seat (half the sitting height of ANSUR II adults, 0.79-0.97 m): atan(0.14 / 0.4) = 19
-// degrees, rounded to 20. The Keegan (1953) 135 degree trunk-thigh opening is not used: it was measured
-// on people lying on their side.
-constexpr float kMaxLeanBeyondBackrest_deg = 20.0f;
+// How far beyond the backrest's own recline the trunk may incline to reach it: the lean the paper's rule
+// asks at its own boundary ("slightly"). A sitter whose buttock-popliteal length is exactly 0.75 x l_sd,
+// sitting back until the calves meet the front edge, has a gap between back and backrest that is this
+// sitter's own gap plus (BPL - 0.75 l_sd); the trunk may turn about the hips until its upper back (the
+// chest joint and half the chest-neck piece above the pelvis) has bridged that gap, and no further. The
+// Keegan (1953) 135 degree trunk-thigh opening is not used: it was measured on people lying on their side.
 // With the legs along a chaise longue's seat the hips open further: up to 20 degrees beyond the back's
 // recline (ours; the lying sitter's trunk line, pelvis to neck, runs ~10-15 degrees flatter than a
 // reclined back because the rigid trunk keeps its lumbar curve).
@@ -187,9 +185,12 @@ struct FitRun {
 };
 
 // Legs along the seat (a chaise longue's, a daybed's): the seat must carry the thighs and the shanks to
-// the heels at real scale, buttock-popliteal length plus knee-to-heel (ours; the paper's chairs end at the
-// knee). A model flagged suspectScale (chair_analysis.h) is measured at its suggested factor for this
-// decision, so a game-scale armchair's 0.93 m seat (0.62 m at real scale) never lays the legs along it.
+// the heels at real scale, the sitter's own buttock-popliteal length plus knee-to-heel, and be no shorter
+// than the 95th-percentile man's (ANSUR II: buttock-popliteal length 0.548 m plus popliteal height 0.471
+// m, 1.02 m): a deep armchair or sofa, however deep, is sat on (ours; the paper's chairs end at the knee).
+// A model flagged suspectScale (chair_analysis.h) is measured at its suggested factor for this decision,
+// so a game-scale armchair's 0.93 m seat (0.62 m at real scale) never lays the legs along it.
+constexpr float kChaiseMinSeatDepth_m = 1.02f;
 float realScaleFactor(const ChairAnalysis& chair) {
   for (const ChairWarning& w : chair.warnings)
     if (w.code == "suspectScale" && w.suggestedFactor && *w.suggestedFactor > 0) return *w.suggestedFactor;
@@ -250,6 +251,7 @@ class SittingFit {
   Pose poseSamples(const Params& x);
   FitEnergyTerms evaluate(const Params& x);
   double contactEnergy();
+  double armContactEnergy(int side);
   double collisionEnergy();
   int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report);
 
@@ -261,6 +263,7 @@ class SittingFit {
   void settleBody(FitRun* r);                 // step 2 again with the back held on the backrest
   void fitLegs(FitRun* r);                    // step 4: feet onto the floor, a footrest or a rung, or hanging
   void fitArms(FitRun* r);                    // step 4: forearms onto armrests, else hands onto the thighs
+  void chooseArmContacts();
   void report(const FitRun& r, FitResult* out);
 
   // Step 1 helpers.
@@ -276,12 +279,14 @@ class SittingFit {
   void narrowThighSpread(Params* x);
   void clearCalvesOfSeatFront(Params* x);
   void flattenFeet(Params* x);
+  float seatFrontHeight() const;
   bool legsInFrame();
   float lowestFootY();
   float restDistance2(int side) const;
   std::vector<glm::vec3> restTops() const;
   float kneeWidth();
   float nearestBack(std::vector<uint32_t>* within);
+  float leanAtRuleBoundary(float gap) const;
 
   // Contact queries in the seat frame.
   float groundAt(const glm::vec3& p) const;
@@ -449,7 +454,6 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
 double SittingFit::contactEnergy() {
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
   const auto& backMap = scene_.parts[int(Compartment::Back)].map;
-  const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
   double contact = 0;
   for (uint32_t i : seatCandidates_) {
     float d;
@@ -484,41 +488,7 @@ double SittingFit::contactEnergy() {
     const double d = (z - target) / rearButtocks_.size();
     contact += d * d;
   }
-  for (int side = 0; side < 2; ++side) {
-    const glm::vec3 elbow = joints_[jointIndex(sided(Joint::LElbow, side))];
-    const glm::vec3 wrist = joints_[jointIndex(sided(Joint::LWrist, side))];
-    if (armContact_[side] && !armCandidates_[side].empty()) {
-      // Fine level: the forearm's own skin points near the armrest onto its top (eq. 3).
-      for (uint32_t i : armCandidates_[side]) {
-        float d;
-        if (!armMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
-        contact += double(d) * d;
-      }
-    } else if (armContact_[side]) {
-      const std::optional<float>& ax = side == 0 ? scene_.leftArmX_m : scene_.rightArmX_m;
-      // The forearm bone resting on the armrest's top line (eq. 3 with the bone's own points).
-      for (float t : {0.15f, 0.5f, 0.85f}) {
-        const glm::vec3 p = glm::mix(elbow, wrist, t);
-        float top = scene_.armTop_m.value_or(p.y);
-        const SurfaceSample s = armMap.at(*ax, p.z);
-        if (s.valid) top = s.front;
-        const double dy = p.y - (top + forearmRadius_), dx = p.x - *ax;
-        contact += 3.0 * (dx * dx + dy * dy);
-      }
-    } else if (handsOnThighs_[side]) {
-      // The hand touching the thigh (paper Sec 5.2 step 4, "a hand touches the body, such as a thigh"):
-      // the hand above the thigh two thirds of the way to the knee, its skin on the thigh's own skin (the
-      // posed thigh's upper surface there, thighSkin_).
-      const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
-      const glm::vec3 onThigh = glm::mix(hip, knee, 0.65f);
-      const glm::vec3 hand = wrist + 0.5f * (wrist - elbow) * 0.35f;
-      float nearest = 1e30f;
-      for (uint32_t i : hands_[side])
-        for (const glm::vec3& q : thighSkin_[side]) nearest = std::min(nearest, glm::dot(posed_[i] - q, posed_[i] - q));
-      const double dx = hand.x - onThigh.x, dz = hand.z - onThigh.z, dy = thighSkin_[side].empty() ? 0.0 : std::sqrt(nearest);
-      contact += 3.0 * (dx * dx + dy * dy + dz * dz);
-    }
-  }
+  for (int side = 0; side < 2; ++side) contact += armContactEnergy(side);
   if (restingSoles_)
     for (int side = 0; side < 2; ++side) {
       // Each foot's sole point nearest to a rest top, onto it (eq. 3 with one pair per foot, weighted as
@@ -526,6 +496,46 @@ double SittingFit::contactEnergy() {
       const float best = restDistance2(side);
       if (best < 1e29f) contact += 30.0 * best;
     }
+  return contact;
+}
+
+// The arm's contact (step 4): the forearm on its armrest, or the hand on the thigh.
+double SittingFit::armContactEnergy(int side) {
+  const auto& armMap = scene_.parts[int(Compartment::Arm)].map;
+  double contact = 0;
+  const glm::vec3 elbow = joints_[jointIndex(sided(Joint::LElbow, side))];
+  const glm::vec3 wrist = joints_[jointIndex(sided(Joint::LWrist, side))];
+  if (armContact_[side] && !armCandidates_[side].empty()) {
+    // Fine level: the forearm's own skin points near the armrest onto its top (eq. 3).
+    for (uint32_t i : armCandidates_[side]) {
+      float d;
+      if (!armMap.frontDistance(posed_[i], &d)) d = kOffSurface_m;
+      contact += double(d) * d;
+    }
+  } else if (armContact_[side]) {
+    const std::optional<float>& ax = side == 0 ? scene_.leftArmX_m : scene_.rightArmX_m;
+    // The forearm bone resting on the armrest's top line (eq. 3 with the bone's own points).
+    for (float t : {0.15f, 0.5f, 0.85f}) {
+      const glm::vec3 p = glm::mix(elbow, wrist, t);
+      float top = scene_.armTop_m.value_or(p.y);
+      const SurfaceSample s = armMap.at(*ax, p.z);
+      if (s.valid) top = s.front;
+      const double dy = p.y - (top + forearmRadius_), dx = p.x - *ax;
+      contact += 3.0 * (dx * dx + dy * dy);
+    }
+  } else if (handsOnThighs_[side]) {
+    // The hand touching the thigh (paper Sec 5.2 step 4, "a hand touches the body, such as a thigh"):
+    // the hand above the thigh two thirds of the way to the knee, its skin on the thigh's own skin (the
+    // posed thigh's upper surface there, thighSkin_).
+    const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
+    const glm::vec3 onThigh = glm::mix(hip, knee, 0.65f);
+    const glm::vec3 hand = wrist + 0.5f * (wrist - elbow) * 0.35f;
+    float nearest = 1e30f;
+    for (uint32_t i : hands_[side])
+      for (const glm::vec3& q : thighSkin_[side]) nearest = std::min(nearest, glm::dot(posed_[i] - q, posed_[i] - q));
+    const double dx = hand.x - onThigh.x, dz = hand.z - onThigh.z, dy = thighSkin_[side].empty() ? 0.0 : std::sqrt(nearest);
+    contact += 3.0 * (dx * dx + dy * dy + dz * dz);
+  }
   return contact;
 }
 
@@ -678,7 +688,7 @@ void SittingFit::decideLegsOnSeat(Params* x) {
   const float shank = glm::length(rest_[jointIndex(Joint::LAnkle)] - rest_[jointIndex(Joint::LKnee)]);
   const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
   const float bpl = avatar_.anthropometry.buttockPoplitealLength_m > 0 ? avatar_.anthropometry.buttockPoplitealLength_m : thigh;
-  const bool longAtRealScale = dp.seatDepth_m * realScale_ >= bpl + shank;
+  const bool longAtRealScale = dp.seatDepth_m * realScale_ >= std::max(bpl + shank, kChaiseMinSeatDepth_m);
   if (!(scene_.seatFrontZ_m - kneeZ > shank) || !longAtRealScale) return;
   legsOnSeat_ = true;
   (*x)[LKnee] = (*x)[RKnee] = 10;
@@ -741,6 +751,20 @@ void SittingFit::clearCalvesOfSeatFront(Params* x) {
   }
 }
 
+// The seat's front height as the body finds it (h_s of Sec 5.1; on a cushion that has given way in the
+// deformation alternation, its sunk surface): the highest top of the pan's middle 20 cm across, within
+// 3 cm behind its front edge.
+float SittingFit::seatFrontHeight() const {
+  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
+  float h = -1e30f;
+  for (float x = -0.1f; x <= 0.1f; x += 0.01f)
+    for (float dz = 0.005f; dz <= 0.03f; dz += 0.005f) {
+      const SurfaceSample q = seatMap.at(x, scene_.seatFrontZ_m - dz);
+      if (q.valid) h = std::max(h, q.front);
+    }
+  return h > -1e29f ? h : scene_.parameters.seatHeight_m;
+}
+
 // The ankles pitched so that each foot lies as it does standing (flat on the floor), whatever the
 // shank's slope: the foot's rest direction turned by the knee's global rotation, pitched back.
 void SittingFit::flattenFeet(Params* x) {
@@ -767,7 +791,20 @@ void SittingFit::flattenFeet(Params* x) {
   }
 }
 
-std::vector<glm::vec3> SittingFit::restTops() const { return restTopsOf(scene_); }
+// The rest tops within reach of the hanging feet: no further from a knee than the leg is long (knee to
+// the sole), thinned to one per 2 cm.
+std::vector<glm::vec3> SittingFit::restTops() const {
+  std::vector<glm::vec3> near;
+  const float leg = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LAnkle)]) + rest_[jointIndex(Joint::LAnkle)].y;
+  std::map<std::pair<int, int>, bool> taken;
+  for (const glm::vec3& t : restTopsOf(scene_)) {
+    const float dl = glm::length(t - joints_[jointIndex(Joint::LKnee)]), dr = glm::length(t - joints_[jointIndex(Joint::RKnee)]);
+    if (std::min(dl, dr) > leg) continue;
+    if (!taken.emplace(std::make_pair(int(std::floor(t.x / 0.02f)), int(std::floor(t.z / 0.02f))), true).second) continue;
+    near.push_back(t);
+  }
+  return near;
+}
 
 // Squared distance from a foot's sole points to the nearest rest top (restTops_), on the samples as posed.
 float SittingFit::restDistance2(int side) const {
@@ -857,16 +894,7 @@ void SittingFit::initialisePose(FitRun* r) {
     // of the floor.
     const float ph = avatar_.anthropometry.poplitealHeight_m;
     poseSamples(x);
-    feetReach_ = ph > 0 ? ph + kFeetReach_m >= dp.seatHeight_m : lowestFootY() <= kFeetReach_m;
-    if (std::getenv("CHAIRFIT_FIT_DEBUG")) {
-      const auto& sm = scene_.parts[int(Compartment::Seat)].map;
-      std::fprintf(stderr, "rungs grid u %.3f v %.3f cells %d x %d top %.3f\n", scene_.rungs.uvMin().x, scene_.rungs.uvMin().y, scene_.rungs.columns(), scene_.rungs.rows(), scene_.rungs.maxFront());
-      std::fprintf(stderr, "seat h %.3f front z %.3f profile:", dp.seatHeight_m, scene_.seatFrontZ_m);
-      for (float z = -0.1f; z < scene_.seatFrontZ_m + 0.05f; z += 0.05f) { const SurfaceSample q = sm.at(0, z); std::fprintf(stderr, " %.2f:%.3f", z, q.valid ? q.front : -1.0f); }
-      const glm::vec3 k = joints_[jointIndex(Joint::LKnee)], h = joints_[jointIndex(Joint::LHip)], an = joints_[jointIndex(Joint::LAnkle)];
-      std::fprintf(stderr, "\n hip %.3f %.3f knee %.3f %.3f ankle %.3f %.3f PH %.3f BPL %.3f\n", h.y, h.z, k.y, k.z, an.y, an.z, avatar_.anthropometry.poplitealHeight_m, avatar_.anthropometry.buttockPoplitealLength_m);
-    }
-    if (std::getenv("CHAIRFIT_FIT_DEBUG")) std::fprintf(stderr, "init: feet gap %.4f reach %d legsOnSeat %d rungs %zu\n", lowestFootY(), feetReach_, legsOnSeat_, scene_.rungs.surfaceCells());
+    feetReach_ = ph > 0 ? ph + kFeetReach_m >= seatFrontHeight() : lowestFootY() <= kFeetReach_m;
   }
   // Fig 13 chair III: the trunk inclines to the backrest only when the buttock-popliteal length is at
   // least 0.75 x the seat depth (an avatar without measurements is left to the geometry).
@@ -937,10 +965,22 @@ float SittingFit::nearestBack(std::vector<uint32_t>* within) {
   return nearest;
 }
 
+// The lean beyond the backrest's recline that the deep-seat rule allows (kBackrestReachRatio): enough to
+// bridge the gap the back would have at the rule's boundary, `gap` being this sitter's own gap now.
+float SittingFit::leanAtRuleBoundary(float gap) const {
+  const DesignParameters& dp = scene_.parameters;
+  const float bpl = avatar_.anthropometry.buttockPoplitealLength_m;
+  if (!(gap < 1e29f)) return 0;
+  const float boundaryGap = std::max(0.0f, gap) + std::max(0.0f, bpl - kBackrestReachRatio * dp.seatDepth_m);
+  const glm::vec3 pelvis = rest_[jointIndex(Joint::Pelvis)], chest = rest_[jointIndex(Joint::Chest)], neck = rest_[jointIndex(Joint::Neck)];
+  const float upperBack = glm::length(chest - pelvis) + 0.5f * glm::length(neck - chest);
+  return std::asin(std::min(1.0f, boundaryGap / upperBack)) / kDeg;
+}
+
 // Step 3: torso. The trunk turns to the backrest's own recline from the vertical (theta_b - 90 + theta_s,
 // design_parameters.h) and, when the deep-seat rule lets it (leansToBackrest_), inclines further until
-// the back touches it, at most kMaxLeanBeyondBackrest_deg beyond the backrest's recline. A back within
-// reach then leans onto the backrest, each trunk piece (pelvis->chest, chest->neck) on its own part.
+// the back touches it, at most leanAtRuleBoundary beyond. A back within reach then leans onto the
+// backrest, each trunk piece (pelvis->chest, chest->neck) on its own part.
 bool SittingFit::turnTrunk(FitRun* r, int round) {
   if (!scene_.hasBack()) return false;
   const DesignParameters& dp = scene_.parameters;
@@ -952,16 +992,18 @@ bool SittingFit::turnTrunk(FitRun* r, int round) {
     // A warm start leans on from its own recline (the body set down into a seat that gave way has left
     // a reclined backrest's face).
     const float base = r->warm ? x[PelvisPitch] : backrestRecline;
-    const float maxRecline = backrestRecline + (legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : kMaxLeanBeyondBackrest_deg);
+    x[PelvisPitch] = base;
+    poseSamples(x);
+    const float maxRecline = base + (legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : leanAtRuleBoundary(nearestBack(nullptr)));
     upper_[PelvisPitch] = std::max(maxRecline, base);
     lower_[ChestPitch] = -30;  // the chest piece follows a backrest curving forward at the shoulders,
     upper_[ChestPitch] = 5;    // and reclines beyond the pelvis piece only slightly
     const float lean = leansToBackrest_ ? upper_[PelvisPitch] - base : 0.0f;
-    for (float extra = 0; extra <= lean; extra += 2) {
+    for (float extra = 0;; extra = std::min(extra + 2, lean)) {
       x[PelvisPitch] = base + extra;
       poseSamples(x);
       nearest = nearestBack(nullptr);
-      if (nearest < options_.contactThreshold_m) break;
+      if (nearest < options_.contactThreshold_m || extra >= lean) break;
     }
     if (!(nearest < options_.contactThreshold_m)) x[PelvisPitch] = leansToBackrest_ ? base : 0.0f;
   }
@@ -1047,9 +1089,13 @@ void SittingFit::fitLegs(FitRun* r) {
     hillClimb(&x, {LKnee, RKnee, LAnkle, RAnkle, LThighElev, RThighElev, LSpread, RSpread}, &r->limbs);
     restingSoles_ = false;
     poseSamples(x);
-    if (std::getenv("CHAIRFIT_FIT_DEBUG")) std::fprintf(stderr, "rung: tops %zu knee %.1f/%.1f ankle %.1f thigh %.1f dist %.3f %.3f bestE %.5f\n", restTops_.size(), x[LKnee], x[RKnee], x[LAnkle], x[LThighElev], std::sqrt(restDistance2(0)), std::sqrt(restDistance2(1)), bestE);
+    // Resting means on the rung, both feet, and clear of the floor (a rung too low to lift the feet off
+    // the floor is not a rest for feet that cannot reach the floor).
     const float reach2 = options_.contactThreshold_m * options_.contactThreshold_m;
-    if (!(restDistance2(0) < reach2 && restDistance2(1) < reach2)) {
+    float floorClearance = 1e30f;
+    for (uint32_t i : legs_)
+      if (samples_[i].part == BodyPart::Feet) floorClearance = std::min(floorClearance, posed_[i].y);
+    if (!(restDistance2(0) < reach2 && restDistance2(1) < reach2) || floorClearance < kContactArea_m) {
       feetOnRung_ = false;  // nothing within reach carries them: they hang
       x = hanging;
     }
@@ -1059,14 +1105,10 @@ void SittingFit::fitLegs(FitRun* r) {
   if (!feetOnRung_) hillClimb(&x, {LSpread, RSpread}, &r->limbs);
 }
 
-// Step 4, the arms: forearms onto the armrests within reach, otherwise the hands onto the thighs.
-void SittingFit::fitArms(FitRun* r) {
-  Params& x = r->x;
-  active_ = all_;
-  poseSamples(x);
-  seatCandidates_.clear();
-  footCandidates_.clear();
-  backCandidates_.clear();
+// Each forearm rests on its armrest when the elbow is within armReach_m of the armrest's top line, else
+// the hand rests on the thigh, whose upper skin (half to four fifths of the way to the knee, as posed by
+// the legs' step) is kept for the hand's contact.
+void SittingFit::chooseArmContacts() {
   for (int side = 0; side < 2; ++side) {
     const std::optional<float>& ax = side == 0 ? scene_.leftArmX_m : scene_.rightArmX_m;
     armContact_[side] = false;
@@ -1086,6 +1128,17 @@ void SittingFit::fitArms(FitRun* r) {
       if (t >= 0.5f && t <= 0.8f && posed_[i].y > (hip + t * bone).y) thighSkin_[side].push_back(posed_[i]);
     }
   }
+}
+
+// Step 4, the arms: forearms onto the armrests within reach, otherwise the hands onto the thighs.
+void SittingFit::fitArms(FitRun* r) {
+  Params& x = r->x;
+  active_ = all_;
+  poseSamples(x);
+  seatCandidates_.clear();
+  footCandidates_.clear();
+  backCandidates_.clear();
+  chooseArmContacts();
   active_ = arms_;
   selfCollision_ = true;
   // Multi-start for the arms (ours): the trunk's lean may have put the hanging arms inside a winged
@@ -1125,17 +1178,6 @@ void SittingFit::fitArms(FitRun* r) {
     any |= !armCandidates_[side].empty();
   }
   if (any) hillClimb(&x, armDofs, &r->limbs);
-  if (std::getenv("CHAIRFIT_FIT_DEBUG")) {
-    poseSamples(x);
-    for (int side = 0; side < 2; ++side) {
-      const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, side))], knee = joints_[jointIndex(sided(Joint::LKnee, side))];
-      float lowest = 1e30f;
-      for (uint32_t i : hands_[side]) lowest = std::min(lowest, pointSegmentDistance(posed_[i], hip, knee));
-      const glm::vec3 wrist = joints_[jointIndex(sided(Joint::LWrist, side))];
-      std::fprintf(stderr, "arms side %d: hands on thighs %d nearest hand to bone %.3f skin pts %zu radius %.3f wrist %.3f %.3f %.3f  E %.6f\n", side, int(handsOnThighs_[side]), lowest,
-                   thighSkin_[side].size(), thighRadius_, wrist.x, wrist.y, wrist.z, evaluate(x).total());
-    }
-  }
 }
 
 // The result: the energy with the final contacts, the pose in the seat frame, its angles and flags.
@@ -1191,7 +1233,6 @@ Status SittingFit::run(FitResult* out) {
     if (!turnTrunk(&r, round)) break;
   }
   if (r.backContact || r.lostBack) settleBody(&r);
-  if (std::getenv("CHAIRFIT_FIT_DEBUG")) { poseSamples(r.x); active_ = all_; poseSamples(r.x); std::fprintf(stderr, "before legs: lowest foot %.4f Ty %.4f Tz %.4f pelvis %.1f knee %.1f thigh %.1f\n", lowestFootY(), r.x[Ty], r.x[Tz], r.x[PelvisPitch], r.x[LKnee], r.x[LThighElev]); }
   fitLegs(&r);
   fitArms(&r);
   report(r, out);

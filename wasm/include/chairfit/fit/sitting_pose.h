@@ -12,8 +12,8 @@
 //   2 body translation: the buttocks' contact points onto the seat pan and back to the seat's rear, the
 //     body moving along, off and across the pan (a body whose calves meet the front edge stops there);
 //   3 torso: the trunk as two pieces (pelvis->chest, chest->neck) turned onto the backrest when the back
-//     is within reach (curved backrests included: each piece is fitted to its own part of the back), never
-//     more than 20 degrees beyond the backrest's own recline;
+//     is within reach (curved backrests included: each piece is fitted to its own part of the back),
+//     inclined beyond the backrest's own recline no further than the deep-seat rule's boundary asks;
 //   4 limbs: feet onto the floor with the ankles, knees, thighs and spread free (or onto a footrest or a
 //     rung when the floor is out of reach), forearms onto the armrests, hands onto the armrests or the
 //     thighs;
