@@ -371,7 +371,7 @@ export function corpusChairs(dir = CORPUS_CHAIRS) {
  * returned (the bounds are the native acceptance's, tests/native/fit/sitting_rules.h, from the
  * literature): the buttocks on the seat (100 cm2 or more, a fifth of the measured rear seat contact), the
  * deepest penetration under 2 cm, the feet on the floor when the popliteal height plus 2.5 cm of thigh
- * compression reaches the seat's front height by 2 cm or more and off it (or on a rung) when it falls 2 cm
+ * compression and a 2.5 cm shoe heel reaches the seat's front height by 2 cm or more and off it (or on a rung) when it falls 2 cm
  * or more short, the legs not lying along a seat that is not a chaise (no corpus chair is one), the fit
  * saying a chair is suspect-scale exactly when the analysis flags it.
  */
@@ -420,7 +420,7 @@ export async function corpusFits({ page, check, OUT, timings }) {
     rows.push(row);
     const ph = report?.avatar?.anthropometry?.poplitealHeight_m;
     const hs = row.seatHeight_m;
-    const reach = typeof ph === 'number' && typeof hs === 'number' ? ph + 0.025 : null;
+    const reach = typeof ph === 'number' && typeof hs === 'number' ? ph + 0.025 + 0.025 : null;
     const feetRule = reach === null ? false : reach >= hs + 0.02 ? row.support.feetOnFloor
       : reach < hs - 0.02 ? (!row.support.feetOnFloor || row.support.feetOnFootrest) : true;
     const ankles = ['l_ankle', 'r_ankle'].map((j) => pose.joints[j]?.[1] ?? 0);

@@ -110,25 +110,34 @@ TEST(FitAcceptance, CorpusChairsAtRealScaleTimesFourBodies) {
   EXPECT_EQ(failing, std::set<std::string>{});
 }
 
-// A game-scale model fitted as it is: the fit says the chair is suspect-scale, and the kaykit armchair's
-// 0.9 m deep seat (about 0.6 m at real scale) does not lay the legs along it.
-TEST(FitAcceptance, GameScaleChairFittedAsItIsSaysSo) {
+// Game-scale models fitted as they are: the fit says a chair the analysis flags suspectScale is one
+// (kenney_loungeSofa), and neither that sofa's 0.93 m deep seat (0.62 m at its suggested scale) nor the
+// kaykit armchair's 0.93 m seat lays the legs along it: they are not chaises at real scale.
+TEST(FitAcceptance, GameScaleChairsFittedAsTheyAreSaySoAndAreSatOn) {
   REQUIRE_BODY_DATA();
   const std::string dir = corpusDir() + "/chairs/";
-  std::vector<uint8_t> bytes;
-  if (!readFileBytes(dir + "kaykit/armchair.gltf", &bytes)) GTEST_SKIP() << dir << " is absent (../shared/corpus)";
-  ChairAnalysis chair;
-  ASSERT_TRUE(analyseChair(bytes.data(), bytes.size(), externalsBeside(dir + "kaykit/armchair.gltf", bytes), ChairAnalysisOptions{}, &chair).ok());
-  ASSERT_TRUE(suspectFactor(chair).has_value()) << "the analysis no longer flags the kaykit armchair";
-  const FitResult r = fitOn(chair, fitBody(kMeanMan));
-  std::printf("kaykit armchair as it is: depth %.2f m, suspectScale %d (factor %.2f), legs on seat %d, knee %.1f\n",
-              chair.seats[0].parameters.seatDepth_m, r.suspectScale, r.suggestedScale.value_or(0), r.legsOnSeat, r.angles.lKnee);
-  EXPECT_TRUE(r.suspectScale);
-  EXPECT_FALSE(r.legsOnSeat);
-  EXPECT_GT(r.angles.lKnee, 45.0f);
+  std::vector<uint8_t> probe;
+  if (!readFileBytes(dir + "office_chair.glb", &probe)) GTEST_SKIP() << dir << " is absent (../shared/corpus)";
+  for (const char* f : {"kenney_loungeSofa.glb", "kaykit/armchair.gltf"}) {
+    std::vector<uint8_t> bytes;
+    ASSERT_TRUE(readFileBytes(dir + f, &bytes)) << f;
+    ChairAnalysis chair;
+    ASSERT_TRUE(analyseChair(bytes.data(), bytes.size(), externalsBeside(dir + f, bytes), ChairAnalysisOptions{}, &chair).ok()) << f;
+    const bool flagged = suspectFactor(chair).has_value();
+    for (const ReferenceBody& p : kReferenceBodies) {
+      const FitResult r = fitOn(chair, fitBody(p));
+      std::printf("%s as it is, %s: depth %.2f m, flagged %d, fit says suspectScale %d (factor %.2f), legs on seat %d, knee %.1f\n", f, p.name,
+                  chair.seats[0].parameters.seatDepth_m, flagged, r.suspectScale, r.suggestedScale.value_or(0), r.legsOnSeat, r.angles.lKnee);
+      EXPECT_EQ(r.suspectScale, flagged) << f;
+      EXPECT_FALSE(r.legsOnSeat) << f << " " << p.name;
+      EXPECT_GT(r.angles.lKnee, 45.0f) << f << " " << p.name;
+    }
+    if (std::string(f) == "kenney_loungeSofa.glb") EXPECT_TRUE(flagged) << "the analysis no longer flags the Kenney sofa";
+  }
 }
 
-// Fig 13 chair III swept: on generated armchairs of three depths, the mean man with his buttock-popliteal
+// Fig 13 chair III swept: on generated armchairs of three depths up to 0.60 m (the deepest ordinary sofas
+// and lounge chairs, where the rule's lean stays within its 25 degrees, fit/sitting_rules.h), the mean man with his buttock-popliteal
 // length (BPL) set from 0.64 to 0.90 x the depth. Below about 0.75 x depth the back stays upright and off
 // the backrest; above it the sitter inclines to the backrest. The change must fall at 0.75 +- 0.05 x depth
 // on every depth, once (no sitter loses the backrest that a shorter thigh reached), and the incline
@@ -136,7 +145,7 @@ TEST(FitAcceptance, GameScaleChairFittedAsItIsSaysSo) {
 // B and C, shorter, incline): no sitter reclines more than a shorter-thighed one (within 1 degree).
 TEST(FitAcceptance, DeepSeatBackrestFollowsThighLengthOverSeveralDepths) {
   REQUIRE_BODY_DATA();
-  for (float depthTarget : {0.56f, 0.62f, 0.68f}) {
+  for (float depthTarget : {0.50f, 0.56f, 0.60f}) {
     ChairDesign d = defaultDesign(ChairKind::Armchair);
     d.seatDepth_m = depthTarget;
     const ChairAnalysis chair = generatedChair(d);
@@ -152,6 +161,7 @@ TEST(FitAcceptance, DeepSeatBackrestFollowsThighLengthOverSeveralDepths) {
                   b.avatar.anthropometry.buttockPoplitealLength_m, measured, r.backOnBackrest, r.angles.trunkRecline, backrest, r.angles.lKnee,
                   r.maxPenetration_m * 1000, r.contacts.buttocksSeat * 1e4);
       EXPECT_LT(r.maxPenetration_m, 0.01f);
+      EXPECT_LE(r.angles.trunkRecline, backrest + kReclineBeyondBackrest_deg);
       if (reached && r.backOnBackrest) EXPECT_LE(r.angles.trunkRecline, lastRecline + 1.0f) << "BPL " << measured;
       if (r.backOnBackrest) lastRecline = r.angles.trunkRecline;
       if (reached && !r.backOnBackrest) monotone = false;

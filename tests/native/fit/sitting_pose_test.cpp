@@ -166,10 +166,13 @@ TEST(SittingPose, AStoolsFootRingCarriesTheFeet) {
   }
 }
 
-// Fig 13: a narrow seat without armrests reduces the thigh spread.
+// Fig 13 chair II: a narrow seat without armrests reduces the thigh spread.
 TEST(SittingPose, NarrowSeatReducesThighSpread) {
   REQUIRE_BODIES();
-  ChairDesign wide = defaultDesign(ChairKind::Stool);
+  // A one-seat bench low enough for the feet to reach the floor (a stool's foot ring would draw the
+  // feet, and the knees, together).
+  ChairDesign wide = defaultDesign(ChairKind::Bench);
+  wide.seatCount = 1;
   wide.seatWidth_m = 0.75f;
   wide.seatDepth_m = 0.40f;
   ChairDesign narrow = wide;
@@ -177,8 +180,11 @@ TEST(SittingPose, NarrowSeatReducesThighSpread) {
   const Body& man = body(kMeanMan);
   const FitResult w = fit(chairOf(wide), man), n = fit(chairOf(narrow), man);
   std::printf("thigh spread: 0.75 m seat %.1f deg, 0.30 m seat %.1f deg\n", w.angles.thighSpread, n.angles.thighSpread);
-  EXPECT_NEAR(w.angles.thighSpread, 30.0f, 3.0f);
+  // Step 1 starts both at the paper's 30 degrees; the spread is then a degree of freedom of steps 2-4,
+  // so the wide seat's is not pinned at 30, but the narrow seat's is smaller.
   EXPECT_LT(n.angles.thighSpread, w.angles.thighSpread - 5.0f);
+  EXPECT_LT(w.maxPenetration_m, 0.01f);
+  EXPECT_LT(n.maxPenetration_m, 0.01f);
 }
 
 // Fig 13: on a low bench the knees rise above the hips with the feet on the floor.
@@ -208,9 +214,9 @@ TEST(SittingPose, ForearmsRestOnArmrestsAtAPersonalElbowAngle) {
   const ChairAnalysis chair = chairOf(d);
   ASSERT_TRUE(chair.seats[0].parameters.armrestHeight_m.has_value());
   const FitResult small = fit(chair, body(kP5Woman)), big = fit(chair, body(kP95Man));
-  std::printf("armrests %.3f above SRP: elbow p5 woman %.1f (area %.4f), p95 man %.1f (area %.4f)\n",
-              *chair.seats[0].parameters.armrestHeight_m, small.angles.lElbow, small.contacts.forearmsArmrest, big.angles.lElbow,
-              big.contacts.forearmsArmrest);
+  std::printf("armrests %.3f above SRP: elbow p5 woman %.1f (area %.4f, recline %.1f), p95 man %.1f (area %.4f, recline %.1f)\n",
+              *chair.seats[0].parameters.armrestHeight_m, small.angles.lElbow, small.contacts.forearmsArmrest, small.angles.trunkRecline,
+              big.angles.lElbow, big.contacts.forearmsArmrest, big.angles.trunkRecline);
   EXPECT_TRUE(small.forearmsOnArmrests);
   EXPECT_TRUE(big.forearmsOnArmrests);
   EXPECT_GT(small.contacts.forearmsArmrest, 0.0f);

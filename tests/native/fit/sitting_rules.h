@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "chairfit/body/avatar.h"
+#include "chairfit/body/pose.h"
 #include "chairfit/chair/chair_analysis.h"
 #include "chairfit/fit/sitting_pose.h"
 
@@ -21,18 +22,20 @@ namespace chairfit::testing {
 // measured under seated adults (496-527 cm2, BMC Biomed Eng 2018, s12938-018-0621-2). A body perched on
 // the front lip touches with a few cm2.
 constexpr float kMinButtockContact_m2 = 0.010f;
-// The feet reach the floor when the popliteal height plus the thighs' tissue compression under the
-// front edge (2 cm under the thighs and 5 mm of skin: Linder-Ganz et al., J Biomech 40 (2007) 1443) is
-// at least the seat's front height. Within 2 cm of that either outcome is accepted: the front height
-// read off a rounded or crowned front edge moves by that much (the corpus table's reading accuracy for
-// soft or curved seats).
+// The feet reach the floor when the popliteal height plus the thighs' tissue compression under the front
+// edge (2 cm under the thighs and 5 mm of skin: Linder-Ganz et al., J Biomech 40 (2007) 1443) plus a
+// shoe's 25 mm heel (ANSI/HFES 100-2007's allowance over ANSUR's barefoot popliteal height) is at least
+// the seat's front height. Within 2 cm of that either outcome is accepted: the front height read off a
+// rounded or crowned front edge moves by that much (the corpus table's reading accuracy for soft or
+// curved seats).
 constexpr float kThighCompression_m = 0.025f;
+constexpr float kShoeHeel_m = 0.025f;
 constexpr float kFeetBand_m = 0.02f;
-// Trunk recline: at most the backrest's own recline (theta_b - 90 + theta_s) plus 25 degrees: the 20
-// degrees a sitter in a deep seat inclines to bridge the paper's 0.25 x depth gap on the deepest ordinary
-// seats (atan(0.14 / 0.4) on a 0.55 m deep seat, the back touching at the shoulder blades 0.4 m up) and 5
-// for the chest piece of the two-piece trunk following a curved backrest. A chaise's lying sitter: 20
-// degrees more (its hips open).
+// Trunk recline: at most the backrest's own recline (theta_b - 90 + theta_s) plus 25 degrees, the lean
+// the paper's deep-seat rule asks at its boundary (buttock-popliteal length 0.75 x depth) on a 0.60 m
+// deep seat, the deepest of ordinary sofas and lounge chairs, for the 5th-percentile woman: a 0.25 x 0.60
+// = 0.15 m gap bridged 0.35 m up her back, asin(0.15 / 0.35) = 25. A chaise's lying sitter: 20 degrees
+// more (its hips open).
 constexpr float kReclineBeyondBackrest_deg = 25.0f;
 
 inline float lowestFootY(const FitResult& r, const Avatar& a) {
@@ -64,14 +67,17 @@ inline std::vector<std::string> sittingRuleFailures(const FitResult& r, const Ch
     // Legs along a seat put the ankles up at the seat's height; sitting, they are near the floor.
     for (Joint ankle : {Joint::LAnkle, Joint::RAnkle})
       if (r.joints[jointIndex(ankle)].y - chair.floorY > hs - 0.10f) say("an ankle is up at the seat's height");
-    const float reach = ph + kThighCompression_m;
+    const float reach = ph + kThighCompression_m + kShoeHeel_m;
     if (reach >= hs + kFeetBand_m && !r.feetOnFloor) say("feet off the floor though they reach it (foot " + std::to_string(foot) + " m up)");
     if (reach < hs - kFeetBand_m && r.feetOnFloor && !r.feetOnFootrest) say("feet on the floor though they cannot reach it");
     if (reach < hs - kFeetBand_m && !r.feetOnFootrest && foot < 0.01f) say("hanging feet touch the floor");
   }
   if (dp.seatToBackAngle_deg && dp.backrestTop_m) {
+    // Recline is measured from the body's own upright trunk (its rest pose's pelvis-neck line, which
+    // leans a degree or so), as the backrest's is from the vertical.
+    const float upright = jointAngleDeg(avatar.joints, restPose(), JointAngle::TrunkRecline);
     const float backrest = *dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg;
-    const float bound = backrest + kReclineBeyondBackrest_deg + (chaise ? 20.0f : 0.0f);
+    const float bound = upright + backrest + kReclineBeyondBackrest_deg + (chaise ? 20.0f : 0.0f);
     if (r.angles.trunkRecline > bound) say("trunk reclined " + std::to_string(r.angles.trunkRecline) + " beyond the backrest's " + std::to_string(backrest));
   }
   return fail;

@@ -30,8 +30,9 @@ enum Dof {
   LThighElev, RThighElev,      // thigh above the horizontal, degrees
   LSpread, RSpread,            // thigh away from the sagittal plane, degrees (30 between the thighs = 15 each)
   LKnee, RKnee,                // knee flexion, degrees (0 straight)
-  LAnkle, RAnkle,              // foot pitch against the shank about the knee's hinge axis, degrees, + toes down
-                               //   (plantarflexion), 0 as at rest; within the ankle's limits (skeleton.h)
+  LAnkle, RAnkle,              // foot pitch, degrees, + toes down: sitting, from lying flat as at rest (the foot
+                               //   turned out with the spread); legs along a seat, against the shank; the ankle's
+                               //   angles held within its limits (skeleton.h) by E_joint
   LShFlex, RShFlex,            // upper arm forward from hanging, degrees
   LShAbd, RShAbd,              // upper arm out from hanging, degrees
   LElbow, RElbow,              // elbow flexion, degrees
@@ -135,19 +136,24 @@ constexpr float kBackrestReachRatio = 0.75f;
 // asks at its own boundary ("slightly"). A sitter whose buttock-popliteal length is exactly 0.75 x l_sd,
 // sitting back until the calves meet the front edge, has a gap between back and backrest that is this
 // sitter's own gap plus (BPL - 0.75 l_sd); the trunk may turn about the hips until its upper back (the
-// chest joint and half the chest-neck piece above the pelvis) has bridged that gap, and no further. The
-// Keegan (1953) 135 degree trunk-thigh opening is not used: it was measured on people lying on their side.
+// chest joint and half the chest-neck piece above the pelvis) has bridged that gap, and never more than
+// 25 degrees: the boundary's lean on a 0.60 m deep seat, the deepest of ordinary sofas and lounge chairs,
+// for the 5th-percentile woman (a 0.15 m gap bridged 0.35 m up her back). The Keegan (1953) 135 degree
+// trunk-thigh opening is not used: it was measured on people lying on their side.
+constexpr float kMaxLeanBeyondBackrest_deg = 25.0f;
 // With the legs along a chaise longue's seat the hips open further: up to 20 degrees beyond the back's
 // recline (ours; the lying sitter's trunk line, pelvis to neck, runs ~10-15 degrees flatter than a
 // reclined back because the rigid trunk keeps its lumbar curve).
 constexpr float kExtraReclineLegsOnSeat_deg = 20.0f;
-// Feet and the floor (paper Sec 6.3, Fig 13 avatar C): the body sits back on the pan with the thighs
-// along it; the feet reach the floor when they are at most this far above it, the depth the thighs may
-// sink into their own tissue at the seat's front edge (kButtockCompression_m + kSoftTissue_m, the fit's
-// allowance below). Further up they hang: the sitter neither perches on the front edge nor stretches the
-// legs. The body is barefoot (ANSUR II's popliteal height is measured without shoes), so no shoe
-// allowance is added.
+// Feet and the floor (paper Sec 6.3, Fig 13 avatar C, and step 1's h_knee <= h_s): the body sits back on
+// the pan with the thighs along it; the feet reach the floor when the popliteal height, plus the depth
+// the thighs sink into their own tissue at the seat's front edge (kButtockCompression_m + kSoftTissue_m,
+// the fit's allowance below) and a shoe's heel (25 mm, the allowance ANSI/HFES 100-2007 adds to popliteal
+// height for its seat-height range; ANSUR II measures barefoot, and a shopper tries a chair in shoes),
+// reaches the seat's front height h_s. Further up they hang: the sitter neither perches on the front
+// edge nor stretches the legs. The avatar is drawn barefoot: its ankles make up the heel (toes down).
 constexpr float kFeetReach_m = kButtockCompression_m + kSoftTissue_m;
+constexpr float kShoeHeel_m = 0.025f;
 // The soles: foot points within this height of the foot's lowest point in the standing rest pose. On the
 // floor the whole sole is a contact candidate (not only points already within the contact threshold), so
 // a foot left above the floor is lowered onto it.
@@ -251,6 +257,7 @@ class SittingFit {
   Pose poseSamples(const Params& x);
   FitEnergyTerms evaluate(const Params& x);
   double contactEnergy();
+  double spreadHold(const Params& x) const;
   double armContactEnergy(int side);
   double collisionEnergy();
   int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report);
@@ -262,6 +269,7 @@ class SittingFit {
   bool turnTrunk(FitRun* r, int round);       // step 3; false when the back stays free of the backrest
   void settleBody(FitRun* r);                 // step 2 again with the back held on the backrest
   void fitLegs(FitRun* r);                    // step 4: feet onto the floor, a footrest or a rung, or hanging
+  void restFeetOnRung(FitRun* r);
   void fitArms(FitRun* r);                    // step 4: forearms onto armrests, else hands onto the thighs
   void chooseArmContacts();
   void report(const FitRun& r, FitResult* out);
@@ -279,7 +287,6 @@ class SittingFit {
   void narrowThighSpread(Params* x);
   void clearCalvesOfSeatFront(Params* x);
   void flattenFeet(Params* x);
-  float seatFrontHeight() const;
   bool legsInFrame();
   float lowestFootY();
   float restDistance2(int side) const;
@@ -317,6 +324,7 @@ class SittingFit {
   float sitBackTargetZ_ = 0;
   std::array<bool, 2> armContact_{false, false}, handsOnThighs_{false, false};
   std::vector<glm::vec3> restTops_;     // tops of the rungs and footrest that may carry hanging feet
+  std::array<float, 2> spread0_{15, 15};  // step 1's thigh spread, held by spreadHold
   std::array<std::vector<glm::vec3>, 2> thighSkin_;  // the thighs' upper skin where the hands rest (step 4)
   std::array<std::vector<uint32_t>, 2> armCandidates_;  // forearm points near the armrest (step 4's fine level)
   bool checkOther_ = false, selfCollision_ = false;
@@ -355,11 +363,21 @@ Pose SittingFit::buildPose(const Params& x) const {
     pose.local[jointIndex(sided(Joint::LElbow, side))] =
         hingeLocalRotation(rest_, sided(Joint::LElbow, side), x[sideDof(LElbow, side)]);
   }
-  // The ankles: the foot pitched against the shank about the knee's hinge axis (+ toes down). The shank
-  // carries the thigh's spread, so the toes turn out with it.
+  // The ankles. Sitting, the foot is turned out with the thigh's spread and pitched from lying flat as at
+  // rest (+ toes down); the ankle's angles against the shank are held within its limits by E_joint. Legs
+  // lying on a long seat carry the foot on the shank instead, pitched by the DOF (their relaxed angle).
+  forwardKinematics(rest_, pose, nullptr, &global);
+  const glm::vec3 Y(0, 1, 0);
   for (int side = 0; side < 2; ++side) {
+    const float out = side == 0 ? 1.0f : -1.0f;
     const Joint ankle = sided(Joint::LAnkle, side), knee = sided(Joint::LKnee, side);
-    pose.local[jointIndex(ankle)] = glm::angleAxis(x[sideDof(LAnkle, side)] * kDeg, hingeAxis(rest_, knee));
+    const glm::quat pitch = glm::angleAxis(x[sideDof(LAnkle, side)] * kDeg, X);
+    if (legsOnSeat_) {
+      pose.local[jointIndex(ankle)] = pitch;
+      continue;
+    }
+    const glm::quat foot = glm::angleAxis(out * x[sideDof(LSpread, side)] * kDeg, Y) * pitch;
+    pose.local[jointIndex(ankle)] = glm::inverse(global[jointIndex(knee)]) * foot;
   }
   return pose;
 }
@@ -439,12 +457,25 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
   ++evaluations_;
   const Pose pose = poseSamples(x);
   FitEnergyTerms e;
-  e.contact = kWContact * contactEnergy();
+  e.contact = kWContact * (contactEnergy() + spreadHold(x));
   e.collision = kWCollision * collisionEnergy();
   double joint = 0;
   const auto v = jointLimitViolationsDeg(rest_, pose);
   for (float a : v) joint += double(a * kDeg) * (a * kDeg);
   e.joint = kWJoint * joint;
+  return e;
+}
+
+// The paper's thigh spread (step 1: 30 degrees, or less where the knees must fit) held as a contact of
+// each knee with where step 1 put it: the spread is a degree of freedom that gives way to a collision or
+// a contact, never drifting for nothing (the knee's displacement, metres squared, as a contact's).
+double SittingFit::spreadHold(const Params& x) const {
+  const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+  double e = 0;
+  for (int side = 0; side < 2; ++side) {
+    const double d = thigh * (x[sideDof(LSpread, side)] - spread0_[side]) * kDeg;
+    e += d * d;
+  }
   return e;
 }
 
@@ -751,51 +782,15 @@ void SittingFit::clearCalvesOfSeatFront(Params* x) {
   }
 }
 
-// The seat's front height as the body finds it (h_s of Sec 5.1; on a cushion that has given way in the
-// deformation alternation, its sunk surface): the highest top of the pan's middle 20 cm across, within
-// 3 cm behind its front edge.
-float SittingFit::seatFrontHeight() const {
-  const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
-  float h = -1e30f;
-  for (float x = -0.1f; x <= 0.1f; x += 0.01f)
-    for (float dz = 0.005f; dz <= 0.03f; dz += 0.005f) {
-      const SurfaceSample q = seatMap.at(x, scene_.seatFrontZ_m - dz);
-      if (q.valid) h = std::max(h, q.front);
-    }
-  return h > -1e29f ? h : scene_.parameters.seatHeight_m;
-}
+// The feet flat on the floor as at rest (the ankle DOF's zero; buildPose).
+void SittingFit::flattenFeet(Params* x) { (*x)[LAnkle] = (*x)[RAnkle] = 0; }
 
-// The ankles pitched so that each foot lies as it does standing (flat on the floor), whatever the
-// shank's slope: the foot's rest direction turned by the knee's global rotation, pitched back.
-void SittingFit::flattenFeet(Params* x) {
-  const Pose pose = buildPose(*x);
-  JointRotations global;
-  forwardKinematics(rest_, pose, nullptr, &global);
-  for (int side = 0; side < 2; ++side) {
-    const Joint knee = sided(Joint::LKnee, side), ankle = sided(Joint::LAnkle, side), toe = sided(Joint::LToe, side);
-    const glm::vec3 foot0 = rest_[jointIndex(toe)] - rest_[jointIndex(ankle)];
-    const glm::vec3 axis = global[jointIndex(knee)] * hingeAxis(rest_, knee);
-    // The pitch (about the knee's hinge axis) that takes the shank-carried foot back to its rest direction.
-    const glm::vec3 carried = global[jointIndex(knee)] * foot0;
-    // Wanted: the carried direction's heading with the rest foot's pitch (toes below the ankle).
-    const glm::vec2 heading(carried.x, carried.z);
-    if (glm::length(heading) < 1e-6f || glm::length(foot0) < 1e-6f) continue;
-    const float pitch0 = std::asin(glm::clamp(foot0.y / glm::length(foot0), -1.0f, 1.0f));
-    const glm::vec2 h = glm::normalize(heading) * std::cos(pitch0);
-    const glm::vec3 want(h.x, std::sin(pitch0), h.y);
-    const glm::vec3 a0 = carried - glm::dot(carried, axis) * axis, b0 = want - glm::dot(want, axis) * axis;
-    if (glm::length(a0) < 1e-6f || glm::length(b0) < 1e-6f) continue;
-    const glm::vec3 a = glm::normalize(a0), b = glm::normalize(b0);
-    const float angle = std::atan2(glm::dot(glm::cross(a, b), axis), glm::dot(a, b)) / kDeg;
-    (*x)[sideDof(LAnkle, side)] = glm::clamp(angle, lower_[LAnkle], upper_[LAnkle]);
-  }
-}
-
-// The rest tops within reach of the hanging feet: no further from a knee than the leg is long (knee to
-// the sole), thinned to one per 2 cm.
+// The rest tops within reach of the hanging feet: no further from a knee than the shank and the foot
+// reach (knee to ankle, ankle to toe), thinned to one per 2 cm.
 std::vector<glm::vec3> SittingFit::restTops() const {
   std::vector<glm::vec3> near;
-  const float leg = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LAnkle)]) + rest_[jointIndex(Joint::LAnkle)].y;
+  const float leg = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LAnkle)]) +
+                    glm::length(rest_[jointIndex(Joint::LToe)] - rest_[jointIndex(Joint::LAnkle)]);
   std::map<std::pair<int, int>, bool> taken;
   for (const glm::vec3& t : restTopsOf(scene_)) {
     const float dl = glm::length(t - joints_[jointIndex(Joint::LKnee)]), dr = glm::length(t - joints_[jointIndex(Joint::RKnee)]);
@@ -872,8 +867,9 @@ void SittingFit::initialisePose(FitRun* r) {
   x[LThighElev] = x[RThighElev] = dp.seatAngle_deg;
   x[LKnee] = x[RKnee] = 90 + dp.seatAngle_deg;
   x[LSpread] = x[RSpread] = 15;
-  // The degrees of freedom that have bounds: the ankle within its joint limits (skeleton.h: dorsiflexion
-  // 20, plantarflexion 50 degrees), the spread between thighs parallel and the paper's 30 degrees.
+  // The degrees of freedom that have bounds: the foot's pitch over the ankle's range (skeleton.h:
+  // dorsiflexion 20, plantarflexion 50 degrees; E_joint holds its angles against the shank), the spread
+  // between thighs parallel and the paper's 30 degrees.
   lower_[LAnkle] = lower_[RAnkle] = -20;
   upper_[LAnkle] = upper_[RAnkle] = 50;
   lower_[LSpread] = lower_[RSpread] = 0;
@@ -888,14 +884,14 @@ void SittingFit::initialisePose(FitRun* r) {
   if (!legsOnSeat_) {
     raiseThighsToFloor(&x);  // closing the thighs lowered the body onto the pan
     clearCalvesOfSeatFront(&x);
-    // Fig 13 avatar C (and step 1's h_knee <= h_s): the feet reach the floor when the popliteal height,
-    // with the thighs' compression under the front edge, reaches the seat's front height h_s; otherwise
-    // they hang. An avatar without measurements is judged on this pose: its feet within that compression
-    // of the floor.
+    // Fig 13 avatar C: the feet reach the floor or hang (kFeetReach_m, kShoeHeel_m), decided on the
+    // chair's h_s, the same in every round of the deformation alternation. An avatar without
+    // measurements is judged on this pose: its feet within the same allowance of the floor.
     const float ph = avatar_.anthropometry.poplitealHeight_m;
     poseSamples(x);
-    feetReach_ = ph > 0 ? ph + kFeetReach_m >= seatFrontHeight() : lowestFootY() <= kFeetReach_m;
+    feetReach_ = ph > 0 ? ph + kFeetReach_m + kShoeHeel_m >= dp.seatHeight_m : lowestFootY() <= kFeetReach_m + kShoeHeel_m;
   }
+  spread0_ = {x[LSpread], x[RSpread]};
   // Fig 13 chair III: the trunk inclines to the backrest only when the buttock-popliteal length is at
   // least 0.75 x the seat depth (an avatar without measurements is left to the geometry).
   const float bpl = avatar_.anthropometry.buttockPoplitealLength_m;
@@ -979,8 +975,8 @@ float SittingFit::leanAtRuleBoundary(float gap) const {
 
 // Step 3: torso. The trunk turns to the backrest's own recline from the vertical (theta_b - 90 + theta_s,
 // design_parameters.h) and, when the deep-seat rule lets it (leansToBackrest_), inclines further until
-// the back touches it, at most leanAtRuleBoundary beyond. A back within reach then leans onto the
-// backrest, each trunk piece (pelvis->chest, chest->neck) on its own part.
+// the back touches it, at most leanAtRuleBoundary (and kMaxLeanBeyondBackrest_deg) beyond. A back within
+// reach then leans onto the backrest, each trunk piece (pelvis->chest, chest->neck) on its own part.
 bool SittingFit::turnTrunk(FitRun* r, int round) {
   if (!scene_.hasBack()) return false;
   const DesignParameters& dp = scene_.parameters;
@@ -994,16 +990,17 @@ bool SittingFit::turnTrunk(FitRun* r, int round) {
     const float base = r->warm ? x[PelvisPitch] : backrestRecline;
     x[PelvisPitch] = base;
     poseSamples(x);
-    const float maxRecline = base + (legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : leanAtRuleBoundary(nearestBack(nullptr)));
+    const float lean = legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : std::min(kMaxLeanBeyondBackrest_deg, leanAtRuleBoundary(nearestBack(nullptr)));
+    const float maxRecline = std::max(base, backrestRecline) + lean;
     upper_[PelvisPitch] = std::max(maxRecline, base);
     lower_[ChestPitch] = -30;  // the chest piece follows a backrest curving forward at the shoulders,
-    upper_[ChestPitch] = 5;    // and reclines beyond the pelvis piece only slightly
-    const float lean = leansToBackrest_ ? upper_[PelvisPitch] - base : 0.0f;
-    for (float extra = 0;; extra = std::min(extra + 2, lean)) {
+    upper_[ChestPitch] = 0;    // and reclines no further than the pelvis piece
+    const float reach = leansToBackrest_ ? upper_[PelvisPitch] - base : 0.0f;
+    for (float extra = 0;; extra = std::min(extra + 2, reach)) {
       x[PelvisPitch] = base + extra;
       poseSamples(x);
       nearest = nearestBack(nullptr);
-      if (nearest < options_.contactThreshold_m || extra >= lean) break;
+      if (nearest < options_.contactThreshold_m || extra >= reach) break;
     }
     if (!(nearest < options_.contactThreshold_m)) x[PelvisPitch] = leansToBackrest_ ? base : 0.0f;
   }
@@ -1065,44 +1062,53 @@ void SittingFit::fitLegs(FitRun* r) {
     return;
   }
   restTops_ = restTops();
-  if (!restTops_.empty()) {
-    // Feet out of the floor's reach onto a rung or footrest: the knees flexed (coarse, in 5 degree steps)
-    // until the soles come nearest to its top, then the fine level on knees and ankles (the ball of the
-    // foot on a stool's ring, toes down, as on a bar stool).
-    feetOnRung_ = true;
-    restingSoles_ = true;
-    const Params hanging = x;
-    Params best = x;
-    double bestE = 1e30;
-    for (float thigh : {0.0f, -5.0f, -10.0f})
-      for (float k = x[LKnee]; k <= 135; k += 5) {
-        Params t = x;
-        t[LThighElev] = t[RThighElev] = x[LThighElev] + thigh;
-        t[LKnee] = t[RKnee] = k;
-        flattenFeet(&t);
-        t[LAnkle] = std::min(upper_[LAnkle], t[LAnkle] + 20);  // the toes pointed at the rung
-        t[RAnkle] = std::min(upper_[RAnkle], t[RAnkle] + 20);
-        const double e = evaluate(t).total();
-        if (e < bestE) bestE = e, best = t;
-      }
-    x = best;
-    hillClimb(&x, {LKnee, RKnee, LAnkle, RAnkle, LThighElev, RThighElev, LSpread, RSpread}, &r->limbs);
-    restingSoles_ = false;
-    poseSamples(x);
-    // Resting means on the rung, both feet, and clear of the floor (a rung too low to lift the feet off
-    // the floor is not a rest for feet that cannot reach the floor).
-    const float reach2 = options_.contactThreshold_m * options_.contactThreshold_m;
-    float floorClearance = 1e30f;
-    for (uint32_t i : legs_)
-      if (samples_[i].part == BodyPart::Feet) floorClearance = std::min(floorClearance, posed_[i].y);
-    if (!(restDistance2(0) < reach2 && restDistance2(1) < reach2) || floorClearance < kContactArea_m) {
-      feetOnRung_ = false;  // nothing within reach carries them: they hang
-      x = hanging;
-    }
-  }
+  if (!restTops_.empty()) restFeetOnRung(r);
   // Hanging feet: only the spread may still give way to the frame.
   footCandidates_.clear();
   if (!feetOnRung_) hillClimb(&x, {LSpread, RSpread}, &r->limbs);
+}
+
+// Feet out of the floor's reach onto a rung or footrest (restTops_): the knees flexed (coarse, in 5
+// degree steps, the thighs level or sloping down to 10 degrees) until the soles come nearest to a top,
+// then the fine level on knees, ankles, thighs and spread (the ball of the foot on a stool's ring, toes
+// down, as on a bar stool). Kept only when both feet end on it and clear of the floor; otherwise the feet
+// hang as they were, and the trial's iterations count but not its convergence.
+void SittingFit::restFeetOnRung(FitRun* r) {
+  Params& x = r->x;
+  feetOnRung_ = true;
+  restingSoles_ = true;
+  const Params hanging = x;
+  Params best = x;
+  double bestE = 1e30;
+  for (float thigh : {0.0f, -5.0f, -10.0f})
+    for (float k = x[LKnee]; k <= 135; k += 5) {
+      Params t = x;
+      t[LThighElev] = t[RThighElev] = x[LThighElev] + thigh;
+      t[LKnee] = t[RKnee] = k;
+      flattenFeet(&t);
+      t[LAnkle] = std::min(upper_[LAnkle], t[LAnkle] + 20);  // the toes pointed at the rung
+      t[RAnkle] = std::min(upper_[RAnkle], t[RAnkle] + 20);
+      const double e = evaluate(t).total();
+      if (e < bestE) bestE = e, best = t;
+    }
+  x = best;
+  FitStepReport trial{"limbs"};
+  hillClimb(&x, {LKnee, RKnee, LAnkle, RAnkle, LThighElev, RThighElev, LSpread, RSpread}, &trial);
+  restingSoles_ = false;
+  poseSamples(x);
+  const float reach2 = options_.contactThreshold_m * options_.contactThreshold_m;
+  float floorClearance = 1e30f;
+  for (uint32_t i : legs_)
+    if (samples_[i].part == BodyPart::Feet) floorClearance = std::min(floorClearance, posed_[i].y);
+  r->limbs.iterations += trial.iterations;
+  r->limbs.resolvedIterations += trial.resolvedIterations;
+  r->limbs.ms += trial.ms;
+  if (restDistance2(0) < reach2 && restDistance2(1) < reach2 && floorClearance >= kContactArea_m) {
+    r->limbs.converged = r->limbs.converged && trial.converged;
+    return;
+  }
+  feetOnRung_ = false;  // nothing within reach carries them: they hang
+  x = hanging;
 }
 
 // Each forearm rests on its armrest when the elbow is within armReach_m of the armrest's top line, else
