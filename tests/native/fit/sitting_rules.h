@@ -77,7 +77,8 @@ inline std::vector<std::string> sittingRuleFailures(const FitResult& r, const Ch
     // leans a degree or so), as the backrest's is from the vertical.
     const float upright = jointAngleDeg(avatar.joints, restPose(), JointAngle::TrunkRecline);
     const float backrest = *dp.seatToBackAngle_deg - 90 + dp.seatAngle_deg;
-    const float bound = upright + backrest + kReclineBeyondBackrest_deg + (chaise ? 20.0f : 0.0f);
+    // (+0.1 degree: the float resolution of the angle measured on the posed joints.)
+    const float bound = upright + backrest + kReclineBeyondBackrest_deg + (chaise ? 20.0f : 0.0f) + 0.1f;
     if (r.angles.trunkRecline > bound) say("trunk reclined " + std::to_string(r.angles.trunkRecline) + " beyond the backrest's " + std::to_string(backrest));
   }
   return fail;

@@ -674,7 +674,9 @@ float SittingFit::sitBackTarget() const {
 }
 
 void SittingFit::placeOnSeat(Params* x, bool slideBack) {
-  // Buttocks down onto the seat pan at its rear (the SRP) and, with a backrest, against it.
+  // Buttocks down onto the seat pan at its rear (the SRP) and, with a backrest, against it. The lift is
+  // read off the buttocks and the thighs' rear half: thighs sloping down to feet on the floor press their
+  // front into the seat's front edge, which must not lift the buttocks off the pan.
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
   for (int round = 0; round < 3; ++round) {
     poseSamples(*x);
@@ -682,6 +684,10 @@ void SittingFit::placeOnSeat(Params* x, bool slideBack) {
     for (uint32_t i : active_) {
       const Sample& s = samples_[i];
       if (!isOneOf(s.part, {BodyPart::Buttocks, BodyPart::Thighs})) continue;
+      if (s.part == BodyPart::Thighs) {
+        const glm::vec3 hip = joints_[jointIndex(sided(Joint::LHip, s.side))], knee = joints_[jointIndex(sided(Joint::LKnee, s.side))];
+        if (glm::dot(posed_[i] - hip, knee - hip) > 0.5f * glm::dot(knee - hip, knee - hip)) continue;
+      }
       float d;
       if (seatMap.frontDistance(posed_[i], &d)) lift = std::max(lift, -d - kButtockCompression_m);
       if (s.part == BodyPart::Buttocks) rear = std::min(rear, posed_[i].z);
@@ -991,7 +997,7 @@ bool SittingFit::turnTrunk(FitRun* r, int round) {
     x[PelvisPitch] = base;
     poseSamples(x);
     const float lean = legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : std::min(kMaxLeanBeyondBackrest_deg, leanAtRuleBoundary(nearestBack(nullptr)));
-    const float maxRecline = std::max(base, backrestRecline) + lean;
+    const float maxRecline = backrestRecline + lean;
     upper_[PelvisPitch] = std::max(maxRecline, base);
     lower_[ChestPitch] = -30;  // the chest piece follows a backrest curving forward at the shoulders,
     upper_[ChestPitch] = 0;    // and reclines no further than the pelvis piece
