@@ -1062,7 +1062,17 @@ void SittingFit::fitLegs(FitRun* r) {
     return;
   }
   if (feetReach_) {
+    // Coarse level first: the thighs lowered about the hips (the shanks kept vertical) by the height the
+    // soles are above the floor, so the fine level starts at the floor.
     flattenFeet(&x);
+    poseSamples(x);
+    float gap = 1e30f;
+    for (uint32_t i : soles_) gap = std::min(gap, posed_[i].y - groundAt(posed_[i]));
+    const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+    if (gap > 0 && gap < 1e29f) {
+      const float drop = std::asin(std::min(0.5f, gap / std::max(0.2f, thigh))) / kDeg;
+      for (Dof d : {LThighElev, RThighElev, LKnee, RKnee}) x[d] -= drop;
+    }
     footCandidates_ = soles_;
     hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LAnkle, RAnkle, LSpread, RSpread}, &r->limbs);
     return;
