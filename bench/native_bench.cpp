@@ -5,9 +5,12 @@
 //   chairfit_native body <pack> <female|male> <stature_m> <mass_kg>   build, pose seated, measure
 //   chairfit_native fit <chair> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [posed.glb] [runs]
 //                                                fit a calibrated body on the chair; print the fit JSON
-//   chairfit_native bvh [runs]                   JSON lines: median ms of the BVH build over a generated
-//                                                ~40k-triangle office chair, and of 13,000 closest-point
-//                                                queries within 5 cm of its surface
+//   chairfit_native bvh <input.bin> [runs]       JSON lines: median ms of the BVH build over the mesh of
+//                                                input.bin and of its closest-point queries (bvhCommand)
+//   chairfit_native body-bench <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [runs]
+//                                                JSON lines: the body pack's parse, the body from numbers (blend and
+//                                                calibrated), the skinner's build and a seated deform (bodyBenchCommand)
+//   chairfit_native import-avatar <file> <row name> [runs]   JSON line: median ms of importAvatar on the file
 //   chairfit_native deform <chair.glb|gen:KIND> <pack> <calibration.json> <female|male> <stature_m> <mass_kg> [runs]
 //                  [--material NAME] [--solver static|dynamic] [--load contact|paper] [--voxel M] [--rigid-body]
 //                  [--share SEAT_LOAD_SHARE] [--feet-on-floor | --feet-free] (else the fit's)     (gen:KIND@H: that kind with seat height H metres)
@@ -16,8 +19,10 @@
 //   chairfit_native try-on <chair.glb|gen:KIND|gen:KIND:MIN_TRIANGLES> <pack> <calibration.json> <female|male> <stature_m> <mass_kg>
 //                  [runs] [--material NAME]
 //                                                the whole try-on (tryChair: fit, deformation rounds, rating) `runs`
-//                                                times on a chair analysed once and a body built once; JSON line:
-//                                                median ms and the parts of the median run
+//                                                times after one warm-up, on a chair analysed once and a body built
+//                                                once; JSON lines: try-on (median wall and thread-CPU ms, the parts
+//                                                of the median run) and deform (median ms of the last round's
+//                                                deformSeat as the core timed it)
 //                                                (gen:KIND:N: the design's detail raised until it has N triangles,
 //                                                as bench/run.mjs makes its office chair)
 #include <algorithm>
@@ -25,13 +30,14 @@
 #include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <iterator>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "chairfit/avatar/avatar_import.h"
 #include "chairfit/body/anthropometry.h"
 #include "chairfit/body/body_model.h"
 #include "chairfit/body/body_calibration.h"
@@ -57,6 +63,8 @@ static ExternalFiles externalsFor(const std::string& path, const std::vector<uin
   ExternalFiles ext;
   const std::string dir = path.find('/') == std::string::npos ? "" : path.substr(0, path.find_last_of('/') + 1);
   for (const auto& uri : externalBufferUris(data.data(), data.size())) {
+    // Only files beside the model: a URL, an absolute path or '..' is never read (the loader refuses it).
+    if (!uriProblem(uri).empty()) continue;
     std::vector<uint8_t> bytes;
     if (readFile(dir + uri, &bytes)) ext[uri] = std::move(bytes);
   }
@@ -172,6 +180,13 @@ static double medianOf(std::vector<double> xs) {
   return xs[xs.size() / 2];
 }
 
+// CPU time of the calling thread (ms): what a run costs on a machine other processes load.
+static double threadCpuMs() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
+
 // Median ms of `runs` calls of fn after two warm-up calls.
 template <typename Fn>
 static double medianMs(int runs, Fn&& fn) {
@@ -185,21 +200,43 @@ static double medianMs(int runs, Fn&& fn) {
   return medianOf(ms);
 }
 
-// The BVH over the chair-analysis benchmark's office chair (~40k triangles), and the fit's query
-// pattern: points near the chair, here area-weighted random surface points moved by up to 5 cm
-// (uniform in the ball), in random order, fixed seed. Also the seat/back/arm subset the sitting-pose
-// fit queries, as its own BVH and as a masked query with a 5 cm cut-off.
-static int bvhCommand(int runs) {
-  ChairDesign design = defaultDesign(ChairKind::Office);
-  GeneratedChair chair;
-  for (int tenths = 10; tenths <= 80; ++tenths) {  // as bench/run.mjs's chair-analysis mesh
-    design.detail = tenths / 10.0f;
-    Status s = generateChair(design, &chair);
-    if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return 2; }
-    if (chair.mesh.mesh.triangleCount() >= 40000) break;
-  }
-  const TriangleMesh& mesh = chair.mesh.mesh;
+// The BVH under the fit's contact queries, on a mesh and query points bench/run.mjs writes (the try-on's
+// office chair and 13,000 points within 5 cm of its surface, the same ones it gives the wasm core and
+// three-mesh-bvh): little-endian uint32 vertex, triangle and query counts, then float32 xyz positions,
+// uint32 triangle corners, uint8 part labels per triangle (mesh.h Part), float32 xyz queries. Also the
+// seat/back/arm subset the sitting-pose fit queries, as its own BVH and as a masked query with a 5 cm
+// cut-off.
+struct BvhBenchInput {
+  TriangleMesh mesh;
+  std::vector<uint8_t> parts;
+  std::vector<glm::vec3> queries;
+};
 
+static bool readBvhBenchInput(const std::string& path, BvhBenchInput* in) {
+  std::vector<uint8_t> bytes;
+  if (!readFile(path, &bytes) || bytes.size() < 12) return false;
+  uint32_t counts[3];
+  std::memcpy(counts, bytes.data(), sizeof counts);
+  const size_t nv = counts[0], nt = counts[1], nq = counts[2];
+  if (bytes.size() != 12 + nv * 12 + nt * 12 + nt + nq * 12) return false;
+  const uint8_t* positions = bytes.data() + 12;
+  const uint8_t* indices = positions + nv * 12;
+  const uint8_t* parts = indices + nt * 12;
+  const uint8_t* queries = parts + nt;
+  in->mesh.positions.resize(nv);
+  std::memcpy(in->mesh.positions.data(), positions, nv * 12);
+  in->mesh.indices.resize(nt * 3);
+  std::memcpy(in->mesh.indices.data(), indices, nt * 12);
+  in->parts.assign(parts, parts + nt);
+  in->queries.resize(nq);
+  std::memcpy(in->queries.data(), queries, nq * 12);
+  return true;
+}
+
+static int bvhCommand(const std::string& path, int runs) {
+  BvhBenchInput in;
+  if (!readBvhBenchInput(path, &in)) { std::fprintf(stderr, "bvh: %s is not a bench input file\n", path.c_str()); return 2; }
+  const TriangleMesh& mesh = in.mesh;
   size_t nodes = 0;
   int depth = 0;
   const double buildMs = medianMs(runs, [&] {
@@ -207,49 +244,30 @@ static int bvhCommand(int runs) {
     nodes = bvh.nodeCount();
     depth = bvh.depth();
   });
-
-  constexpr int kQueries = 13000;
-  std::mt19937 rng(2026);
-  std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<double> cumulativeArea;
-  double area = 0;
-  for (size_t t = 0; t < mesh.triangleCount(); ++t) cumulativeArea.push_back(area += mesh.triangleArea(t));
-  std::vector<glm::vec3> queries;
-  while (queries.size() < kQueries) {
-    const size_t t = std::lower_bound(cumulativeArea.begin(), cumulativeArea.end(), unit(rng) * area) - cumulativeArea.begin();
-    float u = float(unit(rng)), v = float(unit(rng));
-    if (u + v > 1) { u = 1 - u; v = 1 - v; }
-    const glm::vec3 a = mesh.vertex(t, 0);
-    const glm::vec3 onSurface = a + u * (mesh.vertex(t, 1) - a) + v * (mesh.vertex(t, 2) - a);
-    glm::vec3 offset;
-    do offset = glm::vec3(unit(rng), unit(rng), unit(rng)) * 2.0f - 1.0f; while (glm::dot(offset, offset) > 1);
-    queries.push_back(onSurface + 0.05f * offset);
-  }
   std::vector<uint8_t> contact(mesh.triangleCount());
   for (size_t t = 0; t < contact.size(); ++t) {
-    const Part part = chair.mesh.triangleParts[t];
+    const Part part = Part(in.parts[t]);
     contact[t] = part == Part::Seat || part == Part::Back || part == Part::Arm;
   }
-
   const TriangleBvh bvh(mesh), contactBvh(mesh, contact);
   volatile double checksum = 0;  // keeps the queries from being optimised away
   const double queryMs = medianMs(runs, [&] {
-    for (const glm::vec3& q : queries) checksum += bvh.closestPoint(q).distance;
+    for (const glm::vec3& q : in.queries) checksum += bvh.closestPoint(q).distance;
   });
   const double subsetMs = medianMs(runs, [&] {
-    for (const glm::vec3& q : queries) checksum += contactBvh.closestPoint(q).distance;
+    for (const glm::vec3& q : in.queries) checksum += contactBvh.closestPoint(q).distance;
   });
   const double maskedMs = medianMs(runs, [&] {
-    for (const glm::vec3& q : queries) checksum += bvh.closestPoint(q, 0.05f, &contact).distance;
+    for (const glm::vec3& q : in.queries) checksum += bvh.closestPoint(q, 0.05f, &contact).distance;
   });
   std::printf("{\"name\":\"bvh-build\",\"runtime\":\"native\",\"triangles\":%zu,\"nodes\":%zu,\"depth\":%d,"
               "\"median_ms\":%.3f,\"runs\":%d}\n",
               mesh.triangleCount(), nodes, depth, buildMs, runs);
-  const double us = 1000.0 / kQueries;
-  std::printf("{\"name\":\"bvh-closest-point\",\"runtime\":\"native\",\"triangles\":%zu,\"queries\":%d,"
+  const double us = 1000.0 / double(in.queries.size());
+  std::printf("{\"name\":\"bvh-closest-point\",\"runtime\":\"native\",\"triangles\":%zu,\"queries\":%zu,"
               "\"within_m\":0.05,\"median_ms\":%.3f,\"per_query_us\":%.3f,\"contact_subset_per_query_us\":%.3f,"
               "\"contact_masked_5cm_per_query_us\":%.3f,\"runs\":%d}\n",
-              mesh.triangleCount(), kQueries, queryMs, queryMs * us, subsetMs * us, maskedMs * us, runs);
+              mesh.triangleCount(), in.queries.size(), queryMs, queryMs * us, subsetMs * us, maskedMs * us, runs);
   return 0;
 }
 
@@ -391,34 +409,117 @@ static int tryOnCommand(int argc, char** argv) {
   Avatar avatar;
   Skinner skinner;
   if (!loadChairAndBody(chairPath, chairBytes, argv, &chair, &avatar, &skinner)) return 2;
-  std::vector<double> ms;
+  std::vector<double> ms, cpu, deformMs;
   std::vector<ChairTrial> trials(static_cast<size_t>(runs));
-  for (int i = 0; i < runs; ++i) {
+  for (int i = 0; i < runs + 1; ++i) {  // the first run warms up
+    ChairTrial& trial = trials[size_t(std::max(0, i - 1))];
+    const double c0 = threadCpuMs();
     const auto t0 = std::chrono::steady_clock::now();
-    Status s = tryChair(chair, avatar, &skinner, options, &trials[size_t(i)]);
-    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    Status s = tryChair(chair, avatar, &skinner, options, &trial);
+    const double wall = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!s.ok()) { std::fprintf(stderr, "try-on: %s\n", s.message.c_str()); return 2; }
+    if (i == 0) continue;
+    ms.push_back(wall);
+    cpu.push_back(threadCpuMs() - c0);
+    deformMs.push_back(trial.deformation.ms);
   }
   std::vector<size_t> order(ms.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return ms[a] < ms[b]; });
   const ChairTrial& t = trials[order[order.size() / 2]];
+  const std::string material = options.deformation.material.empty() ? "from the chair" : options.deformation.material;
   nlohmann::json j = {{"name", "try-on"}, {"runtime", "native"}, {"chair", chairPath}, {"triangles", chair.scene.mesh.triangleCount()},
-                      {"vertices", avatar.mesh.vertexCount()}, {"material", options.deformation.material.empty() ? "from the chair" : options.deformation.material},
-                      {"median_ms", ms[order[order.size() / 2]]}, {"runs", runs}, {"alternations", t.alternations},
-                      {"deform_ms", t.deformation.ms}, {"lastFit_ms", t.fit.totalMs}, {"voxel_mm", t.deformation.voxel_m * 1000},
-                      {"nodes", t.deformation.nodes}, {"total", t.scores.total}};
+                      {"vertices", avatar.mesh.vertexCount()}, {"material", material},
+                      {"median_ms", ms[order[order.size() / 2]]}, {"cpu_median_ms", medianOf(cpu)}, {"runs", runs},
+                      {"alternations", t.alternations}, {"deform_ms", t.deformation.ms}, {"lastFit_ms", t.fit.totalMs},
+                      {"voxel_mm", t.deformation.voxel_m * 1000}, {"nodes", t.deformation.nodes}, {"total", t.scores.total}};
   std::printf("%s\n", j.dump().c_str());
+  // The deformation inside those try-ons: deformSeat of the last alternation round, as the core timed it.
+  nlohmann::json d = {{"name", "deform"}, {"runtime", "native"}, {"chair", chairPath}, {"triangles", chair.scene.mesh.triangleCount()},
+                      {"material", material}, {"median_ms", medianOf(deformMs)}, {"runs", runs}, {"nodes", t.deformation.nodes},
+                      {"springs", t.deformation.springs}, {"iterations", t.deformation.iterations}};
+  std::printf("%s\n", d.dump().c_str());
+  return 0;
+}
+
+// The body pack and calibration of argv[at], argv[at + 1] parsed; false (with the reason printed) when not.
+static bool loadBodyData(char** argv, int at, BodyPack* pack, BodyCalibration* cal, double* parseMs) {
+  std::vector<uint8_t> packBytes, calBytes;
+  if (!readFile(argv[at], &packBytes) || !readFile(argv[at + 1], &calBytes)) {
+    std::fprintf(stderr, "cannot read the body data (%s, %s)\n", argv[at], argv[at + 1]);
+    return false;
+  }
+  *parseMs = medianMs(5, [&] { *pack = BodyPack(); parseBodyPack(packBytes.data(), packBytes.size(), pack); });
+  Status s = parseBodyPack(packBytes.data(), packBytes.size(), pack);
+  if (s.ok()) s = parseBodyCalibration(nlohmann::json::parse(calBytes.begin(), calBytes.end(), nullptr, false), cal);
+  if (!s.ok()) { std::fprintf(stderr, "%s\n", s.message.c_str()); return false; }
+  return true;
+}
+
+// A body from four numbers, natively: the body pack's parse, the MakeHuman blend with the stature/mass
+// solve (buildParametricBody, bench/run.mjs's wasm row body-from-numbers-blend-solve), the calibrated
+// body; then the skinner's precomputation (optimised centres of rotation) on that body and one deform of
+// a seated pose (hips and knees at 90 degrees, chest 15 degrees forward) by each method.
+static int bodyBenchCommand(int argc, char** argv) {
+  BodyPack pack;
+  BodyCalibration cal;
+  double parseMs = 0;
+  if (!loadBodyData(argv, 2, &pack, &cal, &parseMs)) return 2;
+  BodyParams params;
+  params.sex = std::string(argv[4]) == "male" ? Sex::Male : Sex::Female;
+  params.stature_m = float(std::atof(argv[5]));
+  params.mass_kg = float(std::atof(argv[6]));
+  const int runs = argc > 7 ? std::max(1, std::atoi(argv[7])) : 15;
+  Avatar avatar;
+  bool ok = true;
+  const double blendMs = medianMs(runs, [&] { ok = ok && buildParametricBody(pack, params, &avatar).ok(); });
+  const double calibratedMs = medianMs(std::min(runs, 7), [&] { ok = ok && buildCalibratedBody(pack, cal, params, &avatar).ok(); });
+  if (!ok) { std::fprintf(stderr, "body: the body could not be built\n"); return 2; }
+  Skinner skinner;
+  const double skinnerMs = medianMs(std::min(runs, 5), [&] { ok = ok && skinner.build(avatar.mesh, avatar.joints, avatar.skin).ok(); });
+  if (!ok) { std::fprintf(stderr, "body: the skinner could not be built\n"); return 2; }
+  Pose seated;
+  for (Joint hip : {Joint::LHip, Joint::RHip}) seated.local[jointIndex(hip)] = glm::angleAxis(glm::radians(-90.0f), glm::vec3(1, 0, 0));
+  for (Joint knee : {Joint::LKnee, Joint::RKnee}) seated.local[jointIndex(knee)] = hingeLocalRotation(avatar.joints, knee, 90);
+  seated.local[jointIndex(Joint::Chest)] = glm::angleAxis(glm::radians(-15.0f), glm::vec3(1, 0, 0));
+  std::vector<glm::vec3> out;
+  const double lbsMs = medianMs(runs, [&] { skinner.deform(seated, SkinningMethod::LinearBlend, &out); });
+  const double corMs = medianMs(runs, [&] { skinner.deform(seated, SkinningMethod::OptimizedCentersOfRotation, &out); });
+  const size_t n = avatar.mesh.vertexCount();
+  std::printf("{\"name\":\"body-pack-parse\",\"runtime\":\"native\",\"median_ms\":%.3f,\"runs\":5}\n", parseMs);
+  std::printf("{\"name\":\"body-from-numbers-blend-solve\",\"runtime\":\"native\",\"vertices\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", n, blendMs, runs);
+  std::printf("{\"name\":\"body-from-numbers-calibrated\",\"runtime\":\"native\",\"vertices\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", n, calibratedMs, std::min(runs, 7));
+  std::printf("{\"name\":\"skinner-build\",\"runtime\":\"native\",\"vertices\":%zu,\"centers\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", n,
+              skinner.stats().centers, skinnerMs, std::min(runs, 5));
+  std::printf("{\"name\":\"skinning-deform\",\"runtime\":\"native\",\"vertices\":%zu,\"lbs_median_ms\":%.3f,\"cor_median_ms\":%.3f,\"runs\":%d}\n", n,
+              lbsMs, corMs, runs);
+  return 0;
+}
+
+// An avatar file (rigged glTF/GLB or a scan) read, rigged and measured (importAvatar), natively: the
+// median ms of `runs` imports, as bench/run.mjs's wasm avatar-import rows.
+static int importAvatarCommand(const std::string& path, const std::string& name, int runs) {
+  std::vector<uint8_t> bytes;
+  if (!readFile(path, &bytes)) { std::fprintf(stderr, "import-avatar: cannot read %s\n", path.c_str()); return 2; }
+  Avatar avatar;
+  bool ok = true;
+  const double ms = medianMs(runs, [&] { ok = ok && importAvatar(bytes.data(), bytes.size(), {}, AvatarImportOptions{}, &avatar).ok(); });
+  if (!ok) { std::fprintf(stderr, "import-avatar: %s could not be imported\n", path.c_str()); return 2; }
+  std::printf("{\"name\":\"%s\",\"runtime\":\"native\",\"vertices\":%zu,\"triangles\":%zu,\"median_ms\":%.3f,\"runs\":%d}\n", name.c_str(),
+              avatar.mesh.vertexCount(), avatar.mesh.triangleCount(), ms, runs);
   return 0;
 }
 
 int main(int argc, char** argv) {
   if (argc >= 8 && std::string(argv[1]) == "fit") return fitCommand(argc, argv);
-  if (argc >= 2 && std::string(argv[1]) == "bvh") return bvhCommand(argc > 2 ? std::max(1, std::atoi(argv[2])) : 15);
+  if (argc >= 3 && std::string(argv[1]) == "bvh") return bvhCommand(argv[2], argc > 3 ? std::max(1, std::atoi(argv[3])) : 15);
   if (argc >= 8 && std::string(argv[1]) == "deform") return deformCommand(argc, argv);
   if (argc >= 8 && std::string(argv[1]) == "try-on") return tryOnCommand(argc, argv);
+  if (argc >= 7 && std::string(argv[1]) == "body-bench") return bodyBenchCommand(argc, argv);
+  if (argc >= 4 && std::string(argv[1]) == "import-avatar")
+    return importAvatarCommand(argv[2], argv[3], argc > 4 ? std::max(1, std::atoi(argv[4])) : 5);
   if (argc < 3) {
-    std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh [runs]\n");
+    std::fprintf(stderr, "usage: chairfit_native chair <file> [--json] | bench-chair <file> <runs> | bvh <input.bin> [runs]\n");
     return 2;
   }
   const std::string cmd = argv[1], path = argv[2];

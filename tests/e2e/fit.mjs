@@ -394,6 +394,12 @@ export async function corpusFits({ page, check, OUT, timings }) {
       rows.push({ name: chair.name, opened: false, error: opened.error });
       continue;
     }
+    // A model that does not look drawn in metres is asked about first: the suggested scale (issue: never
+    // fitted as is without saying so).
+    if (await page.locator('.scale:not([hidden]) .apply').count()) {
+      await page.locator('.scale:not([hidden]) .apply').click();
+      await page.waitForFunction(() => !window.__app.busy && !document.querySelector('.scale:not([hidden])'), null, { timeout: 60_000 }).catch(() => {});
+    }
     const r = await tryIt(page, 120_000);
     const report = await page.evaluate(() => window.__app.fit.report ?? null);
     const pose = report?.pose ?? null;
@@ -415,7 +421,7 @@ export async function corpusFits({ page, check, OUT, timings }) {
       seatHeight_m: seat?.designParameters?.seatHeight_m ?? null, forward: chairReport?.forward,
       buttocksSeat_cm2: Math.round(buttocks * 1e4), buttocksTouch: buttocks > 0, maxPenetration_m: pose.maxPenetration_m, penetrationOk: pose.maxPenetration_m < 0.02,
       converged: pose.converged, support: pose.support, knees: Math.round((pose.angles_deg.l_knee + pose.angles_deg.r_knee) / 2),
-      pelvis: pose.joints.pelvis, warnings: (chairReport?.warnings ?? []).map((w) => w.code),
+      pelvis: pose.joints.pelvis, warnings: (chairReport?.warnings ?? []).map((w) => w.code), scale: chairReport?.scale?.factor ?? 1,
     };
     rows.push(row);
     const ph = report?.avatar?.anthropometry?.poplitealHeight_m;
@@ -430,7 +436,7 @@ export async function corpusFits({ page, check, OUT, timings }) {
       `max penetration ${(row.maxPenetration_m * 100).toFixed(1)} cm, converged ${row.converged}, ` +
       `feet ${row.support.feetOnFootrest ? 'on a rest' : row.support.feetOnFloor ? 'on the floor' : 'off the floor'} (popliteal ${ph?.toFixed?.(3)} m), ` +
       `back ${row.support.backOnBackrest ? 'on the backrest' : 'free'}, knees ${row.knees}°, legs along the seat ${!!pose.rules?.legsOnSeat}, ${r.seconds.toFixed(1)} s` +
-      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}`;
+      `${row.warnings.length ? `, warnings: ${row.warnings.join(' ')}` : ''}${row.scale !== 1 ? `, scaled x ${row.scale.toFixed(3)}` : ''}`;
     check(`corpus ${chair.name}: buttocks on the seat`, buttocks >= 0.01, detail);
     check(`corpus ${chair.name}: penetration under 2 cm`, row.penetrationOk, detail);
     check(`corpus ${chair.name}: feet on the floor exactly when they reach it`, feetRule, detail);

@@ -18,6 +18,9 @@
 #include "chairfit/body/body_calibration.h"
 #include "chairfit/chair/chair_analysis.h"
 #include "chairfit/chair/chair_generator.h"
+#include "chairfit/chair/seat_height.h"
+#include "chairfit/core/bvh.h"
+#include "chairfit/rating/adjustable_seat.h"
 #include "chairfit/rating/chair_trial.h"
 #include "chairfit/rating/design_search.h"
 #include "chairfit/rating/ergonomic_rating.h"
@@ -74,13 +77,25 @@ ExternalFiles externalsFrom(const val& externals) {
   return files;
 }
 
-// analyseChair(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array})
+// The chair analysis options a call's JSON options name: {scale?: number | "auto", realSeatHeight_m?,
+// requireScale?} (see scaleOptionsFromJson).
+Status chairOptionsFrom(const nlohmann::json& oj, ChairAnalysisOptions* out) {
+  *out = ChairAnalysisOptions{};
+  return scaleOptionsFromJson(oj, &out->scale);
+}
+
+// analyseChair(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array}, optionsJson: string)
+//   options: {scale?: number | "auto", realSeatHeight_m?, requireScale?}
 //   -> {ok, report: string(JSON), positions: Float32Array, indices: Uint32Array, parts: Uint8Array}
 //    | {ok: false, code, error}
-val analyseChairJs(val bytes, std::string fileName, val externals) {
+val analyseChairJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  ChairAnalysisOptions options;
+  Status s = oj.is_object() ? chairOptionsFrom(oj, &options) : Status::error(StatusCode::InvalidInput, "chair options: bad JSON");
+  if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(bytes);
   ChairAnalysis analysis;
-  Status s = analyseChair(data.data(), data.size(), externalsFrom(externals), ChairAnalysisOptions{}, &analysis);
+  s = analyseChair(data.data(), data.size(), externalsFrom(externals), options, &analysis);
   if (!s.ok()) return errorResult(s);
   val r = val::object();
   r.set("ok", true);
@@ -226,7 +241,8 @@ double blendBodyOnlyJs(std::string paramsJson) {
 }
 
 // The try-on options shared by fitChair and tryOn: {seat?, material?, deform? (default true), solver?
-// "static" | "midpoint", load? "contact" | "paper", optimizer? "hill-climbing" (default) | "pattern-search"}.
+// "static" | "midpoint", load? "contact" | "paper", optimizer? "hill-climbing" (default) | "pattern-search",
+// units? "metric" (default) | "imperial": the rating's sentences}.
 Status trialOptionsFromJson(const nlohmann::json& oj, TrialOptions* options) {
   if (oj.contains("seat")) {
     if (!oj["seat"].is_number_integer() || oj["seat"].get<long long>() < 0)
@@ -244,10 +260,36 @@ Status trialOptionsFromJson(const nlohmann::json& oj, TrialOptions* options) {
   if (oj.contains("optimizer") &&
       (!oj["optimizer"].is_string() || !parseFitOptimizer(oj["optimizer"].get<std::string>(), &options->fit.optimizer)))
     return Status::error(StatusCode::InvalidInput, "--optimizer must be hill-climbing or pattern-search");
+  if (oj.contains("units") && (!oj["units"].is_string() || !parseUnitSystem(oj["units"].get<std::string>(), &options->rating.units)))
+    return Status::error(StatusCode::InvalidInput, "--units must be metric or imperial");
   options->deform = oj.value("deform", true);
   if (oj.value("solver", std::string("static")) == "midpoint") options->deformation.solver = DeformationSolver::MidpointDynamic;
   if (oj.value("load", std::string("contact")) == "paper") options->deformation.load = LoadModel::Paper;
   return Status::success();
+}
+
+// An adjustable seat: a given setting ("seatHeight_m"), or the setting best for this body within the product's
+// range ("seatHeightRange_m": [lo, hi], rated as bestSeatHeight chooses), applied to *chair; *setting says which
+// ({seatHeight_m, range_m, chosen}) and stays null when the options ask for neither.
+Status seatSettingFromJson(const nlohmann::json& oj, const Avatar& avatar, size_t seatIndex, const std::string& chairFile,
+                           ChairAnalysis* chair, nlohmann::json* setting) {
+  if (!oj.contains("seatHeight_m") && !oj.contains("seatHeightRange_m")) return Status::success();
+  float height = 0;
+  if (oj.contains("seatHeightRange_m")) {
+    const auto& r = oj["seatHeightRange_m"];
+    if (!r.is_array() || r.size() != 2 || !r[0].is_number() || !r[1].is_number() || !(r[0].get<double>() > 0) ||
+        !(r[1].get<double>() >= r[0].get<double>()))
+      return Status::error(StatusCode::InvalidInput, "seatHeightRange_m must be two heights in metres, low to high");
+    height = bestSeatHeight(avatar, r[0].get<float>(), r[1].get<float>());
+    *setting = {{"seatHeight_m", std::round(double(height) * 1e4) / 1e4}, {"range_m", {r[0].get<double>(), r[1].get<double>()}},
+                {"chosen", "best for the body: (popliteal height + 2.5 cm) x (cos 30 + cos 5) / 2, within the range (Parcells et al. 1999)"}};
+  } else {
+    if (!oj["seatHeight_m"].is_number()) return Status::error(StatusCode::InvalidInput, "seatHeight_m must be a number");
+    height = oj["seatHeight_m"].get<float>();
+    *setting = {{"seatHeight_m", oj["seatHeight_m"].get<double>()}, {"range_m", nullptr}, {"chosen", "given"}};
+  }
+  Status s = setSeatHeight(chair, seatIndex, height);
+  return s.ok() ? s : Status::error(s.code, chairFile + ": " + s.message);
 }
 
 // What a try-on hands back besides its report; each costs a copy (or a GLB write), so only on request.
@@ -264,7 +306,8 @@ double msBetween(std::chrono::steady_clock::time_point a, std::chrono::steady_cl
 
 // {ok, report, glb?, positions?/indices?/parts?/chairPressure?, bodyPressure?, pressureMap?} for a trial.
 val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const Avatar& avatar, const ChairTrial& trial,
-                const TrialOptions& options, const TrialOutputs& outputs, nlohmann::json timings) {
+                const TrialOptions& options, const TrialOutputs& outputs, nlohmann::json timings,
+                const nlohmann::json& setting = nullptr) {
   const auto t0 = std::chrono::steady_clock::now();
   val r = val::object();
   r.set("ok", true);
@@ -293,6 +336,7 @@ val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const 
   }
   if (outputs.pressureMap && trial.deformed) r.set("pressureMap", pressureMapJson(trial).dump());
   nlohmann::json report = trialReportJson(chair, chairFile, avatar, trial, options);
+  if (!setting.is_null()) report["setting"] = setting;
   for (const auto& [k, v] : timings.items()) report["timings_ms"][k] = v;
   report["timings_ms"]["all"] = timings.value("all", 0.0) + msBetween(t0, std::chrono::steady_clock::now());
   r.set("report", report.dump());
@@ -301,7 +345,9 @@ val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const 
 
 // fitChair(chairBytes, chairFile, chairExternals, body, optionsJson)
 //   body: {params: string(JSON)} for a body from measurements, or {bytes, fileName, externals, stature_m}
-//   for the user's avatar file; options: trialOptionsFromJson's, and pressureMap? (default false)
+//   for the user's avatar file; options: trialOptionsFromJson's, seatSettingFromJson's, pressureMap?
+//   (default false) and the chair's scale: scale? number | "auto", realSeatHeight_m?, requireScale? (as for
+//   analyseChair)
 //   -> {ok, report: string(JSON: chair, avatar, pose, pressure, scores, timings_ms), glb: Uint8Array (posed,
 //       skinned), positions/indices/parts of the (deformed) chair, chairPressure: Float32Array (kPa per
 //       chair vertex), bodyPressure: Float32Array (kPa per body vertex), pressureMap?: string(JSON)}
@@ -313,9 +359,12 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   TrialOptions options;
   Status s = trialOptionsFromJson(oj, &options);
   if (!s.ok()) return errorResult(s);
+  ChairAnalysisOptions chairOptions;
+  s = chairOptionsFrom(oj, &chairOptions);
+  if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(chairBytes);
   ChairAnalysis chair;
-  s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), ChairAnalysisOptions{}, &chair);
+  s = analyseChair(data.data(), data.size(), externalsFrom(chairExternals), chairOptions, &chair);
   if (!s.ok()) return errorResult(Status::error(s.code, chairFile + ": " + s.message));
   Avatar avatar;
   if (body["params"].isString()) {
@@ -333,6 +382,9 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
     s = importAvatar(bytes.data(), bytes.size(), externalsFrom(body["externals"]), ao, &avatar);
     if (!s.ok()) return errorResult(Status::error(s.code, name + ": " + s.message));
   }
+  nlohmann::json setting;
+  s = seatSettingFromJson(oj, avatar, options.fit.seatIndex, chairFile, &chair, &setting);
+  if (!s.ok()) return errorResult(s);
   const auto t1 = std::chrono::steady_clock::now();
   ChairTrial trial;
   s = tryChair(chair, avatar, nullptr, options, &trial);
@@ -341,7 +393,7 @@ val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val bo
   outputs.posedGlb = outputs.chairMesh = outputs.bodyPressure = true;
   outputs.pressureMap = oj.value("pressureMap", false);
   return trialResult(chair, chairFile, avatar, trial, options, outputs,
-                     {{"chairAndBody", msBetween(t0, t1)}, {"all", msBetween(t0, std::chrono::steady_clock::now())}});
+                     {{"chairAndBody", msBetween(t0, t1)}, {"all", msBetween(t0, std::chrono::steady_clock::now())}}, setting);
 }
 
 // ---- Handles: an analysed chair and a built body kept in the wasm heap (analyse once, fit many). JS owns
@@ -419,11 +471,16 @@ val handleResult(val handle) {
   return r;
 }
 
-// analyseChairHandle(bytes, fileName, externals) -> {ok, handle: ChairHandle} | {ok: false, code, error}
-val analyseChairHandleJs(val bytes, std::string fileName, val externals) {
+// analyseChairHandle(bytes, fileName, externals, optionsJson) -> {ok, handle: ChairHandle} | {ok: false, code,
+// error}; options as analyseChair's (the chair's scale).
+val analyseChairHandleJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  ChairAnalysisOptions options;
+  Status s = oj.is_object() ? chairOptionsFrom(oj, &options) : Status::error(StatusCode::InvalidInput, "chair options: bad JSON");
+  if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(bytes);
   ChairAnalysis analysis;
-  Status s = analyseChair(data.data(), data.size(), externalsFrom(externals), ChairAnalysisOptions{}, &analysis);
+  s = analyseChair(data.data(), data.size(), externalsFrom(externals), options, &analysis);
   if (!s.ok()) return errorResult(Status::error(s.code, fileName + ": " + s.message));
   return handleResult(val(std::make_unique<ChairHandle>(std::move(analysis), std::move(fileName))));
 }
@@ -457,8 +514,8 @@ val importAvatarHandleJs(val bytes, std::string fileName, val externals, double 
 }
 
 // tryOn(chair: ChairHandle, body: BodyHandle, optionsJson): the try-on of fitChair on handles. options:
-// trialOptionsFromJson's and the outputs wanted, each default false: posedGlb, chairMesh, bodyPressure,
-// pressureMap -> {ok, report, ...the outputs asked for} | {ok: false, code, error}
+// trialOptionsFromJson's, seatSettingFromJson's and the outputs wanted, each default false: posedGlb, chairMesh,
+// bodyPressure, pressureMap -> {ok, report, ...the outputs asked for} | {ok: false, code, error}
 val tryOnJs(const ChairHandle& chair, BodyHandle& body, std::string optionsJson) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
@@ -474,11 +531,20 @@ val tryOnJs(const ChairHandle& chair, BodyHandle& body, std::string optionsJson)
   const Skinner* skinner = nullptr;
   s = body.skinner(&skinner);
   if (!s.ok()) return errorResult(s);
+  // An adjustable seat moves the chair's parts: that try-on works on a copy (the handle stays as analysed).
+  std::unique_ptr<ChairAnalysis> adjusted;
+  nlohmann::json setting;
+  if (oj.contains("seatHeight_m") || oj.contains("seatHeightRange_m")) {
+    adjusted = std::make_unique<ChairAnalysis>(chair.analysis());
+    s = seatSettingFromJson(oj, body.avatar(), options.fit.seatIndex, chair.fileName(), adjusted.get(), &setting);
+    if (!s.ok()) return errorResult(s);
+  }
+  const ChairAnalysis& analysis = adjusted ? *adjusted : chair.analysis();
   ChairTrial trial;
-  s = tryChair(chair.analysis(), body.avatar(), skinner, options, &trial);
+  s = tryChair(analysis, body.avatar(), skinner, options, &trial);
   if (!s.ok()) return errorResult(s);
-  return trialResult(chair.analysis(), chair.fileName(), body.avatar(), trial, options, outputs,
-                     {{"all", msBetween(t0, std::chrono::steady_clock::now())}});
+  return trialResult(analysis, chair.fileName(), body.avatar(), trial, options, outputs,
+                     {{"all", msBetween(t0, std::chrono::steady_clock::now())}}, setting);
 }
 
 // heapStats() -> {usedBytes: bytes malloc holds now, heapBytes: the wasm memory's size}: for the tests that
@@ -582,6 +648,39 @@ double mpjpeJs(std::string a, std::string b) {
 
 std::string versionJs() { return "chairfit-core 0.1.0"; }
 
+// For `npm run bench` only: the core's BVH (bvh.h) over a mesh given as positions (Float32Array, xyz) and
+// indices (Uint32Array), built by build() and queried by closestDistances(queries: Float32Array, xyz) ->
+// Float32Array of distances (-1 where none), so its queries can be timed beside another library's on the
+// same points.
+class BvhBench {
+ public:
+  BvhBench(val positions, val indices) {
+    const std::vector<float> xyz = emscripten::convertJSArrayToNumberVector<float>(positions);
+    mesh_.positions.resize(xyz.size() / 3);
+    for (size_t i = 0; i < mesh_.positions.size(); ++i) mesh_.positions[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+    mesh_.indices = emscripten::convertJSArrayToNumberVector<uint32_t>(indices);
+    build();
+  }
+  int build() {
+    bvh_ = TriangleBvh(mesh_);
+    return int(bvh_.nodeCount());
+  }
+  int depth() const { return bvh_.depth(); }
+  val closestDistances(val queries) const {
+    const std::vector<float> q = emscripten::convertJSArrayToNumberVector<float>(queries);
+    std::vector<float> d(q.size() / 3);
+    for (size_t i = 0; i < d.size(); ++i) {
+      const ClosestPointHit hit = bvh_.closestPoint({q[3 * i], q[3 * i + 1], q[3 * i + 2]});
+      d[i] = hit.found ? hit.distance : -1.0f;
+    }
+    return typedCopy("Float32Array", d.data(), d.size());
+  }
+
+ private:
+  TriangleMesh mesh_;
+  TriangleBvh bvh_;
+};
+
 }  // namespace
 
 EMSCRIPTEN_BINDINGS(chairfit) {
@@ -613,4 +712,9 @@ EMSCRIPTEN_BINDINGS(chairfit) {
   emscripten::function("importAvatarHandle", &importAvatarHandleJs);
   emscripten::function("tryOn", &tryOnJs);
   emscripten::function("heapStats", &heapStatsJs);
+  emscripten::class_<BvhBench>("BvhBench")
+      .constructor<val, val>()
+      .function("build", &BvhBench::build)
+      .function("depth", &BvhBench::depth)
+      .function("closestDistances", &BvhBench::closestDistances);
 }

@@ -2,21 +2,15 @@
 // chairs, a family on one chair) and `chairfit kendall`: names fixed by the issue, bad input
 // exits 2 with one line.
 import { describe, it, expect, beforeAll } from 'vitest';
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, writeFileSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { chairfit, ROOT } from './support/cli.js';
 import { loadChairfitNode } from '../../wasm/js/node.js';
+import { unpackGlb, packGlb } from '../unit/support/glb.js';
 
-const ROOT = fileURLToPath(new URL('../..', import.meta.url));
-const CLI = join(ROOT, 'cli', 'chairfit.mjs');
 const MAN = ['--sex', 'male', '--stature-cm', '175.6', '--mass-kg', '85.5'];
 
-function chairfit(...args) {
-  const r = spawnSync(process.execPath, [CLI, ...args], { encoding: 'utf8', timeout: 180000 });
-  return { code: r.status, stdout: r.stdout, stderr: r.stderr };
-}
 
 let dir;
 beforeAll(async () => {
@@ -37,15 +31,17 @@ describe('chairfit fit: pressure and scores', () => {
     expect(j.pressure.material).toBe('medium-foam');
     expect(j.pressure.seatPeak_kPa).toBeGreaterThan(j.pressure.seatMean_kPa);
     const s = j.scores;
-    for (const k of ['position', 'pressure', 'support', 'total']) {
-      expect(s[k], k).toBeGreaterThanOrEqual(0);
-      expect(s[k], k).toBeLessThanOrEqual(100);
-    }
-    expect(['excellent', 'good', 'fair', 'poor', 'bad']).toContain(s.verdict);
-    expect(Object.keys(s.paper)).toEqual(expect.arrayContaining(['position', 'pressure', 'support']));
+    // E is eq. (7) of the printed terms (to their one-decimal rounding), and the verdict the paper's band of E.
+    expect(s.totalBeforeLimits).toBeCloseTo(0.5 * s.position + 0.25 * s.pressure + 0.25 * s.support, 0);
+    const band = s.total >= 80 ? 'excellent' : s.total >= 60 ? 'good' : s.total >= 40 ? 'fair' : s.total >= 20 ? 'poor' : 'bad';
+    expect(s.verdict).toBe(band);
+    expect(s.pressureRated).toBe(true);
+    expect(Object.keys(s.paper)).toEqual(expect.arrayContaining(['position', 'pressure', 'support', 'Pc', 'deltaP', 'bodySupportArea_m2']));
+    expect(Object.keys(s.seated)).toEqual(expect.arrayContaining(['feet', 'feetAboveFloor_m', 'onSeatPan', 'legsAlongSeat']));
+    expect(s.units).toBe('metric');
     expect(s.checklist.length).toBe(10);
     for (const item of s.checklist) {
-      expect(Object.keys(item)).toEqual(expect.arrayContaining(['id', 'score', 'body', 'chair', 'target', 'message']));
+      expect(Object.keys(item)).toEqual(expect.arrayContaining(['id', 'score', 'body', 'chair', 'target', 'source', 'message']));
       expect([20, 10, -10]).toContain(item.score);
     }
     const m = JSON.parse(readFileSync(map, 'utf8'));
@@ -70,6 +66,31 @@ describe('chairfit fit: pressure and scores', () => {
   });
 });
 
+describe('chairfit fit --units', () => {
+  it('says the rating in inches with --units imperial, the same scores and numbers; a bad value exits 2', () => {
+    const metric = JSON.parse(chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--json').stdout);
+    const r = chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--units', 'imperial', '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const imperial = JSON.parse(r.stdout);
+    expect(imperial.scores.units).toBe('imperial');
+    expect(imperial.scores.total).toBe(metric.scores.total);
+    imperial.scores.checklist.forEach((item, i) => {
+      expect(item.score).toBe(metric.scores.checklist[i].score);
+      expect(item.chair).toBe(metric.scores.checklist[i].chair);
+      expect(item.message).not.toMatch(/ cm\b/);
+    });
+    const miss = metric.scores.checklist.find((i) => / \d+ cm /.test(i.message));
+    if (miss) expect(imperial.scores.checklist.find((i) => i.id === miss.id).message).toMatch(/ \d+(\.\d)? in /);
+    const text = chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--units', 'imperial');
+    expect(text.code).toBe(0);
+    expect(text.stdout).toMatch(/score \d+ \((excellent|good|fair|poor|bad)\)/);
+    const bad = chairfit('fit', '--chair', join(dir, 'dining.glb'), ...MAN, '--units', 'furlongs');
+    expect(bad.code).toBe(2);
+    expect(bad.stderr.trim().split('\n')).toHaveLength(1);
+    expect(bad.stderr).toMatch(/--units must be metric or imperial/);
+  });
+});
+
 describe('chairfit rank and kendall', () => {
   it('ranks chairs for one body, best first, and compares two rankings', () => {
     const chairs = ['office', 'dining', 'stool'].map((k) => join(dir, `${k}.glb`));
@@ -88,10 +109,41 @@ describe('chairfit rank and kendall', () => {
     expect(k.code, k.stderr).toBe(0);
     const tau = JSON.parse(k.stdout);
     expect(tau.items).toBe(3);
-    expect(tau.tau).toBeGreaterThanOrEqual(-1);
-    expect(tau.tau).toBeLessThanOrEqual(1);
+    // Kendall's tau-b of the two rankings' totals, by hand: the three pairs' concordance.
+    const ta = ra.ranking, tb = JSON.parse(b.stdout).ranking;
+    const of = (rows, name) => rows.find((r) => r.name === name).total;
+    let c = 0, d = 0, tx = 0, ty = 0;
+    for (let i = 0; i < 3; i++) for (let j = i + 1; j < 3; j++) {
+      const x = of(ta, chairs[i]) - of(ta, chairs[j]), y = of(tb, chairs[i]) - of(tb, chairs[j]);
+      if (x === 0 && y === 0) continue;
+      if (x === 0) tx++; else if (y === 0) ty++; else if (x * y > 0) c++; else d++;
+    }
+    expect(tau.tau).toBeCloseTo((c - d) / Math.sqrt((c + d + tx) * (c + d + ty)), 9);
     const self = JSON.parse(chairfit('kendall', join(dir, 'a.json'), join(dir, 'a.json'), '--json').stdout);
     expect(self.tau).toBeCloseTo(1, 9);
+  });
+
+  it('ranks a chair without a seat, and a missing file, last with their reasons instead of stopping', () => {
+    const { json, bin } = unpackGlb(readFileSync(join(dir, 'dining.glb')));
+    const leg = json.nodes.findIndex((n) => /leg/.test(n.name || ''));
+    json.scenes[0].nodes = [leg >= 0 ? leg : 0];
+    for (const n of json.nodes) delete n.children;
+    const pole = join(dir, 'pole.glb');
+    writeFileSync(pole, packGlb(json, bin));
+    const missing = join(dir, 'missing.glb');
+    const r = chairfit('rank', ...MAN, pole, join(dir, 'stool.glb'), missing, '--json');
+    expect(r.code, r.stderr).toBe(0);
+    const rows = JSON.parse(r.stdout).ranking;
+    expect(rows.map((x) => x.name)).toEqual([join(dir, 'stool.glb'), pole, missing]);
+    expect(rows[0].total).toBeGreaterThan(0);
+    expect(rows[1]).toMatchObject({ total: null, error: { code: 'no-seat' } });
+    expect(rows[1].error.message).toMatch(/pole\.glb: .*sit on/);
+    expect(rows[2]).toMatchObject({ total: null, error: { code: 'file-not-found' } });
+    // Nothing that can be fitted: exit 2 with the first reason.
+    const none = chairfit('rank', ...MAN, pole, missing);
+    expect(none.code).toBe(2);
+    expect(none.stderr.trim().split('\n')).toHaveLength(1);
+    expect(none.stderr).toMatch(/pole\.glb: .*sit on/);
   });
 
   it('ranks a family on one chair', () => {
