@@ -39,7 +39,7 @@ TEST(ChairSegmentation, BoxChairByHand) {
   const TriangleMesh mesh = boxChair();
   ASSERT_EQ(mesh.triangleCount(), 72u);
   SegmentationResult r;
-  ASSERT_TRUE(segmentChair(mesh, std::vector<Part>(72, Part::Unknown), {}, SegmentationOptions{}, &r).ok());
+  ASSERT_TRUE(segmentChair(mesh, PriorLabels{std::vector<Part>(72, Part::Unknown), {}}, {}, SegmentationOptions{}, &r).ok());
   // The back's front face looks at the seat from behind it: the sitter faces +Z, their right is -X.
   EXPECT_EQ(r.frame.forward, glm::vec3(0, 0, 1));
   EXPECT_EQ(r.frame.right, glm::vec3(-1, 0, 0));
@@ -70,7 +70,7 @@ TEST(ChairSegmentation, KeepsKnownLabels) {
   std::vector<Part> prior(72, Part::Unknown);
   for (size_t t = 24; t < 36; ++t) prior[t] = Part::Footrest;  // one leg, labelled (wrongly, but known)
   SegmentationResult r;
-  ASSERT_TRUE(segmentChair(mesh, prior, {}, SegmentationOptions{}, &r).ok());
+  ASSERT_TRUE(segmentChair(mesh, PriorLabels{prior, {}}, {}, SegmentationOptions{}, &r).ok());
   for (size_t t = 24; t < 36; ++t) EXPECT_EQ(r.labels[t], Part::Footrest) << t;
   for (size_t t = 0; t < 12; ++t) EXPECT_EQ(r.labels[t], Part::Seat) << t;
 }
@@ -80,7 +80,7 @@ TEST(ChairSegmentation, APostIsNoSeat) {
   TriangleMesh m;
   addBox({0, 0, 0}, {0.05f, 0.45f, 0.05f}, &m.positions, &m.indices);
   SegmentationResult r;
-  const Status s = segmentChair(m, std::vector<Part>(m.triangleCount(), Part::Unknown), {}, SegmentationOptions{}, &r);
+  const Status s = segmentChair(m, PriorLabels{std::vector<Part>(m.triangleCount(), Part::Unknown), {}}, {}, SegmentationOptions{}, &r);
   EXPECT_EQ(s.code, StatusCode::NoSeat);
   EXPECT_NE(s.message.find("12 x 12 cm"), std::string::npos) << s.message;
 }

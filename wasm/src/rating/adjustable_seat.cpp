@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "chairfit/chair/chair_generator.h"
+#include "chairfit/rating/design_search.h"
 #include "chairfit/rating/ergonomic_rating.h"
 
 namespace chairfit {
