@@ -31,7 +31,7 @@ enum Dof {
   LSpread, RSpread,            // thigh away from the sagittal plane, degrees (30 between the thighs = 15 each)
   LKnee, RKnee,                // knee flexion, degrees (0 straight)
   LAnkle, RAnkle,              // foot pitch, degrees, + toes down: sitting, from lying flat as at rest (the foot
-                               //   turned out with the spread); legs along a seat, against the shank; the ankle's
+                               //   heading where the shank heads); legs along a seat, against the shank; the ankle's
                                //   angles held within its limits (skeleton.h) by E_joint
   LShFlex, RShFlex,            // upper arm forward from hanging, degrees
   LShAbd, RShAbd,              // upper arm out from hanging, degrees
@@ -260,7 +260,9 @@ class SittingFit {
   double spreadHold(const Params& x) const;
   double armContactEnergy(int side);
   double collisionEnergy();
-  int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report);
+  // startStep_deg: the angles' first step (4 degrees from the coarse level; smaller where a coarse move
+  // has already put the pose near its contacts).
+  int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report, float startStep_deg = 4.0f);
 
   // The stages of run(), in order (paper Sec 5.2's four steps).
   void initialisePose(FitRun* r);             // step 1, the coarse level
@@ -363,7 +365,7 @@ Pose SittingFit::buildPose(const Params& x) const {
     pose.local[jointIndex(sided(Joint::LElbow, side))] =
         hingeLocalRotation(rest_, sided(Joint::LElbow, side), x[sideDof(LElbow, side)]);
   }
-  // The ankles. Sitting, the foot is turned out with the thigh's spread and pitched from lying flat as at
+  // The ankles. Sitting, the foot heads where the shank heads and is pitched from lying flat as at
   // rest (+ toes down); the ankle's angles against the shank are held within its limits by E_joint. Legs
   // lying on a long seat carry the foot on the shank instead, pitched by the DOF (their relaxed angle).
   forwardKinematics(rest_, pose, nullptr, &global);
@@ -376,7 +378,13 @@ Pose SittingFit::buildPose(const Params& x) const {
       pose.local[jointIndex(ankle)] = pitch;
       continue;
     }
-    const glm::quat foot = glm::angleAxis(out * x[sideDof(LSpread, side)] * kDeg, Y) * pitch;
+    // The foot's heading follows the shank's (the foot turns with the leg about the vertical, so the
+    // ankle is not twisted against the shank): the rest foot's toe direction carried by the shank.
+    const glm::vec3 toe0 = rest_[jointIndex(sided(Joint::LToe, side))] - rest_[jointIndex(ankle)];
+    const glm::vec3 toe1 = global[jointIndex(knee)] * toe0;
+    const float yaw0 = std::atan2(toe0.x, toe0.z), yaw1 = std::atan2(toe1.x, toe1.z);
+    const float yaw = glm::length(glm::vec2(toe1.x, toe1.z)) > 1e-4f ? yaw1 - yaw0 : out * x[sideDof(LSpread, side)] * kDeg;
+    const glm::quat foot = glm::angleAxis(yaw, Y) * pitch;
     pose.local[jointIndex(ankle)] = glm::inverse(global[jointIndex(knee)]) * foot;
   }
   return pose;
@@ -595,12 +603,12 @@ double SittingFit::collisionEnergy() {
 // a move that lowers E; when a sweep keeps nothing, halve the steps; stop when every step is below its
 // resolution. A move that lowers E_contact but raises the collision or joint term is an iteration the
 // paper re-solves with the whole energy: counted in resolvedIterations.
-int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report) {
+int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report, float startStep_deg) {
   const double t0 = nowMs();
-  std::vector<float> step(dofs.size()), minStep(dofs.size());
+  std::vector<float> step(dofs.size()), minStep(dofs.size()), firstDir(dofs.size(), 1.0f);
   for (size_t k = 0; k < dofs.size(); ++k) {
     const bool linear = dofs[k] <= Tz;
-    step[k] = linear ? 0.02f : 4.0f;
+    step[k] = linear ? 0.02f : startStep_deg;
     minStep[k] = linear ? 0.00025f : 0.05f;
   }
   FitEnergyTerms cur = evaluate(*x);
@@ -611,7 +619,9 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
     const Params sweepStart = *x;
     for (size_t k = 0; k < dofs.size(); ++k) {
       if (step[k] < minStep[k]) continue;
-      for (float dir : {1.0f, -1.0f}) {
+      // The direction that paid last time on this degree of freedom is tried first (a valley is
+      // followed downhill in one direction; the other is tried when it fails).
+      for (float dir : {firstDir[k], -firstDir[k]}) {
         Params trial = *x;
         trial[dofs[k]] = glm::clamp(trial[dofs[k]] + dir * step[k], lower_[dofs[k]], upper_[dofs[k]]);
         if (trial[dofs[k]] == (*x)[dofs[k]]) continue;
@@ -621,6 +631,7 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
           *x = trial;
           cur = e;
           moved = true;
+          firstDir[k] = dir;
           break;
         }
       }
@@ -1063,7 +1074,7 @@ void SittingFit::fitLegs(FitRun* r) {
   }
   if (feetReach_) {
     // Coarse level first: the thighs lowered about the hips (the shanks kept vertical) by the height the
-    // soles are above the floor, so the fine level starts at the floor.
+    // soles are above the floor, so the fine level starts at the floor, with 1 degree steps.
     flattenFeet(&x);
     poseSamples(x);
     float gap = 1e30f;
@@ -1074,7 +1085,7 @@ void SittingFit::fitLegs(FitRun* r) {
       for (Dof d : {LThighElev, RThighElev, LKnee, RKnee}) x[d] -= drop;
     }
     footCandidates_ = soles_;
-    hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LAnkle, RAnkle, LSpread, RSpread}, &r->limbs);
+    hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LAnkle, RAnkle, LSpread, RSpread}, &r->limbs, 1.0f);
     return;
   }
   restTops_ = restTops();
@@ -1199,7 +1210,7 @@ void SittingFit::fitArms(FitRun* r) {
     }
     any |= !armCandidates_[side].empty();
   }
-  if (any) hillClimb(&x, armDofs, &r->limbs);
+  if (any) hillClimb(&x, armDofs, &r->limbs, 1.0f);  // from the first climb's converged pose
 }
 
 // The result: the energy with the final contacts, the pose in the seat frame, its angles and flags.
