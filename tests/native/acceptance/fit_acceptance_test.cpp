@@ -126,26 +126,31 @@ TEST(FitAcceptance, GameScaleChairsFittedAsTheyAreSaySoAndAreSatOn) {
     const bool flagged = suspectFactor(chair).has_value();
     for (const ReferenceBody& p : kReferenceBodies) {
       const FitResult r = fitOn(chair, fitBody(p));
-      std::printf("%s as it is, %s: depth %.2f m, flagged %d, fit says suspectScale %d (factor %.2f), legs on seat %d, knee %.1f\n", f, p.name,
-                  chair.seats[0].parameters.seatDepth_m, flagged, r.suspectScale, r.suggestedScale.value_or(0), r.legsOnSeat, r.angles.lKnee);
+      std::printf("%s as it is, %s: depth %.2f m, flagged %d, fit says suspectScale %d (factor %.2f), legs on seat %d, knee %.1f, ankles %.3f %.3f m up (seat %.3f)\n", f, p.name,
+                  chair.seats[0].parameters.seatDepth_m, flagged, r.suspectScale, r.suggestedScale.value_or(0), r.legsOnSeat, r.angles.lKnee,
+                  r.joints[jointIndex(Joint::LAnkle)].y - chair.floorY, r.joints[jointIndex(Joint::RAnkle)].y - chair.floorY, chair.seats[0].parameters.seatHeight_m);
       EXPECT_EQ(r.suspectScale, flagged) << f;
       EXPECT_FALSE(r.legsOnSeat) << f << " " << p.name;
-      EXPECT_GT(r.angles.lKnee, 45.0f) << f << " " << p.name;
+      // Legs along a seat hold the ankles up at its height; sat on, they are down by the floor (the
+      // sitting rules' own test, fit/sitting_rules.h).
+      const float hs = chair.seats[0].parameters.seatHeight_m;
+      for (Joint ankle : {Joint::LAnkle, Joint::RAnkle})
+        EXPECT_LT(r.joints[jointIndex(ankle)].y - chair.floorY, hs - 0.10f) << f << " " << p.name;
     }
     if (std::string(f) == "kenney_loungeSofa.glb") EXPECT_TRUE(flagged) << "the analysis no longer flags the Kenney sofa";
   }
 }
 
-// Fig 13 chair III swept: on generated armchairs of three depths up to 0.60 m (the deepest ordinary sofas
-// and lounge chairs, where the rule's lean stays within its 25 degrees, fit/sitting_rules.h), the mean man with his buttock-popliteal
-// length (BPL) set from 0.64 to 0.90 x the depth. Below about 0.75 x depth the back stays upright and off
+// Fig 13 chair III swept: on generated armchairs of three deep seats (0.56, 0.62 and 0.68 m; ordinary
+// chairs are 0.40-0.48 m deep), the mean man with his buttock-popliteal length (BPL) set from 0.64 to
+// 0.90 x the depth. Below about 0.75 x depth the back stays upright and off
 // the backrest; above it the sitter inclines to the backrest. The change must fall at 0.75 +- 0.05 x depth
 // on every depth, once (no sitter loses the backrest that a shorter thigh reached), and the incline
 // lessens as the thighs lengthen (the paper's avatar A, whose thighs match the seat, is supported upright;
 // B and C, shorter, incline): no sitter reclines more than a shorter-thighed one (within 1 degree).
 TEST(FitAcceptance, DeepSeatBackrestFollowsThighLengthOverSeveralDepths) {
   REQUIRE_BODY_DATA();
-  for (float depthTarget : {0.50f, 0.56f, 0.60f}) {
+  for (float depthTarget : {0.56f, 0.62f, 0.68f}) {
     ChairDesign d = defaultDesign(ChairKind::Armchair);
     d.seatDepth_m = depthTarget;
     const ChairAnalysis chair = generatedChair(d);

@@ -221,17 +221,22 @@ TEST(SittingPose, ForearmsRestOnArmrestsAtAPersonalElbowAngle) {
   EXPECT_TRUE(big.forearmsOnArmrests);
   EXPECT_GT(small.contacts.forearmsArmrest, 0.0f);
   EXPECT_GT(big.contacts.forearmsArmrest, 0.0f);
-  // The elbow angle follows the person: the 5th-percentile woman's elbow rest height is below these
-  // armrests, so her forearm rises to them (more flexion); the 95th-percentile man's is above, so his
-  // slopes down onto them (less flexion).
+  // The elbow angle follows the person, as in the paper's Fig 13 chair I: "B and C [shorter seating
+  // depths, inclined to the backrest] have a larger elbow angle than A", the included angle between upper
+  // arm and forearm (180 - flexion). The forearm lies along the armrest, so the elbow's height is set by
+  // the upper arm: the 5th-percentile woman, whose elbow rest height is below these armrests and whose
+  // shoulders the incline to the backrest has lowered, raises the upper arm forward to reach them and
+  // opens the elbow; the 95th-percentile man, whose elbow rest height is above them, rests with the upper
+  // arm hanging and the elbow near a right angle.
   const float smallElbowRest = body(kP5Woman).avatar.anthropometry.sittingElbowHeight_m;
   const float bigElbowRest = body(kP95Man).avatar.anthropometry.sittingElbowHeight_m;
   std::printf("elbow rest height p5 woman %.3f, p95 man %.3f; elbow angle difference %.1f deg\n", smallElbowRest, bigElbowRest,
               small.angles.lElbow - big.angles.lElbow);
   ASSERT_LT(smallElbowRest, *chair.seats[0].parameters.armrestHeight_m);
   ASSERT_GT(bigElbowRest, *chair.seats[0].parameters.armrestHeight_m);
-  EXPECT_GT(small.angles.lElbow, big.angles.lElbow + 5.0f);
-  EXPECT_GT(small.angles.rElbow, big.angles.rElbow + 5.0f);
+  EXPECT_GT(180 - small.angles.lElbow, 180 - big.angles.lElbow + 5.0f);
+  EXPECT_GT(180 - small.angles.rElbow, 180 - big.angles.rElbow + 5.0f);
+  EXPECT_GT(small.angles.trunkRecline, big.angles.trunkRecline) << "the woman, shorter-thighed for this seat, inclines further";
 }
 
 // Fig 13: a reclined backrest reclines the trunk.

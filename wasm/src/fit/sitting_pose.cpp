@@ -40,6 +40,24 @@ enum Dof {
 };
 using Params = std::array<float, kDofCount>;
 
+// Joint moves of two degrees of freedom at once, offered to the hill climber beside the coordinates
+// (index kDofCount + n): a forearm lying on its armrest stays there while the upper arm swings forward
+// only if the elbow opens by as much as the shoulder flexes, and a foot on the floor stays there while
+// the thigh turns only if the knee turns with it. Each is a valley across two coordinates that
+// coordinate moves would follow in a zig-zag of steps far below the valley's length (the arms' climb
+// ran out of its 300 sweeps creeping along it).
+struct PairedMove {
+  Dof a;
+  float ca;
+  Dof b;
+  float cb;
+};
+constexpr PairedMove kPairedMoves[] = {
+    {LShFlex, 1, LElbow, -1}, {RShFlex, 1, RElbow, -1},     // forearm held, upper arm swinging
+    {LThighElev, 1, LKnee, 1}, {RThighElev, 1, RKnee, 1},   // shank held, thigh turning
+};
+constexpr int kArmPairL = kDofCount, kArmPairR = kDofCount + 1, kLegPairL = kDofCount + 2, kLegPairR = kDofCount + 3;
+
 int sideDof(Dof left, int side) { return int(left) + side; }  // side 0 = left, 1 = right
 
 // Body sample points: the avatar's vertices thinned to one per 1.5 cm cell and body part, with their
@@ -162,6 +180,14 @@ constexpr float kSole_m = 0.02f;
 // neutral body posture's ankle of 111 +- 7 degrees between foot and shank, NASA-STD-3000 Vol. I Fig.
 // 3.3.4.3-1, the posture muscles take when nothing holds the foot).
 constexpr float kRelaxedPlantarflexion_deg = 21.0f;
+// How far the seat's front edge may swing the shanks forward before it pushes the body forward along the
+// pan: 30 degrees of knee opening (ours: a sitter pressed by a deep seat's front edge sits back with the
+// shanks forward, knees at 60-70 degrees of flexion, rather than on the front of the pan; further, the
+// legs stretch out and the fit has them meet the seat's front face).
+constexpr float kCalfKneeOpening_deg = 30.0f;
+constexpr float kCalfKneeMinFlexion_deg = 60.0f;  // and to no less than 60 degrees of knee flexion
+// The legs' fine level starts from the coarse drop onto the floor with this step (the other steps' 4).
+constexpr float kLegsStartStep_deg = 2.0f;
 // Contact distance charged to a candidate off its compartment's surface map (the contact threshold of 2
 // cm plus the 3 cm a thigh's curve lifts its side off a flat pan).
 constexpr float kOffSurface_m = 0.05f;
@@ -262,6 +288,7 @@ class SittingFit {
   double collisionEnergy();
   // startStep_deg: the angles' first step (4 degrees from the coarse level; smaller where a coarse move
   // has already put the pose near its contacts).
+  // dofs: indices into Params, or kDofCount + n for kPairedMoves[n].
   int hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport* report, float startStep_deg = 4.0f);
 
   // The stages of run(), in order (paper Sec 5.2's four steps).
@@ -327,6 +354,7 @@ class SittingFit {
   std::array<bool, 2> armContact_{false, false}, handsOnThighs_{false, false};
   std::vector<glm::vec3> restTops_;     // tops of the rungs and footrest that may carry hanging feet
   std::array<float, 2> spread0_{15, 15};  // step 1's thigh spread, held by spreadHold
+  float tx0_ = 0;                          // step 1's lateral position (the seat's centre line), held likewise
   std::array<std::vector<glm::vec3>, 2> thighSkin_;  // the thighs' upper skin where the hands rest (step 4)
   std::array<std::vector<uint32_t>, 2> armCandidates_;  // forearm points near the armrest (step 4's fine level)
   bool checkOther_ = false, selfCollision_ = false;
@@ -476,10 +504,16 @@ FitEnergyTerms SittingFit::evaluate(const Params& x) {
 
 // The paper's thigh spread (step 1: 30 degrees, or less where the knees must fit) held as a contact of
 // each knee with where step 1 put it: the spread is a degree of freedom that gives way to a collision or
-// a contact, never drifting for nothing (the knee's displacement, metres squared, as a contact's).
+// a contact, never drifting for nothing (the knee's displacement, metres squared, as a contact's). The
+// lateral position is held on the seat's centre line, where step 1 sets the body down (the
+// paper's step 2 translates the body onto the pan; across a flat pan no contact tells one place from
+// another, and a sitter sits in the middle of it): it gives way to a collision or a contact.
 double SittingFit::spreadHold(const Params& x) const {
   const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
-  double e = 0;
+  // The lateral hold weighs as every seat contact candidate displaced as far (the seat's friction
+  // under the buttocks and thighs holds them where they were set down).
+  const double lateral = x[Tx] - tx0_;
+  double e = double(std::max<size_t>(1, seatCandidates_.size())) * lateral * lateral;
   for (int side = 0; side < 2; ++side) {
     const double d = thigh * (x[sideDof(LSpread, side)] - spread0_[side]) * kDeg;
     e += d * d;
@@ -611,6 +645,8 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
     step[k] = linear ? 0.02f : startStep_deg;
     minStep[k] = linear ? 0.00025f : 0.05f;
   }
+  const std::vector<float> startStep = step;
+  std::vector<int> run(dofs.size(), 0);  // successive moves the same way
   FitEnergyTerms cur = evaluate(*x);
   int it = 0;
   bool converged = false;
@@ -623,26 +659,48 @@ int SittingFit::hillClimb(Params* x, const std::vector<int>& dofs, FitStepReport
       // followed downhill in one direction; the other is tried when it fails).
       for (float dir : {firstDir[k], -firstDir[k]}) {
         Params trial = *x;
-        trial[dofs[k]] = glm::clamp(trial[dofs[k]] + dir * step[k], lower_[dofs[k]], upper_[dofs[k]]);
-        if (trial[dofs[k]] == (*x)[dofs[k]]) continue;
+        if (dofs[k] >= kDofCount) {
+          const PairedMove& m = kPairedMoves[dofs[k] - kDofCount];
+          trial[m.a] = glm::clamp(trial[m.a] + m.ca * dir * step[k], lower_[m.a], upper_[m.a]);
+          trial[m.b] = glm::clamp(trial[m.b] + m.cb * dir * step[k], lower_[m.b], upper_[m.b]);
+          if (trial[m.a] == (*x)[m.a] || trial[m.b] == (*x)[m.b]) continue;
+        } else {
+          trial[dofs[k]] = glm::clamp(trial[dofs[k]] + dir * step[k], lower_[dofs[k]], upper_[dofs[k]]);
+          if (trial[dofs[k]] == (*x)[dofs[k]]) continue;
+        }
         const FitEnergyTerms e = evaluate(trial);
         if (e.contact < cur.contact && e.collision + e.joint > cur.collision + cur.joint + 1e-12) ++report->resolvedIterations;
         if (e.total() < cur.total() - 1e-12) {
           *x = trial;
           cur = e;
           moved = true;
+          // The third move in a row the same way on a degree of freedom doubles its step again, up to the
+          // first: a barrier that halved the steps (a collision met at the coarse step) does not leave
+          // the rest of a long way to steps of a fraction of a degree.
+          run[k] = dir == firstDir[k] ? run[k] + 1 : 1;
           firstDir[k] = dir;
+          if (run[k] >= 3) {
+            step[k] = std::min(2 * step[k], startStep[k]);
+            run[k] = 0;
+          }
           break;
         }
       }
     }
     if (moved && options_.optimizer == FitOptimizer::PatternSearch) {
       // Hooke-Jeeves pattern move: on along the sweep's displacement (doubling) while it lowers E.
+      // Only along a diagonal (two or more degrees of freedom moved): along one coordinate the next
+      // sweep's move, which tries the direction that paid first, is the same trial.
       Params dir{};
-      for (int k = 0; k < kDofCount; ++k) dir[k] = (*x)[k] - sweepStart[k];
-      for (float scale = 1; scale <= 8; scale *= 2) {
+      int movedDofs = 0;
+      for (int k = 0; k < kDofCount; ++k) {
+        dir[k] = (*x)[k] - sweepStart[k];
+        movedDofs += dir[k] != 0;
+      }
+      for (float scale = 1; scale <= 8 && movedDofs >= 2; scale *= 2) {
         Params trial = *x;
-        for (int d : dofs) trial[d] = glm::clamp(trial[d] + scale * dir[d], lower_[d], upper_[d]);
+        for (int d = 0; d < kDofCount; ++d)
+          if (dir[d] != 0) trial[d] = glm::clamp(trial[d] + scale * dir[d], lower_[d], upper_[d]);
         const FitEnergyTerms e = evaluate(trial);
         if (!(e.total() < cur.total() - 1e-12)) break;
         *x = trial;
@@ -785,15 +843,32 @@ void SittingFit::narrowThighSpread(Params* x) {
 // step 2 then slides back until the calves meet the front edge). The seat map's penetration is the depth
 // below the pan's top, which does not lessen towards its front face, so the hill climber could not find
 // this way out by itself.
+// At each position the knees may first open by up to kCalfKneeOpening_deg: the front edge pressing the
+// calves swings the shanks forward before it pushes the body forward (a sitter whose thighs are about as
+// long as the seat is deep sits back with the shanks a little forward, not on the front half of the pan).
 void SittingFit::clearCalvesOfSeatFront(Params* x) {
   const auto& seatMap = scene_.parts[int(Compartment::Seat)].map;
-  for (int k = 0; k < 40; ++k) {
-    poseSamples(*x);
+  auto calvesIn = [&](const Params& t) {
+    poseSamples(t);
     float deepest = 0;
     for (uint32_t i : active_)
       if (samples_[i].part == BodyPart::Legs)
         deepest = std::max(deepest, seatMap.penetration(posed_[i]) - tissueAllowance(BodyPart::Legs));
-    if (deepest < 0.003f) break;
+    return deepest >= 0.003f;
+  };
+  const float knee0 = (*x)[LKnee];
+  const float maxOpen = std::min(kCalfKneeOpening_deg, std::max(0.0f, knee0 - kCalfKneeMinFlexion_deg));
+  for (int k = 0; k < 40; ++k) {
+    bool clear = false;
+    for (float open = 0; open <= maxOpen && !clear; open += 2) {
+      Params t = *x;
+      t[LKnee] = t[RKnee] = knee0 - open;
+      if (!calvesIn(t)) {
+        *x = t;
+        clear = true;
+      }
+    }
+    if (clear) break;
     (*x)[Tz] += 0.01f;
     placeOnSeat(x, /*slideBack=*/false);
   }
@@ -803,7 +878,8 @@ void SittingFit::clearCalvesOfSeatFront(Params* x) {
 void SittingFit::flattenFeet(Params* x) { (*x)[LAnkle] = (*x)[RAnkle] = 0; }
 
 // The rest tops within reach of the hanging feet: no further from a knee than the shank and the foot
-// reach (knee to ankle, ankle to toe), thinned to one per 2 cm.
+// reach (knee to ankle, ankle to toe), thinned to one per 1 cm (a foot's sole points are 1.5 cm apart:
+// at 2 cm the nearest top could lie a contact threshold from any of them).
 std::vector<glm::vec3> SittingFit::restTops() const {
   std::vector<glm::vec3> near;
   const float leg = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LAnkle)]) +
@@ -812,7 +888,7 @@ std::vector<glm::vec3> SittingFit::restTops() const {
   for (const glm::vec3& t : restTopsOf(scene_)) {
     const float dl = glm::length(t - joints_[jointIndex(Joint::LKnee)]), dr = glm::length(t - joints_[jointIndex(Joint::RKnee)]);
     if (std::min(dl, dr) > leg) continue;
-    if (!taken.emplace(std::make_pair(int(std::floor(t.x / 0.02f)), int(std::floor(t.z / 0.02f))), true).second) continue;
+    if (!taken.emplace(std::make_pair(int(std::floor(t.x / 0.01f)), int(std::floor(t.z / 0.01f))), true).second) continue;
     near.push_back(t);
   }
   return near;
@@ -909,6 +985,7 @@ void SittingFit::initialisePose(FitRun* r) {
     feetReach_ = ph > 0 ? ph + kFeetReach_m + kShoeHeel_m >= dp.seatHeight_m : lowestFootY() <= kFeetReach_m + kShoeHeel_m;
   }
   spread0_ = {x[LSpread], x[RSpread]};
+  tx0_ = x[Tx];
   // Fig 13 chair III: the trunk inclines to the backrest only when the buttock-popliteal length is at
   // least 0.75 x the seat depth (an avatar without measurements is left to the geometry).
   const float bpl = avatar_.anthropometry.buttockPoplitealLength_m;
@@ -926,6 +1003,18 @@ void SittingFit::applyWarmStart(FitRun* r) {
   for (int k = 0; k < kDofCount; ++k) r->x[k] = glm::clamp(options_.warmStart[k], lower_[k], upper_[k]);
   active_ = all_;
   placeOnSeat(&r->x, /*slideBack=*/false);
+  // Feet on the floor stay there while the buttocks sink: the thighs turn up about the hips by the depth
+  // the soles went below the floor, the knees opening by as much (the shanks keep their slope), so step
+  // 2 does not lift the body back out of the seat to free the feet.
+  const float thigh = glm::length(rest_[jointIndex(Joint::LKnee)] - rest_[jointIndex(Joint::LHip)]);
+  for (int round = 0; round < 3 && !legsOnSeat_; ++round) {
+    poseSamples(r->x);
+    const float below = -lowestFootY();
+    if (below <= 0.001f) break;
+    const float turn = std::asin(std::min(0.5f, below / std::max(0.2f, thigh))) / kDeg;
+    for (Dof d : {LThighElev, RThighElev, LKnee, RKnee}) r->x[d] += turn;
+    placeOnSeat(&r->x, /*slideBack=*/false);
+  }
   r->init.ms += nowMs() - t0;
 }
 
@@ -1009,7 +1098,11 @@ bool SittingFit::turnTrunk(FitRun* r, int round) {
     poseSamples(x);
     const float lean = legsOnSeat_ ? kExtraReclineLegsOnSeat_deg : std::min(kMaxLeanBeyondBackrest_deg, leanAtRuleBoundary(nearestBack(nullptr)));
     const float maxRecline = backrestRecline + lean;
-    upper_[PelvisPitch] = std::max(maxRecline, base);
+    // A warm start (the seat deformed under the previous pose) leans no further than that pose: the
+    // body is set down into the seat that gave way; a backrest's foam giving under the back would
+    // otherwise draw the trunk back a little further every round (27 -> 36 degrees over three rounds
+    // for the 5th-percentile woman on an office chair fitted to her).
+    upper_[PelvisPitch] = r->warm ? base : std::max(maxRecline, base);
     lower_[ChestPitch] = -30;  // the chest piece follows a backrest curving forward at the shoulders,
     upper_[ChestPitch] = 0;    // and reclines no further than the pelvis piece
     const float reach = leansToBackrest_ ? upper_[PelvisPitch] - base : 0.0f;
@@ -1085,7 +1178,8 @@ void SittingFit::fitLegs(FitRun* r) {
       for (Dof d : {LThighElev, RThighElev, LKnee, RKnee}) x[d] -= drop;
     }
     footCandidates_ = soles_;
-    hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LAnkle, RAnkle, LSpread, RSpread}, &r->limbs, 1.0f);
+    hillClimb(&x, {LKnee, RKnee, LThighElev, RThighElev, LAnkle, RAnkle, LSpread, RSpread, kLegPairL, kLegPairR}, &r->limbs,
+              kLegsStartStep_deg);
     return;
   }
   restTops_ = restTops();
@@ -1120,7 +1214,7 @@ void SittingFit::restFeetOnRung(FitRun* r) {
     }
   x = best;
   FitStepReport trial{"limbs"};
-  hillClimb(&x, {LKnee, RKnee, LAnkle, RAnkle, LThighElev, RThighElev, LSpread, RSpread}, &trial);
+  hillClimb(&x, {LKnee, RKnee, LAnkle, RAnkle, LThighElev, RThighElev, LSpread, RSpread, kLegPairL, kLegPairR}, &trial);
   restingSoles_ = false;
   poseSamples(x);
   const float reach2 = options_.contactThreshold_m * options_.contactThreshold_m;
@@ -1192,7 +1286,7 @@ void SittingFit::fitArms(FitRun* r) {
         }
     x = best;
   }
-  const std::vector<int> armDofs = {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow};
+  const std::vector<int> armDofs = {LShFlex, LShAbd, LElbow, RShFlex, RShAbd, RElbow, kArmPairL, kArmPairR};
   hillClimb(&x, armDofs, &r->limbs);
   // The forearm bone lies on the armrest's line; its skin within the contact threshold of the armrest
   // then settles onto it (the bone's mean radius misjudges a forearm that thickens towards the elbow).

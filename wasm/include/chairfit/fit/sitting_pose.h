@@ -34,8 +34,11 @@
 // - Joint limits (eq. 5): the squared excess of each joint's anatomical angles over its limits
 //   (pose.h jointLimitViolationsDeg), in radians; for small excesses it equals eq. (5)'s squared
 //   difference of unit bone vectors.
-// - The solver: coordinate hill climbing with a step that halves when no move lowers the energy,
-//   converged when every step is below its resolution (0.05 degrees, 0.25 mm). Every move is judged on
+// - The solver: coordinate hill climbing with a step that halves when no move lowers the energy (and
+//   doubles again, up to its first, after three moves the same way), converged when every step is below
+//   its resolution (0.05 degrees, 0.25 mm); beside the coordinates it tries two paired moves that follow
+//   the fit's own valleys (shoulder flexion with the elbow opening: the forearm held on its armrest;
+//   thigh elevation with the knee: the shank held, the foot on the floor). Every move is judged on
 //   the whole energy E, its collision and joint terms weighted so that the climber gives up contact
 //   before it accepts penetration; a move that would lower E_contact but raises the collision or joint
 //   term is one of the paper's re-solved iterations (counted in `resolvedIterations`) and is kept only
