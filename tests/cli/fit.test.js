@@ -54,7 +54,9 @@ describe('chairfit fit', () => {
     const r = chairfit('fit', '--chair', join(dir, 'stool.glb'), ...MAN);
     expect(r.code, r.stderr).toBe(0);
     expect(r.stdout).toMatch(/knees \d+ \/ \d+ deg/);
-    expect(r.stdout).toMatch(/feet (do not reach the floor|on the floor)/);
+    // The mean man cannot reach the floor from the stool's 0.65 m seat: his feet rest on its foot ring
+    // (Fig 13's hanging feet, carried by a rung where the frame has one).
+    expect(r.stdout).toMatch(/feet (do not reach the floor|on the floor|on the footrest)/);
   });
 
   it('sits on the chosen seat of a sofa', () => {
