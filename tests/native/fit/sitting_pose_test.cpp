@@ -225,7 +225,7 @@ TEST(SittingPose, ForearmsRestOnArmrestsAtAPersonalElbowAngle) {
   // angle (180 - flexion) of 70-135 degrees (ANSI/HFES 100-2007). The paper's Fig 13 chair I also reports
   // that its shorter avatars (B, C) rest at a larger elbow angle than A; that ordering is printed here, not
   // asserted: between these two bodies it depends on how far each leans back and raises the upper arm, and
-  // neither direction follows from the armrest height alone.
+  // no margin for it follows from the armrest height alone.
   const float smallElbowRest = body(kP5Woman).avatar.anthropometry.sittingElbowHeight_m;
   const float bigElbowRest = body(kP95Man).avatar.anthropometry.sittingElbowHeight_m;
   std::printf("elbow rest height p5 woman %.3f, p95 man %.3f; included elbow angle p5 woman %.1f, p95 man %.1f\n", smallElbowRest,
