@@ -136,6 +136,17 @@ export class Session {
     });
   }
 
+  /** `chairfit furniture`: the furniture report of one model (report.file is the path given); options {scale?: number | 'auto'}. */
+  analyseFurniture(piece, options = {}) {
+    return this.guard([nameOf(piece)], async () => {
+      const core = await this.core({ bodies: false });
+      const m = await this.model(piece, 'furniture');
+      const report = core.analyseFurniture(m.bytes, m.path, m.externals, options);
+      report.file = m.path;
+      return report;
+    });
+  }
+
   /** `chairfit avatar FILE`: {report, glb} of the user's own avatar (stature_m 0 = unknown). */
   importAvatar(avatar, stature_m = 0) {
     return this.guard([nameOf(avatar)], async () => {

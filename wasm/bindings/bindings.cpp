@@ -20,6 +20,7 @@
 #include "chairfit/chair/chair_generator.h"
 #include "chairfit/chair/seat_height.h"
 #include "chairfit/core/bvh.h"
+#include "chairfit/furniture/furniture_analysis.h"
 #include "chairfit/rating/adjustable_seat.h"
 #include "chairfit/rating/chair_trial.h"
 #include "chairfit/rating/design_search.h"
@@ -105,6 +106,23 @@ val analyseChairJs(val bytes, std::string fileName, val externals, std::string o
   r.set("positions", typedCopy("Float32Array", reinterpret_cast<const float*>(mesh.positions.data()), mesh.positions.size() * 3));
   r.set("indices", typedCopy("Uint32Array", mesh.indices.data(), mesh.indices.size()));
   r.set("parts", typedCopy("Uint8Array", reinterpret_cast<const uint8_t*>(analysis.triangleParts.data()), analysis.triangleParts.size()));
+  return r;
+}
+
+// analyseFurniture(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array}, optionsJson: string)
+//   options: {scale?: number | "auto"} -> {ok, report: string(JSON)} | {ok: false, code, error}
+val analyseFurnitureJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
+  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  FurnitureOptions options;
+  Status s = oj.is_object() ? furnitureOptionsFromJson(oj, &options) : Status::error(StatusCode::InvalidInput, "furniture options: bad JSON");
+  if (!s.ok()) return errorResult(s);
+  const std::vector<uint8_t> data = bytesFrom(bytes);
+  FurnitureAnalysis analysis;
+  s = analyseFurniture(data.data(), data.size(), externalsFrom(externals), options, &analysis);
+  if (!s.ok()) return errorResult(s);
+  val r = val::object();
+  r.set("ok", true);
+  r.set("report", furnitureReportJson(analysis, fileName).dump());
   return r;
 }
 
@@ -687,6 +705,7 @@ class BvhBench {
 EMSCRIPTEN_BINDINGS(chairfit) {
   emscripten::function("analyseChair", &analyseChairJs);
   emscripten::function("externalBufferUris", &externalBufferUrisJs);
+  emscripten::function("analyseFurniture", &analyseFurnitureJs);
   emscripten::function("generateChair", &generateChairJs);
   emscripten::function("defaultChairDesign", &defaultChairDesignJs);
   emscripten::function("loadBodyData", &loadBodyDataJs);

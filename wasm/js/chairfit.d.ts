@@ -66,6 +66,23 @@ export interface SeatMaterialReport {
  * one), or `realSeatHeight_m` (the seat height a product page states); `requireScale` refuses a
  * suspect-scale model given neither (ChairfitError code "suspect-scale", its message naming the factor).
  */
+/** `chairfit furniture --json` (paper Sec 6.4): the kind of one piece, why, its front and what is measured, in metres. */
+export interface FurnitureReport {
+  file: string;
+  kind: 'chair' | 'stool' | 'bench' | 'sofa' | 'chaise' | 'desk' | 'table' | 'bed' | 'cabinet' | 'shelf' | 'unknown';
+  evidence: string[];
+  /** horizontal unit vector: the side a person uses (a bed: towards its foot end) */
+  forward: [number, number, number];
+  size_m: [number, number, number];
+  warnings: { code: string; message: string; suggestedFactor?: number }[];
+  scale: { factor: number; from: string; classifiedAtFactor: number };
+  /** by kind: desk/table topHeight_m, topThickness_m, topWidth_m, topDepth_m, kneeClearanceHeight_m, kneeClearanceDepth_m,
+   * kneeClearanceWidth_m, kneeBlockedBy, frontEdge; bed mattressTopHeight_m, length_m, width_m, mattressThickness_m, headEnd;
+   * cabinet/shelf topHeight_m, handles [{position, height_m, opens}], shelfHeights_m, drawerFronts; seating seats */
+  parameters: Record<string, unknown>;
+  seats?: unknown[];
+}
+
 export interface ChairScaleOptions {
   scale?: number | 'auto';
   realSeatHeight_m?: number;
@@ -152,6 +169,7 @@ export class Chairfit {
   version(): string;
   externalBufferUris(bytes: Uint8Array | ArrayBuffer): string[];
   analyseChair(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, options?: ChairScaleOptions): { report: ChairReport; mesh: ChairMesh };
+  analyseFurniture(bytes: Uint8Array | ArrayBuffer, fileName?: string, externals?: Record<string, Uint8Array>, options?: { scale?: number | 'auto' }): FurnitureReport;
   defaultChairDesign(kind: string): ChairDesign;
   generateChair(design: Record<string, unknown>, options?: { labelled?: boolean; zUpRoot?: boolean; centimetres?: boolean; useMatrix?: boolean }): GeneratedChairResult;
 }

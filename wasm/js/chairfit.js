@@ -59,6 +59,20 @@ export class Chairfit {
     };
   }
 
+  /**
+   * Names the kind of one piece of furniture and measures it (paper Sec 6.4): the report of `chairfit
+   * furniture --json` ({file, kind, evidence, forward, size_m, warnings, scale, parameters}); throws
+   * ChairfitError. options: {scale?: number | 'auto'} (as drawn unless asked).
+   */
+  analyseFurniture(bytes, fileName = 'furniture.glb', externals = {}, options = {}) {
+    const data = asBytes(bytes, fileName);
+    const ext = {};
+    for (const [k, v] of Object.entries(externals)) ext[k] = asBytes(v, `${fileName}: buffer '${k}'`);
+    const r = this.core.analyseFurniture(data, String(fileName), ext, JSON.stringify(options ?? {}));
+    if (!r.ok) throw new ChairfitError(r.code, `chairfit furniture: ${fileName}: ${r.error}`);
+    return JSON.parse(r.report);
+  }
+
   /** Default design (plain object) of a generator kind: office, dining, armchair, lounge, stool, bench, sofa2, sofa3, chaise, child. */
   defaultChairDesign(kind) {
     const s = this.core.defaultChairDesign(String(kind));
