@@ -121,6 +121,33 @@ TEST(FurnitureGenerated, CabinetHandlesAndDrawers) {
   }
 }
 
+TEST(FurnitureGenerated, ShelfBoardsAndItsOpenFront) {
+  for (const glm::vec3& front : kFronts) {
+    FurnitureDesign d;
+    d.kind = FurnitureDesignKind::Shelf;
+    d.cabinetHeight_m = 1.8f, d.cabinetWidth_m = 0.8f, d.cabinetDepth_m = 0.3f, d.boards = 4;
+    d.front = front;
+    FurnitureExpected e;
+    const FurnitureAnalysis a = analyse(generatedGlb(d, &e, false));
+    SCOPED_TRACE(furnitureReportJson(a, "shelf").dump());
+    EXPECT_EQ(std::string(furnitureKindName(a.kind)), "shelf");
+    EXPECT_NEAR(glm::dot(a.forward, front), 1.0f, 1e-4f);
+    ASSERT_EQ(a.parameters.shelfHeights_m.size(), e.shelfHeights_m.size());
+    for (size_t i = 0; i < e.shelfHeights_m.size(); ++i) EXPECT_NEAR(a.parameters.shelfHeights_m[i], e.shelfHeights_m[i], 0.01f);
+    EXPECT_TRUE(a.parameters.handles.empty());
+  }
+}
+
+TEST(FurnitureGenerated, CabinetDrawerBottomsAreNotShelves) {
+  FurnitureDesign d;
+  d.kind = FurnitureDesignKind::Cabinet;
+  FurnitureExpected e;
+  const FurnitureAnalysis a = analyse(generatedGlb(d, &e));
+  // the generated drawers are fronts only: no board inside but the body's own faces
+  for (float y : a.parameters.shelfHeights_m) EXPECT_LT(y, d.cabinetHeight_m - 0.03f);
+  EXPECT_EQ(a.parameters.drawerFronts, d.drawers);
+}
+
 TEST(FurnitureGenerated, ScaleAutoRestoresAGameScaleDesk) {
   FurnitureDesign d;
   FurnitureExpected e;
@@ -172,11 +199,28 @@ TEST(FurnitureBadInput, NotFurnitureIsRefusedWithOneLine) {
   testing::GltfBuilder sphere;
   sphere.addMesh(pos, idx, "ball");
   EXPECT_NE(refused(sphere.glb()).find("no flat"), std::string::npos);
+  // a bed-sized piece whose top slopes like a roof: no flat top to lie on
+  testing::GltfBuilder roof;
+  roof.addMesh({{-0.45f, 0.3f, -1}, {0.45f, 0.3f, -1}, {0, 0.7f, -1}, {-0.45f, 0.3f, 1}, {0.45f, 0.3f, 1}, {0, 0.7f, 1}},
+               {0, 2, 1, 3, 4, 5, 0, 3, 5, 0, 5, 2, 1, 2, 5, 1, 5, 4, 0, 1, 4, 0, 4, 3}, "bed");
+  EXPECT_NE(refused(roof.glb()).find("no flat"), std::string::npos);
   // an empty file, and NaN vertices
   refused({});
   testing::GltfBuilder nan;
   nan.addMesh({{0, 0, 0}, {std::nanf(""), 1, 0}, {0, 1, 1}}, {0, 1, 2}, "nan");
   refused(nan.glb());
+}
+
+TEST(FurnitureUnknown, APlatformFitsNoKindAndSaysWhy) {
+  // a closed slab 2 x 2 m, 0.1 m high: no table, bed, cabinet or seat height
+  testing::GltfBuilder slab;
+  slab.addMesh({{-1, 0, -1}, {1, 0, -1}, {1, 0.1f, -1}, {-1, 0.1f, -1}, {-1, 0, 1}, {1, 0, 1}, {1, 0.1f, 1}, {-1, 0.1f, 1}},
+               {4, 5, 6, 4, 6, 7, 1, 0, 3, 1, 3, 2, 5, 1, 2, 5, 2, 6, 0, 4, 7, 0, 7, 3, 7, 6, 2, 7, 2, 3, 0, 1, 5, 0, 5, 4}, "slab");
+  const auto bytes = slab.glb();
+  const FurnitureAnalysis a = analyse(bytes);
+  SCOPED_TRACE(furnitureReportJson(a, "slab").dump());
+  EXPECT_EQ(std::string(furnitureKindName(a.kind)), "unknown");
+  EXPECT_GE(a.evidence.size(), 2u);
 }
 
 // ---- the corpus ------------------------------------------------------------------------------------

@@ -73,16 +73,18 @@ struct Top {
   Aabb extent;        // of those faces
   std::vector<float> histogram;  // up-facing area per 1 cm above the floor
   std::vector<float> downHistogram;
+  std::vector<float> boardHistogram;  // the up-facing area outside drawers and doors (a drawer's bottom is no shelf)
 };
 
 // The highest up-facing flat surface holding at least a quarter of the footprint's area and filling most
 // of its own extent (a table top, a mattress, a seat, a cabinet's top: a backrest's or an armrest's top is
 // far smaller, and two armrests are two strips).
-std::optional<Top> findTop(const TriangleMesh& m, const Aabb& b) {
+std::optional<Top> findTop(const TriangleMesh& m, const Aabb& b, const std::vector<bool>& inDrawer) {
   Top top;
   const int bins = int(b.size().y * 100) + 2;
   top.histogram.assign(bins, 0);
   top.downHistogram.assign(bins, 0);
+  top.boardHistogram.assign(bins, 0);
   for (size_t t = 0; t < m.triangleCount(); ++t) {
     const glm::vec3 n = m.faceNormalScaled(t);
     const float len = glm::length(n);
@@ -91,6 +93,7 @@ std::optional<Top> findTop(const TriangleMesh& m, const Aabb& b) {
     const float yc = (m.vertex(t, 0).y + m.vertex(t, 1).y + m.vertex(t, 2).y) / 3 - b.min.y;
     const int bin = std::clamp(int(yc * 100), 0, bins - 1);
     if (cy > kUpCos) top.histogram[bin] += len * 0.5f;
+    if (cy > kUpCos && !inDrawer[t]) top.boardHistogram[bin] += len * 0.5f;
     if (cy < -kUpCos) top.downHistogram[bin] += len * 0.5f;
   }
   const float footprint = std::max(1e-6f, b.size().x * b.size().z);
@@ -323,7 +326,7 @@ Features measureFeatures(const LoadedScene& scene, const Aabb& b, const Top& top
     }
   }
   // boards: up-facing area peaks below the top
-  const auto& h = top.histogram;
+  const auto& h = top.boardHistogram;
   for (int i = int(top.y * 100) - 4; i >= 1; --i) {
     const float a = h[i] + (i + 1 < int(h.size()) ? h[i + 1] : 0) + h[i - 1];
     if (a >= 0.3f * top.area && h[i] >= h[i - 1] && (i + 1 >= int(h.size()) || h[i] >= h[i + 1])) {
@@ -421,7 +424,8 @@ Judgement judge(const Features& f, float k, const std::string& named) {
   }
   // Cabinet or shelf: closed under the top all round, or on three sides with handles or boards.
   const int openS = int(std::min_element(f.closure, f.closure + 4) - f.closure);
-  const bool boxed = closedSides == 4 || (closedSides >= 3 && (nh >= 1 || f.drawerNodes > 0 || f.boards.size() >= 1));
+  // (at least 0.3 m high: a low closed slab is a platform, not a cabinet; low TV units are ~0.4 m)
+  const bool boxed = H >= 0.3f && (closedSides == 4 || (closedSides >= 3 && (nh >= 1 || f.drawerNodes > 0 || f.boards.size() >= 1)));
   if (boxed && !(closedSides < 4 && openSides >= 1 && f.boards.empty() && nh == 0 && T >= 0.5f * H)) {
     const int hs = handleSide(f);
     if (closedSides < 4 && f.closure[openS] < 0.5f && !f.boards.empty() && ((nh == 0 && f.drawerNodes == 0) || named == "shelf")) {
@@ -685,7 +689,12 @@ Status analyseFurniture(const uint8_t* data, size_t size, const ExternalFiles& e
     float k = 1;
     if (maxDim > 10.0f) k = 0.01f, out->warnings.push_back({"suspectScale", fmt("The model is %.0f m across: it is probably in centimetres.", maxDim), 0.01f});
     else if (maxDim < 0.2f) k = 10.0f, out->warnings.push_back({"suspectScale", fmt("The model is only %.0f cm across: it is probably scaled down.", maxDim * 100), 10.0f});
-    const std::optional<Top> top = findTop(scene.mesh, b);
+    std::vector<bool> inDrawer(scene.mesh.triangleCount());
+    for (size_t t = 0; t < inDrawer.size(); ++t) {
+      const SceneNode& n = scene.nodes[scene.triangleNode[t]];
+      inDrawer[t] = isDrawerOrDoorName(n.name) || isDrawerOrDoorName(n.meshName);
+    }
+    const std::optional<Top> top = findTop(scene.mesh, b, inDrawer);
     if (!top) return Status::error(StatusCode::InvalidInput, "no flat horizontal surface (a top, a seat or a mattress): not a piece of furniture");
     const Grid g = buildGrid(scene.mesh, b);
     const Features f = measureFeatures(scene, b, *top, g);
@@ -735,7 +744,16 @@ Status analyseFurniture(const uint8_t* data, size_t size, const ExternalFiles& e
     if (out->scaleFactor != 1) co.scale.choice = ScaleChoice::Factor, co.scale.factor = out->scaleFactor;
     ChairAnalysis chair;
     s = analyseChair(data, size, externals, co, &chair);
-    if (s.ok() && !chair.seats.empty()) {
+    // Seating only by the chair analysis (nothing else fitted): its seat must be at a seat's height, 0.2-0.95 m
+    // (low lounge seats to bar stools), at the factor the piece was judged at.
+    bool plausible = s.ok() && !chair.seats.empty();
+    if (plausible && out->maybeSeat) {
+      const float k = out->classifiedAtFactor / out->scaleFactor;
+      const float h = chair.seats[0].parameters.seatHeight_m * k;
+      plausible = h >= 0.2f && h <= 0.95f;
+      if (!plausible) out->evidence.push_back(fmt("the chair analysis finds a seat only %.2f m high: no seat height", h));
+    }
+    if (plausible) {
       out->kind = seatingKind(chair, out->classifiedAtFactor / out->scaleFactor);
       out->forward = chair.forward;
       out->evidence.push_back(fmt("the chair analysis found %.0f seat(s), %.2f m high", double(chair.seats.size()),
@@ -744,8 +762,10 @@ Status analyseFurniture(const uint8_t* data, size_t size, const ExternalFiles& e
         if (w.code == "suspectScale" && out->warnings.empty()) out->warnings.push_back(w);
       out->chair = std::move(chair);
     } else {
-      out->evidence.push_back(out->maybeSeat ? "and the chair analysis finds no seat" : "the chair analysis found no seat: " + s.message);
+      if (!s.ok() || chair.seats.empty())
+        out->evidence.push_back(out->maybeSeat ? "and the chair analysis finds no seat" : "the chair analysis found no seat: " + s.message);
       out->kind = FurnitureKind::Unknown;
+      out->forward = glm::vec3(0, 0, 1);
     }
   }
   return Status::success();

@@ -95,6 +95,22 @@ void buildCabinet(const FurnitureDesign& d, Builder* b, FurnitureExpected* e) {
   }
 }
 
+// A bookcase: sides, back, bottom and top boards and `boards` boards between, open at the front (+Z).
+void buildShelf(const FurnitureDesign& d, Builder* b, FurnitureExpected* e) {
+  const float hw = d.cabinetWidth_m / 2, hd = d.cabinetDepth_m / 2, H = d.cabinetHeight_m, t = 0.02f, base = 0.06f;
+  b->add("side_left", {-hw, 0, -hd}, {-hw + t, H, hd});
+  b->add("side_right", {hw - t, 0, -hd}, {hw, H, hd});
+  b->add("back", {-hw + t, 0, -hd}, {hw - t, H, -hd + t});
+  b->add("top", {-hw + t, H - t, -hd + t}, {hw - t, H, hd});
+  b->add("bottom", {-hw + t, 0, -hd + t}, {hw - t, base, hd});
+  e->shelfHeights_m.push_back(base);
+  for (int i = 1; i <= d.boards; ++i) {
+    const float y = base + (H - t - base) * i / (d.boards + 1);
+    b->add("board_" + std::to_string(i), {-hw + t, y - t, -hd + t}, {hw - t, y, hd - 0.01f});
+    e->shelfHeights_m.push_back(y);
+  }
+}
+
 // Turns the piece about Y so that +Z goes to `front`.
 void turn(const glm::vec3& front, TriangleMesh* m) {
   const float a = std::atan2(front.x, front.z);
@@ -139,6 +155,14 @@ Status generateFurniture(const FurnitureDesign& d, GeneratedChair* out, Furnitur
         return Status::error(StatusCode::InvalidInput, "furniture design: a cabinet 0.4-2.5 m high, 0.25-0.8 m deep, 1-8 drawers");
       buildCabinet(d, &b, e);
       e->kind = "cabinet";
+      e->topHeight_m = d.cabinetHeight_m;
+      break;
+    case FurnitureDesignKind::Shelf:
+      if (!(d.cabinetHeight_m >= 0.4f && d.cabinetHeight_m <= 2.5f && d.cabinetDepth_m >= 0.2f && d.cabinetDepth_m <= 0.8f &&
+            d.boards >= 1 && d.boards <= 10))
+        return Status::error(StatusCode::InvalidInput, "furniture design: a shelf 0.4-2.5 m high, 0.2-0.8 m deep, 1-10 boards");
+      buildShelf(d, &b, e);
+      e->kind = "shelf";
       e->topHeight_m = d.cabinetHeight_m;
       break;
   }

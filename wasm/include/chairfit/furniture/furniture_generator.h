@@ -13,7 +13,7 @@
 
 namespace chairfit {
 
-enum class FurnitureDesignKind { Desk, Table, Bed, Cabinet };
+enum class FurnitureDesignKind { Desk, Table, Bed, Cabinet, Shelf };
 
 struct FurnitureDesign {
   FurnitureDesignKind kind = FurnitureDesignKind::Desk;
@@ -31,17 +31,20 @@ struct FurnitureDesign {
   // Cabinet: a box with drawers stacked on the front, one handle on each.
   float cabinetHeight_m = 1.0f, cabinetWidth_m = 0.8f, cabinetDepth_m = 0.45f;
   int drawers = 3;
+  // Shelf: the cabinet's box open at the front, with `boards` boards evenly between the bottom and the top.
+  int boards = 3;
   // Which way the front faces: one of +-X, +-Z (the piece is built facing +Z and turned).
   glm::vec3 front{0, 0, 1};
 };
 
 // What a perfect measurement returns (the design's values, in the generated piece's frame).
 struct FurnitureExpected {
-  std::string kind;                        // "desk", "table", "bed", "cabinet"
+  std::string kind;                        // "desk", "table", "bed", "cabinet", "shelf"
   float topHeight_m = 0, topThickness_m = 0;
   float kneeClearanceHeight_m = 0, kneeClearanceDepth_m = 0;  // desk/table
   float mattressTopHeight_m = 0, length_m = 0, width_m = 0;   // bed
   std::vector<float> handleHeights_m;      // cabinet, top down
+  std::vector<float> shelfHeights_m;       // shelf: upper faces of the boards below the top, floor up
   glm::vec3 forward{0, 0, 1};
 };
 
