@@ -111,6 +111,10 @@ describe('chairfit furniture', () => {
       idx.push(a, a + nu, b, b, a + nu, b + nu);
     }
     expect(oneErrorLine(chairfit('furniture', write('ball.glb', meshGlb(pos, idx))), expect)).toMatch(/ball\.glb.*no flat/);
+    // a bed-sized piece whose top slopes like a roof: no flat top to lie on
+    const roof = meshGlb([-0.45, 0.3, -1, 0.45, 0.3, -1, 0, 0.7, -1, -0.45, 0.3, 1, 0.45, 0.3, 1, 0, 0.7, 1],
+      [0, 2, 1, 3, 4, 5, 0, 3, 5, 0, 5, 2, 1, 2, 5, 1, 5, 4, 0, 1, 4, 0, 4, 3]);
+    expect(oneErrorLine(chairfit('furniture', write('roof-bed.glb', roof)), expect)).toMatch(/roof-bed\.glb.*no flat/);
     expect(oneErrorLine(chairfit('furniture', write('empty.glb', new Uint8Array(0))), expect)).toMatch(/empty\.glb/);
     const nan = meshGlb([0, 0, 0, NaN, 1, 0, 0, 1, 1], [0, 1, 2]);
     expect(oneErrorLine(chairfit('furniture', write('nan.glb', nan)), expect)).toMatch(/nan\.glb/);

@@ -169,7 +169,11 @@ float sideClosure(const Grid& g, int side, float y0, float y1, int lat0, int lat
 // Triangles joined by shared positions (welded at 0.1 mm: exporters split vertices at creases).
 // A part of another material is another part (a metal handle on a wooden drawer front).
 std::vector<int> connectedParts(const TriangleMesh& m, const std::vector<int32_t>& material, int* count) {
-  std::map<std::pair<uint64_t, int32_t>, uint32_t> weld;
+  struct KeyHash {
+    size_t operator()(const std::pair<uint64_t, int32_t>& k) const { return std::hash<uint64_t>()(k.first * 31 + uint64_t(uint32_t(k.second))); }
+  };
+  std::unordered_map<std::pair<uint64_t, int32_t>, uint32_t, KeyHash> weld;
+  weld.reserve(m.indices.size());
   std::vector<uint32_t> id(m.indices.size());
   for (size_t i = 0; i < m.indices.size(); ++i) {
     const glm::ivec3 q = glm::ivec3(glm::round(m.positions[m.indices[i]] * 1e4f));
@@ -183,7 +187,7 @@ std::vector<int> connectedParts(const TriangleMesh& m, const std::vector<int32_t
     const uint32_t a = find(id[3 * t]);
     for (int c = 1; c < 3; ++c) parent[find(id[3 * t + c])] = a;
   }
-  std::map<uint32_t, int> label;
+  std::unordered_map<uint32_t, int> label;
   std::vector<int> out(m.triangleCount());
   for (size_t t = 0; t < m.triangleCount(); ++t) out[t] = label.emplace(find(id[3 * t]), int(label.size())).first->second;
   *count = int(label.size());
