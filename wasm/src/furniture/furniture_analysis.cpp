@@ -610,7 +610,8 @@ void measureTop(const Features& f, int side, FurnitureParameters* p) {
 }
 
 void measureBed(const Features& f, int footSide, FurnitureParameters* p) {
-  const glm::vec3 es = f.top.extent.size();
+  // the lying surface: the mattress top with what lies on it (pillows, a duvet) up to 0.2 m above it
+  const glm::vec3 es = (f.bedExtent.empty() ? f.top.extent : f.bedExtent).size();
   p->mattressTopHeight_m = f.top.y;
   p->length_m = std::max(es.x, es.z);
   p->width_m = std::min(es.x, es.z);
