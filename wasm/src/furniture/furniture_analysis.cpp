@@ -637,13 +637,14 @@ void scalePositions(LoadedScene* s, float k) {
 }
 
 // The seating kind from the chair analysis, its sizes judged at factor k: a chaise's seat is a lying
-// surface (deeper than 1 m, narrower than 1 m); more than one seat or a seat wider than two 95th-percentile
-// male hip breadths (0.43 m, ANSUR II) plus room is a sofa (upholstered) or a bench.
+// surface (deeper than 1 m, narrower than 1 m); more than one seat, or one seat wider than 1.2 m (wider than
+// any single seat, as the chair analysis's scale check has it: two 95th-percentile male sitting hip
+// breadths of 0.43 m, ANSUR II, with room), is a sofa (upholstered) or a bench.
 FurnitureKind seatingKind(const ChairAnalysis& c, float k) {
   const auto& p = c.seats[0].parameters;
   const float depth = p.seatDepth_m * k, width = p.seatWidth_m * k;
   if (depth > 1.0f && width < 1.0f) return FurnitureKind::Chaise;
-  if (c.seats.size() > 1 || width > 1.1f) return c.upholstered ? FurnitureKind::Sofa : FurnitureKind::Bench;
+  if (c.seats.size() > 1 || width > 1.2f) return c.upholstered ? FurnitureKind::Sofa : FurnitureKind::Bench;
   if (!p.backrestTop_m) return width > 0.7f ? FurnitureKind::Bench : FurnitureKind::Stool;
   return FurnitureKind::Chair;
 }
@@ -759,7 +760,15 @@ Status analyseFurniture(const uint8_t* data, size_t size, const ExternalFiles& e
       if (!plausible) out->evidence.push_back(fmt("the chair analysis finds a seat only %.2f m high: no seat height", h));
     }
     if (plausible) {
-      out->kind = seatingKind(chair, out->classifiedAtFactor / out->scaleFactor);
+      // judged at the factor the piece was judged at, or else at the chair analysis's own suggestion
+      float k = out->classifiedAtFactor / out->scaleFactor;
+      if (k == 1)
+        for (const auto& w : chair.warnings)
+          if (w.code == "suspectScale" && w.suggestedFactor && !out->maybeSeat) {
+            k = *w.suggestedFactor;
+            out->evidence.push_back(fmt("seating kind judged at the chair analysis's suggested scale factor %.2f", k));
+          }
+      out->kind = seatingKind(chair, k);
       out->forward = chair.forward;
       out->evidence.push_back(fmt("the chair analysis found %.0f seat(s), %.2f m high", double(chair.seats.size()),
                                   chair.seats[0].parameters.seatHeight_m));
