@@ -58,15 +58,19 @@ if(EMSCRIPTEN)
   set_target_properties(chairfit_wasm PROPERTIES OUTPUT_NAME chairfit_core SUFFIX ".mjs"
     RUNTIME_OUTPUT_DIRECTORY "${CMAKE_SOURCE_DIR}/wasm/dist")
 
-  # The native GoogleTest suite, built to wasm and run under node (catches 32-bit size_t and float issues).
-  # Node needs the real filesystem for fixtures: NODERAWFS.
+  # The native GoogleTest unit tests, built to wasm and run under node (catches 32-bit size_t and float
+  # issues). The acceptance runs (tests/native/acceptance: the catalogue and the corpus x the reference
+  # bodies) run once, natively: they exercise the same core through whole pipelines and would double the
+  # suite's time in wasm. Node needs the real filesystem for fixtures: NODERAWFS.
   find_path(GTEST_SRC_DIR src/gtest-all.cc PATHS /usr/src/googletest/googletest NO_DEFAULT_PATH NO_CMAKE_FIND_ROOT_PATH)
   if(GTEST_SRC_DIR)
     add_library(gtest_wasm STATIC ${GTEST_SRC_DIR}/src/gtest-all.cc ${GTEST_SRC_DIR}/src/gtest_main.cc)
     target_include_directories(gtest_wasm SYSTEM PUBLIC ${GTEST_SRC_DIR}/include PRIVATE ${GTEST_SRC_DIR})
     target_compile_options(gtest_wasm PRIVATE -fno-exceptions)
     target_compile_definitions(gtest_wasm PUBLIC GTEST_HAS_EXCEPTIONS=0 GTEST_HAS_PTHREAD=0)
-    add_executable(chairfit_tests_wasm ${CHAIRFIT_TESTS})
+    set(CHAIRFIT_WASM_TESTS ${CHAIRFIT_TESTS})
+    list(FILTER CHAIRFIT_WASM_TESTS EXCLUDE REGEX "/tests/native/acceptance/")
+    add_executable(chairfit_tests_wasm ${CHAIRFIT_WASM_TESTS})
     target_link_libraries(chairfit_tests_wasm PRIVATE chairfit_core gtest_wasm)
     target_compile_definitions(chairfit_tests_wasm PRIVATE ${CHAIRFIT_TEST_DEFS})
     target_include_directories(chairfit_tests_wasm PRIVATE tests/native wasm/src)
