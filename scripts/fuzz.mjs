@@ -14,6 +14,7 @@ import { join } from 'node:path';
 import { spawnSync } from 'node:child_process';
 import { ROOT } from './lib.mjs';
 import { loadChairfitWithBodies, ChairfitError } from '../wasm/js/node.js';
+import { mulberry32 } from '../lib/population.js';
 
 const arg = (name, dflt) => { const i = process.argv.indexOf(`--${name}`); return i > 0 ? process.argv[i + 1] : dflt; };
 const CASES = Number(arg('cases', 10000));
@@ -21,17 +22,8 @@ const SEED = Number(arg('seed', 1));
 const NATIVE = process.argv.includes('--native');
 const SLOW_MS = 20000;
 
-// mulberry32: a small seeded generator, so that a case is reproduced from (seed, case number).
-function rng(seed) {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+// mulberry32 (lib/population.js): a small seeded generator, so that a case is reproduced from (seed, case number).
+const rng = mulberry32;
 
 // ---- seeds ---------------------------------------------------------------------------------------
 

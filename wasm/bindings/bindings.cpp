@@ -78,6 +78,12 @@ ExternalFiles externalsFrom(const val& externals) {
   return files;
 }
 
+// A call's options: the JSON object `text` (empty: {}), or InvalidInput "<what> options: bad JSON".
+Status optionsFromJson(const std::string& text, const char* what, nlohmann::json* out) {
+  *out = nlohmann::json::parse(text.empty() ? "{}" : text, nullptr, false);
+  return out->is_object() ? Status::success() : Status::error(StatusCode::InvalidInput, std::string(what) + " options: bad JSON");
+}
+
 // The chair analysis options a call's JSON options name: {scale?: number | "auto", realSeatHeight_m?,
 // requireScale?} (see scaleOptionsFromJson) and variant?: string | number (KHR_materials_variants).
 Status chairOptionsFrom(const nlohmann::json& oj, ChairAnalysisOptions* out) {
@@ -91,9 +97,10 @@ Status chairOptionsFrom(const nlohmann::json& oj, ChairAnalysisOptions* out) {
 //   -> {ok, report: string(JSON), positions: Float32Array, indices: Uint32Array, parts: Uint8Array}
 //    | {ok: false, code, error}
 val analyseChairJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
-  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  nlohmann::json oj;
   ChairAnalysisOptions options;
-  Status s = oj.is_object() ? chairOptionsFrom(oj, &options) : Status::error(StatusCode::InvalidInput, "chair options: bad JSON");
+  Status s = optionsFromJson(optionsJson, "chair", &oj);
+  if (s.ok()) s = chairOptionsFrom(oj, &options);
   if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(bytes);
   ChairAnalysis analysis;
@@ -112,9 +119,10 @@ val analyseChairJs(val bytes, std::string fileName, val externals, std::string o
 // analyseFurniture(bytes: Uint8Array, fileName: string, externals: {uri: Uint8Array}, optionsJson: string)
 //   options: {scale?: number | "auto"} -> {ok, report: string(JSON)} | {ok: false, code, error}
 val analyseFurnitureJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
-  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  nlohmann::json oj;
   FurnitureOptions options;
-  Status s = oj.is_object() ? furnitureOptionsFromJson(oj, &options) : Status::error(StatusCode::InvalidInput, "furniture options: bad JSON");
+  Status s = optionsFromJson(optionsJson, "furniture", &oj);
+  if (s.ok()) s = furnitureOptionsFromJson(oj, &options);
   if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(bytes);
   FurnitureAnalysis analysis;
@@ -373,8 +381,8 @@ val trialResult(const ChairAnalysis& chair, const std::string& chairFile, const 
 //    | {ok: false, code, error}
 val fitChairJs(val chairBytes, std::string chairFile, val chairExternals, val body, std::string optionsJson) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
-  if (oj.is_discarded() || !oj.is_object()) return errorResult(Status::error(StatusCode::InvalidInput, "fit options: bad JSON"));
+  nlohmann::json oj;
+  if (Status so = optionsFromJson(optionsJson, "fit", &oj); !so.ok()) return errorResult(so);
   TrialOptions options;
   Status s = trialOptionsFromJson(oj, &options);
   if (!s.ok()) return errorResult(s);
@@ -493,9 +501,10 @@ val handleResult(val handle) {
 // analyseChairHandle(bytes, fileName, externals, optionsJson) -> {ok, handle: ChairHandle} | {ok: false, code,
 // error}; options as analyseChair's (the chair's scale).
 val analyseChairHandleJs(val bytes, std::string fileName, val externals, std::string optionsJson) {
-  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
+  nlohmann::json oj;
   ChairAnalysisOptions options;
-  Status s = oj.is_object() ? chairOptionsFrom(oj, &options) : Status::error(StatusCode::InvalidInput, "chair options: bad JSON");
+  Status s = optionsFromJson(optionsJson, "chair", &oj);
+  if (s.ok()) s = chairOptionsFrom(oj, &options);
   if (!s.ok()) return errorResult(s);
   const std::vector<uint8_t> data = bytesFrom(bytes);
   ChairAnalysis analysis;
@@ -537,8 +546,8 @@ val importAvatarHandleJs(val bytes, std::string fileName, val externals, double 
 // bodyPressure, pressureMap -> {ok, report, ...the outputs asked for} | {ok: false, code, error}
 val tryOnJs(const ChairHandle& chair, BodyHandle& body, std::string optionsJson) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto oj = nlohmann::json::parse(optionsJson.empty() ? "{}" : optionsJson, nullptr, false);
-  if (oj.is_discarded() || !oj.is_object()) return errorResult(Status::error(StatusCode::InvalidInput, "try-on options: bad JSON"));
+  nlohmann::json oj;
+  if (Status so = optionsFromJson(optionsJson, "try-on", &oj); !so.ok()) return errorResult(so);
   TrialOptions options;
   Status s = trialOptionsFromJson(oj, &options);
   if (!s.ok()) return errorResult(s);
